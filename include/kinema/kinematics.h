@@ -1,0 +1,62 @@
+// Forward kinematics: each bone's world rotation and its start and tip positions.
+//
+// For bone i with parent p, axis rotation C_i (from its `axis` line) and motion rotation
+// M_i (from its rotational channels, rotation.h's convention):
+//
+//     G_i     = G_p · C_i · M_i · C_i⁻¹
+//     start_i = tip_p
+//     tip_i   = start_i + G_i · direction_i · length_i      (length_i plus any `l` channel)
+//
+// and for the root: G_0 = O · M_0 with O its `orientation` (in its `axis` order) and
+// start_0 = tip_0 = position + (TX, TY, TZ). Translation channels on other bones move the
+// bone's start by G_p · C_i · t. Positions are in the file's own length units.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "kinema/motion.h"
+#include "kinema/skeleton.h"
+
+namespace kinema {
+
+// Poses for every frame of a motion, in flat frames × bones arrays.
+struct Poses {
+  int bone_count = 0;
+  std::vector<Eigen::Matrix3d> rotation;
+  std::vector<Eigen::Vector3d> start;
+  std::vector<Eigen::Vector3d> tip;
+
+  int frame_count() const { return bone_count ? int(tip.size() / bone_count) : 0; }
+  std::span<const Eigen::Vector3d> tips(int frame) const {
+    return {tip.data() + std::size_t(frame) * bone_count, std::size_t(bone_count)};
+  }
+  std::span<const Eigen::Vector3d> starts(int frame) const {
+    return {start.data() + std::size_t(frame) * bone_count, std::size_t(bone_count)};
+  }
+  std::span<const Eigen::Matrix3d> rotations(int frame) const {
+    return {rotation.data() + std::size_t(frame) * bone_count, std::size_t(bone_count)};
+  }
+};
+
+// One frame's channels → each bone's rotation, start and tip (spans of bones.size()).
+void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame_channels,
+                        std::span<Eigen::Matrix3d> rotation, std::span<Eigen::Vector3d> start,
+                        std::span<Eigen::Vector3d> tip);
+
+// Every frame of `motion`.
+Poses forward_kinematics(const Skeleton& skeleton, const Motion& motion);
+
+// Axis-aligned box around every bone tip of every frame.
+struct Bounds {
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(1e300);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(-1e300);
+  void extend(const Eigen::Vector3d& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+};
+Bounds bounds(const Poses& poses);
+
+}  // namespace kinema

@@ -1,0 +1,42 @@
+// Rotations: the one place where kinema's Euler-angle convention is written down.
+//
+// Convention. An Euler triple (a1, a2, a3) with axis order "A1 A2 A3" means: rotate about
+// A1 by a1 first, then about A2 by a2, then about A3 by a3, all about the fixed (parent)
+// axes. As a matrix acting on column vectors:
+//
+//     R = R_A3(a3) · R_A2(a2) · R_A1(a1)
+//
+// So the CMU files' `axis ... XYZ` and `dof rx ry rz` both give R = Rz·Ry·Rx. The same rule
+// builds a bone's axis rotation C from its `axis` line, the root's orientation from its
+// `axis` line, and a bone's motion rotation M from its rotational DOFs in file order.
+// Angles are radians everywhere inside the library; degrees exist only at the file boundary.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <span>
+
+namespace kinema {
+
+// A coordinate axis, as used by ASF axis orders and rotational DOFs.
+enum class Axis : std::uint8_t { x = 0, y = 1, z = 2 };
+
+// Rotation by angle_rad about one coordinate axis.
+Eigen::Matrix3d axis_rotation(Axis axis, double angle_rad);
+
+// R = R_{axes[n-1]}(angles[n-1]) ··· R_{axes[0]}(angles[0]); the identity for n = 0.
+Eigen::Matrix3d euler_to_matrix(std::span<const double> angles_rad, std::span<const Axis> axes);
+Eigen::Quaterniond euler_to_quaternion(std::span<const double> angles_rad,
+                                       std::span<const Axis> axes);
+
+// The inverse of euler_to_matrix for three distinct axes (a Tait–Bryan order). Of all the
+// equivalent triples (the two solution families, each angle shifted by multiples of 2π) it
+// returns the one closest to `near_rad`, so that a sequence of outputs stays continuous.
+std::array<double, 3> matrix_to_euler(const Eigen::Matrix3d& rotation, std::span<const Axis, 3> axes,
+                                      const std::array<double, 3>& near_rad);
+
+// Spherical linear interpolation on the shorter arc (flips b when a·b < 0).
+Eigen::Quaterniond slerp_short(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t);
+
+}  // namespace kinema

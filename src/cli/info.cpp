@@ -1,0 +1,55 @@
+// kinema info: what a skeleton (and optionally a motion) holds.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "kinema/acclaim.h"
+#include "kinema/kinematics.h"
+
+namespace kinema::cli {
+
+void add_info_command(CLI::App& app) {
+  struct Options {
+    std::string skeleton_path, motion_path;
+    double fps = Motion::default_frames_per_second;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("info", "Describe a skeleton and, optionally, a motion");
+  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
+  cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
+  cmd->add_option("--fps", options->fps, "Frames per second of the motion (AMC files carry none)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([options] {
+    const Skeleton skeleton = read_asf(options->skeleton_path);
+    std::printf("skeleton %s\n", skeleton.path.c_str());
+    if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());
+    std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit, skeleton.length_unit,
+                skeleton.angles_in_degrees ? "deg" : "rad");
+    std::printf("bones    %zu (%d channels per frame)\n", skeleton.bones.size(),
+                skeleton.channel_count);
+    std::printf("\n  %-3s %-14s %-14s %7s  %s\n", "#", "bone", "parent", "length", "dof");
+    for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
+      const Bone& bone = skeleton.bones[i];
+      std::string dofs;
+      for (Dof dof : bone.dofs) dofs += std::string(dofs.empty() ? "" : " ") + dof_name(dof);
+      std::printf("  %-3zu %-14s %-14s %7.4g  %s\n", i, bone.name.c_str(),
+                  bone.parent < 0 ? "-" : skeleton.bones[bone.parent].name.c_str(), bone.length,
+                  dofs.empty() ? "-" : dofs.c_str());
+    }
+    if (options->motion_path.empty()) return;
+    Motion motion = read_amc(options->motion_path, skeleton);
+    motion.frames_per_second = options->fps;
+    const Bounds box = bounds(forward_kinematics(skeleton, motion));
+    std::printf("\nmotion   %s\n", options->motion_path.c_str());
+    std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
+                motion.frame_number(motion.frame_count() - 1));
+    std::printf("fps      %g\n", motion.frames_per_second);
+    std::printf("duration %.3f s\n", motion.duration_seconds());
+    std::printf("bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)\n", box.min.x(),
+                box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z());
+  });
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,33 @@
+// kinema: headless renderer from Acclaim motion capture to image sequences.
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "kinema/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"kinema: Acclaim ASF/AMC motion capture to images, without a display"};
+  app.require_subcommand(1);
+  app.failure_message(CLI::FailureMessage::simple);
+  kinema::cli::add_info_command(app);
+  kinema::cli::add_positions_command(app);
+  kinema::cli::add_warp_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line and a hint; status 2 for every usage error.
+    std::fprintf(stderr, "kinema: %s (see 'kinema --help' or 'kinema COMMAND --help')\n", e.what());
+    return 2;
+  } catch (const kinema::InputError& e) {
+    std::fprintf(stderr, "kinema: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kinema: internal error: %s\n", e.what());
+    return 3;
+  }
+  return kinema::cli::exit_status;
+}

@@ -1,0 +1,49 @@
+// kinema positions: every bone tip's world position at every frame, as CSV.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "kinema/acclaim.h"
+#include "kinema/file.h"
+#include "kinema/kinematics.h"
+
+namespace kinema::cli {
+
+void add_positions_command(CLI::App& app) {
+  struct Options {
+    std::string skeleton_path, motion_path, output_path;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "positions", "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z)");
+  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
+  cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)")->required();
+  cmd->add_option("-o,--output", options->output_path, "CSV file to write (default: standard output)");
+  cmd->callback([options] {
+    const Skeleton skeleton = read_asf(options->skeleton_path);
+    const Motion motion = read_amc(options->motion_path, skeleton);
+    const Poses poses = forward_kinematics(skeleton, motion);
+
+    std::string csv = "frame,bone,x,y,z\n";
+    csv.reserve(std::size_t(poses.frame_count()) * skeleton.bones.size() * 48);
+    char row[256];
+    for (int f = 0; f < poses.frame_count(); ++f) {
+      const auto tips = poses.tips(f);
+      for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
+        // %.9g: well past the 6 significant digits promised, still short.
+        const int n = std::snprintf(row, sizeof row, "%d,%s,%.9g,%.9g,%.9g\n",
+                                    motion.frame_number(f), skeleton.bones[b].name.c_str(),
+                                    tips[b].x(), tips[b].y(), tips[b].z());
+        csv.append(row, std::size_t(n));
+      }
+    }
+    if (options->output_path.empty()) {
+      std::fwrite(csv.data(), 1, csv.size(), stdout);
+      return;
+    }
+    write_file_atomic(options->output_path, csv);
+  });
+}
+
+}  // namespace kinema::cli

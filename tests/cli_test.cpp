@@ -1,0 +1,125 @@
+// The kinema binary: info, positions, usage errors and input errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace kinema {
+namespace {
+
+const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
+const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+
+TEST(Cli, HelpListsCommands) {
+  const auto r = test::run_kinema("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  EXPECT_NE(r.out.find("positions"), std::string::npos);
+  const auto p = test::run_kinema("positions --help");
+  EXPECT_EQ(p.status, 0);
+  EXPECT_NE(p.out.find("--output"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+  for (const char* args : {"", "frobnicate", "positions --bogus a b", "info"}) {
+    const auto r = test::run_kinema(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("--help"), std::string::npos) << args;
+  }
+}
+
+TEST(Cli, InfoDescribesSampleSkeletonAndMotion) {
+  const auto r = test::run_kinema("info '" + sample_asf + "' '" + sample_amc + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("lfemur"), std::string::npos);
+  EXPECT_NE(r.out.find("fps      120"), std::string::npos);
+  EXPECT_NE(r.out.find("bounds"), std::string::npos);
+}
+
+TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/bad.amc", ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1 2 3\n");
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + dir + "/bad.amc' -o '" + dir +
+                                  "/out.csv'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("kinema: " + dir + "/bad.amc:5: bone 'nosuchbone'", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "only bad.amc";
+  const auto missing = test::run_kinema("info /nonexistent.asf");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err, "kinema: /nonexistent.asf: cannot open file\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, PositionsCsvShape) {
+  const std::string dir = test::make_temp_dir();
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "' -o '" + dir +
+                                  "/p.csv'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir + "/p.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "frame,bone,x,y,z");
+  EXPECT_EQ(first.rfind("1,root,", 0), 0u) << first;
+  std::filesystem::remove_all(dir);
+}
+
+// `kinema positions` against the independent implementation, every frame and bone.
+void expect_cli_matches_reference(const std::string& asf, const std::string& amc,
+                                  const std::string& reference) {
+  const auto r = test::run_kinema("positions '" + test::shared_path("mocap/cmu/" + asf) + "' '" +
+                                  test::shared_path("mocap/cmu/" + amc) + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream ref(test::shared_path("mocap/reference/" + reference));
+  std::istringstream ours(r.out);
+  std::string a, b;
+  auto next_reference_line = [&ref](std::string& line) {
+    if (!std::getline(ref, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // the references use CRLF
+    return true;
+  };
+  next_reference_line(a);
+  std::getline(ours, b);
+  ASSERT_EQ(a, b);
+  int rows = 0;
+  double worst = 0;
+  while (next_reference_line(a)) {
+    ASSERT_TRUE(std::getline(ours, b)) << "missing rows after " << rows;
+    // Same frame and bone in the same order; coordinates within 1e-4.
+    const auto key_a = a.substr(0, a.find(',', a.find(',') + 1));
+    const auto key_b = b.substr(0, b.find(',', b.find(',') + 1));
+    ASSERT_EQ(key_a, key_b);
+    std::replace(a.begin(), a.end(), ',', ' ');
+    std::replace(b.begin(), b.end(), ',', ' ');
+    std::istringstream fa(a), fb(b);
+    std::string frame, bone;
+    double xa, ya, za, xb, yb, zb;
+    fa >> frame >> bone >> xa >> ya >> za;
+    fb >> frame >> bone >> xb >> yb >> zb;
+    worst = std::max({worst, std::abs(xa - xb), std::abs(ya - yb), std::abs(za - zb)});
+    ++rows;
+  }
+  EXPECT_FALSE(std::getline(ours, b)) << "extra rows";
+  EXPECT_GT(rows, 1000);
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(CliCmu, PositionsWalk) {
+  KINEMA_REQUIRE_SHARED();
+  expect_cli_matches_reference("07-walk.asf", "07_05-walk.amc", "07_05-walk.positions.csv");
+}
+
+TEST(CliCmu, PositionsRun) {
+  KINEMA_REQUIRE_SHARED();
+  expect_cli_matches_reference("09-run.asf", "09_06-run.amc", "09_06-run.positions.csv");
+}
+
+}  // namespace
+}  // namespace kinema

@@ -1,0 +1,51 @@
+#include "test_support.h"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace kinema::test {
+
+std::string shared_path(const std::string& relative) {
+  const std::filesystem::path root = KINEMA_SHARED_DIR;
+  if (!std::filesystem::is_directory(root / "mocap")) return "";
+  return (root / relative).string();
+}
+
+static std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string make_temp_dir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "kinema-test-XXXXXX").string();
+  if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+RunResult run_kinema(const std::string& arguments, const std::string& directory) {
+  const std::string dir = make_temp_dir();
+  const std::string out = dir + "/stdout", err = dir + "/stderr";
+  std::string command;
+  if (!directory.empty()) command += "cd '" + directory + "' && ";
+  command += "env -u DISPLAY '" KINEMA_BINARY "' " + arguments + " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  RunResult result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.out = slurp(out);
+  result.err = slurp(err);
+  std::filesystem::remove_all(dir);
+  return result;
+}
+
+}  // namespace kinema::test

@@ -1,0 +1,38 @@
+// Shared helpers for the tests: the CMU clips in ../shared, running the kinema binary.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace kinema::test {
+
+// Path of a file under ../shared, or "" when ../shared is absent.
+std::string shared_path(const std::string& relative);
+
+// Skips the test when ../shared is absent — or fails it when the environment variable CI
+// is set, so that CI cannot silently pass without the real data.
+#define KINEMA_REQUIRE_SHARED()                                                       \
+  do {                                                                                \
+    if (::kinema::test::shared_path("").empty()) {                                    \
+      if (std::getenv("CI")) FAIL() << "../shared is missing and CI is set";          \
+      GTEST_SKIP() << "../shared is absent: skipping the tests on real CMU clips";   \
+    }                                                                                 \
+  } while (0)
+
+struct RunResult {
+  int status = -1;  // exit status
+  std::string out, err;
+};
+
+// Runs the kinema binary with `arguments` (already shell-quoted as needed) in `directory`
+// (the current one when empty), capturing standard output and standard error.
+RunResult run_kinema(const std::string& arguments, const std::string& directory = "");
+
+// A fresh empty directory under the system's temporary directory.
+std::string make_temp_dir();
+
+// Writes text to a file (for inline test inputs).
+void write_text(const std::string& path, const std::string& text);
+
+}  // namespace kinema::test
