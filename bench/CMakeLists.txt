@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(kinema_bench acclaim_bench.cpp)
+target_link_libraries(kinema_bench PRIVATE kinema_lib benchmark::benchmark)
+target_compile_definitions(kinema_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
