@@ -1,0 +1,98 @@
+// Images in and out of kinema, through OpenImageIO: rendered pixels to files (written
+// atomically), reading images back, and comparing two images the way OIIO's `idiff` does.
+#pragma once
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kinema {
+
+// 8-bit RGBA as the renderer reads it back: rows top to bottom, sRGB-encoded colour,
+// straight (not premultiplied) alpha.
+struct Pixels {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // width * height * 4
+};
+
+// An 8-bit ImageBuf of `channels` (3: RGB, alpha dropped; 4: RGBA) holding `pixels`.
+OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels);
+
+// Burns `text` into the lower-left corner of `image` with OpenImageIO's text rendering and
+// the DejaVu Sans font, dark or light so that it reads on `background_luminance` (0..1).
+// Throws InputError when the font is missing.
+void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance);
+
+// The font draw_label uses (fonts-dejavu-core).
+inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+// Throws InputError("path: ...") unless OpenImageIO can write the format that the file
+// extension of `path` names (.png, .jpg, .tif, .exr, ...).
+void check_writable_format(const std::string& path);
+
+// Creates `directory` (and its parents) when missing and proves that files can be made in
+// it by creating and removing a probe file. Throws InputError when it cannot.
+void prepare_output_directory(const std::string& directory);
+
+// Writes `image` to `path` atomically: into a temporary name in the same directory, then
+// renamed into place, so a killed run never leaves a truncated file under the final name.
+// The format follows the extension. Creates the directory when missing. Throws InputError.
+void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image);
+
+// Reads a whole image into memory. Throws InputError("path: ...") when it cannot.
+OIIO::ImageBuf read_image(const std::string& path);
+
+// Thresholds with the meaning of idiff's -fail, -failpercent and -hardfail: a channel value
+// "fails" when |A - B| > fail; the comparison fails when more than fail_percent of the
+// pixels have a failing channel, or when any channel differs by more than hard_fail.
+struct CompareThresholds {
+  double fail = 1e-6;
+  double fail_percent = 0.0;
+  double hard_fail = std::numeric_limits<double>::infinity();
+};
+
+struct CompareResult {
+  double mean_error = 0.0;  // per channel per pixel, values in 0..1
+  double rms_error = 0.0;
+  double peak_snr_db = 0.0;
+  double max_error = 0.0;
+  int max_x = 0, max_y = 0, max_channel = 0;  // where max_error was found
+  long long pixels_over = 0;                  // pixels with a channel over `fail`
+  long long pixel_count = 0;
+  double percent_over() const { return pixel_count ? 100.0 * pixels_over / pixel_count : 0.0; }
+  bool passed = true;
+};
+
+// Compares with OIIO::ImageBufAlgo::compare. Throws InputError when the images differ in
+// size or channel count (`what` names them in the message).
+CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                             const CompareThresholds& thresholds,
+                             const std::string& what = "images");
+
+// A difference image a person can read: B dimmed to a grey ghost for context, the
+// absolute difference added on top amplified 4x, and every pixel over `fail_threshold`
+// marked in magenta. RGB, 8-bit, the size of the inputs.
+OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                                double fail_threshold);
+
+// The lines `kinema diff` prints: mean, RMS, PSNR, max error, count over the threshold,
+// then PASS or FAIL.
+std::string format_comparison(const CompareResult& result, const CompareThresholds& thresholds);
+
+}  // namespace kinema
+
+namespace kinema {
+
+// The file name for one frame: `pattern` with its one printf-style integer field (%d,
+// %5d, %05d) replaced by `frame_number`; "%%" is a literal percent sign. Throws InputError
+// for any other % field or more than one.
+std::string format_frame_path(std::string_view pattern, int frame_number);
+// Whether `pattern` has a frame-number field (so that many frames get many names).
+bool has_frame_field(std::string_view pattern);
+
+}  // namespace kinema

@@ -1,0 +1,81 @@
+// A motion clip seen through the renderer: forward kinematics, the camera path, the
+// ground and the figure style worked out once, then a Scene for any frame. `kinema render`
+// and the golden tests both draw through this, and a strip can combine the Scenes of two
+// ClipViews (two figures in one Scene, one of them a ghost).
+#pragma once
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinema/kinematics.h"
+#include "kinema/motion.h"
+#include "kinema/render/camera.h"
+#include "kinema/render/figure.h"
+#include "kinema/render/renderer.h"
+#include "kinema/render/scene.h"
+#include "kinema/skeleton.h"
+
+namespace kinema::render {
+
+struct ClipOptions {
+  int width = 640;
+  int height = 480;
+  CameraOptions camera;
+  FigureStyle figure;
+  Color background{0.953f, 0.949f, 0.933f};  // #f3f2ee, a warm light grey
+  bool transparent = false;
+  bool ground = true;
+  bool label = false;  // frame number and time in the lower-left corner
+  std::optional<Axis> up;  // default: detect_up_axis()
+};
+
+// The up axis of a skeleton's data: Y (Acclaim and CMU convention) unless the rest pose
+// plainly stands along Z.
+Axis detect_up_axis(const Skeleton& skeleton);
+
+class ClipView {
+ public:
+  ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
+
+  int frame_count() const { return poses_.frame_count(); }
+  int frame_number(int frame_index) const { return first_frame_ + frame_index; }
+  const ClipOptions& options() const { return options_; }
+  const Poses& poses() const { return poses_; }
+  const Eigen::Vector3d& up() const { return up_; }
+  double bone_radius() const { return bone_radius_; }
+  double ground_height() const { return ground_height_; }
+  double figure_height() const { return figure_height_; }
+  const Camera& camera(int frame_index) const { return cameras_[std::size_t(frame_index)]; }
+
+  // The figure at `frame_index` drawn with `style` (its bone radius is ignored: the
+  // clip's is used, so that a ghost and a solid figure match).
+  Figure figure(int frame_index, const FigureStyle& style) const;
+  // Everything for one picture: background, camera, ground, the clip's figure.
+  Scene scene(int frame_index) const;
+  // "frame 123   1.017 s": the AMC frame number and the time since the clip's start.
+  std::string label(int frame_index) const;
+
+ private:
+  ClipOptions options_;
+  int first_frame_ = 1;
+  double frames_per_second_ = 120.0;
+  Poses poses_;
+  std::vector<BodySide> sides_;
+  std::vector<bool> joints_;
+  Eigen::Vector3d up_{0, 1, 0};
+  double figure_height_ = 1.0;
+  double bone_radius_ = 0.02;
+  double ground_height_ = 0.0;
+  Eigen::Vector3d fixed_ground_centre_ = Eigen::Vector3d::Zero();
+  double fixed_fade_radius_ = 1.0;
+  std::vector<Camera> cameras_;
+};
+
+// Renders one frame of `clip` and burns in the label when the options ask for it. RGB,
+// or RGBA when the options ask for transparency; 8 bits per channel.
+OIIO::ImageBuf render_frame(Renderer& renderer, const ClipView& clip, int frame_index);
+
+}  // namespace kinema::render

@@ -1,0 +1,38 @@
+// How a skeleton's pose becomes capsules: a capsule per bone, a sphere per joint, the
+// colour from the bone's side of the body.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "kinema/render/scene.h"
+#include "kinema/skeleton.h"
+
+namespace kinema::render {
+
+struct FigureStyle {
+  // Blue, orange and slate: apart in hue and in lightness, so they also separate for
+  // the common colour-vision deficiencies and in greyscale.
+  Color left{0.184f, 0.435f, 0.839f};    // #2f6fd6
+  Color right{0.910f, 0.439f, 0.165f};   // #e8702a
+  Color centre{0.42f, 0.45f, 0.50f};     // #6b7380
+  double bone_radius = 0.0;              // length units; 0: default_bone_radius()
+  double joint_radius_scale = 1.3;       // joint spheres are this much fatter than bones
+  float opacity = 1.0f;
+};
+
+// The bone radius when none is given: in proportion to the figure's height.
+double default_bone_radius(double figure_height);
+
+// The skeleton's joints: the root and every bone tip that another bone starts from.
+// (End effectors, like the toes and the head, end in the capsule's rounded cap.)
+std::vector<bool> joint_at_tip(const Skeleton& skeleton);
+
+// Capsules for one frame: `starts`/`tips` from forward kinematics (one per bone),
+// `sides` from body_sides(), `joints` from joint_at_tip().
+Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips,
+                   std::span<const BodySide> sides, const std::vector<bool>& joints,
+                   const FigureStyle& style, double bone_radius);
+
+}  // namespace kinema::render

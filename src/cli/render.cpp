@@ -1,0 +1,219 @@
+// kinema render: a skeleton and a motion to one image per frame, with no display.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "kinema/acclaim.h"
+#include "kinema/error.h"
+#include "kinema/image.h"
+#include "kinema/render/clip.h"
+
+namespace kinema::cli {
+namespace {
+
+struct FrameRange {
+  int first = 0, last = 0, step = 1;  // AMC frame numbers, inclusive
+};
+
+void parse_size(const std::string& text, int& width, int& height) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X')) {
+    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 640x480");
+  }
+  if (w < 1 || h < 1 || w > render::Renderer::max_size || h > render::Renderer::max_size) {
+    throw InputError("--size '" + text + "': width and height must be 1 to 16384");
+  }
+  width = w;
+  height = h;
+}
+
+// "A:B", "A:B:STEP", "A" (one frame), "A:" or ":B" (to the end, from the start).
+FrameRange parse_frames(const std::string& text, const Motion& motion) {
+  const int first = motion.first_frame, last = motion.frame_number(motion.frame_count() - 1);
+  FrameRange range{first, last, 1};
+  const auto bad = [&](const std::string& why) {
+    return InputError("--frames '" + text + "': " + why);
+  };
+  const auto number = [&](const std::string& part, int fallback) {
+    if (part.empty()) return fallback;
+    std::size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      throw bad("expected A:B or A:B:STEP with frame numbers");
+    }
+    if (used != part.size()) throw bad("expected A:B or A:B:STEP with frame numbers");
+    return value;
+  };
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos) {
+    range.first = range.last = number(text, first);
+  } else {
+    const std::size_t second = text.find(':', colon + 1);
+    range.first = number(text.substr(0, colon), first);
+    range.last = number(text.substr(colon + 1, second == std::string::npos ? std::string::npos
+                                                                            : second - colon - 1),
+                        last);
+    if (second != std::string::npos) range.step = number(text.substr(second + 1), 1);
+  }
+  if (range.step < 1) throw bad("the step must be at least 1");
+  if (range.first > range.last) throw bad("the first frame is after the last");
+  if (range.first < first || range.last > last) {
+    throw bad("outside the motion, which has frames " + std::to_string(first) + " to " +
+              std::to_string(last));
+  }
+  return range;
+}
+
+std::string clock(double seconds) {
+  const int s = int(seconds + 0.5);
+  char text[32];
+  std::snprintf(text, sizeof text, "%d:%02d", s / 60, s % 60);
+  return text;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  struct Options {
+    std::string skeleton_path, motion_path;
+    std::string output_pattern = "out/frame_%05d.png";
+    std::string size = "640x480";
+    std::string frames;
+    std::string camera = "follow";
+    std::optional<double> azimuth, distance, bone_radius, fps;
+    double elevation = 12.0, fov = 35.0;
+    std::string background = "#f3f2ee";
+    std::string up;
+    bool label = false, transparent = false, quiet = false, no_ground = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
+  cmd->add_option("SKELETON", o->skeleton_path, "Acclaim skeleton (.asf)")->required();
+  cmd->add_option("MOTION", o->motion_path, "Acclaim motion (.amc)")->required();
+  cmd->add_option("-o,--output", o->output_pattern,
+                  "Output file pattern; %05d becomes the AMC frame number, the extension picks "
+                  "the format (.png, .jpg, .tif, .exr)")
+      ->capture_default_str();
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT, each 1 to 16384")
+      ->capture_default_str();
+  cmd->add_option("--frames", o->frames,
+                  "AMC frame numbers A:B[:STEP], inclusive (default: every frame)");
+  cmd->add_option("--camera", o->camera,
+                  "follow: tracks the root, smoothed; fixed: frames the whole motion once")
+      ->check(CLI::IsMember({"follow", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--azimuth", o->azimuth,
+                  "Camera angle around the up axis in degrees; 0 looks from +Z for Y-up data "
+                  "(default: three-quarter view of the direction of travel)");
+  cmd->add_option("--elevation", o->elevation, "Camera angle above the ground in degrees")
+      ->check(CLI::Range(-89.0, 89.0))
+      ->capture_default_str();
+  cmd->add_option("--distance", o->distance,
+                  "Camera distance from its target in length units (default: fit the figure)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--fov", o->fov, "Vertical field of view in degrees")
+      ->check(CLI::Range(1.0, 150.0))
+      ->capture_default_str();
+  cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
+      ->capture_default_str();
+  cmd->add_option("--bone-radius", o->bone_radius,
+                  "Bone radius in length units (default: 2.2% of the figure's height)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--up", o->up, "Up axis of the data (default: detected; Y for CMU)")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  cmd->add_option("--fps", o->fps, "Frames per second of the motion (default: 120, as CMU)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--label", o->label, "Burn the frame number and time into a corner");
+  cmd->add_flag("--transparent", o->transparent, "Transparent background (RGBA output)");
+  cmd->add_flag("--no-ground", o->no_ground, "Leave out the ground grid and the shadow");
+  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+
+  cmd->callback([o] {
+    // Every check that can fail comes before the first file is written.
+    render::ClipOptions clip;
+    parse_size(o->size, clip.width, clip.height);
+    clip.background = render::parse_color(o->background);
+    const Skeleton skeleton = read_asf(o->skeleton_path);
+    Motion motion = read_amc(o->motion_path, skeleton);
+    if (o->fps) motion.frames_per_second = *o->fps;
+    const FrameRange range = parse_frames(o->frames, motion);
+    const int total = (range.last - range.first) / range.step + 1;
+    if (total > 1 && !has_frame_field(o->output_pattern)) {
+      throw InputError("output pattern '" + o->output_pattern + "' has no %d field for " +
+                       std::to_string(total) + " frames (e.g. out/walk_%05d.png)");
+    }
+    const std::string first_path = format_frame_path(o->output_pattern, range.first);
+    check_writable_format(first_path);
+    if (o->transparent) {
+      const std::string extension = std::filesystem::path(first_path).extension().string();
+      if (extension == ".jpg" || extension == ".jpeg") {
+        throw InputError(first_path + ": JPEG has no alpha channel; use .png for --transparent");
+      }
+    }
+
+    clip.camera.mode = o->camera == "fixed" ? render::CameraMode::fixed : render::CameraMode::follow;
+    clip.camera.azimuth_deg = o->azimuth;
+    clip.camera.elevation_deg = o->elevation;
+    clip.camera.distance = o->distance;
+    clip.camera.fov_deg = o->fov;
+    if (o->bone_radius) clip.figure.bone_radius = *o->bone_radius;
+    if (!o->up.empty()) clip.up = Axis(o->up[0] - 'x');
+    clip.label = o->label;
+    clip.transparent = o->transparent;
+    clip.ground = !o->no_ground;
+
+    prepare_output_directory(std::filesystem::path(first_path).parent_path().string());
+    const render::ClipView view(skeleton, motion, clip);
+    render::Renderer renderer;
+
+    const bool progress = !o->quiet && ::isatty(STDERR_FILENO);
+    const auto started = std::chrono::steady_clock::now();
+    auto last_report = started;
+    const auto seconds_since = [](auto t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    // One frame is encoded and written on a second thread while the next one renders.
+    std::future<void> writing;
+    int done = 0;
+    for (int number = range.first; number <= range.last; number += range.step) {
+      OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
+      if (writing.valid()) {
+        writing.get();
+        ++done;
+      }
+      writing = std::async(std::launch::async,
+                           [path = format_frame_path(o->output_pattern, number),
+                            image = std::move(image)] { write_image_atomic(path, image); });
+      if (progress && seconds_since(last_report) > 0.25) {
+        last_report = std::chrono::steady_clock::now();
+        const double elapsed = seconds_since(started);
+        const double rate = done / std::max(elapsed, 1e-9);
+        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, total,
+                     rate, rate > 0 ? clock((total - done) / rate).c_str() : "?:??");
+        std::fflush(stderr);
+      }
+    }
+    writing.get();
+    ++done;
+    if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
+    if (!o->quiet) {
+      const double elapsed = seconds_since(started);
+      std::fprintf(stderr, "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s\n",
+                   done, done == 1 ? "" : "s", clip.width, clip.height,
+                   o->output_pattern.c_str(), elapsed, done / std::max(elapsed, 1e-9));
+    }
+  });
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,262 @@
+#include "kinema/image.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "kinema/error.h"
+#include "kinema/file.h"
+
+namespace kinema {
+namespace fs = std::filesystem;
+
+OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
+  OIIO::ImageSpec spec(pixels.width, pixels.height, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf rgba(spec);
+  rgba.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, pixels.rgba.data());
+  if (channels == 4) return rgba;
+  const int rgb[] = {0, 1, 2};
+  return OIIO::ImageBufAlgo::channels(rgba, 3, rgb);
+}
+
+void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {
+  if (!fs::exists(label_font_path)) {
+    throw InputError(std::string(label_font_path) +
+                     ": font missing (install the Debian package fonts-dejavu-core)");
+  }
+  const int height = image.spec().height;
+  const int font_size = std::max(11, height / 28);
+  const int margin = std::max(4, font_size / 2);
+  // Dark text on a light background and light on dark; an opaque alpha where there is one.
+  const float ink = background_luminance > 0.45 ? 0.08f : 0.95f;
+  const float color[] = {ink, ink, ink, 1.0f};
+  if (!OIIO::ImageBufAlgo::render_text(image, margin, height - margin, text, font_size,
+                                       label_font_path,
+                                       {color, OIIO::cspan<float>::size_type(image.nchannels())})) {
+    throw InputError(std::string(label_font_path) + ": " + image.geterror());
+  }
+}
+
+void check_writable_format(const std::string& path) {
+  const std::string extension = fs::path(path).extension().string();
+  if (extension.empty()) {
+    throw InputError(path + ": no file extension to choose an image format (.png, .jpg, .tif, .exr)");
+  }
+  auto output = OIIO::ImageOutput::create(path);
+  if (!output) {
+    OIIO::geterror();  // clear OIIO's pending message; ours says it better
+    throw InputError(path + ": unknown image format '" + extension + "' (use .png, .jpg, .tif, .exr)");
+  }
+}
+
+void prepare_output_directory(const std::string& directory) {
+  const fs::path dir = directory.empty() ? fs::path(".") : fs::path(directory);
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error || !fs::is_directory(dir)) {
+    throw InputError(dir.string() + ": cannot create output directory" +
+                     (error ? ": " + error.message() : ""));
+  }
+  // Permission bits do not tell the whole story (root, read-only mounts): try it.
+  const fs::path probe = dir / (".kinema-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream file(probe);
+    if (!file) throw InputError(dir.string() + ": output directory is not writable");
+  }
+  fs::remove(probe, error);
+}
+
+void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
+  const fs::path final_path(path);
+  const fs::path dir = final_path.parent_path();
+  if (!dir.empty()) {
+    std::error_code error;
+    fs::create_directories(dir, error);
+    if (error) throw InputError(dir.string() + ": cannot create directory: " + error.message());
+  }
+  // The plugin is picked from the final name, so the temporary name may end in anything.
+  const fs::path temp_path = temporary_path_for(path);
+  auto output = OIIO::ImageOutput::create(path);
+  if (!output) {
+    OIIO::geterror();
+    throw InputError(path + ": unknown image format '" + final_path.extension().string() + "'");
+  }
+  auto fail = [&](const std::string& what) {
+    std::error_code ignored;
+    fs::remove(temp_path, ignored);
+    throw InputError(path + ": " + what);
+  };
+  if (!output->open(temp_path.string(), image.spec())) fail(output->geterror());
+  if (!image.write(output.get())) fail(image.geterror());
+  if (!output->close()) fail(output->geterror());
+  std::error_code error;
+  fs::rename(temp_path, final_path, error);
+  if (error) fail("cannot rename into place: " + error.message());
+}
+
+OIIO::ImageBuf read_image(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path + ": no such file");
+  OIIO::ImageBuf image(path);
+  // Read everything now, as float, so that errors surface here and not in compare().
+  if (!image.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    throw InputError(path + ": cannot read image: " + image.geterror());
+  }
+  return image;
+}
+
+CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                             const CompareThresholds& thresholds, const std::string& what) {
+  const OIIO::ImageSpec& sa = a.spec();
+  const OIIO::ImageSpec& sb = b.spec();
+  if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "%s differ in size: %dx%d with %d channels against %dx%d with %d channels",
+                  what.c_str(), sa.width, sa.height, sa.nchannels, sb.width, sb.height,
+                  sb.nchannels);
+    throw InputError(message);
+  }
+  // The warning threshold is unused; give it the failure one so nwarn is meaningful.
+  const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),
+                                                float(thresholds.fail));
+  if (oiio.error) throw InputError(what + ": comparison failed: " + OIIO::geterror());
+  CompareResult result;
+  result.mean_error = oiio.meanerror;
+  result.rms_error = oiio.rms_error;
+  result.peak_snr_db = oiio.PSNR;
+  result.max_error = oiio.maxerror;
+  result.max_x = oiio.maxx;
+  result.max_y = oiio.maxy;
+  result.max_channel = oiio.maxc;
+  result.pixels_over = (long long)oiio.nfail;
+  result.pixel_count = (long long)sa.width * sa.height;
+  // idiff: FAIL when the failing pixels exceed failpercent of all pixels, or when any one
+  // value is off by more than hardfail.
+  result.passed = !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
+                    result.max_error > thresholds.hard_fail);
+  return result;
+}
+
+OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                                double fail_threshold) {
+  const int width = a.spec().width, height = a.spec().height;
+  const int channels = std::min(3, std::min(a.nchannels(), b.nchannels()));
+  OIIO::ImageBuf out(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
+  std::vector<float> pa(std::size_t(a.nchannels())), pb(std::size_t(b.nchannels()));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      a.getpixel(x, y, pa.data(), a.nchannels());
+      b.getpixel(x, y, pb.data(), b.nchannels());
+      float luminance = 0.0f, largest = 0.0f;
+      float difference[3] = {0, 0, 0};
+      for (int c = 0; c < channels; ++c) {
+        difference[c] = std::fabs(pa[c] - pb[c]);
+        largest = std::max(largest, difference[c]);
+        luminance += pb[c] / float(channels);
+      }
+      if (a.nchannels() > 3 && b.nchannels() > 3) largest = std::max(largest, std::fabs(pa[3] - pb[3]));
+      float rgb[3];
+      if (largest > fail_threshold) {
+        rgb[0] = 1.0f, rgb[1] = 0.0f, rgb[2] = 1.0f;  // magenta: over the threshold
+      } else {
+        for (int c = 0; c < 3; ++c) {
+          const float d = c < channels ? difference[c] : 0.0f;
+          rgb[c] = std::min(1.0f, 0.25f * luminance + 4.0f * d);
+        }
+      }
+      out.setpixel(x, y, rgb, 3);
+    }
+  }
+  return out;
+}
+
+std::string format_comparison(const CompareResult& r, const CompareThresholds& t) {
+  static const char* channel_names[] = {"R", "G", "B", "A"};
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "  Mean error = %.6g\n"
+                "  RMS error = %.6g\n"
+                "  Peak SNR = %.6g\n"
+                "  Max error = %.6g @ (%d, %d, %s)\n"
+                "  %lld pixels (%.3g%%) over %g\n"
+                "%s\n",
+                r.mean_error, r.rms_error, r.peak_snr_db, r.max_error, r.max_x, r.max_y,
+                r.max_channel >= 0 && r.max_channel < 4 ? channel_names[r.max_channel] : "?",
+                r.pixels_over, r.percent_over(), t.fail, r.passed ? "PASS" : "FAIL");
+  return text;
+}
+
+}  // namespace kinema
+
+namespace kinema {
+namespace {
+// Finds the one integer field; returns false when there is none. Throws on a bad one.
+bool find_frame_field(std::string_view pattern, std::size_t& begin, std::size_t& end,
+                      int& width, bool& zero_pad) {
+  bool found = false;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') continue;
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    const bool zero = j < pattern.size() && pattern[j] == '0';
+    int digits = 0;
+    while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9') {
+      digits = digits * 10 + (pattern[j] - '0');
+      ++j;
+    }
+    if (j >= pattern.size() || pattern[j] != 'd' || digits > 32) {
+      throw InputError("output pattern '" + std::string(pattern) +
+                       "': only one %d, %5d or %05d field is allowed (%% for a literal %)");
+    }
+    if (found) {
+      throw InputError("output pattern '" + std::string(pattern) + "' has more than one %d field");
+    }
+    found = true;
+    begin = i;
+    end = j + 1;
+    width = digits;
+    zero_pad = zero;
+    i = j;
+  }
+  return found;
+}
+
+std::string unescape_percent(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '%' && i + 1 < text.size() && text[i + 1] == '%') ++i;
+  }
+  return out;
+}
+}  // namespace
+
+bool has_frame_field(std::string_view pattern) {
+  std::size_t begin = 0, end = 0;
+  int width = 0;
+  bool zero = false;
+  return find_frame_field(pattern, begin, end, width, zero);
+}
+
+std::string format_frame_path(std::string_view pattern, int frame_number) {
+  std::size_t begin = 0, end = 0;
+  int width = 0;
+  bool zero = false;
+  if (!find_frame_field(pattern, begin, end, width, zero)) return unescape_percent(pattern);
+  char number[48];
+  std::snprintf(number, sizeof number, zero ? "%0*d" : "%*d", width, frame_number);
+  return unescape_percent(pattern.substr(0, begin)) + number +
+         unescape_percent(pattern.substr(end));
+}
+
+}  // namespace kinema

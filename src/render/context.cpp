@@ -1,0 +1,68 @@
+#include "context.h"
+
+// gl.h (glcorearb.h) before osmesa.h (which pulls in the legacy GL/gl.h): in the other
+// order glcorearb.h would skip the OpenGL 1.x declarations that gl.h already made.
+#include "gl.h"
+// clang-format off
+#include <GL/osmesa.h>
+// clang-format on
+
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace kinema::render {
+
+struct GlContext::State {
+  OSMesaContext context = nullptr;
+  // OSMesa insists on a default framebuffer in client memory. Everything is drawn into
+  // framebuffer objects, so a tiny one is enough.
+  std::vector<std::uint8_t> default_buffer = std::vector<std::uint8_t>(4 * 4 * 4);
+};
+
+namespace {
+void* proc_address(const char* name) {
+  return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+}
+}  // namespace
+
+GlContext::GlContext() : state_(std::make_unique<State>()) {
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            0,
+                            OSMESA_STENCIL_BITS,
+                            0,
+                            OSMESA_ACCUM_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            3,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            3,
+                            0};
+  state_->context = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (!state_->context) {
+    throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core-profile context");
+  }
+  make_current();
+  gl::load(&proc_address);
+}
+
+GlContext::~GlContext() {
+  if (state_->context) OSMesaDestroyContext(state_->context);
+}
+
+void GlContext::make_current() {
+  if (!OSMesaMakeCurrent(state_->context, state_->default_buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+}
+
+std::string GlContext::renderer_name() const {
+  const auto* name = reinterpret_cast<const char*>(gl::GetString(GL_RENDERER));
+  return name ? name : "unknown";
+}
+
+}  // namespace kinema::render

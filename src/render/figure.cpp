@@ -1,0 +1,59 @@
+#include "kinema/render/figure.h"
+
+#include <algorithm>
+
+namespace kinema::render {
+
+double default_bone_radius(double figure_height) { return 0.022 * figure_height; }
+
+std::vector<bool> joint_at_tip(const Skeleton& skeleton) {
+  std::vector<bool> joints(skeleton.bones.size(), false);
+  if (!joints.empty()) joints[0] = true;  // the root: its tip is its position
+  for (const Bone& bone : skeleton.bones) {
+    if (bone.parent >= 0) joints[std::size_t(bone.parent)] = true;
+  }
+  return joints;
+}
+
+namespace {
+Color side_color(BodySide side, const FigureStyle& style) {
+  switch (side) {
+    case BodySide::left:
+      return style.left;
+    case BodySide::right:
+      return style.right;
+    case BodySide::centre:
+      break;
+  }
+  return style.centre;
+}
+
+// Joints a shade lighter than their bones, so that the articulation reads.
+Color lighter(const Color& c) {
+  const float t = 0.22f;
+  return {c.r + (1 - c.r) * t, c.g + (1 - c.g) * t, c.b + (1 - c.b) * t};
+}
+}  // namespace
+
+Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips,
+                   std::span<const BodySide> sides, const std::vector<bool>& joints,
+                   const FigureStyle& style, double bone_radius) {
+  Figure figure;
+  figure.opacity = style.opacity;
+  figure.capsules.reserve(2 * tips.size());
+  const float radius = float(bone_radius);
+  const float joint_radius = float(bone_radius * style.joint_radius_scale);
+  for (std::size_t i = 0; i < tips.size(); ++i) {
+    const Color color = side_color(sides[i], style);
+    if ((tips[i] - starts[i]).norm() > 1e-9) {
+      figure.capsules.push_back({starts[i].cast<float>(), tips[i].cast<float>(), radius, color});
+    }
+    if (joints[i]) {
+      const Eigen::Vector3f at = tips[i].cast<float>();
+      figure.capsules.push_back({at, at, joint_radius, lighter(color)});
+    }
+  }
+  return figure;
+}
+
+}  // namespace kinema::render
