@@ -1,0 +1,96 @@
+// Writing AMC motions (acclaim.h).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "kinema/acclaim.h"
+#include "kinema/error.h"
+
+namespace kinema {
+
+namespace {
+
+// The shortest text that reads back as the same double (std::to_chars' guarantee), so a
+// motion written in radians re-reads bit for bit; in degrees only the unit conversion rounds.
+void append_number(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+}  // namespace
+
+std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees) {
+  if (motion.channel_count != skeleton.channel_count)
+    throw InputError("format_amc: the motion has " + std::to_string(motion.channel_count) +
+                     " channels per frame but the skeleton " +
+                     std::to_string(skeleton.channel_count));
+  std::string out;
+  out.reserve(std::size_t(motion.frame_count()) * skeleton.bones.size() * 40 + 128);
+  out += "# written by kinema\n:FULLY-SPECIFIED\n";
+  out += degrees ? ":DEGREES\n" : ":RADIANS\n";
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const std::span<const double> frame = motion.frame(f);
+    out += std::to_string(motion.frame_number(f));
+    out += '\n';
+    // Bones in the skeleton's order (root first, parents before children).
+    for (const Bone& bone : skeleton.bones) {
+      if (bone.dofs.empty()) continue;
+      out += bone.name;
+      for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
+        const double value = frame[std::size_t(bone.channel_offset) + d];
+        out += ' ';
+        // (v·180)/π rather than v·(180/π): whole degrees such as π → 180 come out exact.
+        append_number(out, degrees && is_rotation(bone.dofs[d]) ? value * 180.0 / std::numbers::pi
+                                                                 : value);
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+void write_amc(const std::string& path, const Motion& motion, const Skeleton& skeleton,
+               bool degrees) {
+  const std::string text = format_amc(motion, skeleton, degrees);
+
+  // A temporary file beside the target, renamed over it once complete, so that readers never
+  // see half a file and a failed write leaves any old file in place.
+  const std::filesystem::path target(path);
+  const std::filesystem::path dir =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string temp = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) fail_at(path, 0, std::string("cannot create a file here: ") + std::strerror(errno));
+
+  auto give_up = [&](const char* what) {
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    fail_at(path, 0, std::string(what) + ": " + std::strerror(saved));
+  };
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      give_up("cannot write");
+    }
+    written += std::size_t(n);
+  }
+  // mkstemp makes the file 0600; give it the usual permissions of a new file.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::close(fd) != 0) give_up("cannot write");
+  if (std::rename(temp.c_str(), path.c_str()) != 0) give_up("cannot write");
+}
+
+}  // namespace kinema

@@ -1,0 +1,71 @@
+// The warp options shared by the commands that retime a motion (`kinema warp`, and later
+// `render` and `strip`): one of --map, --speed, --fps, plus --fps-in for the source rate.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <string>
+
+#include "kinema/error.h"
+
+#include "kinema/motion.h"
+#include "kinema/timewarp.h"
+
+namespace kinema::cli {
+
+struct WarpOptions {
+  std::string map;        // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
+  double speed = 0.0;     // checked by speed_warp (> 0)
+  double fps = 0.0;       // checked by fps_warp (> 0)
+  double fps_in = 0.0;    // 0: keep the motion's own rate
+  CLI::Option* map_option = nullptr;
+  CLI::Option* speed_option = nullptr;
+  CLI::Option* fps_option = nullptr;
+  CLI::Option* fps_in_option = nullptr;
+
+  // Whether one of --map, --speed, --fps was given.
+  bool requested() const {
+    return *map_option || *speed_option || *fps_option;
+  }
+};
+
+// Adds the options to `command` in a "Time warp" group and returns the group, so a command
+// can add its own alternatives to it (strip's --after). With `required`, exactly one of the
+// group's options must be given; without, at most one.
+inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& options,
+                                           bool required) {
+  CLI::Option_group* group =
+      command.add_option_group("Time warp", "How to retime the motion (one of these)");
+  options.map_option = group->add_option(
+      "--map", options.map,
+      "Keyframe retiming OLD:NEW[,OLD:NEW...] in AMC frame numbers: old frame OLD lands on new "
+      "frame NEW, linear in between; the first frame stays, and after the last pin the motion "
+      "plays on at its own speed. Pins must increase in both columns");
+  options.speed_option = group->add_option(
+      "--speed", options.speed, "Uniform speed change: 2 plays twice as fast (half the frames)");
+  options.fps_option = group->add_option(
+      "--fps", options.fps, "Resample to this many frames per second, keeping the duration");
+  if (required)
+    group->require_option(1);
+  else
+    group->require_option(0, 1);
+  options.fps_in_option = command.add_option(
+      "--fps-in", options.fps_in,
+      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's)");
+  return group;
+}
+
+// Applies --fps-in to `motion`, then builds the requested curve. InputError on bad values.
+// Call only when options.requested().
+inline WarpCurve make_warp_curve(Motion& motion, const WarpOptions& options) {
+  if (*options.fps_in_option) {
+    if (!(options.fps_in > 0) || !std::isfinite(options.fps_in))
+      throw InputError("--fps-in must be a positive number");
+    motion.frames_per_second = options.fps_in;
+  }
+  if (*options.map_option) return map_warp(motion, parse_warp_pins(options.map));
+  if (*options.speed_option) return speed_warp(motion, options.speed);
+  return fps_warp(motion, options.fps);
+}
+
+}  // namespace kinema::cli

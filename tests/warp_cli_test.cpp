@@ -1,0 +1,267 @@
+// `kinema warp` end to end, and the AMC writer it uses (format_amc / write_amc).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "kinema/acclaim.h"
+#include "kinema/error.h"
+#include "kinema/kinematics.h"
+#include "kinema/timewarp.h"
+#include "test_support.h"
+
+namespace kinema {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+const char* const arm_asf = R"(:version 1.10
+:name arm
+:units
+  mass 1.0
+  length 1.0
+  angle deg
+:root
+  order TX TY TZ RX RY RZ
+  axis XYZ
+  position 0 0 0
+  orientation 0 0 0
+:bonedata
+  begin
+    id 1
+    name shoulder
+    direction 0 0 1
+    length 0
+    axis 0 0 0 XYZ
+  end
+  begin
+    id 2
+    name upper
+    direction 1 0 0
+    length 2
+    axis 0 0 30 XYZ
+    dof rx ry rz
+  end
+  begin
+    id 3
+    name lower
+    direction 1 0 0
+    length 1
+    axis 0 0 0 XYZ
+    dof rz
+  end
+:hierarchy
+  begin
+    root shoulder
+    shoulder upper
+    upper lower
+  end
+)";
+
+// A temporary directory with the arm skeleton and a `frames`-frame motion, numbered from 1.
+struct ArmFiles {
+  std::string dir, asf, amc;
+  Skeleton skeleton;
+  Motion motion;
+};
+
+ArmFiles arm_files(int frames) {
+  ArmFiles files;
+  files.dir = test::make_temp_dir();
+  files.asf = files.dir + "/arm.asf";
+  files.amc = files.dir + "/arm.amc";
+  test::write_text(files.asf, arm_asf);
+  files.skeleton = read_asf(files.asf);
+  files.motion.channel_count = files.skeleton.channel_count;
+  files.motion.channels.resize(std::size_t(frames) * files.motion.channel_count);
+  for (int f = 0; f < frames; ++f)
+    for (int c = 0; c < files.motion.channel_count; ++c)
+      files.motion.frame(f)[c] = std::sin(0.05 * f * (c + 1) + c) * (c < 3 ? 5.0 : 1.5);
+  write_amc(files.amc, files.motion, files.skeleton);
+  return files;
+}
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+// ---------------------------------------------------------------------------------------------
+// The writer
+
+TEST(AmcWriter, WritesHeaderFramesAndBonesInSkeletonOrder) {
+  const Skeleton skeleton = parse_asf(arm_asf, "arm.asf");
+  Motion motion;
+  motion.first_frame = 7;
+  motion.channel_count = skeleton.channel_count;
+  motion.channels = {1, 2.5, -3, 0, pi / 2, -pi, pi / 4, 0.1, 0.2,  0,
+                     0, 0,   0,  0, 0,      0,   0,      0,   -pi, 0};
+  const std::string text = format_amc(motion, skeleton);
+  EXPECT_EQ(text,
+            "# written by kinema\n:FULLY-SPECIFIED\n:DEGREES\n"
+            "7\nroot 1 2.5 -3 0 90 -180\nupper 45 5.729577951308232 11.459155902616464\n"
+            "lower 0\n"
+            "8\nroot 0 0 0 0 0 0\nupper 0 0 -180\nlower 0\n")
+      << text;
+  // Radians: the values as they are, shortest round-trip digits. The shoulder has no DOFs.
+  const std::string radians = format_amc(motion, skeleton, false);
+  EXPECT_NE(radians.find(":RADIANS\n7\nroot 1 2.5 -3 0 1.5707963267948966 -3.141592653589793\n"),
+            std::string::npos)
+      << radians;
+  EXPECT_EQ(radians.find("shoulder"), std::string::npos);
+}
+
+TEST(AmcWriter, RoundTripsThroughTheReader) {
+  const ArmFiles files = arm_files(50);
+  // Degrees: equal up to the unit conversion's rounding.
+  const Motion again = read_amc(files.amc, files.skeleton);
+  ASSERT_EQ(again.frame_count(), 50);
+  EXPECT_EQ(again.first_frame, 1);
+  for (std::size_t i = 0; i < again.channels.size(); ++i)
+    EXPECT_NEAR(again.channels[i], files.motion.channels[i], 1e-14);
+  // Radians: bit for bit.
+  const std::string rad = files.dir + "/rad.amc";
+  write_amc(rad, files.motion, files.skeleton, false);
+  EXPECT_EQ(read_amc(rad, files.skeleton).channels, files.motion.channels);
+  std::filesystem::remove_all(files.dir);
+}
+
+TEST(AmcWriter, ReplacesAtomicallyAndReportsUnwritablePaths) {
+  const ArmFiles files = arm_files(3);
+  const std::string target = files.dir + "/out.amc";
+  test::write_text(target, "old contents");
+  write_amc(target, files.motion, files.skeleton);
+  EXPECT_EQ(read_amc(target, files.skeleton).frame_count(), 3);
+  // Nothing but the three files: no temporary left behind.
+  int count = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(files.dir)) ++count;
+  EXPECT_EQ(count, 3);
+  EXPECT_THROW(write_amc(files.dir + "/no/such/dir/out.amc", files.motion, files.skeleton),
+               InputError);
+  std::filesystem::remove_all(files.dir);
+}
+
+// ---------------------------------------------------------------------------------------------
+// kinema warp
+
+TEST(WarpCommand, FrameCountsOfTheWrittenMotion) {
+  const ArmFiles files = arm_files(400);
+  const std::string out = files.dir + "/out.amc";
+  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  struct Case {
+    const char* options;
+    int frames;
+  };
+  for (const Case& c : {Case{"--map 328:300", 372}, Case{"--map 150:160", 410},
+                        Case{"--map 100:90,328:300", 372}, Case{"--speed 2", 200},
+                        Case{"--speed 0.5", 799}, Case{"--fps 60", 200}, Case{"--fps 240", 799},
+                        Case{"--fps-in 60 --fps 30", 200}, Case{"--fps 30 --fps-in 240", 50}}) {
+    SCOPED_TRACE(c.options);
+    std::filesystem::remove(out);
+    const test::RunResult run = test::run_kinema(base + " " + c.options);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const Motion warped = read_amc(out, files.skeleton);
+    EXPECT_EQ(warped.frame_count(), c.frames);
+    EXPECT_EQ(warped.first_frame, 1);
+  }
+  std::filesystem::remove_all(files.dir);
+}
+
+TEST(WarpCommand, BadWarpsExitWithStatus2AndOneLine) {
+  const ArmFiles files = arm_files(400);
+  const std::string out = files.dir + "/out.amc";
+  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  for (const char* options :
+       {"--map 200:150,100:180", "--map 100:180,200:150", "--map 1:5", "--map 500:480",
+        "--map abc", "--map 10", "--speed 0", "--speed=-1", "--speed -2", "--speed nan",
+        "--speed abc", "--fps 0", "--fps=-30", "--fps-in 0 --fps 30", "",
+        "--speed 2 --map 328:300", "--speed 2 --fps 60"}) {
+    SCOPED_TRACE(options);
+    const test::RunResult run = test::run_kinema(base + " " + options);
+    EXPECT_EQ(run.status, 2) << run.err;
+    EXPECT_FALSE(run.err.empty());
+    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;  // exactly one line
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  // Missing -o, and a missing input file.
+  EXPECT_EQ(test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.amc) + " --speed 2")
+                .status,
+            2);
+  EXPECT_EQ(test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.dir + "/none.amc") +
+                             " -o " + quoted(out) + " --speed 2")
+                .status,
+            2);
+  std::filesystem::remove_all(files.dir);
+}
+
+TEST(WarpCommand, IdentityWarpsReproduceTheInput) {
+  const ArmFiles files = arm_files(120);
+  const Motion input = read_amc(files.amc, files.skeleton);
+  const std::string out = files.dir + "/out.amc";
+  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  for (const char* options : {"--speed 1 --radians", "--map 1:1,50:50,100:100 --radians",
+                              "--fps 120 --radians"}) {
+    SCOPED_TRACE(options);
+    const test::RunResult run = test::run_kinema(base + " " + options);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(read_amc(out, files.skeleton).channels, input.channels);  // bit for bit
+  }
+  // In degrees, up to the unit conversion.
+  ASSERT_EQ(test::run_kinema(base + " --speed 1").status, 0);
+  const Motion degrees = read_amc(out, files.skeleton);
+  ASSERT_EQ(degrees.channels.size(), input.channels.size());
+  for (std::size_t i = 0; i < input.channels.size(); ++i)
+    EXPECT_NEAR(degrees.channels[i], input.channels[i], 1e-13);
+  std::filesystem::remove_all(files.dir);
+}
+
+TEST(WarpCommand, HelpDescribesTheOptions) {
+  const test::RunResult run = test::run_kinema("warp --help");
+  EXPECT_EQ(run.status, 0);
+  for (const char* option : {"--map", "--speed", "--fps", "--fps-in", "--output", "--radians"})
+    EXPECT_NE(run.out.find(option), std::string::npos) << option << "\n" << run.out;
+}
+
+// Round trip on real data made sparse (every 20th frame of a CMU walk, so neighbours are far
+// apart): the file `kinema warp` writes, read back, gives the library's in-memory poses.
+TEST(WarpCommand, WrittenMotionReReadGivesTheInMemoryPoses) {
+  KINEMA_REQUIRE_SHARED();
+  const Skeleton skeleton = read_asf(test::shared_path("mocap/cmu/07-walk.asf"));
+  const Motion dense = read_amc(test::shared_path("mocap/cmu/07_05-walk.amc"), skeleton);
+  Motion sparse;
+  sparse.channel_count = dense.channel_count;
+  sparse.first_frame = dense.first_frame;
+  for (int f = 0; f < dense.frame_count(); f += 20)
+    sparse.channels.insert(sparse.channels.end(), dense.frame(f).begin(), dense.frame(f).end());
+
+  const std::string dir = test::make_temp_dir();
+  const std::string sparse_path = dir + "/sparse.amc", out = dir + "/warped.amc";
+  write_amc(sparse_path, sparse, skeleton, /*degrees=*/false);
+  const Motion sparse_read = read_amc(sparse_path, skeleton);
+  ASSERT_EQ(sparse_read.channels, sparse.channels);
+
+  const std::vector<WarpPin> pins{{5, 12}, {15, 20}};
+  struct Case {
+    std::string options;
+    WarpCurve curve;
+  };
+  for (const Case& c : {Case{"--speed 0.15", speed_warp(sparse, 0.15)},
+                        Case{"--map 5:12,15:20", map_warp(sparse, pins)}}) {
+    SCOPED_TRACE(c.options);
+    const test::RunResult run = test::run_kinema(
+        "warp " + quoted(test::shared_path("mocap/cmu/07-walk.asf")) + " " + quoted(sparse_path) +
+        " -o " + quoted(out) + " " + c.options);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const Motion in_memory = warp_motion(skeleton, sparse, c.curve);
+    const Motion from_file = read_amc(out, skeleton);
+    ASSERT_EQ(from_file.frame_count(), in_memory.frame_count());
+    const Poses expected = forward_kinematics(skeleton, in_memory);
+    const Poses got = forward_kinematics(skeleton, from_file);
+    double worst = 0;
+    for (std::size_t n = 0; n < expected.tip.size(); ++n)
+      worst = std::max(worst, (got.tip[n] - expected.tip[n]).norm());
+    EXPECT_LT(worst, 1e-6);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace kinema
