@@ -17,6 +17,7 @@ const int max_shadows = 128;
 uniform int u_shadow_count;
 uniform vec4 u_shadow_a[max_shadows];  // start: plane u, plane v, height, radius
 uniform vec4 u_shadow_b[max_shadows];  // end: plane u, plane v, height, opacity
+uniform vec4 u_shadow_box;  // plane u, v min and max: no shadow outside (a cheap early out)
 
 out vec4 fragment;
 
@@ -44,7 +45,9 @@ void main() {
   float grid_alpha = line_alpha + floor_alpha * (1.0 - line_alpha);
 
   float shadow = 0.0;
-  for (int i = 0; i < u_shadow_count; ++i) {
+  bool near_figure = all(greaterThanEqual(plane, u_shadow_box.xy)) &&
+                     all(lessThanEqual(plane, u_shadow_box.zw));
+  for (int i = 0; near_figure && i < u_shadow_count; ++i) {
     vec2 a = u_shadow_a[i].xy;
     vec2 b = u_shadow_b[i].xy;
     vec2 ab = b - a;

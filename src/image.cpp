@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -18,12 +19,19 @@ namespace kinema {
 namespace fs = std::filesystem;
 
 OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
-  OIIO::ImageSpec spec(pixels.width, pixels.height, 4, OIIO::TypeDesc::UINT8);
-  OIIO::ImageBuf rgba(spec);
-  rgba.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, pixels.rgba.data());
-  if (channels == 4) return rgba;
-  const int rgb[] = {0, 1, 2};
-  return OIIO::ImageBufAlgo::channels(rgba, 3, rgb);
+  OIIO::ImageBuf image(OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
+  // A plain loop into the buffer's own memory: ImageBufAlgo::channels() costs more than
+  // rendering the frame did.
+  auto* out = static_cast<std::uint8_t*>(image.localpixels());
+  const std::size_t count = std::size_t(pixels.width) * pixels.height;
+  if (channels == 4) {
+    std::memcpy(out, pixels.rgba.data(), count * 4);
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {
+      for (int c = 0; c < channels; ++c) out[i * channels + c] = pixels.rgba[i * 4 + c];
+    }
+  }
+  return image;
 }
 
 void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {

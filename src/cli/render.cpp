@@ -54,6 +54,7 @@ FrameRange parse_frames(const std::string& text, const Motion& motion) {
     if (used != part.size()) throw bad("expected A:B or A:B:STEP with frame numbers");
     return value;
   };
+  if (text.empty()) return range;
   const std::size_t colon = text.find(':');
   if (colon == std::string::npos) {
     range.first = range.last = number(text, first);

@@ -74,65 +74,107 @@ double default_azimuth_deg(const Poses& poses, const Eigen::Vector3d& up, double
   return std::atan2(eye.dot(ninety), eye.dot(zero)) / degrees;
 }
 
+namespace {
+
+struct ViewFrame {
+  Eigen::Vector3d back, right, screen_up;
+  double tan_x, tan_y;  // half extents of the view at unit distance, margin included
+};
+
+// The nearest distance from which every joint of frame f, seen around targets[f], lies
+// inside the view.
+double fit_distance(const Poses& poses, const std::vector<Eigen::Vector3d>& targets,
+                    const ViewFrame& v, double pad) {
+  double distance = 1e-3;
+  for (int f = 0; f < poses.frame_count(); ++f) {
+    const Eigen::Vector3d& target = targets[std::size_t(f)];
+    for (const auto& points : {poses.tips(f), poses.starts(f)}) {
+      for (const Eigen::Vector3d& p : points) {
+        const Eigen::Vector3d q = p - target;
+        const double z = q.dot(v.back);
+        distance = std::max({distance, z + (std::abs(q.dot(v.right)) + pad) / v.tan_x,
+                             z + (std::abs(q.dot(v.screen_up)) + pad) / v.tan_y});
+      }
+    }
+  }
+  return distance;
+}
+
+// Where the middle of everything seen lies, in the camera's right/up directions at the
+// target's depth: moving the target by this centres the picture.
+Eigen::Vector3d off_centre(const Poses& poses, const Eigen::Vector3d& target, double distance,
+                           const ViewFrame& v) {
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+  for (const auto& p : poses.tip) {
+    const Eigen::Vector3d q = p - target;
+    const double depth = distance - q.dot(v.back);
+    if (depth <= 0) continue;
+    const double x = q.dot(v.right) / depth, y = q.dot(v.screen_up) / depth;
+    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+    lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+  }
+  if (lo_x > hi_x) return Eigen::Vector3d::Zero();
+  return distance * (0.5 * (lo_x + hi_x) * v.right + 0.5 * (lo_y + hi_y) * v.screen_up);
+}
+
+}  // namespace
+
 std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
-                                double ground_height, double figure_height,
+                                std::span<const double> ground_heights, double figure_height,
                                 double frames_per_second, double aspect, double pad,
                                 const CameraOptions& options) {
   const int n = poses.frame_count();
   std::vector<Camera> cameras(static_cast<std::size_t>(n));
   if (n == 0) return cameras;
 
-  // Height of the target: halfway between the floor and the highest point of the clip,
-  // the same for every frame so that the camera does not bob.
-  double top = -1e300;
+  // The target's height above the floor: half the tallest the figure gets, the same for
+  // every frame so that the camera does not bob.
+  double extent = 0.0;
   Bounds box;
-  for (const Eigen::Vector3d& tip : poses.tip) {
-    top = std::max(top, up.dot(tip));
-    box.extend(tip);
+  for (int f = 0; f < n; ++f) {
+    for (const Eigen::Vector3d& tip : poses.tips(f)) {
+      extent = std::max(extent, up.dot(tip) - ground_heights[std::size_t(f)]);
+      box.extend(tip);
+    }
   }
-  const double target_height = 0.5 * (ground_height + top);
 
   std::vector<Eigen::Vector3d> targets(static_cast<std::size_t>(n));
   if (options.mode == CameraMode::follow) {
     const auto path = smoothed_root(poses, up, frames_per_second);
-    for (int f = 0; f < n; ++f) targets[std::size_t(f)] = path[std::size_t(f)] + up * target_height;
+    for (int f = 0; f < n; ++f) {
+      targets[std::size_t(f)] =
+          path[std::size_t(f)] + up * (ground_heights[std::size_t(f)] + 0.5 * extent);
+    }
   } else {
-    const Eigen::Vector3d centre = horizontal(0.5 * (box.min + box.max), up) + up * target_height;
+    const Eigen::Vector3d centre =
+        horizontal(0.5 * (box.min + box.max), up) + up * (ground_heights[0] + 0.5 * extent);
     std::fill(targets.begin(), targets.end(), centre);
   }
 
   const double azimuth = options.azimuth_deg ? *options.azimuth_deg
                                              : default_azimuth_deg(poses, up, figure_height);
-  const Eigen::Vector3d back = view_direction(up, azimuth, options.elevation_deg);
-  const Eigen::Vector3d right = (-back).cross(up).normalized();
-  const Eigen::Vector3d screen_up = right.cross(-back);
+  ViewFrame v;
+  v.back = view_direction(up, azimuth, options.elevation_deg);
+  v.right = (-v.back).cross(up).normalized();
+  v.screen_up = v.right.cross(-v.back);
+  v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * 0.88;
+  v.tan_x = v.tan_y * aspect;
 
-  double distance = 0.0;
-  if (options.distance) {
-    distance = *options.distance;
-  } else {
-    // The nearest eye from which every joint of every frame (fixed: of the whole clip,
-    // around one target) lies inside the view, with a margin.
-    const double tan_y = std::tan(0.5 * options.fov_deg * degrees) * 0.88;
-    const double tan_x = tan_y * aspect;
-    for (int f = 0; f < n; ++f) {
-      const Eigen::Vector3d& target = targets[std::size_t(f)];
-      for (const auto& points : {poses.tips(f), poses.starts(f)}) {
-        for (const Eigen::Vector3d& p : points) {
-          const Eigen::Vector3d q = p - target;
-          const double z = q.dot(back);
-          distance = std::max({distance, z + (std::abs(q.dot(right)) + pad) / tan_x,
-                               z + (std::abs(q.dot(screen_up)) + pad) / tan_y});
-        }
-      }
+  double distance = options.distance ? *options.distance : fit_distance(poses, targets, v, pad);
+  if (options.mode == CameraMode::fixed) {
+    // The box's centre is not the middle of the picture once seen in perspective: centre
+    // what is seen, then fit again.
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::Vector3d shift = off_centre(poses, targets[0], distance, v);
+      std::fill(targets.begin(), targets.end(), targets[0] + shift);
+      if (!options.distance) distance = fit_distance(poses, targets, v, pad);
     }
-    distance = std::max(distance, 1e-3);
   }
 
   for (int f = 0; f < n; ++f) {
     Camera& camera = cameras[std::size_t(f)];
     camera.target = targets[std::size_t(f)];
-    camera.eye = camera.target + back * distance;
+    camera.eye = camera.target + v.back * distance;
     camera.up = up;
     camera.fov_y_deg = options.fov_deg;
     camera.near_distance = 0.02 * distance;

@@ -31,6 +31,23 @@ double nice_step(double limit) {
   return power;
 }
 
+// A centred Gaussian moving average; the window is cut at the ends and renormalised.
+std::vector<double> gaussian_smooth(const std::vector<double>& values, double sigma) {
+  sigma = std::max(sigma, 1.0);
+  const int n = int(values.size()), reach = int(std::ceil(3.0 * sigma));
+  std::vector<double> out(values.size());
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0, weight = 0.0;
+    for (int j = std::max(0, i - reach); j <= std::min(n - 1, i + reach); ++j) {
+      const double w = std::exp(-0.5 * (j - i) * (j - i) / (sigma * sigma));
+      sum += w * values[std::size_t(j)];
+      weight += w;
+    }
+    out[std::size_t(i)] = sum / weight;
+  }
+  return out;
+}
+
 }  // namespace
 
 Axis detect_up_axis(const Skeleton& skeleton) {
@@ -58,24 +75,41 @@ ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOpt
   bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
                                                 : default_bone_radius(figure_height_);
 
-  // The floor: under the lowest surface of any body in any frame, so the feet touch it.
-  ground_height_ = 1e300;
-  for (int f = 0; f < frame_count(); ++f) {
+  // The floor: under the lowest surface of any body, so that the feet touch it. Some
+  // captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so
+  // the follow camera, which sees a second or two at a time, keeps the floor under the
+  // nearby footfalls: the lowest point within 0.6 s either side (a foot is planted in
+  // every half gait cycle), smoothed. The fixed camera uses the lowest point of all.
+  const int n = frame_count();
+  std::vector<double> lowest(static_cast<std::size_t>(n), 1e300);
+  const Eigen::Vector3f up_f = up_.cast<float>();
+  for (int f = 0; f < n; ++f) {
+    double& low = lowest[std::size_t(f)];
     for (const Capsule& c : figure(f, options.figure).capsules) {
-      ground_height_ = std::min({ground_height_, double(up_.cast<float>().dot(c.start)) - c.radius,
-                                 double(up_.cast<float>().dot(c.end)) - c.radius});
+      low = std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
     }
   }
-  if (frame_count() == 0) ground_height_ = 0.0;
+  const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
+  ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
+  if (options.camera.mode == CameraMode::follow && n > 0) {
+    const int reach = std::max(1, int(std::lround(0.6 * frames_per_second_)));
+    std::vector<double> envelope(lowest.size());
+    for (int f = 0; f < n; ++f) {
+      const auto first = lowest.begin() + std::max(0, f - reach);
+      const auto last = lowest.begin() + std::min(n, f + reach + 1);
+      envelope[std::size_t(f)] = *std::min_element(first, last);
+    }
+    ground_heights_ = gaussian_smooth(envelope, 0.25 * frames_per_second_);
+  }
 
   const Bounds all = bounds(poses_);
   const Eigen::Vector3d centre = 0.5 * (all.min + all.max);
-  fixed_ground_centre_ = centre - up_ * up_.dot(centre) + up_ * ground_height_;
+  fixed_ground_centre_ = centre - up_ * up_.dot(centre) + up_ * global_lowest;
   const Eigen::Vector3d half = 0.5 * (all.max - all.min);
   const double half_diagonal = (half - up_ * up_.dot(half)).norm();
   fixed_fade_radius_ = std::max(3.0 * figure_height_, half_diagonal + 1.5 * figure_height_);
 
-  cameras_ = camera_path(poses_, up_, ground_height_, figure_height_, frames_per_second_,
+  cameras_ = camera_path(poses_, up_, ground_heights_, figure_height_, frames_per_second_,
                          double(options.width) / options.height,
                          bone_radius_ * options.figure.joint_radius_scale, options.camera);
 }
@@ -98,7 +132,7 @@ Scene ClipView::scene(int frame_index) const {
     if (options_.camera.mode == CameraMode::follow) {
       // The floor's visible patch travels with the camera; its lines stay put.
       const Eigen::Vector3d& target = scene.camera.target;
-      ground.centre = target - up_ * up_.dot(target) + up_ * ground_height_;
+      ground.centre = target - up_ * up_.dot(target) + up_ * ground_height(frame_index);
       ground.fade_radius = 3.0 * figure_height_;
     } else {
       ground.centre = fixed_ground_centre_;

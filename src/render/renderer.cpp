@@ -223,18 +223,36 @@ struct Renderer::Impl {
     ground_axes(up, axis_u, axis_v);
     const double plane_height = up.dot(ground.centre);
 
-    // Shadow casters: every capsule of every figure, fainter for ghosts.
-    std::vector<float> a, b;
+    // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
+    // too high above the floor to leave a visible mark.
     double tallest = 0.0;
+    for (const Figure& figure : scene.figures) {
+      for (const Capsule& capsule : figure.capsules) {
+        tallest = std::max({tallest, up.dot(capsule.start.cast<double>()) - plane_height,
+                            up.dot(capsule.end.cast<double>()) - plane_height});
+      }
+    }
+    // A body a quarter of the figure's height above the floor casts a shadow e times fainter
+    // than one touching it.
+    const double falloff = std::max(0.25 * tallest, 1e-6);
+    std::vector<float> a, b;
+    Eigen::Vector2d box_min(1e300, 1e300), box_max(-1e300, -1e300);
     for (const Figure& figure : scene.figures) {
       for (const Capsule& capsule : figure.capsules) {
         if (int(a.size()) / 4 >= max_shadow_casters) break;
         const Eigen::Vector3d s = capsule.start.cast<double>(), e = capsule.end.cast<double>();
-        const double hs = up.dot(s) - plane_height - capsule.radius;
-        const double he = up.dot(e) - plane_height - capsule.radius;
-        tallest = std::max({tallest, hs, he});
+        const double hs = std::max(0.0, up.dot(s) - plane_height - capsule.radius);
+        const double he = std::max(0.0, up.dot(e) - plane_height - capsule.radius);
+        if (std::exp(-std::min(hs, he) / falloff) * figure.opacity < 0.01) continue;
         a.insert(a.end(), {float(axis_u.dot(s)), float(axis_v.dot(s)), float(hs), capsule.radius});
         b.insert(b.end(), {float(axis_u.dot(e)), float(axis_v.dot(e)), float(he), figure.opacity});
+        // The shader's reach: radius + blur, blur = 0.6 radius + 0.45 height.
+        const double reach = 1.6 * capsule.radius + 0.45 * std::max(hs, he);
+        for (const Eigen::Vector3d& p : {s, e}) {
+          const Eigen::Vector2d q(axis_u.dot(p), axis_v.dot(p));
+          box_min = box_min.cwiseMin(q - Eigen::Vector2d::Constant(reach));
+          box_max = box_max.cwiseMax(q + Eigen::Vector2d::Constant(reach));
+        }
       }
     }
     ground_program.use();
@@ -251,9 +269,9 @@ struct Renderer::Impl {
     gl::Uniform1f(ground_program.uniform("u_fade_radius"), float(ground.fade_radius));
     gl::Uniform1f(ground_program.uniform("u_grid_spacing"), float(ground.grid_spacing));
     gl::Uniform1f(ground_program.uniform("u_shadow_strength"), ground.shadow_strength);
-    // A body half its height above the floor casts a faint shadow; the feet a dark one.
-    gl::Uniform1f(ground_program.uniform("u_shadow_falloff"),
-                  float(std::max(tallest * 0.35, 1e-6)));
+    gl::Uniform1f(ground_program.uniform("u_shadow_falloff"), float(falloff));
+    gl::Uniform4f(ground_program.uniform("u_shadow_box"), float(box_min.x()), float(box_min.y()),
+                  float(box_max.x()), float(box_max.y()));
     const GLsizei casters = GLsizei(a.size() / 4);
     gl::Uniform1i(ground_program.uniform("u_shadow_count"), casters);
     if (casters > 0) {

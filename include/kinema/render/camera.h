@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "kinema/kinematics.h"
@@ -34,10 +35,11 @@ Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg, do
 // figure's left side, 30° towards where it goes); 30° when it does not travel.
 double default_azimuth_deg(const Poses& poses, const Eigen::Vector3d& up, double figure_height);
 
-// One camera per frame. `ground_height` is the plane's height along `up`; `pad` is how
-// far bodies reach beyond the bone tips (the bone radius); `aspect` = width / height.
+// One camera per frame. `ground_heights` is the floor's height along `up` at each frame;
+// `pad` is how far bodies reach beyond the bone tips (the joint radius); `aspect` is
+// width / height.
 std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
-                                double ground_height, double figure_height,
+                                std::span<const double> ground_heights, double figure_height,
                                 double frames_per_second, double aspect, double pad,
                                 const CameraOptions& options);
 

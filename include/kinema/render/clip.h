@@ -46,7 +46,8 @@ class ClipView {
   const Poses& poses() const { return poses_; }
   const Eigen::Vector3d& up() const { return up_; }
   double bone_radius() const { return bone_radius_; }
-  double ground_height() const { return ground_height_; }
+  // The floor's height along up() at a frame (constant for the fixed camera).
+  double ground_height(int frame_index) const { return ground_heights_[std::size_t(frame_index)]; }
   double figure_height() const { return figure_height_; }
   const Camera& camera(int frame_index) const { return cameras_[std::size_t(frame_index)]; }
 
@@ -68,7 +69,7 @@ class ClipView {
   Eigen::Vector3d up_{0, 1, 0};
   double figure_height_ = 1.0;
   double bone_radius_ = 0.02;
-  double ground_height_ = 0.0;
+  std::vector<double> ground_heights_;
   Eigen::Vector3d fixed_ground_centre_ = Eigen::Vector3d::Zero();
   double fixed_fade_radius_ = 1.0;
   std::vector<Camera> cameras_;
