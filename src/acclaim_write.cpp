@@ -25,6 +25,27 @@ void append_number(std::string& out, double value) {
   out.append(buffer, result.ptr);
 }
 
+// Degrees for an angle of `radians`: the shortest decimal that the reader, which computes
+// value · (π/180) (acclaim_read.cpp), turns back into exactly `radians`, so that a motion read
+// from degrees and written again keeps its digits (7.11356, not 7.1135600000000005) and
+// re-reads bit for bit. When no decimal does, the shortest round trip of the degree value.
+void append_degrees(std::string& out, double radians) {
+  constexpr double deg_to_rad = std::numbers::pi / 180.0;
+  const double degrees = radians * 180.0 / std::numbers::pi;
+  char buffer[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, degrees,
+                                      std::chars_format::general, precision);
+    double back = 0;
+    std::from_chars(buffer, result.ptr, back);
+    if (back * deg_to_rad == radians) {
+      append_number(out, back);  // shortest form of that value: "90", not "9e+01"
+      return;
+    }
+  }
+  append_number(out, degrees);
+}
+
 }  // namespace
 
 std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees) {
@@ -47,9 +68,10 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
       for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
         const double value = frame[std::size_t(bone.channel_offset) + d];
         out += ' ';
-        // (v·180)/π rather than v·(180/π): whole degrees such as π → 180 come out exact.
-        append_number(out, degrees && is_rotation(bone.dofs[d]) ? value * 180.0 / std::numbers::pi
-                                                                 : value);
+        if (degrees && is_rotation(bone.dofs[d]))
+          append_degrees(out, value);
+        else
+          append_number(out, value);
       }
       out += '\n';
     }

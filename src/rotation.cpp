@@ -20,7 +20,8 @@ Eigen::Quaterniond euler_to_quaternion(std::span<const double> angles_rad,
                                        std::span<const Axis> axes) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (std::size_t i = 0; i < axes.size(); ++i)
-    q = Eigen::Quaterniond(Eigen::AngleAxisd(angles_rad[i], Eigen::Vector3d::Unit(int(axes[i])))) * q;
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(angles_rad[i], Eigen::Vector3d::Unit(int(axes[i])))) *
+        q;
   return q;
 }
 
@@ -75,8 +76,7 @@ std::array<double, 3> matrix_to_euler(const Eigen::Matrix3d& r, std::span<const 
   return d_first <= d_second ? first : second;
 }
 
-Eigen::Quaterniond slerp_short(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b,
-                               double t) {
+Eigen::Quaterniond slerp_short(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t) {
   // Eigen's slerp already takes the shorter arc; writing the flip out keeps it explicit.
   const Eigen::Quaterniond b_near = a.dot(b) < 0 ? Eigen::Quaterniond(-b.coeffs()) : b;
   return a.slerp(t, b_near);

@@ -60,9 +60,9 @@ double WarpCurve::old_frame_at(double new_frame) const {
   if (!(new_frame > knots_.front().new_frame)) return knots_.front().old_frame;
   if (new_frame >= knots_.back().new_frame) return knots_.back().old_frame;
   // The first knot strictly after new_frame; its predecessor is at or before it.
-  const auto after = std::upper_bound(
-      knots_.begin(), knots_.end(), new_frame,
-      [](double x, const WarpKnot& knot) { return x < knot.new_frame; });
+  const auto after =
+      std::upper_bound(knots_.begin(), knots_.end(), new_frame,
+                       [](double x, const WarpKnot& knot) { return x < knot.new_frame; });
   const WarpKnot& a = *(after - 1);
   const WarpKnot& b = *after;
   if (new_frame == a.new_frame) return a.old_frame;
@@ -81,8 +81,7 @@ std::vector<double> WarpCurve::old_frames() const {
 
 std::vector<WarpPin> parse_warp_pins(std::string_view text) {
   auto bad = [&](std::string_view what) -> std::vector<WarpPin> {
-    fail("warp map: expected OLD:NEW[,OLD:NEW...] (e.g. 328:300), got '" + std::string(what) +
-         "'");
+    fail("warp map: expected OLD:NEW[,OLD:NEW...] (e.g. 328:300), got '" + std::string(what) + "'");
   };
   auto trim = [](std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -202,8 +201,8 @@ SamplingPlan make_plan(const Skeleton& skeleton) {
       rotation_channels.push_back(bone.channel_offset + int(d));
       axes.push_back(dof_axis(bone.dofs[d]));
     }
-    const bool tait_bryan = axes.size() == 3 && axes[0] != axes[1] && axes[1] != axes[2] &&
-                            axes[0] != axes[2];
+    const bool tait_bryan =
+        axes.size() == 3 && axes[0] != axes[1] && axes[1] != axes[2] && axes[0] != axes[2];
     if (tait_bryan) {
       plan.slerped.push_back({{rotation_channels[0], rotation_channels[1], rotation_channels[2]},
                               {axes[0], axes[1], axes[2]}});

@@ -25,9 +25,15 @@ Eigen::Matrix3d hand_rotation(Axis axis, double a) {
   const double c = std::cos(a), s = std::sin(a);
   Eigen::Matrix3d r;
   switch (axis) {
-    case Axis::x: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case Axis::y: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    case Axis::z: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
+    case Axis::x:
+      r << 1, 0, 0, 0, c, -s, 0, s, c;
+      break;
+    case Axis::y:
+      r << c, 0, s, 0, 1, 0, -s, 0, c;
+      break;
+    case Axis::z:
+      r << c, -s, 0, s, c, 0, 0, 0, 1;
+      break;
   }
   return r;
 }
@@ -60,8 +66,8 @@ TEST(Rotation, EulerToMatrixFollowsTheDocumentedConvention) {
   }
   // The CMU case spelled out: dof rx ry rz gives Rz·Ry·Rx.
   const Order xyz{Axis::x, Axis::y, Axis::z};
-  const Eigen::Matrix3d cmu = hand_rotation(Axis::z, 2.4) * hand_rotation(Axis::y, -1.1) *
-                              hand_rotation(Axis::x, 0.3);
+  const Eigen::Matrix3d cmu =
+      hand_rotation(Axis::z, 2.4) * hand_rotation(Axis::y, -1.1) * hand_rotation(Axis::x, 0.3);
   EXPECT_TRUE(euler_to_matrix(angles, xyz).isApprox(cmu, 1e-14));
   // Fewer axes, and none.
   const std::array<double, 2> two{0.5, -0.7};
@@ -163,8 +169,8 @@ TEST(Rotation, NearestBranchKeepsCurvesContinuousThroughFullTurns) {
     for (int n = 0; n <= steps; ++n) {
       // Outer angle turns twice round; the others wobble; the middle stays clear of the lock.
       const double t = double(n) / steps;
-      const std::array<double, 3> truth{0.2 + 0.3 * std::sin(6 * pi * t), 0.3 + 0.8 * std::sin(2 * pi * t),
-                                        4 * pi * t};
+      const std::array<double, 3> truth{0.2 + 0.3 * std::sin(6 * pi * t),
+                                        0.3 + 0.8 * std::sin(2 * pi * t), 4 * pi * t};
       const std::array<double, 3> got = matrix_to_euler(hand_euler(truth, order), order, previous);
       for (int k = 0; k < 3; ++k) {
         EXPECT_LT(std::abs(got[k] - previous[k]), 0.1) << "step " << n;
@@ -225,8 +231,7 @@ TEST(Rotation, SlerpShortMatchesTheGeodesicOnRotationsFarApart) {
     EXPECT_LT(angle_between(slerp_short(qa, qb, t).toRotationMatrix(), expected), 1e-12) << t;
     // The other sign of b is the same rotation; the result must not change (short arc).
     const Eigen::Quaterniond minus_b(-qb.coeffs());
-    EXPECT_LT(angle_between(slerp_short(qa, minus_b, t).toRotationMatrix(), expected), 1e-12)
-        << t;
+    EXPECT_LT(angle_between(slerp_short(qa, minus_b, t).toRotationMatrix(), expected), 1e-12) << t;
   }
   // The midpoint is equidistant, half the way.
   const Eigen::Matrix3d mid = slerp_short(qa, qb, 0.5).toRotationMatrix();

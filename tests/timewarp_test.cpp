@@ -29,9 +29,15 @@ Eigen::Matrix3d hand_rotation(Axis axis, double a) {
   const double c = std::cos(a), s = std::sin(a);
   Eigen::Matrix3d r;
   switch (axis) {
-    case Axis::x: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case Axis::y: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    case Axis::z: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
+    case Axis::x:
+      r << 1, 0, 0, 0, c, -s, 0, s, c;
+      break;
+    case Axis::y:
+      r << c, 0, s, 0, 1, 0, -s, 0, c;
+      break;
+    case Axis::z:
+      r << c, -s, 0, s, c, 0, 0, 0, 1;
+      break;
   }
   return r;
 }
@@ -189,9 +195,9 @@ TEST(WarpCurve, MapPinsLandWhereAsked) {
   EXPECT_EQ(curve.old_frame_at(0), 0);
   EXPECT_EQ(curve.old_frame_at(120), 100);
   EXPECT_EQ(curve.old_frame_at(250), 300);
-  EXPECT_DOUBLE_EQ(curve.old_frame_at(60), 50);              // slow first stretch: 100/120
+  EXPECT_DOUBLE_EQ(curve.old_frame_at(60), 50);  // slow first stretch: 100/120
   EXPECT_DOUBLE_EQ(curve.old_frame_at(185), 100 + 65 * 200.0 / 130);
-  EXPECT_EQ(curve.old_frame_at(260), 310);                   // own speed after the last pin
+  EXPECT_EQ(curve.old_frame_at(260), 310);  // own speed after the last pin
   EXPECT_EQ(curve.new_frame_count(), 250 + 99 + 1);
   EXPECT_EQ(curve.old_frame_at(curve.new_frame_count() - 1), 399);
 
@@ -318,7 +324,8 @@ TEST(Sampling, MidpointLerpsTranslationsAndSlerpsThreeDofRotations) {
       }
       if (rotations == 3) {
         // The Euler output, rebuilt in the bone's own DOF order, is the geodesic point.
-        const Eigen::Matrix3d ra = hand_motion_rotation(bone, a), rb = hand_motion_rotation(bone, b);
+        const Eigen::Matrix3d ra = hand_motion_rotation(bone, a),
+                              rb = hand_motion_rotation(bone, b);
         const Eigen::Matrix3d got = hand_motion_rotation(bone, out);
         EXPECT_GT(angle_between(ra, rb), 1.0);
         EXPECT_LT(angle_between(got, geodesic(ra, rb, u)), 1e-12);
@@ -349,7 +356,8 @@ TEST(Sampling, SlerpTakesTheShorterArc) {
 TEST(Sampling, EulerOutputIsContinuousAcrossAFullTurnOfTheRoot) {
   const Skeleton skeleton = test_skeleton();
   const Bone& root = skeleton.bones[0];  // order TX TY TZ RZ RY RX
-  const int rz = root.channel_offset + 3, ry = root.channel_offset + 4, rx = root.channel_offset + 5;
+  const int rz = root.channel_offset + 3, ry = root.channel_offset + 4,
+            rx = root.channel_offset + 5;
   Motion motion = zero_motion(skeleton.channel_count, 5);
   for (int f = 0; f < 5; ++f) {
     motion.frame(f)[rz] = 100 * deg * f;
@@ -458,7 +466,8 @@ TEST(SparseClip, WarpedForwardKinematicsMatchesIndependentSlerp) {
     if (u == 0.5) {
       for (const Bone& bone : skeleton.bones) {
         if (rotation_count(bone) != 3) continue;
-        const Eigen::Matrix3d ra = hand_motion_rotation(bone, a), rb = hand_motion_rotation(bone, b);
+        const Eigen::Matrix3d ra = hand_motion_rotation(bone, a),
+                              rb = hand_motion_rotation(bone, b);
         const Eigen::Matrix3d mid = hand_motion_rotation(bone, warped.frame(i));
         EXPECT_NEAR(angle_between(ra, mid), angle_between(mid, rb), 1e-9) << bone.name;
         EXPECT_NEAR(angle_between(ra, mid), angle_between(ra, rb) / 2, 1e-9) << bone.name;

@@ -75,9 +75,12 @@ ArmFiles arm_files(int frames) {
   files.skeleton = read_asf(files.asf);
   files.motion.channel_count = files.skeleton.channel_count;
   files.motion.channels.resize(std::size_t(frames) * files.motion.channel_count);
+  // Like real data: decimals with a few digits, angles in degrees converted as the reader does.
   for (int f = 0; f < frames; ++f)
-    for (int c = 0; c < files.motion.channel_count; ++c)
-      files.motion.frame(f)[c] = std::sin(0.05 * f * (c + 1) + c) * (c < 3 ? 5.0 : 1.5);
+    for (int c = 0; c < files.motion.channel_count; ++c) {
+      const double value = std::round(std::sin(0.05 * f * (c + 1) + c) * 1e6) / 1e4;
+      files.motion.frame(f)[c] = c < 3 ? value : value * (pi / 180.0);
+    }
   write_amc(files.amc, files.motion, files.skeleton);
   return files;
 }
@@ -92,7 +95,7 @@ TEST(AmcWriter, WritesHeaderFramesAndBonesInSkeletonOrder) {
   Motion motion;
   motion.first_frame = 7;
   motion.channel_count = skeleton.channel_count;
-  motion.channels = {1, 2.5, -3, 0, pi / 2, -pi, pi / 4, 0.1, 0.2,  0,
+  motion.channels = {1, 2.5, -3, 0, pi / 2, -pi, pi / 4, 0.1, 0.2, 0,
                      0, 0,   0,  0, 0,      0,   0,      0,   -pi, 0};
   const std::string text = format_amc(motion, skeleton);
   EXPECT_EQ(text,
@@ -111,17 +114,38 @@ TEST(AmcWriter, WritesHeaderFramesAndBonesInSkeletonOrder) {
 
 TEST(AmcWriter, RoundTripsThroughTheReader) {
   const ArmFiles files = arm_files(50);
-  // Degrees: equal up to the unit conversion's rounding.
+  // Degrees, on values that came from degrees: bit for bit.
   const Motion again = read_amc(files.amc, files.skeleton);
   ASSERT_EQ(again.frame_count(), 50);
   EXPECT_EQ(again.first_frame, 1);
-  for (std::size_t i = 0; i < again.channels.size(); ++i)
-    EXPECT_NEAR(again.channels[i], files.motion.channels[i], 1e-14);
+  EXPECT_EQ(again.channels, files.motion.channels);
+  // Degrees, on arbitrary radians: equal up to the unit conversion's rounding.
+  Motion arbitrary = files.motion;
+  for (std::size_t i = 0; i < arbitrary.channels.size(); ++i)
+    arbitrary.channels[i] = std::sin(1.7 * double(i)) * 3.0;
+  const Motion arbitrary_again =
+      parse_amc(format_amc(arbitrary, files.skeleton), "arbitrary.amc", files.skeleton);
+  for (std::size_t i = 0; i < arbitrary.channels.size(); ++i)
+    EXPECT_NEAR(arbitrary_again.channels[i], arbitrary.channels[i], 1e-15);
   // Radians: bit for bit.
   const std::string rad = files.dir + "/rad.amc";
   write_amc(rad, files.motion, files.skeleton, false);
   EXPECT_EQ(read_amc(rad, files.skeleton).channels, files.motion.channels);
   std::filesystem::remove_all(files.dir);
+}
+
+TEST(AmcWriter, DegreesKeepTheInputsDigits) {
+  const Skeleton skeleton = parse_asf(arm_asf, "arm.asf");
+  const std::string amc =
+      ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 7.46593 15.9937 -36.7321 7.11356 1.31487 -3.66776\n"
+      "upper 6.33626e-015 -38.7688 17.4551\nlower 56.1989\n";
+  const Motion motion = parse_amc(amc, "in.amc", skeleton);
+  const std::string text = format_amc(motion, skeleton);
+  EXPECT_NE(text.find("\nroot 7.46593 15.9937 -36.7321 7.11356 1.31487 -3.66776\n"
+                      "upper 6.33626e-15 -38.7688 17.4551\nlower 56.1989\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(parse_amc(text, "out.amc", skeleton).channels, motion.channels);
 }
 
 TEST(AmcWriter, ReplacesAtomicallyAndReportsUnwritablePaths) {
@@ -145,7 +169,8 @@ TEST(AmcWriter, ReplacesAtomicallyAndReportsUnwritablePaths) {
 TEST(WarpCommand, FrameCountsOfTheWrittenMotion) {
   const ArmFiles files = arm_files(400);
   const std::string out = files.dir + "/out.amc";
-  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  const std::string base =
+      "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
   struct Case {
     const char* options;
     int frames;
@@ -168,12 +193,13 @@ TEST(WarpCommand, FrameCountsOfTheWrittenMotion) {
 TEST(WarpCommand, BadWarpsExitWithStatus2AndOneLine) {
   const ArmFiles files = arm_files(400);
   const std::string out = files.dir + "/out.amc";
-  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  const std::string base =
+      "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
   for (const char* options :
-       {"--map 200:150,100:180", "--map 100:180,200:150", "--map 1:5", "--map 500:480",
-        "--map abc", "--map 10", "--speed 0", "--speed=-1", "--speed -2", "--speed nan",
-        "--speed abc", "--fps 0", "--fps=-30", "--fps-in 0 --fps 30", "",
-        "--speed 2 --map 328:300", "--speed 2 --fps 60"}) {
+       {"--map 200:150,100:180", "--map 100:180,200:150", "--map 1:5", "--map 500:480", "--map abc",
+        "--map 10", "--speed 0", "--speed=-1", "--speed -2", "--speed nan", "--speed abc",
+        "--fps 0", "--fps=-30", "--fps-in 0 --fps 30", "", "--speed 2 --map 328:300",
+        "--speed 2 --fps 60"}) {
     SCOPED_TRACE(options);
     const test::RunResult run = test::run_kinema(base + " " + options);
     EXPECT_EQ(run.status, 2) << run.err;
@@ -182,9 +208,9 @@ TEST(WarpCommand, BadWarpsExitWithStatus2AndOneLine) {
     EXPECT_FALSE(std::filesystem::exists(out));
   }
   // Missing -o, and a missing input file.
-  EXPECT_EQ(test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.amc) + " --speed 2")
-                .status,
-            2);
+  EXPECT_EQ(
+      test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.amc) + " --speed 2").status,
+      2);
   EXPECT_EQ(test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.dir + "/none.amc") +
                              " -o " + quoted(out) + " --speed 2")
                 .status,
@@ -196,20 +222,18 @@ TEST(WarpCommand, IdentityWarpsReproduceTheInput) {
   const ArmFiles files = arm_files(120);
   const Motion input = read_amc(files.amc, files.skeleton);
   const std::string out = files.dir + "/out.amc";
-  const std::string base = "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
-  for (const char* options : {"--speed 1 --radians", "--map 1:1,50:50,100:100 --radians",
-                              "--fps 120 --radians"}) {
+  const std::string base =
+      "warp " + quoted(files.asf) + " " + quoted(files.amc) + " -o " + quoted(out);
+  for (const char* options :
+       {"--speed 1 --radians", "--map 1:1,50:50,100:100 --radians", "--fps 120 --radians"}) {
     SCOPED_TRACE(options);
     const test::RunResult run = test::run_kinema(base + " " + options);
     ASSERT_EQ(run.status, 0) << run.err;
     EXPECT_EQ(read_amc(out, files.skeleton).channels, input.channels);  // bit for bit
   }
-  // In degrees, up to the unit conversion.
+  // In degrees too: the writer picks the decimals that read back to the same radians.
   ASSERT_EQ(test::run_kinema(base + " --speed 1").status, 0);
-  const Motion degrees = read_amc(out, files.skeleton);
-  ASSERT_EQ(degrees.channels.size(), input.channels.size());
-  for (std::size_t i = 0; i < input.channels.size(); ++i)
-    EXPECT_NEAR(degrees.channels[i], input.channels[i], 1e-13);
+  EXPECT_EQ(read_amc(out, files.skeleton).channels, input.channels);
   std::filesystem::remove_all(files.dir);
 }
 
@@ -246,9 +270,9 @@ TEST(WarpCommand, WrittenMotionReReadGivesTheInMemoryPoses) {
   for (const Case& c : {Case{"--speed 0.15", speed_warp(sparse, 0.15)},
                         Case{"--map 5:12,15:20", map_warp(sparse, pins)}}) {
     SCOPED_TRACE(c.options);
-    const test::RunResult run = test::run_kinema(
-        "warp " + quoted(test::shared_path("mocap/cmu/07-walk.asf")) + " " + quoted(sparse_path) +
-        " -o " + quoted(out) + " " + c.options);
+    const test::RunResult run =
+        test::run_kinema("warp " + quoted(test::shared_path("mocap/cmu/07-walk.asf")) + " " +
+                         quoted(sparse_path) + " -o " + quoted(out) + " " + c.options);
     ASSERT_EQ(run.status, 0) << run.err;
     const Motion in_memory = warp_motion(skeleton, sparse, c.curve);
     const Motion from_file = read_amc(out, skeleton);

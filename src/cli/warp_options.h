@@ -7,33 +7,29 @@
 #include <string>
 
 #include "kinema/error.h"
-
 #include "kinema/motion.h"
 #include "kinema/timewarp.h"
 
 namespace kinema::cli {
 
 struct WarpOptions {
-  std::string map;        // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
-  double speed = 0.0;     // checked by speed_warp (> 0)
-  double fps = 0.0;       // checked by fps_warp (> 0)
-  double fps_in = 0.0;    // 0: keep the motion's own rate
+  std::string map;      // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
+  double speed = 0.0;   // checked by speed_warp (> 0)
+  double fps = 0.0;     // checked by fps_warp (> 0)
+  double fps_in = 0.0;  // 0: keep the motion's own rate
   CLI::Option* map_option = nullptr;
   CLI::Option* speed_option = nullptr;
   CLI::Option* fps_option = nullptr;
   CLI::Option* fps_in_option = nullptr;
 
   // Whether one of --map, --speed, --fps was given.
-  bool requested() const {
-    return *map_option || *speed_option || *fps_option;
-  }
+  bool requested() const { return *map_option || *speed_option || *fps_option; }
 };
 
 // Adds the options to `command` in a "Time warp" group and returns the group, so a command
 // can add its own alternatives to it (strip's --after). With `required`, exactly one of the
 // group's options must be given; without, at most one.
-inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& options,
-                                           bool required) {
+inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& options, bool required) {
   CLI::Option_group* group =
       command.add_option_group("Time warp", "How to retime the motion (one of these)");
   options.map_option = group->add_option(
