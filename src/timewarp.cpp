@@ -70,6 +70,19 @@ double WarpCurve::old_frame_at(double new_frame) const {
   return snap_to_whole(a.old_frame + (new_frame - a.new_frame) * slope);
 }
 
+double WarpCurve::new_frame_at(double old_frame) const {
+  if (!(old_frame > knots_.front().old_frame)) return knots_.front().new_frame;
+  if (old_frame >= knots_.back().old_frame) return knots_.back().new_frame;
+  const auto after =
+      std::upper_bound(knots_.begin(), knots_.end(), old_frame,
+                       [](double x, const WarpKnot& knot) { return x < knot.old_frame; });
+  const WarpKnot& a = *(after - 1);
+  const WarpKnot& b = *after;
+  if (old_frame == a.old_frame) return a.new_frame;
+  const double slope = (b.new_frame - a.new_frame) / (b.old_frame - a.old_frame);
+  return snap_to_whole(a.new_frame + (old_frame - a.old_frame) * slope);
+}
+
 std::vector<double> WarpCurve::old_frames() const {
   std::vector<double> frames(static_cast<std::size_t>(new_frame_count_));
   for (int i = 0; i < new_frame_count_; ++i) frames[std::size_t(i)] = old_frame_at(i);

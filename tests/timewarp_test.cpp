@@ -212,6 +212,14 @@ TEST(WarpCurve, MapPinsLandWhereAsked) {
   EXPECT_EQ(knots[3].old_frame, 399);
   EXPECT_EQ(knots[3].new_frame, 349);
 
+  // The inverse.
+  EXPECT_EQ(curve.new_frame_at(100), 120);
+  EXPECT_EQ(curve.new_frame_at(310), 260);
+  EXPECT_DOUBLE_EQ(curve.new_frame_at(50), 60);
+  EXPECT_EQ(curve.new_frame_at(399), 349);
+  for (double x : {3.5, 77.0, 180.25, 333.0})
+    EXPECT_NEAR(curve.old_frame_at(curve.new_frame_at(x)), x, 1e-12);
+
   // Non-default first frame numbers: pins are AMC numbers.
   clip.first_frame = 1000;
   const std::vector<WarpPin> late{{1100, 1050}};

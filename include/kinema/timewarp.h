@@ -47,6 +47,8 @@ class WarpCurve {
   // The old (fractional) frame index that new frame index `new_frame` shows. Linear between
   // knots; clamped to the curve's range outside it.
   double old_frame_at(double new_frame) const;
+  // The inverse: the new (fractional) frame index at which old frame `old_frame` is shown.
+  double new_frame_at(double old_frame) const;
 
   // Frames of the warped motion: every whole new index up to the last knot.
   int new_frame_count() const { return new_frame_count_; }
