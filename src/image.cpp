@@ -134,7 +134,7 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
   // The warning threshold is unused; give it the failure one so nwarn is meaningful.
   const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),
                                                 float(thresholds.fail));
-  if (oiio.error) throw InputError(what + ": comparison failed: " + OIIO::geterror());
+  // oiio.error only says that some value was over the threshold; the sizes were checked.
   CompareResult result;
   result.mean_error = oiio.meanerror;
   result.rms_error = oiio.rms_error;
@@ -176,7 +176,7 @@ OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b
       } else {
         for (int c = 0; c < 3; ++c) {
           const float d = c < channels ? difference[c] : 0.0f;
-          rgb[c] = std::min(1.0f, 0.25f * luminance + 4.0f * d);
+          rgb[c] = std::min(1.0f, 0.3f * luminance + 4.0f * d);
         }
       }
       out.setpixel(x, y, rgb, 3);

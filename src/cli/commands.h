@@ -12,6 +12,8 @@ inline int exit_status = 0;
 
 void add_info_command(CLI::App& app);
 void add_positions_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_diff_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 
 }  // namespace kinema::cli

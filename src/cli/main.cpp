@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   kinema::cli::add_info_command(app);
   kinema::cli::add_positions_command(app);
+  kinema::cli::add_render_command(app);
+  kinema::cli::add_diff_command(app);
   kinema::cli::add_warp_command(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,350 @@
+// The renderer (kinema/render/): pixels from simple scenes, the figure of a real clip, and
+// `kinema render` / `kinema diff` from the command line.
+#include <gtest/gtest.h>
+#include <OpenImageIO/imagebuf.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "kinema/acclaim.h"
+#include "kinema/error.h"
+#include "kinema/image.h"
+#include "kinema/render/clip.h"
+#include "kinema/render/renderer.h"
+#include "test_support.h"
+
+namespace kinema::render {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
+const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+
+// One context for the whole test program, as in the CLI.
+Renderer& renderer() {
+  static Renderer instance;
+  return instance;
+}
+
+const std::uint8_t* pixel(const Pixels& p, int x, int y) {
+  return p.rgba.data() + (std::size_t(y) * p.width + x) * 4;
+}
+
+Scene capsule_scene(Color color, float opacity = 1.0f) {
+  Scene scene;
+  scene.width = 64;
+  scene.height = 48;
+  scene.background = parse_color("#808080");
+  scene.camera.eye = {0, 0, 5};
+  scene.camera.target = {0, 0, 0};
+  Figure figure;
+  figure.opacity = opacity;
+  figure.capsules.push_back({{-1, 0, 0}, {1, 0, 0}, 0.4f, color});
+  scene.figures.push_back(figure);
+  return scene;
+}
+
+TEST(Renderer, UsesOsmesaSoftwareContextWithMultisampling) {
+  EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos) << renderer().gl_renderer();
+  EXPECT_GE(renderer().samples(), 4);
+}
+
+TEST(Renderer, BackgroundRoundTripsThroughSrgb) {
+  Scene scene;
+  scene.width = 17;
+  scene.height = 9;
+  scene.background = parse_color("#80c020");
+  const Pixels p = renderer().render(scene);
+  ASSERT_EQ(p.width, 17);
+  ASSERT_EQ(p.height, 9);
+  for (int y : {0, 8}) {
+    for (int x : {0, 16}) {
+      EXPECT_NEAR(pixel(p, x, y)[0], 0x80, 1);
+      EXPECT_NEAR(pixel(p, x, y)[1], 0xc0, 1);
+      EXPECT_NEAR(pixel(p, x, y)[2], 0x20, 1);
+      EXPECT_EQ(pixel(p, x, y)[3], 255);
+    }
+  }
+}
+
+TEST(Renderer, CapsuleCoversTheCentreInItsColour) {
+  const Pixels p = renderer().render(capsule_scene(parse_color("#e02020")));
+  const std::uint8_t* centre = pixel(p, 32, 24);
+  EXPECT_GT(centre[0], 2 * centre[1]);  // red, shaded
+  EXPECT_GT(centre[0], 2 * centre[2]);
+  const std::uint8_t* corner = pixel(p, 1, 1);
+  EXPECT_NEAR(corner[0], 128, 1);  // background
+  EXPECT_NEAR(corner[1], 128, 1);
+}
+
+TEST(Renderer, RowsAreTopFirst) {
+  // A capsule above the centre shows in the upper half of the image.
+  Scene scene = capsule_scene(parse_color("#ffffff"));
+  scene.figures[0].capsules[0].start.y() = 1.2f;
+  scene.figures[0].capsules[0].end.y() = 1.2f;
+  const Pixels p = renderer().render(scene);
+  int top = 0, bottom = 0;
+  for (int y = 0; y < p.height; ++y) {
+    if (pixel(p, 32, y)[0] > 160) (y < p.height / 2 ? top : bottom)++;
+  }
+  EXPECT_GT(top, 0);
+  EXPECT_EQ(bottom, 0);
+}
+
+TEST(Renderer, TransparentBackgroundHasZeroAlpha) {
+  Scene scene = capsule_scene(parse_color("#2f6fd6"));
+  scene.transparent = true;
+  const Pixels p = renderer().render(scene);
+  EXPECT_EQ(pixel(p, 1, 1)[3], 0);
+  EXPECT_EQ(pixel(p, 32, 24)[3], 255);
+}
+
+TEST(Renderer, GhostBlendsOverTheBackground) {
+  const Pixels solid = renderer().render(capsule_scene(parse_color("#ffffff")));
+  const Pixels ghost = renderer().render(capsule_scene(parse_color("#ffffff"), 0.4f));
+  const int s = pixel(solid, 32, 24)[0], g = pixel(ghost, 32, 24)[0];
+  EXPECT_GT(g, 130);  // lighter than the grey background
+  EXPECT_LT(g, s - 10);  // but not as light as the solid figure
+}
+
+TEST(Renderer, LinesAreDrawnInPixels) {
+  Scene scene;
+  scene.width = 40;
+  scene.height = 30;
+  scene.background = parse_color("#000000");
+  scene.lines.push_back({{{5, 10}, {35, 10}}, parse_color("#ffffff"), 2.0f});
+  const Pixels p = renderer().render(scene);
+  EXPECT_GT(pixel(p, 20, 10)[0], 200);
+  EXPECT_LT(pixel(p, 20, 20)[0], 5);
+}
+
+TEST(Renderer, RejectsSizesOutOfRange) {
+  Scene scene;
+  scene.width = 0;
+  EXPECT_THROW(renderer().render(scene), InputError);
+  scene.width = Renderer::max_size + 1;
+  scene.height = 10;
+  EXPECT_THROW(renderer().render(scene), InputError);
+}
+
+TEST(Colors, NamesAndHex) {
+  EXPECT_EQ(parse_color("#ff8000"), (Color{1.0f, 128 / 255.0f, 0.0f}));
+  EXPECT_EQ(parse_color("#FFF"), (Color{1, 1, 1}));
+  EXPECT_EQ(parse_color("White"), (Color{1, 1, 1}));
+  EXPECT_THROW(parse_color("#12345"), InputError);
+  EXPECT_THROW(parse_color("not-a-colour"), InputError);
+  EXPECT_THROW(parse_color("#gg0000"), InputError);
+}
+
+// Classifies a pixel as one of the figure's three colours, by hue.
+enum class Hue { other, blue, orange, grey };
+Hue hue(const std::uint8_t* p) {
+  const int r = p[0], g = p[1], b = p[2];
+  if (b > r + 40 && b > g + 10) return Hue::blue;
+  if (r > b + 60 && r > g + 20) return Hue::orange;
+  if (std::max({r, g, b}) - std::min({r, g, b}) < 30 && r < 170) return Hue::grey;
+  return Hue::other;
+}
+
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+
+// The bounding box of the figure's pixels (coloured or dark grey, not floor or grid).
+Box figure_box(const Pixels& p, int counts[4]) {
+  Box box;
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      const Hue h = hue(pixel(p, x, y));
+      counts[int(h)]++;
+      if (h == Hue::blue || h == Hue::orange) {
+        box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
+        box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
+      }
+    }
+  }
+  return box;
+}
+
+TEST(ClipView, SampleFigureShowsThreeSidesAndStaysInFrame) {
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion motion = read_amc(sample_amc, skeleton);
+  for (CameraMode mode : {CameraMode::follow, CameraMode::fixed}) {
+    ClipOptions options;
+    options.width = 320;
+    options.height = 240;
+    options.camera.mode = mode;
+    const ClipView clip(skeleton, motion, options);
+    EXPECT_EQ(clip.up(), Eigen::Vector3d::UnitY());
+    for (int f = 0; f < clip.frame_count(); f += 60) {
+      const Pixels p = renderer().render(clip.scene(f));
+      int counts[4] = {0, 0, 0, 0};
+      const Box box = figure_box(p, counts);
+      EXPECT_GT(counts[int(Hue::blue)], 150) << "left side, frame " << f;
+      EXPECT_GT(counts[int(Hue::orange)], 150) << "right side, frame " << f;
+      EXPECT_GT(counts[int(Hue::grey)], 100) << "centre line, frame " << f;
+      // Inside the picture, not touching an edge.
+      EXPECT_GT(box.x0, 2);
+      EXPECT_GT(box.y0, 2);
+      EXPECT_LT(box.x1, p.width - 3);
+      EXPECT_LT(box.y1, p.height - 3);
+      if (mode == CameraMode::follow) {
+        // The follow camera keeps the figure near the middle and fills most of the height.
+        const double cx = 0.5 * (box.x0 + box.x1) / p.width;
+        EXPECT_NEAR(cx, 0.5, 0.15) << "frame " << f;
+        EXPECT_GT(box.y1 - box.y0, p.height / 2) << "frame " << f;
+      }
+    }
+  }
+}
+
+TEST(ClipView, FloorIsUnderTheFeet) {
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion motion = read_amc(sample_amc, skeleton);
+  const ClipView clip(skeleton, motion, {});
+  // The lowest surface of the figure in any frame touches the floor.
+  double lowest = 1e300;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    for (const Capsule& c : clip.figure(f, {}).capsules) {
+      lowest = std::min({lowest, double(c.start.y() - c.radius), double(c.end.y() - c.radius)});
+    }
+    EXPECT_LE(clip.ground_height(f), lowest + 1e-6);
+  }
+  EXPECT_NEAR(clip.ground_height(0), lowest, 0.05 * clip.figure_height());
+}
+
+TEST(ClipView, FollowCameraIsSmooth) {
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion motion = read_amc(sample_amc, skeleton);
+  const ClipView clip(skeleton, motion, {});
+  // Frame-to-frame the target moves smoothly: its acceleration stays far below that of
+  // the root, which sways and bobs with every step.
+  double target_jerk = 0, root_jerk = 0;
+  for (int f = 1; f + 1 < clip.frame_count(); ++f) {
+    const auto t = [&](int g) { return clip.camera(g).target; };
+    const auto r = [&](int g) { return clip.poses().tips(g)[0]; };
+    target_jerk = std::max(target_jerk, (t(f + 1) - 2 * t(f) + t(f - 1)).norm());
+    root_jerk = std::max(root_jerk, (r(f + 1) - 2 * r(f) + r(f - 1)).norm());
+  }
+  EXPECT_LT(target_jerk, 0.2 * root_jerk);
+}
+
+// --- the command line --------------------------------------------------------------------
+
+std::set<std::string> files_in(const std::string& dir) {
+  std::set<std::string> names;
+  if (!fs::exists(dir)) return names;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    names.insert(fs::relative(entry.path(), dir).string());
+  }
+  return names;
+}
+
+// Runs kinema with DISPLAY unset, in `dir`.
+test::RunResult render_in(const std::string& dir, const std::string& arguments) {
+  return test::run_kinema("render '" + sample_asf + "' '" + sample_amc + "' " + arguments, dir);
+}
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv("DISPLAY");  // inherited by the kinema child processes
+    dir_ = test::make_temp_dir();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string dir_;
+};
+
+TEST_F(RenderCli, FrameRangeWithStepGivesExactlyThoseFiles) {
+  const auto r = render_in(dir_, "--size 160x120 --frames 10:20:5 -o 'out/walk_%05d.png'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"out", "out/walk_00010.png",
+                                                   "out/walk_00015.png", "out/walk_00020.png"}));
+  // Not a terminal: no progress line, just the summary.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("wrote 3 frames"), std::string::npos) << r.err;
+  const OIIO::ImageBuf image = read_image(dir_ + "/out/walk_00015.png");
+  EXPECT_EQ(image.spec().width, 160);
+  EXPECT_EQ(image.spec().height, 120);
+  EXPECT_EQ(image.nchannels(), 3);
+}
+
+TEST_F(RenderCli, PatternsSizesAndTransparency) {
+  ASSERT_EQ(render_in(dir_, "--size 33x21 --frames 7:9 -o 'f%d.png' -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 50x40 --frames 396 -o still.png --transparent -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 40x30 --frames 1:3:2 -o 'tif/a_%03d.tif' -q").status, 0);
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"f7.png", "f8.png", "f9.png", "still.png",
+                                                   "tif", "tif/a_001.tif", "tif/a_003.tif"}));
+  const OIIO::ImageBuf f8 = read_image(dir_ + "/f8.png");
+  EXPECT_EQ(f8.spec().width, 33);
+  EXPECT_EQ(f8.spec().height, 21);
+  const OIIO::ImageBuf still = read_image(dir_ + "/still.png");
+  EXPECT_EQ(still.nchannels(), 4);
+  float corner[4];
+  still.getpixel(0, 0, corner, 4);
+  EXPECT_EQ(corner[3], 0.0f);
+}
+
+TEST_F(RenderCli, QuietPrintsNothing) {
+  const auto r = render_in(dir_, "--size 32x32 --frames 1 -o a.png --quiet");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(RenderCli, BadRequestsFailWithOneLineAndWriteNothing) {
+  test::write_text(dir_ + "/blocker", "a file where a directory should be");
+  const char* cases[] = {
+      "--frames 0:5",          "--frames 390:400",     "--frames 20:10",
+      "--frames 1:10:0",       "--frames abc",         "--size 0x480",
+      "--size 640x0",          "--size 16385x480",     "--size 640",
+      "-o 'out/a_%05d.xyz'",   "-o 'blocker/a_%05d.png'", "-o 'out/a_%s.png'",
+      "-o out/no_field.png",   "--background nocolour", "--camera orbit",
+  };
+  for (const char* args : cases) {
+    const std::string a = args;
+    const auto r = render_in(dir_, a.find("--size") == std::string::npos ? a + " --size 64x48" : a);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("kinema: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_EQ(files_in(dir_), (std::set<std::string>{"blocker"})) << args;
+  }
+}
+
+TEST_F(RenderCli, RendersTheCmuWalkFromAnotherDirectory) {
+  KINEMA_REQUIRE_SHARED();
+  const std::string asf = test::shared_path("mocap/cmu/07-walk.asf");
+  const std::string amc = test::shared_path("mocap/cmu/07_05-walk.amc");
+  const auto r = test::run_kinema("render '" + asf + "' '" + amc +
+                                      "' --size 96x72 --frames 100:102 --label -o 'w_%04d.png'",
+                                  dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"w_0100.png", "w_0101.png", "w_0102.png"}));
+}
+
+TEST_F(RenderCli, DiffPassesFailsAndRejects) {
+  ASSERT_EQ(render_in(dir_, "--size 80x60 --frames 1:2 -o 'f_%d.png' -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 80x61 --frames 1 -o 'tall.png' -q").status, 0);
+  const auto same = test::run_kinema("diff f_1.png f_1.png", dir_);
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_NE(same.out.find("PASS"), std::string::npos);
+  EXPECT_NE(same.out.find("Mean error"), std::string::npos);
+  EXPECT_NE(same.out.find("RMS error"), std::string::npos);
+  EXPECT_NE(same.out.find("Max error"), std::string::npos);
+  const auto differ = test::run_kinema("diff f_1.png f_2.png --fail 0.02 -o d/diff.png", dir_);
+  EXPECT_EQ(differ.status, 1) << differ.err;
+  EXPECT_NE(differ.out.find("FAIL"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ + "/d/diff.png"));
+  const auto lenient = test::run_kinema("diff f_1.png f_2.png --fail 0.02 --failpercent 50", dir_);
+  EXPECT_EQ(lenient.status, 0) << lenient.out;
+  EXPECT_EQ(test::run_kinema("diff f_1.png f_2.png --hardfail 0.01 --failpercent 50", dir_).status, 1);
+  const auto sizes = test::run_kinema("diff f_1.png tall.png", dir_);
+  EXPECT_EQ(sizes.status, 2);
+  EXPECT_NE(sizes.err.find("differ in size"), std::string::npos) << sizes.err;
+  EXPECT_EQ(test::run_kinema("diff f_1.png missing.png", dir_).status, 2);
+}
+
+}  // namespace
+}  // namespace kinema::render
