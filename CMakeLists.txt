@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(kinema VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(GTest REQUIRED)
+
+# The library: everything but the command line.
+add_library(kinema_lib STATIC
+  src/error.cpp
+  src/file.cpp
+  src/skeleton.cpp
+  src/rotation.cpp
+  src/acclaim_read.cpp
+  src/acclaim_write.cpp
+  src/kinematics.cpp
+  src/timewarp.cpp
+)
+target_include_directories(kinema_lib PUBLIC include)
+target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen)
+
+# The command-line tool: one file per command, thin over the library.
+add_executable(kinema
+  src/cli/main.cpp
+  src/cli/info.cpp
+  src/cli/positions.cpp
+  src/cli/warp.cpp
+)
+target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
+
+# The renderer (issue 3): OpenGL 3.3 core through OSMesa (software, no display), images
+# through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
+# which only exists with OpenCV installed.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
+set(KINEMA_SHADER_CPP "${PROJECT_BINARY_DIR}/generated/shader_sources.cpp")
+add_custom_command(
+  OUTPUT "${KINEMA_SHADER_CPP}"
+  COMMAND "${CMAKE_COMMAND}" "-DOUTPUT=${KINEMA_SHADER_CPP}" "-DSHADERS=${KINEMA_SHADERS}"
+          -P "${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake"
+  DEPENDS ${KINEMA_SHADERS} "${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake"
+  COMMENT "Embedding shaders/*.glsl"
+  VERBATIM)
+add_library(kinema_render STATIC
+  src/image.cpp
+  src/render/gl.cpp
+  src/render/context.cpp
+  src/render/shader.cpp
+  src/render/mesh.cpp
+  src/render/framebuffer.cpp
+  src/render/scene.cpp
+  src/render/renderer.cpp
+  src/render/camera.cpp
+  src/render/figure.cpp
+  src/render/clip.cpp
+  src/strip.cpp
+  "${KINEMA_SHADER_CPP}"
+)
+target_include_directories(kinema_render PRIVATE src/render)
+target_link_libraries(kinema_render PUBLIC kinema_lib PkgConfig::OIIO
+                      PRIVATE PkgConfig::OSMESA)
+target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.cpp)
+target_link_libraries(kinema PRIVATE kinema_render)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,40 @@
+include(GoogleTest)
+
+# Tests that read ../shared (real CMU clips) find it here; they skip when it is absent
+# and fail instead when the environment variable CI is set.
+get_filename_component(KINEMA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(kinema_tests
+  test_support.cpp
+  acclaim_test.cpp
+  kinematics_test.cpp
+  cli_test.cpp
+  rotation_test.cpp
+  timewarp_test.cpp
+  warp_cli_test.cpp
+)
+target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
+target_compile_definitions(kinema_tests PRIVATE
+  KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
+  KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KINEMA_BINARY="$<TARGET_FILE:kinema>")
+add_dependencies(kinema_tests kinema)
+gtest_discover_tests(kinema_tests DISCOVERY_TIMEOUT 60)
+
+# The renderer's tests (issue 3): image comparison, rendering, the command line and the
+# golden images. A program of their own, so that the parser's tests need no OpenGL.
+add_executable(kinema_render_tests
+  test_support.cpp
+  image_test.cpp
+  render_test.cpp
+  golden_test.cpp
+)
+target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
+target_compile_definitions(kinema_render_tests PRIVATE
+  KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
+  KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KINEMA_BINARY="$<TARGET_FILE:kinema>"
+  KINEMA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/golden"
+  KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output")
+add_dependencies(kinema_render_tests kinema)
+gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60)
