@@ -15,5 +15,6 @@ void add_positions_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_diff_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
+void add_strip_command(CLI::App& app);
 
 }  // namespace kinema::cli

@@ -1,0 +1,93 @@
+// kinema strip: a before/after picture of a time warp (or of two motions).
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "kinema/acclaim.h"
+#include "kinema/error.h"
+#include "kinema/image.h"
+#include "kinema/strip.h"
+#include "size_option.h"
+#include "warp_options.h"
+
+namespace kinema::cli {
+
+void add_strip_command(CLI::App& app) {
+  struct Options {
+    std::string skeleton_path, motion_path, after_path, output_path;
+    WarpOptions warp;
+    std::string cell = "320x240";
+    std::string background = "#f3f2ee";
+    std::optional<double> azimuth;
+    double elevation = 12.0;
+    int columns = 6;
+    bool overlay = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "strip",
+      "Before/after comparison strip of a time warp: the original over the warped motion at "
+      "the same instants, and a plot of the warp curve");
+  cmd->add_option("SKELETON", o->skeleton_path, "Acclaim skeleton (.asf)")->required();
+  cmd->add_option("MOTION", o->motion_path, "Acclaim motion (.amc): the original")->required();
+  CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
+  CLI::Option* after = warp->add_option(
+      "--after", o->after_path, "Compare with this motion (.amc) instead of a warp of MOTION");
+  warp->require_option(1);
+  (void)after;
+  cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
+  cmd->add_option("--columns", o->columns, "Number of instants shown")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--cell", o->cell, "Size of one cell WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_flag("--overlay", o->overlay,
+                "One row: the warped figure over a translucent ghost of the original");
+  cmd->add_option("--azimuth", o->azimuth,
+                  "Camera angle around the up axis in degrees (default: from the side of the "
+                  "travel, so motion reads left to right)");
+  cmd->add_option("--elevation", o->elevation, "Camera angle above the ground in degrees")
+      ->check(CLI::Range(-89.0, 89.0))
+      ->capture_default_str();
+  cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
+      ->capture_default_str();
+
+  cmd->callback([o] {
+    StripOptions options;
+    parse_size("--cell", o->cell, options.cell_width, options.cell_height);
+    options.columns = o->columns;
+    options.overlay = o->overlay;
+    options.clip.background = render::parse_color(o->background);
+    options.clip.camera.azimuth_deg = o->azimuth;
+    options.clip.camera.elevation_deg = o->elevation;
+    check_writable_format(o->output_path);
+
+    const Skeleton skeleton = read_asf(o->skeleton_path);
+    Motion before = read_amc(o->motion_path, skeleton);
+    const std::string name = std::filesystem::path(o->motion_path).filename().string();
+    Motion after;
+    std::optional<WarpCurve> curve;
+    if (!o->after_path.empty()) {
+      if (*o->warp.fps_in_option) before.frames_per_second = o->warp.fps_in;
+      after = read_amc(o->after_path, skeleton);
+      after.frames_per_second = before.frames_per_second;
+      options.before_name = name;
+      options.after_name = std::filesystem::path(o->after_path).filename().string();
+      options.title = options.before_name + " against " + options.after_name;
+    } else {
+      curve = make_warp_curve(before, o->warp);
+      after = warp_motion(skeleton, before, *curve);
+      std::string how = *o->warp.map_option     ? "--map " + o->warp.map
+                        : *o->warp.speed_option ? "--speed " + CLI::detail::to_string(o->warp.speed)
+                                                : "--fps " + CLI::detail::to_string(o->warp.fps);
+      options.title = name + ", warped with " + how;
+    }
+    prepare_output_directory(std::filesystem::path(o->output_path).parent_path().string());
+    render::Renderer renderer;
+    const OIIO::ImageBuf strip =
+        render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
+    write_image_atomic(o->output_path, strip);
+  });
+}
+
+}  // namespace kinema::cli
