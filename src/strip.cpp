@@ -106,7 +106,7 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   const int first = before.first_frame;
   const double last_old = before.frame_number(before.frame_count() - 1);
   const double last_new = after.frame_number(after.frame_count() - 1);
-  PlotFrame f{font * 5, font, width - font * 5 - font * 14, height - font * 4, double(first),
+  PlotFrame f{font * 5, font * 2, width - font * 5 - font * 14, height - font * 5, double(first),
               std::max({last_old, last_new, double(first + 1)})};
 
   render::Scene scene;
@@ -156,7 +156,7 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   }
   text(plot, f.left + f.width / 2, height - font / 3, "old frame (original)", font, ink,
        AlignX::Center);
-  text(plot, f.left - font * 4, f.top - font / 2, "new frame (warped)", font, ink);
+  text(plot, f.left - font * 4, f.top - font * 2 / 3, "new frame (warped)", font, ink);
   for (const WarpKnot& k : curve.knots()) {
     if (!k.pinned) continue;
     const Eigen::Vector2f p = f.at(first + k.old_frame, first + k.new_frame);

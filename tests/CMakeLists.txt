@@ -28,6 +28,7 @@ add_executable(kinema_render_tests
   image_test.cpp
   render_test.cpp
   golden_test.cpp
+  strip_test.cpp
 )
 target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
 target_compile_definitions(kinema_render_tests PRIVATE
