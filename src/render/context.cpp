@@ -7,7 +7,11 @@
 #include <GL/osmesa.h>
 // clang-format on
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <thread>
 #include <stdexcept>
 #include <vector>
 
@@ -27,6 +31,12 @@ void* proc_address(const char* name) {
 }  // namespace
 
 GlContext::GlContext() : state_(std::make_unique<State>()) {
+  // llvmpipe rasterises on LP_NUM_THREADS threads. Unset, Mesa 22 here rendered as slowly
+  // as with 0 (about 14 against 19-25 frames/s for the CMU walk at 640x480, 2 cores). Its
+  // tiles are binned and shaded the same way whatever the count, so the pixels do not
+  // depend on it. A value the user set wins.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16u)).c_str(), 0);
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,
