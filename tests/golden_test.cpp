@@ -77,6 +77,9 @@ struct GoldenCase {
   ClipOptions options;
 };
 
+// Names the case in test output (instead of dumping its bytes).
+void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
+
 ClipOptions options(int width, int height, CameraMode mode, bool label) {
   ClipOptions o;
   o.width = width;

@@ -30,7 +30,10 @@ Eigen::Vector3d horizontal(const Eigen::Vector3d& v, const Eigen::Vector3d& up) 
 }
 
 // The root's horizontal path smoothed by a centred Gaussian (σ = half a second): a walk's
-// side-to-side sway and its bob cancel out, and there is no lag as with a causal filter.
+// side-to-side sway cancels out, and there is no lag as with a causal filter. Past the
+// ends the path is mirrored through its end points (x(-k) = 2·x(0) - x(k)), so a figure
+// moving steadily is still centred in the first and last frames, where a window cut short
+// would trail behind a runner.
 std::vector<Eigen::Vector3d> smoothed_root(const Poses& poses, const Eigen::Vector3d& up,
                                            double frames_per_second) {
   const int n = poses.frame_count();
@@ -38,12 +41,18 @@ std::vector<Eigen::Vector3d> smoothed_root(const Poses& poses, const Eigen::Vect
   const int reach = int(std::ceil(3.0 * sigma));
   std::vector<Eigen::Vector3d> root(static_cast<std::size_t>(n)), smooth(root.size());
   for (int f = 0; f < n; ++f) root[std::size_t(f)] = horizontal(poses.tips(f)[0], up);
+  const auto at = [&](int g) -> Eigen::Vector3d {
+    if (n == 1) return root[0];
+    if (g < 0) return 2.0 * root[0] - root[std::size_t(std::min(-g, n - 1))];
+    if (g >= n) return 2.0 * root[std::size_t(n - 1)] - root[std::size_t(std::max(2 * (n - 1) - g, 0))];
+    return root[std::size_t(g)];
+  };
   for (int f = 0; f < n; ++f) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double weight = 0.0;
-    for (int g = std::max(0, f - reach); g <= std::min(n - 1, f + reach); ++g) {
+    for (int g = f - reach; g <= f + reach; ++g) {
       const double w = std::exp(-0.5 * (g - f) * (g - f) / (sigma * sigma));
-      sum += w * root[std::size_t(g)];
+      sum += w * at(g);
       weight += w;
     }
     smooth[std::size_t(f)] = sum / weight;
