@@ -19,7 +19,8 @@ namespace kinema {
 namespace fs = std::filesystem;
 
 OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
-  OIIO::ImageBuf image(OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
+  OIIO::ImageBuf image(
+      OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
   // A plain loop into the buffer's own memory: ImageBufAlgo::channels() costs more than
   // rendering the frame did.
   auto* out = static_cast<std::uint8_t*>(image.localpixels());
@@ -55,12 +56,14 @@ void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_
 void check_writable_format(const std::string& path) {
   const std::string extension = fs::path(path).extension().string();
   if (extension.empty()) {
-    throw InputError(path + ": no file extension to choose an image format (.png, .jpg, .tif, .exr)");
+    throw InputError(path +
+                     ": no file extension to choose an image format (.png, .jpg, .tif, .exr)");
   }
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
     OIIO::geterror();  // clear OIIO's pending message; ours says it better
-    throw InputError(path + ": unknown image format '" + extension + "' (use .png, .jpg, .tif, .exr)");
+    throw InputError(path + ": unknown image format '" + extension +
+                     "' (use .png, .jpg, .tif, .exr)");
   }
 }
 
@@ -132,8 +135,8 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
     throw InputError(message);
   }
   // The warning threshold is unused; give it the failure one so nwarn is meaningful.
-  const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),
-                                                float(thresholds.fail));
+  const auto oiio =
+      OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail), float(thresholds.fail));
   // oiio.error only says that some value was over the threshold; the sizes were checked.
   CompareResult result;
   result.mean_error = oiio.meanerror;
@@ -147,8 +150,9 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
   result.pixel_count = (long long)sa.width * sa.height;
   // idiff: FAIL when the failing pixels exceed failpercent of all pixels, or when any one
   // value is off by more than hardfail.
-  result.passed = !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
-                    result.max_error > thresholds.hard_fail);
+  result.passed =
+      !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
+        result.max_error > thresholds.hard_fail);
   return result;
 }
 
@@ -169,7 +173,8 @@ OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b
         largest = std::max(largest, difference[c]);
         luminance += pb[c] / float(channels);
       }
-      if (a.nchannels() > 3 && b.nchannels() > 3) largest = std::max(largest, std::fabs(pa[3] - pb[3]));
+      if (a.nchannels() > 3 && b.nchannels() > 3)
+        largest = std::max(largest, std::fabs(pa[3] - pb[3]));
       float rgb[3];
       if (largest > fail_threshold) {
         rgb[0] = 1.0f, rgb[1] = 0.0f, rgb[2] = 1.0f;  // magenta: over the threshold
@@ -206,8 +211,8 @@ std::string format_comparison(const CompareResult& r, const CompareThresholds& t
 namespace kinema {
 namespace {
 // Finds the one integer field; returns false when there is none. Throws on a bad one.
-bool find_frame_field(std::string_view pattern, std::size_t& begin, std::size_t& end,
-                      int& width, bool& zero_pad) {
+bool find_frame_field(std::string_view pattern, std::size_t& begin, std::size_t& end, int& width,
+                      bool& zero_pad) {
   bool found = false;
   for (std::size_t i = 0; i < pattern.size(); ++i) {
     if (pattern[i] != '%') continue;

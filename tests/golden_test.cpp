@@ -129,19 +129,22 @@ TEST_P(SampleGolden, MatchesReference) {
   check_golden(c.name, render(sample(), c.options, c.frame_number));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Sample, SampleGolden,
-    ::testing::Values(
-        GoldenCase{"sample_follow_640x480_f0001", 1, options(640, 480, CameraMode::follow, false)},
-        GoldenCase{"sample_follow_640x480_f0133", 133, options(640, 480, CameraMode::follow, false)},
-        GoldenCase{"sample_follow_640x480_f0266", 266, options(640, 480, CameraMode::follow, false)},
-        GoldenCase{"sample_fixed_640x480_f0060", 60, options(640, 480, CameraMode::fixed, false)},
-        GoldenCase{"sample_fixed_640x480_f0330", 330, options(640, 480, CameraMode::fixed, false)},
-        GoldenCase{"sample_follow_320x240_label_f0100", 100,
-                   options(320, 240, CameraMode::follow, true)},
-        GoldenCase{"sample_fixed_320x240_label_f0396", 396,
-                   options(320, 240, CameraMode::fixed, true)}),
-    [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Sample, SampleGolden,
+                         ::testing::Values(GoldenCase{"sample_follow_640x480_f0001", 1,
+                                                      options(640, 480, CameraMode::follow, false)},
+                                           GoldenCase{"sample_follow_640x480_f0133", 133,
+                                                      options(640, 480, CameraMode::follow, false)},
+                                           GoldenCase{"sample_follow_640x480_f0266", 266,
+                                                      options(640, 480, CameraMode::follow, false)},
+                                           GoldenCase{"sample_fixed_640x480_f0060", 60,
+                                                      options(640, 480, CameraMode::fixed, false)},
+                                           GoldenCase{"sample_fixed_640x480_f0330", 330,
+                                                      options(640, 480, CameraMode::fixed, false)},
+                                           GoldenCase{"sample_follow_320x240_label_f0100", 100,
+                                                      options(320, 240, CameraMode::follow, true)},
+                                           GoldenCase{"sample_fixed_320x240_label_f0396", 396,
+                                                      options(320, 240, CameraMode::fixed, true)}),
+                         [](const auto& info) { return info.param.name; });
 
 TEST(CmuGolden, WalkFollowWithLabel) {
   KINEMA_REQUIRE_SHARED();
@@ -193,7 +196,8 @@ TEST(Perturbation, ThreeDegreesOfOneBoneFails) {
     const Clip clip = turn_bone(bone, 0, 3.0);
     const CompareResult r = against_unchanged(
         unchanged, render(clip, options(640, 480, CameraMode::follow, false), perturbed_frame));
-    EXPECT_FALSE(r.passed) << bone << " turned by 3°:\n" << format_comparison(r, golden_thresholds());
+    EXPECT_FALSE(r.passed) << bone << " turned by 3°:\n"
+                           << format_comparison(r, golden_thresholds());
     std::printf("%s turned by 3 degrees: %lld pixels (%.3f%%) over %g\n", bone, r.pixels_over,
                 r.percent_over(), golden_thresholds().fail);
   }

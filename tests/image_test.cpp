@@ -1,8 +1,8 @@
 // kinema/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
 #include "kinema/image.h"
 
-#include <gtest/gtest.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>

@@ -1,7 +1,7 @@
 // The renderer (kinema/render/): pixels from simple scenes, the figure of a real clip, and
 // `kinema render` / `kinema diff` from the command line.
-#include <gtest/gtest.h>
 #include <OpenImageIO/imagebuf.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -47,7 +47,8 @@ Scene capsule_scene(Color color, float opacity = 1.0f) {
 }
 
 TEST(Renderer, UsesOsmesaSoftwareContextWithMultisampling) {
-  EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos) << renderer().gl_renderer();
+  EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos)
+      << renderer().gl_renderer();
   EXPECT_GE(renderer().samples(), 4);
 }
 
@@ -105,7 +106,7 @@ TEST(Renderer, GhostBlendsOverTheBackground) {
   const Pixels solid = renderer().render(capsule_scene(parse_color("#ffffff")));
   const Pixels ghost = renderer().render(capsule_scene(parse_color("#ffffff"), 0.4f));
   const int s = pixel(solid, 32, 24)[0], g = pixel(ghost, 32, 24)[0];
-  EXPECT_GT(g, 130);  // lighter than the grey background
+  EXPECT_GT(g, 130);     // lighter than the grey background
   EXPECT_LT(g, s - 10);  // but not as light as the solid figure
 }
 
@@ -275,8 +276,8 @@ TEST_F(RenderCli, PatternsSizesAndTransparency) {
   ASSERT_EQ(render_in(dir_, "--size 33x21 --frames 7:9 -o 'f%d.png' -q").status, 0);
   ASSERT_EQ(render_in(dir_, "--size 50x40 --frames 396 -o still.png --transparent -q").status, 0);
   ASSERT_EQ(render_in(dir_, "--size 40x30 --frames 1:3:2 -o 'tif/a_%03d.tif' -q").status, 0);
-  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"f7.png", "f8.png", "f9.png", "still.png",
-                                                   "tif", "tif/a_001.tif", "tif/a_003.tif"}));
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"f7.png", "f8.png", "f9.png", "still.png", "tif",
+                                                   "tif/a_001.tif", "tif/a_003.tif"}));
   const OIIO::ImageBuf f8 = read_image(dir_ + "/f8.png");
   EXPECT_EQ(f8.spec().width, 33);
   EXPECT_EQ(f8.spec().height, 21);
@@ -297,11 +298,21 @@ TEST_F(RenderCli, QuietPrintsNothing) {
 TEST_F(RenderCli, BadRequestsFailWithOneLineAndWriteNothing) {
   test::write_text(dir_ + "/blocker", "a file where a directory should be");
   const char* cases[] = {
-      "--frames 0:5",          "--frames 390:400",     "--frames 20:10",
-      "--frames 1:10:0",       "--frames abc",         "--size 0x480",
-      "--size 640x0",          "--size 16385x480",     "--size 640",
-      "-o 'out/a_%05d.xyz'",   "-o 'blocker/a_%05d.png'", "-o 'out/a_%s.png'",
-      "-o out/no_field.png",   "--background nocolour", "--camera orbit",
+      "--frames 0:5",
+      "--frames 390:400",
+      "--frames 20:10",
+      "--frames 1:10:0",
+      "--frames abc",
+      "--size 0x480",
+      "--size 640x0",
+      "--size 16385x480",
+      "--size 640",
+      "-o 'out/a_%05d.xyz'",
+      "-o 'blocker/a_%05d.png'",
+      "-o 'out/a_%s.png'",
+      "-o out/no_field.png",
+      "--background nocolour",
+      "--camera orbit",
   };
   for (const char* args : cases) {
     const std::string a = args;
@@ -317,9 +328,9 @@ TEST_F(RenderCli, RendersTheCmuWalkFromAnotherDirectory) {
   KINEMA_REQUIRE_SHARED();
   const std::string asf = test::shared_path("mocap/cmu/07-walk.asf");
   const std::string amc = test::shared_path("mocap/cmu/07_05-walk.amc");
-  const auto r = test::run_kinema("render '" + asf + "' '" + amc +
-                                      "' --size 96x72 --frames 100:102 --label -o 'w_%04d.png'",
-                                  dir_);
+  const auto r = test::run_kinema(
+      "render '" + asf + "' '" + amc + "' --size 96x72 --frames 100:102 --label -o 'w_%04d.png'",
+      dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(files_in(dir_), (std::set<std::string>{"w_0100.png", "w_0101.png", "w_0102.png"}));
 }
@@ -339,7 +350,8 @@ TEST_F(RenderCli, DiffPassesFailsAndRejects) {
   EXPECT_TRUE(fs::exists(dir_ + "/d/diff.png"));
   const auto lenient = test::run_kinema("diff f_1.png f_2.png --fail 0.02 --failpercent 50", dir_);
   EXPECT_EQ(lenient.status, 0) << lenient.out;
-  EXPECT_EQ(test::run_kinema("diff f_1.png f_2.png --hardfail 0.01 --failpercent 50", dir_).status, 1);
+  EXPECT_EQ(test::run_kinema("diff f_1.png f_2.png --hardfail 0.01 --failpercent 50", dir_).status,
+            1);
   const auto sizes = test::run_kinema("diff f_1.png tall.png", dir_);
   EXPECT_EQ(sizes.status, 2);
   EXPECT_NE(sizes.err.find("differ in size"), std::string::npos) << sizes.err;

@@ -62,7 +62,7 @@ FrameRange parse_frames(const std::string& text, const Motion& motion) {
     const std::size_t second = text.find(':', colon + 1);
     range.first = number(text.substr(0, colon), first);
     range.last = number(text.substr(colon + 1, second == std::string::npos ? std::string::npos
-                                                                            : second - colon - 1),
+                                                                           : second - colon - 1),
                         last);
     if (second != std::string::npos) range.step = number(text.substr(second + 1), 1);
   }
@@ -163,7 +163,8 @@ void add_render_command(CLI::App& app) {
       }
     }
 
-    clip.camera.mode = o->camera == "fixed" ? render::CameraMode::fixed : render::CameraMode::follow;
+    clip.camera.mode =
+        o->camera == "fixed" ? render::CameraMode::fixed : render::CameraMode::follow;
     clip.camera.azimuth_deg = o->azimuth;
     clip.camera.elevation_deg = o->elevation;
     clip.camera.distance = o->distance;
@@ -200,8 +201,8 @@ void add_render_command(CLI::App& app) {
         last_report = std::chrono::steady_clock::now();
         const double elapsed = seconds_since(started);
         const double rate = done / std::max(elapsed, 1e-9);
-        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, total,
-                     rate, rate > 0 ? clock((total - done) / rate).c_str() : "?:??");
+        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, total, rate,
+                     rate > 0 ? clock((total - done) / rate).c_str() : "?:??");
         std::fflush(stderr);
       }
     }
@@ -211,8 +212,8 @@ void add_render_command(CLI::App& app) {
     if (!o->quiet) {
       const double elapsed = seconds_since(started);
       std::fprintf(stderr, "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s\n",
-                   done, done == 1 ? "" : "s", clip.width, clip.height,
-                   o->output_pattern.c_str(), elapsed, done / std::max(elapsed, 1e-9));
+                   done, done == 1 ? "" : "s", clip.width, clip.height, o->output_pattern.c_str(),
+                   elapsed, done / std::max(elapsed, 1e-9));
     }
   });
 }

@@ -44,7 +44,8 @@ std::vector<Eigen::Vector3d> smoothed_root(const Poses& poses, const Eigen::Vect
   const auto at = [&](int g) -> Eigen::Vector3d {
     if (n == 1) return root[0];
     if (g < 0) return 2.0 * root[0] - root[std::size_t(std::min(-g, n - 1))];
-    if (g >= n) return 2.0 * root[std::size_t(n - 1)] - root[std::size_t(std::max(2 * (n - 1) - g, 0))];
+    if (g >= n)
+      return 2.0 * root[std::size_t(n - 1)] - root[std::size_t(std::max(2 * (n - 1) - g, 0))];
     return root[std::size_t(g)];
   };
   for (int f = 0; f < n; ++f) {
@@ -62,7 +63,8 @@ std::vector<Eigen::Vector3d> smoothed_root(const Poses& poses, const Eigen::Vect
 
 }  // namespace
 
-Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg, double elevation_deg) {
+Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg,
+                               double elevation_deg) {
   Eigen::Vector3d zero, ninety;
   azimuth_axes(up, zero, ninety);
   const double a = azimuth_deg * degrees, e = elevation_deg * degrees;
@@ -160,8 +162,8 @@ std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
     std::fill(targets.begin(), targets.end(), centre);
   }
 
-  const double azimuth = options.azimuth_deg ? *options.azimuth_deg
-                                             : default_azimuth_deg(poses, up, figure_height);
+  const double azimuth =
+      options.azimuth_deg ? *options.azimuth_deg : default_azimuth_deg(poses, up, figure_height);
   ViewFrame v;
   v.back = view_direction(up, azimuth, options.elevation_deg);
   v.right = (-v.back).cross(up).normalized();

@@ -86,7 +86,8 @@ ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOpt
   for (int f = 0; f < n; ++f) {
     double& low = lowest[std::size_t(f)];
     for (const Capsule& c : figure(f, options.figure).capsules) {
-      low = std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
+      low =
+          std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
     }
   }
   const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;

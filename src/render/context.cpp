@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <thread>
-#include <stdexcept>
 #include <vector>
 
 namespace kinema::render {
@@ -25,9 +25,7 @@ struct GlContext::State {
 };
 
 namespace {
-void* proc_address(const char* name) {
-  return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
-}
+void* proc_address(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
 }  // namespace
 
 GlContext::GlContext() : state_(std::make_unique<State>()) {

@@ -7,8 +7,8 @@
 namespace kinema::render::gl {
 
 void load(void* (*get_proc)(const char* name)) {
-#define KINEMA_GL_LOAD(type, name)                                                      \
-  name = reinterpret_cast<type>(get_proc("gl" #name));                                  \
+#define KINEMA_GL_LOAD(type, name)                     \
+  name = reinterpret_cast<type>(get_proc("gl" #name)); \
   if (!name) throw std::runtime_error("OpenGL function gl" #name " is not available");
   KINEMA_GL_FUNCTIONS(KINEMA_GL_LOAD)
 #undef KINEMA_GL_LOAD

@@ -168,10 +168,10 @@ struct Renderer::Impl {
     instance_data.clear();
     for (const Capsule& capsule : figure.capsules) {
       const Eigen::Vector3f color = linear(capsule.color);
-      instance_data.insert(instance_data.end(),
-                           {capsule.start.x(), capsule.start.y(), capsule.start.z(),
-                            capsule.radius, capsule.end.x(), capsule.end.y(), capsule.end.z(),
-                            color.x(), color.y(), color.z(), figure.opacity});
+      instance_data.insert(
+          instance_data.end(),
+          {capsule.start.x(), capsule.start.y(), capsule.start.z(), capsule.radius, capsule.end.x(),
+           capsule.end.y(), capsule.end.z(), color.x(), color.y(), color.z(), figure.opacity});
     }
     gl::BindBuffer(GL_ARRAY_BUFFER, instances);
     if (instance_data.size() > instance_capacity) {
@@ -318,8 +318,7 @@ struct Renderer::Impl {
   }
 
   void render(const Scene& scene, Pixels& out) {
-    if (scene.width < 1 || scene.height < 1 || scene.width > max_size ||
-        scene.height > max_size) {
+    if (scene.width < 1 || scene.height < 1 || scene.width > max_size || scene.height > max_size) {
       throw InputError("image size " + std::to_string(scene.width) + "x" +
                        std::to_string(scene.height) + " is outside 1x1 .. 16384x16384");
     }

@@ -28,7 +28,7 @@ struct ClipOptions {
   Color background{0.953f, 0.949f, 0.933f};  // #f3f2ee, a warm light grey
   bool transparent = false;
   bool ground = true;
-  bool label = false;  // frame number and time in the lower-left corner
+  bool label = false;      // frame number and time in the lower-left corner
   std::optional<Axis> up;  // default: detect_up_axis()
 };
 

@@ -14,11 +14,11 @@ namespace kinema::render {
 struct FigureStyle {
   // Blue, orange and slate: apart in hue and in lightness, so they also separate for
   // the common colour-vision deficiencies and in greyscale.
-  Color left{0.184f, 0.435f, 0.839f};    // #2f6fd6
-  Color right{0.910f, 0.439f, 0.165f};   // #e8702a
-  Color centre{0.42f, 0.45f, 0.50f};     // #6b7380
-  double bone_radius = 0.0;              // length units; 0: default_bone_radius()
-  double joint_radius_scale = 1.3;       // joint spheres are this much fatter than bones
+  Color left{0.184f, 0.435f, 0.839f};   // #2f6fd6
+  Color right{0.910f, 0.439f, 0.165f};  // #e8702a
+  Color centre{0.42f, 0.45f, 0.50f};    // #6b7380
+  double bone_radius = 0.0;             // length units; 0: default_bone_radius()
+  double joint_radius_scale = 1.3;      // joint spheres are this much fatter than bones
   float opacity = 1.0f;
 };
 

@@ -60,7 +60,7 @@ struct Ground {
   double grid_spacing = 1.0;
   double fade_radius = 10.0;
   Color line_color{0.45f, 0.47f, 0.50f};
-  float shadow_strength = 0.6f;   // darkness of the shadow under a body touching the ground
+  float shadow_strength = 0.6f;  // darkness of the shadow under a body touching the ground
 };
 
 // A 2-D polyline over the finished 3-D picture (plots, guides), in pixels with the origin
