@@ -104,8 +104,22 @@ void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
     fs::remove(temp_path, ignored);
     throw InputError(path + ": " + what);
   };
-  if (!output->open(temp_path.string(), image.spec())) fail(output->geterror());
-  if (!image.write(output.get())) fail(image.geterror());
+  // OpenEXR and Radiance HDR hold linear light: decode 8-bit sRGB pixels into half floats.
+  const std::string format = output->format_name();
+  OIIO::ImageBuf linear;
+  const OIIO::ImageBuf* source = &image;
+  if ((format == "openexr" || format == "hdr") && image.spec().format == OIIO::TypeDesc::UINT8) {
+    OIIO::ImageBuf as_float;
+    as_float.copy(image, OIIO::TypeDesc::FLOAT);
+    linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
+    if (linear.has_error()) throw InputError(path + ": " + linear.geterror());
+    linear.set_write_format(OIIO::TypeDesc::HALF);
+    source = &linear;
+  }
+  OIIO::ImageSpec spec = source->spec();
+  if (source == &linear) spec.set_format(OIIO::TypeDesc::HALF);
+  if (!output->open(temp_path.string(), spec)) fail(output->geterror());
+  if (!source->write(output.get())) fail(source->geterror());
   if (!output->close()) fail(output->geterror());
   std::error_code error;
   fs::rename(temp_path, final_path, error);

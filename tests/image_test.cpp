@@ -108,6 +108,16 @@ TEST(WriteImage, AtomicCreatesDirectoryAndLeavesNoTemporaries) {
   fs::remove_all(dir);
 }
 
+TEST(WriteImage, ExrHoldsLinearLight) {
+  const std::string dir = test::make_temp_dir();
+  write_image_atomic(dir + "/grey.exr", flat(4, 4, 0.5f));  // sRGB 0.5 (128 of 255)
+  const OIIO::ImageBuf back = read_image(dir + "/grey.exr");
+  float value[3];
+  back.getpixel(1, 1, value, 3);
+  EXPECT_NEAR(value[0], 0.2158, 2e-3);  // the sRGB decoding of 128/255
+  fs::remove_all(dir);
+}
+
 TEST(WriteImage, FormatsAreCheckedByExtension) {
   EXPECT_NO_THROW(check_writable_format("x/a.png"));
   EXPECT_NO_THROW(check_writable_format("x/a.tif"));

@@ -201,6 +201,21 @@ TEST(ClipView, SampleFigureShowsThreeSidesAndStaysInFrame) {
   }
 }
 
+TEST(ClipView, UpAxisFollowsTheData) {
+  EXPECT_EQ(detect_up_axis(read_asf(sample_asf)), Axis::y);
+  // A figure that stands along Z: legs down -Z, a spine up +Z.
+  const Skeleton z_up = parse_asf(
+      ":version 1.10\n:name z\n:units\n  length 1\n  angle deg\n:root\n  order TX TY TZ RX RY RZ\n"
+      "  axis XYZ\n  position 0 0 0\n  orientation 0 0 0\n:bonedata\n"
+      "  begin\n    id 1\n    name lleg\n    direction 0 0 -1\n    length 9\n    axis 0 0 0 XYZ\n  "
+      "end\n"
+      "  begin\n    id 2\n    name spine\n    direction 0 0 1\n    length 8\n    axis 0 0 0 XYZ\n  "
+      "end\n"
+      ":hierarchy\n  begin\n    root lleg spine\n  end\n",
+      "z_up.asf");
+  EXPECT_EQ(detect_up_axis(z_up), Axis::z);
+}
+
 TEST(ClipView, FloorIsUnderTheFeet) {
   const Skeleton skeleton = read_asf(sample_asf);
   const Motion motion = read_amc(sample_amc, skeleton);
