@@ -303,6 +303,31 @@ TEST_F(RenderCli, PatternsSizesAndTransparency) {
   EXPECT_EQ(corner[3], 0.0f);
 }
 
+TEST_F(RenderCli, WarpsRenderTheRetimedMotion) {
+  // 396 frames: twice as fast is 198, at 30 fps 99; --map 300:200 ends 100 frames early.
+  ASSERT_EQ(render_in(dir_, "--size 32x24 --speed 2 --frames 197: -o 's/%d.png' -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 32x24 --fps 30 --frames 98: -o 'f/%d.png' -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 32x24 --map 300:200 --frames 296: -o 'm/%d.png' -q").status, 0);
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"s", "s/197.png", "s/198.png", "f", "f/98.png",
+                                                   "f/99.png", "m", "m/296.png"}));
+  // The warped frame is the original's pose at the mapped time: frame 198 at double speed
+  // shows old frame 395, not old frame 198.
+  ASSERT_EQ(render_in(dir_, "--size 64x48 --frames 395 -o old395.png -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 64x48 --frames 198 -o old198.png -q").status, 0);
+  ASSERT_EQ(render_in(dir_, "--size 64x48 --speed 2 --frames 198 -o new198.png -q").status, 0);
+  const auto warped = read_image(dir_ + "/new198.png");
+  CompareThresholds exact;
+  exact.fail = 0.02;
+  exact.fail_percent = 0.05;
+  EXPECT_FALSE(compare_images(warped, read_image(dir_ + "/old198.png"), exact).passed);
+  // Not bit-identical: the follow camera's path and floor belong to the shorter motion.
+  CompareThresholds loose = exact;
+  loose.fail_percent = 5;
+  EXPECT_TRUE(compare_images(warped, read_image(dir_ + "/old395.png"), loose).passed);
+  EXPECT_EQ(render_in(dir_, "--speed 0 -o z.png").status, 2);
+  EXPECT_EQ(render_in(dir_, "--speed 2 --fps 30 -o z.png").status, 2);
+}
+
 TEST_F(RenderCli, QuietPrintsNothing) {
   const auto r = render_in(dir_, "--size 32x32 --frames 1 -o a.png --quiet");
   EXPECT_EQ(r.status, 0);

@@ -111,7 +111,7 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
   const std::string dir = test::make_temp_dir();
   const std::string out = " -o '" + dir + "/s.png'";
   const std::string base = "strip '" + sample_asf + "' '" + sample_amc + "' ";
-  for (const std::string args :
+  for (const std::string& args : std::vector<std::string>
        {base + out,                                         // no warp
         base + "--map 100:150 --speed 2" + out,             // two warps
         base + "--map 150:100,120:130" + out,               // pins not increasing

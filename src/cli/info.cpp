@@ -18,7 +18,8 @@ void add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Describe a skeleton and, optionally, a motion");
   cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
   cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
-  cmd->add_option("--fps", options->fps, "Frames per second of the motion (AMC files carry none)")
+  cmd->add_option("--fps-in", options->fps,
+                  "Frames per second of the motion (AMC files carry none; default 120, as CMU's)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->callback([options] {

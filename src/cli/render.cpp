@@ -14,6 +14,9 @@
 #include "kinema/error.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
+#include "kinema/timewarp.h"
+#include "size_option.h"
+#include "warp_options.h"
 
 namespace kinema::cli {
 namespace {
@@ -21,19 +24,6 @@ namespace {
 struct FrameRange {
   int first = 0, last = 0, step = 1;  // AMC frame numbers, inclusive
 };
-
-void parse_size(const std::string& text, int& width, int& height) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X')) {
-    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 640x480");
-  }
-  if (w < 1 || h < 1 || w > render::Renderer::max_size || h > render::Renderer::max_size) {
-    throw InputError("--size '" + text + "': width and height must be 1 to 16384");
-  }
-  width = w;
-  height = h;
-}
 
 // "A:B", "A:B:STEP", "A" (one frame), "A:" or ":B" (to the end, from the start).
 FrameRange parse_frames(const std::string& text, const Motion& motion) {
@@ -91,7 +81,8 @@ void add_render_command(CLI::App& app) {
     std::string size = "640x480";
     std::string frames;
     std::string camera = "follow";
-    std::optional<double> azimuth, distance, bone_radius, fps;
+    std::optional<double> azimuth, distance, bone_radius;
+    WarpOptions warp;
     double elevation = 12.0, fov = 35.0;
     std::string background = "#f3f2ee";
     std::string up;
@@ -133,8 +124,7 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--up", o->up, "Up axis of the data (default: detected; Y for CMU)")
       ->check(CLI::IsMember({"x", "y", "z"}));
-  cmd->add_option("--fps", o->fps, "Frames per second of the motion (default: 120, as CMU)")
-      ->check(CLI::PositiveNumber);
+  add_warp_options(*cmd, o->warp, /*required=*/false);
   cmd->add_flag("--label", o->label, "Burn the frame number and time into a corner");
   cmd->add_flag("--transparent", o->transparent, "Transparent background (RGBA output)");
   cmd->add_flag("--no-ground", o->no_ground, "Leave out the ground grid and the shadow");
@@ -143,11 +133,13 @@ void add_render_command(CLI::App& app) {
   cmd->callback([o] {
     // Every check that can fail comes before the first file is written.
     render::ClipOptions clip;
-    parse_size(o->size, clip.width, clip.height);
+    parse_size("--size", o->size, clip.width, clip.height);
     clip.background = render::parse_color(o->background);
     const Skeleton skeleton = read_asf(o->skeleton_path);
     Motion motion = read_amc(o->motion_path, skeleton);
-    if (o->fps) motion.frames_per_second = *o->fps;
+    apply_input_rate(motion, o->warp);
+    // A warp renders the retimed motion directly; --frames then counts its frames.
+    if (o->warp.requested()) motion = warp_motion(skeleton, motion, make_warp_curve(motion, o->warp));
     const FrameRange range = parse_frames(o->frames, motion);
     const int total = (range.last - range.first) / range.step + 1;
     if (total > 1 && !has_frame_field(o->output_pattern)) {

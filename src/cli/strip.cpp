@@ -32,10 +32,9 @@ void add_strip_command(CLI::App& app) {
   cmd->add_option("SKELETON", o->skeleton_path, "Acclaim skeleton (.asf)")->required();
   cmd->add_option("MOTION", o->motion_path, "Acclaim motion (.amc): the original")->required();
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
-  CLI::Option* after = warp->add_option(
-      "--after", o->after_path, "Compare with this motion (.amc) instead of a warp of MOTION");
+  warp->add_option("--after", o->after_path,
+                   "Compare with this motion (.amc) instead of a warp of MOTION");
   warp->require_option(1);
-  (void)after;
   cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
       ->check(CLI::Range(1, 64))
@@ -68,7 +67,7 @@ void add_strip_command(CLI::App& app) {
     Motion after;
     std::optional<WarpCurve> curve;
     if (!o->after_path.empty()) {
-      if (*o->warp.fps_in_option) before.frames_per_second = o->warp.fps_in;
+      apply_input_rate(before, o->warp);
       after = read_amc(o->after_path, skeleton);
       after.frames_per_second = before.frames_per_second;
       options.before_name = name;

@@ -51,14 +51,18 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
   return group;
 }
 
+// Applies --fps-in, when given, to `motion`. InputError on a bad value.
+inline void apply_input_rate(Motion& motion, const WarpOptions& options) {
+  if (!*options.fps_in_option) return;
+  if (!(options.fps_in > 0) || !std::isfinite(options.fps_in))
+    throw InputError("--fps-in must be a positive number");
+  motion.frames_per_second = options.fps_in;
+}
+
 // Applies --fps-in to `motion`, then builds the requested curve. InputError on bad values.
 // Call only when options.requested().
 inline WarpCurve make_warp_curve(Motion& motion, const WarpOptions& options) {
-  if (*options.fps_in_option) {
-    if (!(options.fps_in > 0) || !std::isfinite(options.fps_in))
-      throw InputError("--fps-in must be a positive number");
-    motion.frames_per_second = options.fps_in;
-  }
+  apply_input_rate(motion, options);
   if (*options.map_option) return map_warp(motion, parse_warp_pins(options.map));
   if (*options.speed_option) return speed_warp(motion, options.speed);
   return fps_warp(motion, options.fps);
