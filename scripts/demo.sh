@@ -1,17 +1,28 @@
 #!/usr/bin/env bash
-# The main job on the sample in data/: installs what is missing, builds (Release), and
-# writes the sample's joint positions under out/demo/.
+# The main job on the sample in data/: installs what is missing, builds (Release), renders
+# the sample walk to PNG frames, and makes a before/after strip of a time warp, all under
+# out/demo/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/bootstrap.sh"
 "$root/scripts/build.sh" Release
 kinema="${KINEMA_BUILD_DIR:-$root/build}/kinema"
 out="$root/out/demo"
-mkdir -p "$out"
 asf="$root/data/sample.asf"
 amc="$root/data/sample.amc"
 
 "$kinema" info "$asf" "$amc"
-"$kinema" positions "$asf" "$amc" -o "$out/positions.csv"
 echo
-echo "demo: joint positions in $out/positions.csv"
+"$kinema" positions "$asf" "$amc" -o "$out/positions.csv"
+"$kinema" render "$asf" "$amc" --label -o "$out/frames/sample_%05d.png"
+# Slow the first stride down (old frame 130 lands on 190), then play on at normal speed.
+"$kinema" warp "$asf" "$amc" --map 130:190 -o "$out/sample_warped.amc"
+"$kinema" strip "$asf" "$amc" --map 130:190 -o "$out/strip.png"
+"$kinema" strip "$asf" "$amc" --map 130:190 --overlay -o "$out/overlay.png"
+
+echo
+echo "demo: frames       $out/frames/sample_00001.png ... ($(ls "$out/frames" | wc -l) PNGs)"
+echo "demo: strip        $out/strip.png (original over warped, with the warp curve)"
+echo "demo: overlay      $out/overlay.png (warped over a ghost of the original)"
+echo "demo: warped AMC   $out/sample_warped.amc"
+echo "demo: positions    $out/positions.csv"

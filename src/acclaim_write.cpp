@@ -1,17 +1,13 @@
 // Writing AMC motions (acclaim.h).
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <charconv>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <numbers>
 #include <string>
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 
 namespace kinema {
 
@@ -81,38 +77,7 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
 
 void write_amc(const std::string& path, const Motion& motion, const Skeleton& skeleton,
                bool degrees) {
-  const std::string text = format_amc(motion, skeleton, degrees);
-
-  // A temporary file beside the target, renamed over it once complete, so that readers never
-  // see half a file and a failed write leaves any old file in place.
-  const std::filesystem::path target(path);
-  const std::filesystem::path dir =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string temp = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) fail_at(path, 0, std::string("cannot create a file here: ") + std::strerror(errno));
-
-  auto give_up = [&](const char* what) {
-    const int saved = errno;
-    ::unlink(temp.c_str());
-    fail_at(path, 0, std::string(what) + ": " + std::strerror(saved));
-  };
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      give_up("cannot write");
-    }
-    written += std::size_t(n);
-  }
-  // mkstemp makes the file 0600; give it the usual permissions of a new file.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0) give_up("cannot write");
-  if (std::rename(temp.c_str(), path.c_str()) != 0) give_up("cannot write");
+  write_file_atomic(path, format_amc(motion, skeleton, degrees));
 }
 
 }  // namespace kinema

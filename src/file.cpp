@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -24,6 +25,10 @@ std::string temporary_path_for(const std::string& path) {
 }
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!directory.empty()) std::filesystem::create_directories(directory, error);
+  if (error) fail_at(directory.string(), 0, "cannot create directory: " + error.message());
   const std::string temporary = temporary_path_for(path);
   std::FILE* out = std::fopen(temporary.c_str(), "wb");
   if (!out) fail_at(path, 0, "cannot write file");

@@ -158,8 +158,10 @@ TEST(AmcWriter, ReplacesAtomicallyAndReportsUnwritablePaths) {
   int count = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(files.dir)) ++count;
   EXPECT_EQ(count, 3);
-  EXPECT_THROW(write_amc(files.dir + "/no/such/dir/out.amc", files.motion, files.skeleton),
-               InputError);
+  // A missing directory is made; a path through a regular file cannot be.
+  write_amc(files.dir + "/new/dir/out.amc", files.motion, files.skeleton);
+  EXPECT_EQ(read_amc(files.dir + "/new/dir/out.amc", files.skeleton).frame_count(), 3);
+  EXPECT_THROW(write_amc(target + "/out.amc", files.motion, files.skeleton), InputError);
   std::filesystem::remove_all(files.dir);
 }
 

@@ -10,7 +10,8 @@ namespace kinema {
 std::string read_file(const std::string& path);
 
 // Writes `bytes` to a temporary file beside `path` and renames it into place, so that a
-// killed run never leaves a truncated file under the final name. InputError on failure.
+// killed run never leaves a truncated file under the final name. Creates the directory
+// when missing. InputError on failure.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
 // The temporary name write_file_atomic and the image writer use: in the same directory
