@@ -105,7 +105,7 @@ def frame(t):
     phase = 2 * math.pi * t / CYCLE_S
     values = {}
     values["root"] = (0.4 * math.sin(phase), 0.0, SPEED * t - 20.0,
-                      3.0 + 1.5 * math.cos(2 * phase), 6.0 * math.sin(phase), 2.5 * math.sin(phase))
+                      1.0 * math.cos(2 * phase), 6.0 * math.sin(phase), 2.5 * math.sin(phase))
     for side, offset, sign in (("l", 0.0, 1.0), ("r", math.pi, -1.0)):
         (hx, hy, hz), knee, (ax, az), toe = leg(phase + offset)
         values[side + "femur"] = (hx, sign * hy, sign * (hz + 2.0))
@@ -118,8 +118,8 @@ def frame(t):
         values[side + "radius"] = (-(18.0 + 14.0 * (0.5 + 0.5 * math.sin(phase + offset))),)
         values[side + "hand"] = (-8.0, sign * 4.0)
     twist = -7.0 * math.sin(phase)
-    values["lowerback"] = (-2.0, twist * 0.5, -1.2 * math.sin(phase))
-    values["upperback"] = (-1.0, twist * 0.4, -0.8 * math.sin(phase))
+    values["lowerback"] = (3.0, twist * 0.5, -1.2 * math.sin(phase))
+    values["upperback"] = (1.5, twist * 0.4, -0.8 * math.sin(phase))
     values["thorax"] = (0.5, twist * 0.3, 0.0)
     values["neck"] = (6.0, -twist * 0.4, 0.0)
     values["head"] = (-6.0 + 2.0 * math.sin(2 * phase), -twist * 0.6, 1.0 * math.sin(phase))

@@ -19,6 +19,8 @@
 #include "kinema/acclaim.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
+#include "kinema/strip.h"
+#include "kinema/timewarp.h"
 #include "test_support.h"
 
 namespace kinema::render {
@@ -132,9 +134,9 @@ TEST_P(SampleGolden, MatchesReference) {
 INSTANTIATE_TEST_SUITE_P(Sample, SampleGolden,
                          ::testing::Values(GoldenCase{"sample_follow_640x480_f0001", 1,
                                                       options(640, 480, CameraMode::follow, false)},
-                                           GoldenCase{"sample_follow_640x480_f0133", 133,
+                                           GoldenCase{"sample_follow_640x480_f0034", 34,
                                                       options(640, 480, CameraMode::follow, false)},
-                                           GoldenCase{"sample_follow_640x480_f0266", 266,
+                                           GoldenCase{"sample_follow_640x480_f0200", 200,
                                                       options(640, 480, CameraMode::follow, false)},
                                            GoldenCase{"sample_fixed_640x480_f0060", 60,
                                                       options(640, 480, CameraMode::fixed, false)},
@@ -171,6 +173,33 @@ const int perturbed_frame = 133;
 
 OIIO::ImageBuf unchanged_render() {
   return render(sample(), options(640, 480, CameraMode::follow, false), perturbed_frame);
+}
+
+// Strips of a --map warp: rows (original over warped, with the curve) and the overlay.
+OIIO::ImageBuf map_strip(const Clip& clip, std::vector<WarpPin> pins, bool overlay) {
+  const WarpCurve curve = map_warp(clip.motion, pins);
+  const Motion warped = warp_motion(clip.skeleton, clip.motion, curve);
+  StripOptions options;
+  options.columns = 5;
+  options.cell_width = 240;
+  options.cell_height = 180;
+  options.overlay = overlay;
+  options.title = "golden";
+  return render_strip(renderer(), clip.skeleton, clip.motion, warped, &curve, options);
+}
+
+TEST(StripGolden, SampleMapRows) {
+  check_golden("strip_sample_map_130_190", map_strip(sample(), {{130, 190}}, false));
+}
+
+TEST(StripGolden, SampleMapOverlay) {
+  check_golden("overlay_sample_map_130_190", map_strip(sample(), {{130, 190}}, true));
+}
+
+TEST(StripGolden, CmuWalkMapRows) {
+  KINEMA_REQUIRE_SHARED();
+  check_golden("strip_cmu_07_05_walk_map_300_350",
+               map_strip(cmu("07-walk.asf", "07_05-walk.amc"), {{300, 350}}, false));
 }
 
 TEST(Perturbation, RenderingTwiceGivesTheSameImage) {
