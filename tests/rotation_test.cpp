@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "independent_rotation.h"
+
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -13,30 +15,16 @@
 namespace kinema {
 namespace {
 
+using test::angle_between;
+using test::geodesic;
+using test::hand_rotation;
+
 constexpr double pi = std::numbers::pi;
 using Order = std::array<Axis, 3>;
 
 const std::vector<Order> tait_bryan_orders = {
     {Axis::x, Axis::y, Axis::z}, {Axis::x, Axis::z, Axis::y}, {Axis::y, Axis::x, Axis::z},
     {Axis::y, Axis::z, Axis::x}, {Axis::z, Axis::x, Axis::y}, {Axis::z, Axis::y, Axis::x}};
-
-// The elementary rotations, written out by hand (not through Eigen::AngleAxis).
-Eigen::Matrix3d hand_rotation(Axis axis, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Eigen::Matrix3d r;
-  switch (axis) {
-    case Axis::x:
-      r << 1, 0, 0, 0, c, -s, 0, s, c;
-      break;
-    case Axis::y:
-      r << c, 0, s, 0, 1, 0, -s, 0, c;
-      break;
-    case Axis::z:
-      r << c, -s, 0, s, c, 0, 0, 0, 1;
-      break;
-  }
-  return r;
-}
 
 // The documented convention: R = R_A3(a3) · R_A2(a2) · R_A1(a1).
 Eigen::Matrix3d hand_euler(const std::array<double, 3>& a, const Order& order) {
@@ -50,13 +38,6 @@ std::string order_name(const Order& order) {
   return s;
 }
 
-// Rotation angle between two rotation matrices (no quaternions involved): cos from the
-// trace, sin from the skew part, so it is precise near 0 and near π alike.
-double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  const Eigen::Matrix3d r = a.transpose() * b;
-  const Eigen::Vector3d skew(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
-  return std::atan2(skew.norm() / 2, (r.trace() - 1) / 2);
-}
 
 TEST(Rotation, EulerToMatrixFollowsTheDocumentedConvention) {
   const std::array<double, 3> angles{0.3, -1.1, 2.4};
@@ -200,23 +181,6 @@ TEST(Rotation, NearestBranchPassesThroughGimbalLockWithoutJumps) {
       previous = got;
     }
   }
-}
-
-// Slerp from an independent formula: rotate from a towards b by the fraction t of the
-// relative rotation's angle, about its axis, with the axis-angle taken from the relative
-// matrix by hand (trace and skew part) and Rodrigues' formula.
-Eigen::Matrix3d geodesic(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double t) {
-  const Eigen::Matrix3d relative = a.transpose() * b;
-  const double angle = angle_between(a, b);
-  Eigen::Vector3d axis(relative(2, 1) - relative(1, 2), relative(0, 2) - relative(2, 0),
-                       relative(1, 0) - relative(0, 1));
-  axis /= 2 * std::sin(angle);
-  Eigen::Matrix3d k;
-  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-  const double theta = t * angle;
-  const Eigen::Matrix3d step =
-      Eigen::Matrix3d::Identity() + std::sin(theta) * k + (1 - std::cos(theta)) * k * k;
-  return a * step;
 }
 
 TEST(Rotation, SlerpShortMatchesTheGeodesicOnRotationsFarApart) {

@@ -14,33 +14,21 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/kinematics.h"
+#include "independent_rotation.h"
 #include "test_support.h"
 
 namespace kinema {
 namespace {
 
+using test::angle_between;
+using test::geodesic;
+using test::hand_rotation;
+
 constexpr double pi = std::numbers::pi;
 constexpr double deg = pi / 180.0;
 
 // ---------------------------------------------------------------------------------------------
-// Independent rotation math: elementary matrices by hand, the geodesic by axis-angle.
-
-Eigen::Matrix3d hand_rotation(Axis axis, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Eigen::Matrix3d r;
-  switch (axis) {
-    case Axis::x:
-      r << 1, 0, 0, 0, c, -s, 0, s, c;
-      break;
-    case Axis::y:
-      r << c, 0, s, 0, 1, 0, -s, 0, c;
-      break;
-    case Axis::z:
-      r << c, -s, 0, s, c, 0, 0, 0, 1;
-      break;
-  }
-  return r;
-}
+// Independent rotation math (independent_rotation.h), applied to a bone.
 
 // The rotation of a bone's rotational channels, applied in DOF order (first DOF first).
 Eigen::Matrix3d hand_motion_rotation(const Bone& bone, std::span<const double> channels) {
@@ -49,29 +37,6 @@ Eigen::Matrix3d hand_motion_rotation(const Bone& bone, std::span<const double> c
     if (is_rotation(bone.dofs[d]))
       r = hand_rotation(dof_axis(bone.dofs[d]), channels[bone.channel_offset + d]) * r;
   return r;
-}
-
-// Rotation angle between two rotation matrices (no quaternions involved): cos from the
-// trace, sin from the skew part, so it is precise near 0 and near π alike.
-double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  const Eigen::Matrix3d r = a.transpose() * b;
-  const Eigen::Vector3d skew(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
-  return std::atan2(skew.norm() / 2, (r.trace() - 1) / 2);
-}
-
-// a·exp(t·log(aᵀb)), with log from the trace and skew part and exp by Rodrigues' formula.
-Eigen::Matrix3d geodesic(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double t) {
-  const Eigen::Matrix3d relative = a.transpose() * b;
-  const double angle = angle_between(a, b);
-  if (angle < 1e-12) return a;
-  EXPECT_LT(angle, pi - 1e-3) << "too close to a half turn for this formula";
-  Eigen::Vector3d axis(relative(2, 1) - relative(1, 2), relative(0, 2) - relative(2, 0),
-                       relative(1, 0) - relative(0, 1));
-  axis /= 2 * std::sin(angle);
-  Eigen::Matrix3d k;
-  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-  const double theta = t * angle;
-  return a * (Eigen::Matrix3d::Identity() + std::sin(theta) * k + (1 - std::cos(theta)) * k * k);
 }
 
 int rotation_count(const Bone& bone) {
