@@ -146,26 +146,27 @@ TEST(ReadAsf, RootPositionAndOrientation) {
   EXPECT_TRUE(s.bones[0].axis.isApprox(axis_rotation(Axis::y, 90 * deg)));
 }
 
-// Test names from the case descriptions ("too few values" → too_few_values).
-template <typename Case>
-std::string case_name(const testing::TestParamInfo<Case>& info) {
-  std::string name = info.param.what;
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
-}
-
-struct AsfCase {
+// One bad input: a line of the small file replaced, and the message it must give.
+struct ErrorCase {
   const char* what;
   int line;                 // line to replace
   const char* replacement;  // its new text
   const char* expected;     // the whole start of the message, "test.asf:N: ..."
 };
 
-class AsfErrors : public testing::TestWithParam<AsfCase> {};
+// Test names from the case descriptions ("too few values" → too_few_values).
+std::string case_name(const testing::TestParamInfo<ErrorCase>& info) {
+  std::string name = info.param.what;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+using AsfCase = ErrorCase;
+class AsfErrors : public testing::TestWithParam<ErrorCase> {};
 
 TEST_P(AsfErrors, NamesTheLine) {
-  const AsfCase& c = GetParam();
+  const ErrorCase& c = GetParam();
   const std::string message = asf_error(with_line(small_asf, c.line, c.replacement));
   EXPECT_EQ(message.rfind(c.expected, 0), 0u) << c.what << ": got \"" << message << "\"";
 }
@@ -205,7 +206,7 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"missing end", 43, ":hierarchy\n  begin",
                 "test.asf:43: section :hierarchy inside a bone"},
         AsfCase{"text outside a section", 2, "version 1.10", "test.asf:2: 'version' outside any section"}),
-    case_name<AsfCase>);
+    case_name);
 
 TEST(ReadAsf, MissingSections) {
   std::string text = small_asf;
@@ -269,17 +270,11 @@ TEST(ReadAmc, RadiansAndNoHeader) {
   EXPECT_DOUBLE_EQ(plain.frame(0)[6], deg);
 }
 
-struct AmcCase {
-  const char* what;
-  int line;
-  const char* replacement;
-  const char* expected;
-};
-
-class AmcErrors : public testing::TestWithParam<AmcCase> {};
+using AmcCase = ErrorCase;
+class AmcErrors : public testing::TestWithParam<ErrorCase> {};
 
 TEST_P(AmcErrors, NamesTheLine) {
-  const AmcCase& c = GetParam();
+  const ErrorCase& c = GetParam();
   const std::string message = amc_error(with_line(small_amc, c.line, c.replacement));
   EXPECT_EQ(message.rfind(c.expected, 0), 0u) << c.what << ": got \"" << message << "\"";
 }
@@ -299,7 +294,7 @@ INSTANTIATE_TEST_SUITE_P(
         AmcCase{"unknown keyword", 2, ":PARTIALLY-SPECIFIED", "test.amc:2: unknown keyword"},
         AmcCase{"data before frame", 4, "", "test.amc:4: bone data before the first frame number"},
         AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword :RADIANS after the first frame"}),
-    case_name<AmcCase>);
+    case_name);
 
 TEST(ReadAmc, NoFrames) {
   EXPECT_EQ(amc_error(":FULLY-SPECIFIED\n:DEGREES\n"), "test.amc: no frames in motion");
