@@ -31,6 +31,7 @@ add_executable(kinema_render_tests
   strip_test.cpp
 )
 target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
+target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
 target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
   KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,6 +13,7 @@
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
+#include "shader.h"  // src/render: the renderer's own shader programs
 #include "test_support.h"
 
 namespace kinema::render {
@@ -50,6 +51,34 @@ TEST(Renderer, UsesOsmesaSoftwareContextWithMultisampling) {
   EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos)
       << renderer().gl_renderer();
   EXPECT_GE(renderer().samples(), 4);
+}
+
+TEST(Renderer, ShaderErrorsNameTheFileAndGiveTheDriversLog) {
+  Scene tiny;
+  tiny.width = tiny.height = 8;
+  renderer().render(tiny);  // leaves the renderer's OSMesa context current
+  const char* vertex = "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n";
+  const char* fragment_ok = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+  try {
+    ShaderProgram("broken.vert.glsl", "#version 330 core\nvoid main() { undeclared = 1; }\n",
+                  "ok.frag.glsl", fragment_ok);
+    ADD_FAILURE() << "a broken shader compiled";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("shaders/broken.vert.glsl: compile error:\n", 0), 0u) << message;
+    EXPECT_NE(message.find("undeclared"), std::string::npos) << "no driver log: " << message;
+  }
+  try {
+    // Compiles, but a stage without main() cannot be linked.
+    ShaderProgram("a.vert.glsl", vertex, "b.frag.glsl",
+                  "#version 330 core\nout vec4 c;\nvoid shade() { c = vec4(1.0); }\n");
+    ADD_FAILURE() << "a mismatched program linked";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("shaders/a.vert.glsl + shaders/b.frag.glsl: link error", 0),
+              0u)
+        << e.what();
+  }
+  EXPECT_NO_THROW(ShaderProgram("a.vert.glsl", vertex, "ok.frag.glsl", fragment_ok));
 }
 
 TEST(Renderer, BackgroundRoundTripsThroughSrgb) {

@@ -17,11 +17,15 @@ std::string shader_log(GLuint shader) {
   return log.c_str();
 }
 
-GLuint compile(GLenum stage, std::string_view file_name) {
+std::string_view embedded_or_throw(std::string_view file_name) {
   const std::string_view source = embedded_shader(file_name);
   if (source.empty()) {
     throw std::runtime_error("shaders/" + std::string(file_name) + ": not embedded in the binary");
   }
+  return source;
+}
+
+GLuint compile(GLenum stage, std::string_view file_name, std::string_view source) {
   const GLuint shader = gl::CreateShader(stage);
   const char* text = source.data();
   const GLint length = GLint(source.size());
@@ -40,11 +44,16 @@ GLuint compile(GLenum stage, std::string_view file_name) {
 }  // namespace
 
 ShaderProgram::ShaderProgram(std::string_view vertex_name, std::string_view fragment_name)
+    : ShaderProgram(vertex_name, embedded_or_throw(vertex_name), fragment_name,
+                    embedded_or_throw(fragment_name)) {}
+
+ShaderProgram::ShaderProgram(std::string_view vertex_name, std::string_view vertex_source,
+                             std::string_view fragment_name, std::string_view fragment_source)
     : name_("shaders/" + std::string(vertex_name) + " + shaders/" + std::string(fragment_name)) {
-  const GLuint vertex = compile(GL_VERTEX_SHADER, vertex_name);
+  const GLuint vertex = compile(GL_VERTEX_SHADER, vertex_name, vertex_source);
   GLuint fragment = 0;
   try {
-    fragment = compile(GL_FRAGMENT_SHADER, fragment_name);
+    fragment = compile(GL_FRAGMENT_SHADER, fragment_name, fragment_source);
   } catch (...) {
     gl::DeleteShader(vertex);
     throw;

@@ -11,6 +11,9 @@ class ShaderProgram {
   // Compiles shaders/<vertex_name> and shaders/<fragment_name> and links them. Errors
   // throw std::runtime_error with the shader's file name and the driver's log.
   ShaderProgram(std::string_view vertex_name, std::string_view fragment_name);
+  // The same from given sources; the names are only for messages.
+  ShaderProgram(std::string_view vertex_name, std::string_view vertex_source,
+                std::string_view fragment_name, std::string_view fragment_source);
   ~ShaderProgram();
   ShaderProgram(const ShaderProgram&) = delete;
   ShaderProgram& operator=(const ShaderProgram&) = delete;
