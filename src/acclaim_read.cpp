@@ -16,6 +16,10 @@ namespace {
 
 constexpr double deg_to_rad = std::numbers::pi / 180.0;
 
+// Frame numbers stay well inside int, so that a motion's last number, or a warped one
+// (timewarp.h caps its length), can never overflow.
+constexpr int max_frame_number = 1'000'000'000;
+
 bool is_separator(char c) {
   return c == ' ' || c == '\t' || c == ',' || c == '(' || c == ')' || c == '\r' || c == '\f' ||
          c == '\v';
@@ -110,7 +114,8 @@ class Line {
 template <typename F>
 void for_each_line(std::string_view text, const std::string& path, F&& f) {
   int number = 0;
-  std::size_t start = 0;
+  // A UTF-8 byte order mark, as some Windows editors write, is not part of the first line.
+  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
@@ -331,10 +336,11 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           b.has_name = true;
         } else if (key == "direction") {
           line.expect_values(3);
+          // Scaled before normalising, so that neither 1e-320 nor 1e308 loses the direction.
           const Eigen::Vector3d d = line.vector_at(1);
-          const double norm = d.norm();
-          // Zero-length bones (end sites) are legal; their direction is never used.
-          b.bone.direction = norm > 0 ? Eigen::Vector3d(d / norm) : d;
+          const double scale = d.cwiseAbs().maxCoeff();
+          if (!(scale > 0)) line.fail("direction is zero");
+          b.bone.direction = (d / scale).normalized();
           b.has_direction = true;
         } else if (key == "length") {
           line.expect_values(1);
@@ -507,8 +513,13 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       }
       return;
     }
-    if (line.size() == 1 && std::isdigit(static_cast<unsigned char>(key[0]))) {
+    const bool numeric = std::isdigit(static_cast<unsigned char>(key[0])) ||
+                         (key[0] == '-' && key.size() > 1);
+    if (line.size() == 1 && numeric) {
       const int number = line.integer_at(0);
+      if (number < -max_frame_number || number > max_frame_number)
+        line.fail("frame number " + std::string(key) + " is out of range (at most " +
+                  std::to_string(max_frame_number) + " either side of 0)");
       if (in_frames && number != frame_number + 1)
         line.fail("frame " + std::to_string(number) + " follows frame " +
                   std::to_string(frame_number) + " (frame numbers must increase by one)");
@@ -520,8 +531,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     }
     const auto it = bone_index.find(key);
     if (it == bone_index.end()) {
-      if (std::isdigit(static_cast<unsigned char>(key[0])) || key[0] == '-')
-        line.fail("a frame number stands alone on its line");
+      if (numeric) line.fail("a frame number stands alone on its line");
       line.fail("bone '" + std::string(key) + "' is not in the skeleton " + skeleton.path);
     }
     if (!in_frames) line.fail("bone data before the first frame number");

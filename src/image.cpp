@@ -85,7 +85,9 @@ void prepare_output_directory(const std::string& directory) {
 }
 
 void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
-  const fs::path final_path(path);
+  const std::optional<std::string> target = atomic_target(path);
+  if (!target) throw InputError(path + ": not a regular file (images are written to files)");
+  const fs::path final_path(*target);
   const fs::path dir = final_path.parent_path();
   if (!dir.empty()) {
     std::error_code error;
@@ -93,7 +95,7 @@ void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
     if (error) throw InputError(dir.string() + ": cannot create directory: " + error.message());
   }
   // The plugin is picked from the final name, so the temporary name may end in anything.
-  const fs::path temp_path = temporary_path_for(path);
+  const fs::path temp_path = temporary_path_for(*target);
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
     OIIO::geterror();

@@ -226,7 +226,13 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   const int rows = options.overlay ? 1 : 2;
   const int grid_width = options.columns * options.cell_width + (options.columns - 1) * gap_px;
   const int plot_height = curve ? std::max(font * 12, options.cell_height) : 0;
-  const int width = margin + grid_width + gap_px;
+  // Few or narrow columns still leave the plot (its axes, legend) and the title room.
+  const int plot_width = curve ? std::max(grid_width, font * 48) : 0;
+  const int title_width =
+      options.title.empty()
+          ? 0
+          : OIIO::ImageBufAlgo::text_size(options.title, font, label_font_path).width();
+  const int width = margin + std::max({grid_width, plot_width, title_width}) + gap_px;
   const int height = title_height + rows * (options.cell_height + gap_px) +
                      (curve ? plot_height + gap_px : 0);
   if (width > render::Renderer::max_size || height > render::Renderer::max_size)
@@ -284,7 +290,7 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
     row_label(1, options.after_name, frames_detail(after));
   }
   if (curve) {
-    const OIIO::ImageBuf plot = render_plot(renderer, before, after, *curve, instants, grid_width,
+    const OIIO::ImageBuf plot = render_plot(renderer, before, after, *curve, instants, plot_width,
                                             plot_height, font, background, ink);
     OIIO::ImageBufAlgo::paste(strip, margin, title_height + rows * (options.cell_height + gap_px),
                               0, 0, plot);

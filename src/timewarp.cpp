@@ -53,7 +53,11 @@ WarpCurve::WarpCurve(std::vector<WarpKnot> knots, double new_frames_per_second)
     if (!(b.new_frame > a.new_frame && b.old_frame > a.old_frame))
       fail("warp: knots must increase in both coordinates");
   }
-  new_frame_count_ = int(std::floor(knots_.back().new_frame + whole_frame_tolerance)) + 1;
+  const double count = std::floor(knots_.back().new_frame + whole_frame_tolerance) + 1;
+  if (count > max_warped_frames)
+    fail("warp: the warped motion would have " + format_number(count) + " frames, more than " +
+         std::to_string(max_warped_frames));
+  new_frame_count_ = int(count);
 }
 
 double WarpCurve::old_frame_at(double new_frame) const {

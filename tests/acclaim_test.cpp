@@ -138,6 +138,14 @@ TEST(ReadAsf, AcceptsCrlfTabsAndRadians) {
   EXPECT_EQ(s.bones[1].name, "lupper");  // no stray '\r'
 }
 
+TEST(ReadAsf, ByteOrderMarkAndExtremeDirections) {
+  std::string text = "\xEF\xBB\xBF" + with_line(small_asf, 19, "    direction 1e308 1e308 0");
+  text = with_line(text, 32, "    direction 0 -1e-320 0");
+  const Skeleton s = parse_asf(text, "test.asf");
+  EXPECT_TRUE(s.bones[1].direction.isApprox(Eigen::Vector3d(1, 1, 0).normalized()));
+  EXPECT_TRUE(s.bones[2].direction.isApprox(Eigen::Vector3d(0, -1, 0)));
+}
+
 TEST(ReadAsf, RootPositionAndOrientation) {
   std::string text = with_line(small_asf, 13, "  position 1 2 3");
   text = with_line(text, 14, "  orientation 0 90 0");
@@ -184,6 +192,7 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"not a number", 20, "    length three", "test.asf:20: 'three' is not a number"},
         AsfCase{"not finite", 19, "    direction 1 nan 0", "test.asf:19: 'nan' is not a number"},
         AsfCase{"infinite", 33, "    length inf", "test.asf:33: 'inf' is not a finite number"},
+        AsfCase{"zero direction", 32, "    direction 0 0 0", "test.asf:32: direction is zero"},
         AsfCase{"bad axis order", 21, "    axis 0 0 90 XXZ", "test.asf:21: 'XXZ' is not an axis order"},
         AsfCase{"bad dof", 35, "    dof rx rw", "test.asf:35: unknown dof 'rw'"},
         AsfCase{"repeated dof", 35, "    dof rx rx", "test.asf:35: dof 'rx' given twice"},
@@ -296,6 +305,16 @@ INSTANTIATE_TEST_SUITE_P(
         AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword :RADIANS after the first frame"}),
     case_name);
 
+TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {
+  const Skeleton s = parse_asf(small_asf, "test.asf");
+  const Motion m = parse_amc("-1\nlupper 1 2 3\n0\n1\n", "test.amc", s);
+  EXPECT_EQ(m.first_frame, -1);
+  EXPECT_EQ(m.frame_count(), 3);
+  EXPECT_EQ(amc_error("2000000000\n"),
+            "test.amc:1: frame number 2000000000 is out of range (at most 1000000000 either side "
+            "of 0)");
+}
+
 TEST(ReadAmc, NoFrames) {
   EXPECT_EQ(amc_error(":FULLY-SPECIFIED\n:DEGREES\n"), "test.amc: no frames in motion");
   EXPECT_EQ(amc_error(""), "test.amc: no frames in motion");
@@ -303,6 +322,12 @@ TEST(ReadAmc, NoFrames) {
 
 TEST(ReadFiles, MissingFileIsAnInputError) {
   EXPECT_THROW(read_asf("/nonexistent/x.asf"), InputError);
+  try {
+    read_asf("/tmp");
+    ADD_FAILURE() << "read a directory";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/tmp: is a directory, not a file");
+  }
 }
 
 // The reader must stay fast: a 100,000-line AMC in well under a second.

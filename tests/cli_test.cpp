@@ -57,6 +57,27 @@ TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, OutputThroughSymlinksAndDevices) {
+  const std::string dir = test::make_temp_dir();
+  const std::string args = "positions '" + sample_asf + "' '" + sample_amc + "' -o ";
+  // A symlink stays a symlink; the file it points to gets the rows.
+  test::write_text(dir + "/real.csv", "old");
+  std::filesystem::create_symlink(dir + "/real.csv", dir + "/link.csv");
+  ASSERT_EQ(test::run_kinema(args + "'" + dir + "/link.csv'").status, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(dir + "/link.csv"));
+  EXPECT_GT(std::filesystem::file_size(dir + "/real.csv"), 1000u);
+  // A device is written to, not replaced (a copy of /dev/null, where mknod is allowed).
+  const std::string device = dir + "/null";
+  if (std::system(("mknod -m 666 '" + device + "' c 1 3 2>/dev/null").c_str()) == 0) {
+    ASSERT_EQ(test::run_kinema(args + "'" + device + "'").status, 0);
+    EXPECT_TRUE(std::filesystem::is_character_file(device));
+  }
+  const auto out = test::run_kinema(args + "/dev/stdout");
+  EXPECT_EQ(out.status, 0);
+  EXPECT_EQ(out.out.rfind("frame,bone,x,y,z\n1,root,", 0), 0u);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, PositionsCsvShape) {
   const std::string dir = test::make_temp_dir();
   const auto r = test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "' -o '" + dir +

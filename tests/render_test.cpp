@@ -357,6 +357,11 @@ TEST_F(RenderCli, WarpsRenderTheRetimedMotion) {
   EXPECT_EQ(render_in(dir_, "--speed 2 --fps 30 -o z.png").status, 2);
 }
 
+TEST_F(RenderCli, HugeStepGivesTheFirstFrameOnly) {
+  ASSERT_EQ(render_in(dir_, "--size 32x24 --frames 1:396:2147483647 -o '%d.png' -q").status, 0);
+  EXPECT_EQ(files_in(dir_), (std::set<std::string>{"1.png"}));
+}
+
 TEST_F(RenderCli, QuietPrintsNothing) {
   const auto r = render_in(dir_, "--size 32x32 --frames 1 -o a.png --quiet");
   EXPECT_EQ(r.status, 0);
@@ -382,6 +387,13 @@ TEST_F(RenderCli, BadRequestsFailWithOneLineAndWriteNothing) {
       "-o out/no_field.png",
       "--background nocolour",
       "--camera orbit",
+      "--azimuth nan",
+      "--elevation nan",
+      "--distance 0",
+      "--fov inf",
+      "--bone-radius nan",
+      "--fps-in 1e300",
+      "--speed 1e-6",
   };
   for (const char* args : cases) {
     const std::string a = args;

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include <OpenImageIO/imagebufalgo.h>
+
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
@@ -71,6 +73,21 @@ TEST_F(StripRender, LayoutOfRowsOverlayAndNoCurve) {
   EXPECT_EQ(rows.spec().height - overlay.spec().height, 90 + 4);
   EXPECT_LT(plain.spec().height, rows.spec().height);
   EXPECT_EQ(rows.spec().nchannels, 3);
+}
+
+TEST_F(StripRender, OneColumnStillFitsThePlotAndTitle) {
+  StripOptions options;
+  options.columns = 1;
+  options.cell_width = 100;
+  options.cell_height = 80;
+  options.title = "a title far wider than one narrow column of the strip";
+  const WarpCurve curve = speed_warp(motion, 2);
+  const OIIO::ImageBuf strip =
+      render_strip(renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options);
+  const int title_width =
+      OIIO::ImageBufAlgo::text_size(options.title, 12, label_font_path).width();
+  EXPECT_GT(strip.spec().width, std::max(100 + 12 * 9, title_width));
+  EXPECT_GE(strip.spec().width, 12 * 48);
 }
 
 TEST_F(StripRender, TooLargeIsAnInputError) {

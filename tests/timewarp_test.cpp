@@ -212,6 +212,16 @@ TEST(WarpCurve, ParsesPins) {
 }
 
 TEST(WarpCurve, RejectsBadPinsAndSpeeds) {
+  {
+    // Lengths that cannot be meant, or held: an error, not an allocation failure.
+    const Motion m = zero_motion(1, 400);
+    EXPECT_THROW(speed_warp(m, 1e-6), InputError);
+    EXPECT_THROW(fps_warp(m, 1e12), InputError);
+    const WarpPin far[] = {{300, 2e9}};
+    EXPECT_THROW(map_warp(m, far), InputError);
+    EXPECT_EQ(speed_warp(m, 399.0 / (WarpCurve::max_warped_frames - 1)).new_frame_count(),
+              WarpCurve::max_warped_frames);
+  }
   const Motion clip = zero_motion(1, 400);
   auto map = [&](std::vector<WarpPin> pins) { return map_warp(clip, pins); };
   EXPECT_THROW(map({{200, 150}, {100, 180}}), InputError);  // old column decreases

@@ -40,8 +40,13 @@ struct WarpKnot {
 // differently; callers should only rely on old_frame_at(), knots() and the counts.
 class WarpCurve {
  public:
+  // The longest warped motion accepted: over two hours at 120 frames per second. Longer is
+  // far more likely a slip (--speed 1e-6) than a wish, and would not fit in memory.
+  static constexpr int max_warped_frames = 1'000'000;
+
   // Throws InputError unless the knots increase strictly in both coordinates, the first is
-  // (0, 0), every value is finite, and new_frames_per_second > 0.
+  // (0, 0), every value is finite, new_frames_per_second > 0, and the curve gives at most
+  // max_warped_frames frames.
   WarpCurve(std::vector<WarpKnot> knots, double new_frames_per_second);
 
   // The old (fractional) frame index that new frame index `new_frame` shows. Linear between

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.h"
+#include "validators.h"
 #include "kinema/image.h"
 
 namespace kinema::cli {
@@ -21,15 +22,15 @@ void add_diff_command(CLI::App& app) {
   cmd->add_option("B", o->b_path, "Second image")->required();
   cmd->add_option("--fail", o->thresholds.fail,
                   "A channel value fails when it differs by more than this (0..1)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   cmd->add_option("--failpercent", o->thresholds.fail_percent,
                   "FAIL when more than this percent of the pixels fail")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(number_in(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--hardfail", o->thresholds.hard_fail,
                   "FAIL when any one value differs by more than this (default: no limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("-o,--output", o->output_path,
                   "Write a difference image: B as a grey ghost, differences amplified 4x, "
                   "values over --fail in magenta");

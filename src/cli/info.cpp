@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.h"
+#include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/kinematics.h"
 
@@ -20,7 +21,7 @@ void add_info_command(CLI::App& app) {
   cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
   cmd->add_option("--fps-in", options->fps,
                   "Frames per second of the motion (AMC files carry none; default 120, as CMU's)")
-      ->check(CLI::PositiveNumber)
+      ->check(frame_rate())
       ->capture_default_str();
   cmd->callback([options] {
     const Skeleton skeleton = read_asf(options->skeleton_path);

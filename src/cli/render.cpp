@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.h"
+#include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
@@ -100,28 +101,30 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT, each 1 to 16384")
       ->capture_default_str();
   cmd->add_option("--frames", o->frames,
-                  "AMC frame numbers A:B[:STEP], inclusive (default: every frame)");
+                  "AMC frame numbers A:B[:STEP], inclusive, of the warped motion when warping "
+                  "(default: every frame)");
   cmd->add_option("--camera", o->camera,
                   "follow: tracks the root, smoothed; fixed: frames the whole motion once")
       ->check(CLI::IsMember({"follow", "fixed"}))
       ->capture_default_str();
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees; 0 looks from +Z for Y-up data "
-                  "(default: three-quarter view of the direction of travel)");
+                  "(default: three-quarter view of the direction of travel)")
+      ->check(number_in());
   cmd->add_option("--elevation", o->elevation, "Camera angle above the ground in degrees")
-      ->check(CLI::Range(-89.0, 89.0))
+      ->check(number_in(-89.0, 89.0))
       ->capture_default_str();
   cmd->add_option("--distance", o->distance,
                   "Camera distance from its target in length units (default: fit the figure)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--fov", o->fov, "Vertical field of view in degrees")
-      ->check(CLI::Range(1.0, 150.0))
+      ->check(number_in(1.0, 150.0))
       ->capture_default_str();
   cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
       ->capture_default_str();
   cmd->add_option("--bone-radius", o->bone_radius,
                   "Bone radius in length units (default: 2.2% of the figure's height)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--up", o->up, "Up axis of the data (default: detected; Y for CMU)")
       ->check(CLI::IsMember({"x", "y", "z"}));
   add_warp_options(*cmd, o->warp, /*required=*/false);
@@ -180,7 +183,8 @@ void add_render_command(CLI::App& app) {
     // One frame is encoded and written on a second thread while the next one renders.
     std::future<void> writing;
     int done = 0;
-    for (int number = range.first; number <= range.last; number += range.step) {
+    for (int k = 0; k < total; ++k) {  // counted, so that a large step cannot overflow
+      const int number = range.first + k * range.step;
       OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
       if (writing.valid()) {
         writing.get();

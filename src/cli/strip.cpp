@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.h"
+#include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
@@ -44,9 +45,10 @@ void add_strip_command(CLI::App& app) {
                 "One row: the warped figure over a translucent ghost of the original");
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
-                  "travel, so motion reads left to right)");
+                  "travel, so motion reads left to right)")
+      ->check(number_in());
   cmd->add_option("--elevation", o->elevation, "Camera angle above the ground in degrees")
-      ->check(CLI::Range(-89.0, 89.0))
+      ->check(number_in(-89.0, 89.0))
       ->capture_default_str();
   cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include "kinema/error.h"
 #include "kinema/motion.h"
 #include "kinema/timewarp.h"
+#include "validators.h"
 
 namespace kinema::cli {
 
@@ -39,15 +40,19 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
       "plays on at its own speed. Pins must increase in both columns");
   options.speed_option = group->add_option(
       "--speed", options.speed, "Uniform speed change: 2 plays twice as fast (half the frames)");
-  options.fps_option = group->add_option(
-      "--fps", options.fps, "Resample to this many frames per second, keeping the duration");
+  options.fps_option = group
+                           ->add_option("--fps", options.fps,
+                                        "Resample to this many frames per second, keeping the "
+                                        "duration")
+                           ->check(frame_rate());
   if (required)
     group->require_option(1);
   else
     group->require_option(0, 1);
   options.fps_in_option = command.add_option(
       "--fps-in", options.fps_in,
-      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's)");
+      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's)")
+      ->check(frame_rate());
   return group;
 }
 

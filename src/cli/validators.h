@@ -1,0 +1,58 @@
+// Checks for numeric options. CLI11's own validators let NaN through (every comparison
+// with NaN is false) and print the limits of a double in full in their messages.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace kinema::cli {
+
+namespace detail {
+inline bool parse_finite(const std::string& text, double& value) {
+  const char* first = text.data() + (!text.empty() && text[0] == '+');
+  const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
+  return ec == std::errc() && end == text.data() + text.size() && std::isfinite(value);
+}
+}  // namespace detail
+
+// A finite number from `lo` to `hi`, inclusive (defaults: any finite number).
+inline CLI::Validator number_in(double lo = -HUGE_VAL, double hi = HUGE_VAL) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double value = 0;
+        if (!detail::parse_finite(text, value)) return "'" + text + "' is not a finite number";
+        if (value < lo || value > hi) {
+          std::ostringstream range;
+          range << "must be from " << lo << " to " << hi << ", not " << text;
+          return range.str();
+        }
+        return "";
+      },
+      "NUMBER");
+}
+
+// A finite number above zero.
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0;
+        if (!detail::parse_finite(text, value)) return "'" + text + "' is not a finite number";
+        if (!(value > 0)) return "must be a positive number, not " + text;
+        return "";
+      },
+      "POSITIVE");
+}
+
+// A finite number of zero or more.
+inline CLI::Validator non_negative_number() {
+  return number_in(0.0);
+}
+
+// Frames per second: far beyond any capture rate is a typing error, and would make time
+// windows (camera smoothing, floor tracking) overflow.
+inline CLI::Validator frame_rate() { return number_in(0.001, 1e6); }
+
+}  // namespace kinema::cli
