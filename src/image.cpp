@@ -164,11 +164,12 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
   result.max_channel = oiio.maxc;
   result.pixels_over = (long long)oiio.nfail;
   result.pixel_count = (long long)sa.width * sa.height;
-  // idiff: FAIL when the failing pixels exceed failpercent of all pixels, or when any one
-  // value is off by more than hardfail.
+  // As idiff 2.4 decides (checked against it): FAIL when the failing pixels exceed
+  // failpercent of all pixels, or when some pixel fails and a value is off by more than
+  // hardfail. With no value over `fail`, hardfail has no say, even if it is below `fail`.
   result.passed =
       !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
-        result.max_error > thresholds.hard_fail);
+        (result.pixels_over > 0 && result.max_error > thresholds.hard_fail));
   return result;
 }
 

@@ -58,6 +58,8 @@ TEST(Compare, FailPercentAndHardFailMeanWhatIdiffMeans) {
   t.fail = 0.6;  // a difference below the threshold does not count
   t.fail_percent = 0.0;
   EXPECT_TRUE(compare_images(a, b, t).passed);
+  t.hard_fail = 0.4;  // nor does hardfail when no value fails (as in idiff 2.4)
+  EXPECT_TRUE(compare_images(a, b, t).passed);
 }
 
 TEST(Compare, DifferentSizesOrChannelsAreInputErrors) {

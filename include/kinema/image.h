@@ -49,7 +49,7 @@ OIIO::ImageBuf read_image(const std::string& path);
 
 // Thresholds with the meaning of idiff's -fail, -failpercent and -hardfail: a channel value
 // "fails" when |A - B| > fail; the comparison fails when more than fail_percent of the
-// pixels have a failing channel, or when any channel differs by more than hard_fail.
+// pixels have a failing channel, or when a channel fails by more than hard_fail.
 struct CompareThresholds {
   double fail = 1e-6;
   double fail_percent = 0.0;

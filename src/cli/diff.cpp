@@ -29,7 +29,8 @@ void add_diff_command(CLI::App& app) {
       ->check(number_in(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--hardfail", o->thresholds.hard_fail,
-                  "FAIL when any one value differs by more than this (default: no limit)")
+                  "FAIL when a failing value differs by more than this, even within --failpercent "
+                  "(default: no limit)")
       ->check(non_negative_number());
   cmd->add_option("-o,--output", o->output_path,
                   "Write a difference image: B as a grey ghost, differences amplified 4x, "
