@@ -155,6 +155,13 @@ struct AsfBone {
   int limits_pending = 0;  // limit pairs still to come on following lines
 };
 
+// One (min max) pair of a `limits` entry, starting at token `first`.
+DofLimit limit_pair(const Line& line, int first) {
+  const DofLimit limit{line.limit_at(first), line.limit_at(first + 1)};
+  if (limit.min > limit.max) line.fail("limits (min max) with min above max");
+  return limit;
+}
+
 enum class Section { none, version, name, units, documentation, root, bonedata, hierarchy, skin };
 
 }  // namespace
@@ -312,7 +319,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
                                                      iequals(key, "inf") || iequals(key, "-inf"))) {
           // A continuation line of `limits`: one (min max) pair.
           if (line.size() != 2) line.fail("a limits line holds one (min max) pair");
-          b.bone.limits.push_back({line.limit_at(0), line.limit_at(1)});
+          b.bone.limits.push_back(limit_pair(line, 0));
           --b.limits_pending;
           return;
         }
@@ -367,7 +374,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           if (b.bone.dofs.empty()) line.fail("'limits' before 'dof'");
           if (!b.bone.limits.empty()) line.fail("second 'limits'");
           if (line.size() != 3) line.fail("a limits line holds one (min max) pair");
-          b.bone.limits.push_back({line.limit_at(1), line.limit_at(2)});
+          b.bone.limits.push_back(limit_pair(line, 1));
           b.limits_pending = int(b.bone.dofs.size()) - 1;
         } else if (key == "bodymass") {
           line.expect_values(1);
@@ -492,6 +499,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       is_angle[bone.channel_offset + d] = is_rotation(bone.dofs[d]);
 
   double angle_scale = skeleton.angles_in_degrees ? deg_to_rad : 1.0;
+  int angle_keyword_line = 0;  // where :DEGREES or :RADIANS was, if anywhere
   bool in_frames = false;
   int frame_number = 0;
   std::vector<int> seen_in_frame(skeleton.bones.size(), -1);  // last frame index a bone appeared
@@ -503,11 +511,14 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     if (key[0] == ':') {
       if (in_frames) line.fail("keyword " + std::string(key) + " after the first frame");
       line.expect_values(0);
+      const bool degrees = iequals(key, ":DEGREES");
       if (iequals(key, ":FULLY-SPECIFIED")) {
-      } else if (iequals(key, ":DEGREES")) {
-        angle_scale = deg_to_rad;
-      } else if (iequals(key, ":RADIANS")) {
-        angle_scale = 1.0;
+      } else if (degrees || iequals(key, ":RADIANS")) {
+        if (angle_keyword_line)
+          line.fail("second angle unit (the first is on line " +
+                    std::to_string(angle_keyword_line) + ")");
+        angle_keyword_line = line.number();
+        angle_scale = degrees ? deg_to_rad : 1.0;
       } else {
         line.fail("unknown keyword '" + std::string(key) + "'");
       }

@@ -197,6 +197,7 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"bad dof", 35, "    dof rx rw", "test.asf:35: unknown dof 'rw'"},
         AsfCase{"repeated dof", 35, "    dof rx rx", "test.asf:35: dof 'rx' given twice"},
         AsfCase{"too few limits", 25, "", "test.asf:25: too few limits"},
+        AsfCase{"limits reversed", 24, "           (90 -90)", "test.asf:24: limits (min max) with min above max"},
         AsfCase{"limits pair", 24, "           (-90 90 3)", "test.asf:24: a limits line holds one"},
         AsfCase{"hierarchy unknown bone", 47, "    lupper lower",
                 "test.asf:47: unknown bone 'lower' in :hierarchy"},
@@ -301,6 +302,7 @@ INSTANTIATE_TEST_SUITE_P(
         AmcCase{"frame repeat", 8, "7", "test.amc:8: frame 7 follows frame 7"},
         AmcCase{"bone twice", 9, "root 1 1 1 0 0 0", "test.amc:10: bone 'root' appears twice in frame 8"},
         AmcCase{"unknown keyword", 2, ":PARTIALLY-SPECIFIED", "test.amc:2: unknown keyword"},
+        AmcCase{"two angle units", 2, ":RADIANS", "test.amc:3: second angle unit (the first is on line 2)"},
         AmcCase{"data before frame", 4, "", "test.amc:4: bone data before the first frame number"},
         AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword :RADIANS after the first frame"}),
     case_name);
