@@ -38,8 +38,9 @@ std::optional<double> side_azimuth_deg(const Poses& poses, const Eigen::Vector3d
   // Screen right is forward × up with forward = −eye direction, so the eye direction
   // travel × up makes screen right the direction of travel.
   const Eigen::Vector3d eye = travel.normalized().cross(up);
-  const int k = up.cwiseAbs().maxCoeff() == std::abs(up.x()) ? 0 : std::abs(up.y()) > 0.5 ? 1 : 2;
-  const int a1 = (k + 1) % 3, a2 = (k + 2) % 3;  // azimuth 0 along a1, 90 along a2
+  int k = 0;
+  up.cwiseAbs().maxCoeff(&k);
+  const int a1 = (k + 1) % 3, a2 = (k + 2) % 3;  // azimuth 0 along a1, 90 along a2 (camera.h)
   return std::atan2(eye[a2], eye[a1]) * 180.0 / std::numbers::pi;
 }
 
@@ -206,13 +207,15 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   clip.camera.mode = render::CameraMode::fixed;
   clip.label = false;
   clip.transparent = false;
-  if (!clip.camera.azimuth_deg) {
-    const render::ClipView probe(skeleton, before, clip);
-    clip.camera.azimuth_deg = side_azimuth_deg(probe.poses(), probe.up(), probe.figure_height());
-  }
-  const render::ClipView framing(skeleton, both_motions(before, after), clip);
+  // The rows' own cameras are never used: every cell gets the camera and floor of
+  // `framing`, which sees both motions.
   const render::ClipView before_view(skeleton, before, clip);
   const render::ClipView after_view(skeleton, after, clip);
+  if (!clip.camera.azimuth_deg) {
+    clip.camera.azimuth_deg =
+        side_azimuth_deg(before_view.poses(), before_view.up(), before_view.figure_height());
+  }
+  const render::ClipView framing(skeleton, both_motions(before, after), clip);
   const render::Scene frame_scene = framing.scene(0);
 
   const std::vector<double> instants = strip_instants(before, after, options.columns);
