@@ -1,11 +1,10 @@
 // The kinema binary: info, positions, usage errors and input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 
 #include "test_support.h"
 
@@ -98,37 +97,19 @@ void expect_cli_matches_reference(const std::string& asf, const std::string& amc
   const auto r = test::run_kinema("positions '" + test::shared_path("mocap/cmu/" + asf) + "' '" +
                                   test::shared_path("mocap/cmu/" + amc) + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  std::ifstream ref(test::shared_path("mocap/reference/" + reference));
-  std::istringstream ours(r.out);
-  std::string a, b;
-  auto next_reference_line = [&ref](std::string& line) {
-    if (!std::getline(ref, line)) return false;
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // the references use CRLF
-    return true;
-  };
-  next_reference_line(a);
-  std::getline(ours, b);
-  ASSERT_EQ(a, b);
-  int rows = 0;
+  const auto expected =
+      test::parse_positions_csv(test::read_text(test::shared_path("mocap/reference/" + reference)));
+  const auto actual = test::parse_positions_csv(r.out);
+  ASSERT_EQ(actual.size(), expected.size());
+  ASSERT_GT(actual.size(), 1000u);
+  // Same frames and bones in the same order; coordinates within 1e-4.
   double worst = 0;
-  while (next_reference_line(a)) {
-    ASSERT_TRUE(std::getline(ours, b)) << "missing rows after " << rows;
-    // Same frame and bone in the same order; coordinates within 1e-4.
-    const auto key_a = a.substr(0, a.find(',', a.find(',') + 1));
-    const auto key_b = b.substr(0, b.find(',', b.find(',') + 1));
-    ASSERT_EQ(key_a, key_b);
-    std::replace(a.begin(), a.end(), ',', ' ');
-    std::replace(b.begin(), b.end(), ',', ' ');
-    std::istringstream fa(a), fb(b);
-    std::string frame, bone;
-    double xa, ya, za, xb, yb, zb;
-    fa >> frame >> bone >> xa >> ya >> za;
-    fb >> frame >> bone >> xb >> yb >> zb;
-    worst = std::max({worst, std::abs(xa - xb), std::abs(ya - yb), std::abs(za - zb)});
-    ++rows;
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    ASSERT_EQ(actual[i].frame, expected[i].frame) << "row " << i;
+    ASSERT_EQ(actual[i].bone, expected[i].bone) << "row " << i;
+    worst = std::max({worst, std::abs(actual[i].x - expected[i].x),
+                      std::abs(actual[i].y - expected[i].y), std::abs(actual[i].z - expected[i].z)});
   }
-  EXPECT_FALSE(std::getline(ours, b)) << "extra rows";
-  EXPECT_GT(rows, 1000);
   EXPECT_LT(worst, 1e-4);
 }
 

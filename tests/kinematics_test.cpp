@@ -2,10 +2,8 @@
 // against positions computed by an independent ASF/AMC implementation.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <map>
 #include <numbers>
-#include <sstream>
 
 #include "kinema/acclaim.h"
 #include "kinema/kinematics.h"
@@ -120,31 +118,14 @@ TEST(Kinematics, WholeMotionAndBounds) {
 
 // --- Real clips against the independent implementation ---------------------------------
 
-// frame → bone → position, from a reference CSV.
-std::map<std::pair<int, std::string>, Eigen::Vector3d> read_reference(const std::string& path) {
-  std::map<std::pair<int, std::string>, Eigen::Vector3d> rows;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line.substr(0, 16), "frame,bone,x,y,z");
-  while (std::getline(in, line)) {  // the reference files have CRLF line ends: >> skips '\r'
-
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream fields(line);
-    int frame;
-    std::string bone;
-    Eigen::Vector3d p;
-    fields >> frame >> bone >> p.x() >> p.y() >> p.z();
-    rows[{frame, bone}] = p;
-  }
-  return rows;
-}
-
 void expect_matches_reference(const std::string& asf, const std::string& amc,
                               const std::string& reference) {
   const Skeleton s = read_asf(test::shared_path("mocap/cmu/" + asf));
   const Motion m = read_amc(test::shared_path("mocap/cmu/" + amc), s);
-  const auto expected = read_reference(test::shared_path("mocap/reference/" + reference));
+  std::map<std::pair<int, std::string>, Eigen::Vector3d> expected;
+  for (const test::PositionRow& row : test::parse_positions_csv(
+           test::read_text(test::shared_path("mocap/reference/" + reference))))
+    expected[{row.frame, row.bone}] = {row.x, row.y, row.z};
   const Poses poses = forward_kinematics(s, m);
   ASSERT_EQ(expected.size(), std::size_t(m.frame_count()) * s.bones.size());
   double worst = 0;

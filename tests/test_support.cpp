@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,11 +16,32 @@ std::string shared_path(const std::string& relative) {
   return (root / relative).string();
 }
 
-static std::string slurp(const std::string& path) {
+std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::vector<PositionRow> parse_positions_csv(const std::string& text) {
+  std::vector<PositionRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  EXPECT_EQ(line, "frame,bone,x,y,z");
+  if (line != "frame,bone,x,y,z") return rows;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    PositionRow row;
+    fields >> row.frame >> row.bone >> row.x >> row.y >> row.z;
+    EXPECT_FALSE(fields.fail()) << "bad row: " << line;
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 std::string make_temp_dir() {
@@ -42,8 +64,8 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory)
   const int raw = std::system(command.c_str());
   RunResult result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.out = slurp(out);
-  result.err = slurp(err);
+  result.out = read_text(out);
+  result.err = read_text(err);
   std::filesystem::remove_all(dir);
   return result;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace kinema::test {
 
@@ -31,6 +32,20 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory 
 
 // A fresh empty directory under the system's temporary directory.
 std::string make_temp_dir();
+
+// One row of a `frame,bone,x,y,z` positions CSV (kinema positions, shared/mocap/reference).
+struct PositionRow {
+  int frame = 0;
+  std::string bone;
+  double x = 0, y = 0, z = 0;
+};
+
+// The rows of a positions CSV, in file order; LF or CRLF line ends. A test failure (and no
+// rows) when the header is not `frame,bone,x,y,z`.
+std::vector<PositionRow> parse_positions_csv(const std::string& text);
+
+// The whole file's bytes ("" when it cannot be read).
+std::string read_text(const std::string& path);
 
 // Writes text to a file (for inline test inputs).
 void write_text(const std::string& path, const std::string& text);
