@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <set>
 
+#include "framebuffer.h"  // src/render: the renderer's own framebuffers
+#include "gl.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
@@ -148,6 +150,26 @@ TEST(Renderer, LinesAreDrawnInPixels) {
   const Pixels p = renderer().render(scene);
   EXPECT_GT(pixel(p, 20, 10)[0], 200);
   EXPECT_LT(pixel(p, 20, 20)[0], 5);
+}
+
+TEST(Renderer, FramebuffersTheDriverCannotMultisampleAreSingleSampled) {
+  // llvmpipe leaves a renderbuffer over 2 GiB without storage, as from 16384x8193 at 4x:
+  // too slow to render here (about 9 s). A sample count over GL_MAX_SAMPLES leaves it
+  // without storage the same way, at any size, and adds a GL error to get past.
+  renderer().render(capsule_scene(parse_color("#e02020")));  // its context is current
+  Framebuffers framebuffers(renderer().samples() * 2);
+  framebuffers.begin(300, 200);
+  EXPECT_EQ(framebuffers.samples(), 1);
+  gl::ClearColor(0.0f, 1.0f, 0.0f, 1.0f);
+  gl::Clear(GL_COLOR_BUFFER_BIT);
+  std::vector<std::uint8_t> rgba;
+  framebuffers.resolve_and_read(rgba);
+  ASSERT_EQ(rgba.size(), 300u * 200 * 4);
+  EXPECT_EQ(std::count(rgba.begin(), rgba.end(), 255), 2 * 300 * 200);  // green, opaque
+  // The renderer itself still multisamples, and renders, after that.
+  EXPECT_GE(renderer().samples(), 4);
+  const Pixels p = renderer().render(capsule_scene(parse_color("#e02020")));
+  EXPECT_NEAR(pixel(p, 1, 1)[0], 128, 1);
 }
 
 TEST(Renderer, RejectsSizesOutOfRange) {

@@ -29,48 +29,70 @@ GLuint make_renderbuffer(int samples, GLenum format, int width, int height) {
   return buffer;
 }
 
-void check_complete(const char* which) {
-  const GLenum status = gl::CheckFramebufferStatus(GL_FRAMEBUFFER);
-  if (status != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error(std::string(which) + " framebuffer incomplete: status " +
-                             std::to_string(status));
-  }
-}
+GLenum framebuffer_status() { return gl::CheckFramebufferStatus(GL_FRAMEBUFFER); }
 }  // namespace
 
-void Framebuffers::begin(int width, int height) {
-  if (width != width_ || height != height_) {
+// Makes the draw target with `samples` (0: single-sampled, drawn and read in place) and,
+// when multisampled, the target it resolves into. False when the draw target is incomplete.
+bool Framebuffers::create(int samples, int width, int height) {
+  release();
+  // sRGB colour: shaders write linear light and the store encodes it, once.
+  color_ms_ = make_renderbuffer(samples, GL_SRGB8_ALPHA8, width, height);
+  depth_ms_ = make_renderbuffer(samples, GL_DEPTH_COMPONENT24, width, height);
+  gl::GenFramebuffers(1, &multisampled_);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, multisampled_);
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_ms_);
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_ms_);
+  if (framebuffer_status() != GL_FRAMEBUFFER_COMPLETE) {
     release();
-    // sRGB colour: shaders write linear light and the store encodes it, once.
-    color_ms_ = make_renderbuffer(samples_, GL_SRGB8_ALPHA8, width, height);
-    depth_ms_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, width, height);
+    // A driver may also have flagged GL_OUT_OF_MEMORY; it is dealt with, not an error.
+    while (gl::GetError() != GL_NO_ERROR) {
+    }
+    return false;
+  }
+  if (samples > 0) {
     color_resolved_ = make_renderbuffer(0, GL_SRGB8_ALPHA8, width, height);
-
-    gl::GenFramebuffers(1, &multisampled_);
-    gl::BindFramebuffer(GL_FRAMEBUFFER, multisampled_);
-    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_ms_);
-    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_ms_);
-    check_complete("multisampled");
-
     gl::GenFramebuffers(1, &resolved_);
     gl::BindFramebuffer(GL_FRAMEBUFFER, resolved_);
     gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                 color_resolved_);
-    check_complete("resolve");
-    gl::check("creating framebuffers");
-    width_ = width;
-    height_ = height;
+    const GLenum status = framebuffer_status();
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("resolve framebuffer incomplete: status " + std::to_string(status));
+    }
+  }
+  gl::check("creating framebuffers");
+  samples_ = samples;
+  width_ = width;
+  height_ = height;
+  return true;
+}
+
+void Framebuffers::begin(int width, int height) {
+  if (width != width_ || height != height_) {
+    // llvmpipe (Mesa 22) refuses any resource over 2 GiB, samples included, without a GL
+    // error: the renderbuffer is left empty and the framebuffer incomplete. 4x sRGB colour
+    // passes that from about 11585x11585 (16 bytes a pixel) up to 16384x16384 (4 GiB),
+    // while single-sampled it stays within 1 GiB. So above that size the frame is drawn
+    // without multisampling: edges alias, at a size where a pixel is tiny, rather than fail.
+    if (!create(wanted_samples_, width, height) && !create(0, width, height)) {
+      throw std::runtime_error("cannot create a " + std::to_string(width) + "x" +
+                               std::to_string(height) + " framebuffer, even single-sampled");
+    }
   }
   gl::BindFramebuffer(GL_FRAMEBUFFER, multisampled_);
   gl::Viewport(0, 0, width, height);
 }
 
 void Framebuffers::resolve_and_read(std::vector<std::uint8_t>& rgba_bottom_up) {
-  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, multisampled_);
-  gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_);
-  gl::BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
-  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, resolved_);
+  if (resolved_) {
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, multisampled_);
+    gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_);
+    gl::BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                        GL_NEAREST);
+  }
+  // Single-sampled, the draw target is read as it is: a copy of up to 1 GiB saved.
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, resolved_ ? resolved_ : multisampled_);
   rgba_bottom_up.resize(std::size_t(width_) * height_ * 4);
   gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
   // Read the stored (sRGB-encoded) bytes as they are.
