@@ -60,31 +60,32 @@ WarpCurve::WarpCurve(std::vector<WarpKnot> knots, double new_frames_per_second)
   new_frame_count_ = int(count);
 }
 
-double WarpCurve::old_frame_at(double new_frame) const {
-  if (!(new_frame > knots_.front().new_frame)) return knots_.front().old_frame;
-  if (new_frame >= knots_.back().new_frame) return knots_.back().old_frame;
-  // The first knot strictly after new_frame; its predecessor is at or before it.
-  const auto after =
-      std::upper_bound(knots_.begin(), knots_.end(), new_frame,
-                       [](double x, const WarpKnot& knot) { return x < knot.new_frame; });
+namespace {
+
+// The curve through `knots` read from coordinate `from` to coordinate `to` (both increase
+// along the knots, so either way is a monotone piecewise-linear function), clamped at the ends.
+double follow_knots(std::span<const WarpKnot> knots, double x, double WarpKnot::*from,
+                    double WarpKnot::*to) {
+  if (!(x > knots.front().*from)) return knots.front().*to;
+  if (x >= knots.back().*from) return knots.back().*to;
+  // The first knot strictly after x; its predecessor is at or before it.
+  const auto after = std::upper_bound(knots.begin(), knots.end(), x,
+                                      [from](double v, const WarpKnot& k) { return v < k.*from; });
   const WarpKnot& a = *(after - 1);
   const WarpKnot& b = *after;
-  if (new_frame == a.new_frame) return a.old_frame;
-  const double slope = (b.old_frame - a.old_frame) / (b.new_frame - a.new_frame);
-  return snap_to_whole(a.old_frame + (new_frame - a.new_frame) * slope);
+  if (x == a.*from) return a.*to;
+  const double slope = (b.*to - a.*to) / (b.*from - a.*from);
+  return snap_to_whole(a.*to + (x - a.*from) * slope);
+}
+
+}  // namespace
+
+double WarpCurve::old_frame_at(double new_frame) const {
+  return follow_knots(knots_, new_frame, &WarpKnot::new_frame, &WarpKnot::old_frame);
 }
 
 double WarpCurve::new_frame_at(double old_frame) const {
-  if (!(old_frame > knots_.front().old_frame)) return knots_.front().new_frame;
-  if (old_frame >= knots_.back().old_frame) return knots_.back().new_frame;
-  const auto after =
-      std::upper_bound(knots_.begin(), knots_.end(), old_frame,
-                       [](double x, const WarpKnot& knot) { return x < knot.old_frame; });
-  const WarpKnot& a = *(after - 1);
-  const WarpKnot& b = *after;
-  if (old_frame == a.old_frame) return a.new_frame;
-  const double slope = (b.new_frame - a.new_frame) / (b.old_frame - a.old_frame);
-  return snap_to_whole(a.new_frame + (old_frame - a.old_frame) * slope);
+  return follow_knots(knots_, old_frame, &WarpKnot::old_frame, &WarpKnot::new_frame);
 }
 
 std::vector<double> WarpCurve::old_frames() const {
