@@ -45,7 +45,7 @@ bool Framebuffers::create(int samples, int width, int height) {
   gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_ms_);
   if (framebuffer_status() != GL_FRAMEBUFFER_COMPLETE) {
     release();
-    // A driver may also have flagged GL_OUT_OF_MEMORY; it is dealt with, not an error.
+    // Another driver may say GL_OUT_OF_MEMORY instead; dealt with here, so not an error.
     while (gl::GetError() != GL_NO_ERROR) {
     }
     return false;
@@ -70,11 +70,11 @@ bool Framebuffers::create(int samples, int width, int height) {
 
 void Framebuffers::begin(int width, int height) {
   if (width != width_ || height != height_) {
-    // llvmpipe (Mesa 22) refuses any resource over 2 GiB, samples included, without a GL
-    // error: the renderbuffer is left empty and the framebuffer incomplete. 4x sRGB colour
-    // passes that from about 11585x11585 (16 bytes a pixel) up to 16384x16384 (4 GiB),
-    // while single-sampled it stays within 1 GiB. So above that size the frame is drawn
-    // without multisampling: edges alias, at a size where a pixel is tiny, rather than fail.
+    // llvmpipe (Mesa 22) refuses a resource over 2 GiB, samples included, and says nothing:
+    // the renderbuffer is left empty and the framebuffer incomplete. 4x sRGB colour is 16
+    // bytes a pixel, over 2 GiB beyond about 11585x11585 (4 GiB at 16384x16384), while
+    // single-sampled it stays within 1 GiB. So such frames are drawn without multisampling:
+    // their edges alias, where a pixel is tiny, rather than the render failing.
     if (!create(wanted_samples_, width, height) && !create(0, width, height)) {
       throw std::runtime_error("cannot create a " + std::to_string(width) + "x" +
                                std::to_string(height) + " framebuffer, even single-sampled");
