@@ -3,7 +3,8 @@
 //
 // Each render draws into a 4x multisampled sRGB framebuffer (lighting in linear light,
 // encoded to sRGB once by the framebuffer), resolves it into a single-sampled one and
-// reads it back. Figures are instanced draws of one capsule mesh; nothing is compiled or
+// reads it back. (Above about 11585x11585 llvmpipe cannot hold a 4x target; such frames
+// are drawn single-sampled, see src/render/framebuffer.cpp.) Figures are instanced draws of one capsule mesh; nothing is compiled or
 // built per frame except the small per-instance buffers.
 #pragma once
 
