@@ -17,8 +17,7 @@ void add_positions_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "positions", "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z)");
-  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)")->required();
+  add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
   cmd->add_option("-o,--output", options->output_path, "CSV file to write (default: standard output)");
   cmd->callback([options] {
     const Skeleton skeleton = read_asf(options->skeleton_path);

@@ -92,8 +92,7 @@ void add_render_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
-  cmd->add_option("SKELETON", o->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  cmd->add_option("MOTION", o->motion_path, "Acclaim motion (.amc)")->required();
+  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path);
   cmd->add_option("-o,--output", o->output_pattern,
                   "Output file pattern; %05d becomes the AMC frame number, the extension picks "
                   "the format (.png, .jpg, .tif, .exr)")

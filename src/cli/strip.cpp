@@ -30,8 +30,7 @@ void add_strip_command(CLI::App& app) {
       "strip",
       "Before/after comparison strip of a time warp: the original over the warped motion at "
       "the same instants, and a plot of the warp curve");
-  cmd->add_option("SKELETON", o->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  cmd->add_option("MOTION", o->motion_path, "Acclaim motion (.amc): the original")->required();
+  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
   warp->add_option("--after", o->after_path,
                    "Compare with this motion (.amc) instead of a warp of MOTION");

@@ -20,8 +20,7 @@ void add_warp_command(CLI::App& app) {
       "warp",
       "Retime a motion (translations interpolated linearly, rotations by slerp) and write it "
       "as a new AMC file");
-  command->add_option("skeleton", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  command->add_option("motion", options->motion_path, "Acclaim motion (.amc)")->required();
+  add_clip_arguments(*command, options->skeleton_path, options->motion_path);
   command
       ->add_option("-o,--output", options->output_path, "Where to write the warped motion (.amc)")
       ->required();
