@@ -17,6 +17,7 @@ find_package(GTest REQUIRED)
 # The library: everything but the command line.
 add_library(kinema_lib STATIC
   src/error.cpp
+  src/text.cpp
   src/file.cpp
   src/skeleton.cpp
   src/rotation.cpp
@@ -31,6 +32,7 @@ target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen)
 # The command-line tool: one file per command, thin over the library.
 add_executable(kinema
   src/cli/main.cpp
+  src/cli/interrupt.cpp
   src/cli/info.cpp
   src/cli/positions.cpp
   src/cli/warp.cpp

@@ -9,6 +9,7 @@
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/text.h"
 #include "kinema/file.h"
 
 namespace kinema {
@@ -32,26 +33,35 @@ bool iequals(std::string_view a, std::string_view b) {
          });
 }
 
-// One line of a file, cut into tokens.
+// No ASF or AMC line needs more: the widest is a :hierarchy line naming a bone's children.
+// A longer line is an error, not a reason to grow without bound.
+constexpr int max_tokens_per_line = 4096;
+
+// One line of a file, cut into tokens (views into the text, stored in a buffer the caller
+// reuses from line to line).
 class Line {
  public:
-  Line(const std::string& path, int number, std::string_view text)
-      : path_(path), number_(number), text_(text) {
+  Line(const std::string& path, int number, std::string_view text,
+       std::vector<std::string_view>& tokens)
+      : path_(path), number_(number), text_(text), tokens_(tokens) {
+    tokens.clear();
     std::size_t i = 0;
     while (true) {
       while (i < text.size() && is_separator(text[i])) ++i;
       if (i == text.size() || text[i] == '#') break;
       std::size_t j = i;
       while (j < text.size() && !is_separator(text[j]) && text[j] != '#') ++j;
-      if (count_ < max_tokens) tokens_[count_] = text.substr(i, j - i);
-      ++count_;
+      if (int(tokens.size()) == max_tokens_per_line)
+        fail("more than " + std::to_string(max_tokens_per_line) + " values on one line");
+      tokens.push_back(text.substr(i, j - i));
       i = j;
     }
   }
 
-  int size() const { return count_; }
-  bool empty() const { return count_ == 0; }
-  std::string_view operator[](int i) const { return tokens_[i]; }
+  int size() const { return int(tokens_.size()); }
+  bool empty() const { return tokens_.empty(); }
+  // Token i; a line's tokens are only ever read below size(), which at() enforces.
+  std::string_view operator[](int i) const { return tokens_.at(std::size_t(i)); }
   std::string_view text() const { return text_; }
   int number() const { return number_; }
 
@@ -59,39 +69,33 @@ class Line {
 
   // Requires the keyword plus exactly `values` more tokens.
   void expect_values(int values) const {
-    if (count_ > max_tokens) fail("too many values on one line");
-    if (count_ - 1 < values)
-      fail("too few values for '" + std::string(tokens_[0]) + "': expected " +
-           std::to_string(values) + ", found " + std::to_string(count_ - 1));
-    if (count_ - 1 > values)
-      fail("too many values for '" + std::string(tokens_[0]) + "': expected " +
-           std::to_string(values) + ", found " + std::to_string(count_ - 1));
+    const int found = size() - 1;
+    if (found < values)
+      fail("too few values for " + quote((*this)[0]) + ": expected " + std::to_string(values) +
+           ", found " + std::to_string(found));
+    if (found > values)
+      fail("too many values for " + quote((*this)[0]) + ": expected " + std::to_string(values) +
+           ", found " + std::to_string(found));
   }
 
   double number_at(int i) const {
     const double value = limit_at(i);
-    if (!std::isfinite(value)) fail("'" + std::string(tokens_[i]) + "' is not a finite number");
+    if (!std::isfinite(value)) fail(quote((*this)[i]) + " is not a finite number");
     return value;
   }
 
   // A number that may also be `inf`/`-inf` (an open limit), but never NaN.
   double limit_at(int i) const {
-    const std::string_view t = tokens_[i];
+    const std::string_view t = (*this)[i];
     double value = 0;
-    const char* first = t.data();
-    if (!t.empty() && t[0] == '+') ++first;
-    const auto [end, ec] = std::from_chars(first, t.data() + t.size(), value);
-    if (ec != std::errc() || end != t.data() + t.size() || std::isnan(value))
-      fail("'" + std::string(t) + "' is not a number");
+    if (!parse_number(t, value) || std::isnan(value)) fail(quote(t) + " is not a number");
     return value;
   }
 
   int integer_at(int i) const {
-    const std::string_view t = tokens_[i];
+    const std::string_view t = (*this)[i];
     int value = 0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-    if (ec != std::errc() || end != t.data() + t.size())
-      fail("'" + std::string(t) + "' is not an integer");
+    if (!parse_number(t, value)) fail(quote(t) + " is not an integer");
     return value;
   }
 
@@ -100,27 +104,24 @@ class Line {
   }
 
  private:
-  // An ASF/AMC line holds at most a keyword and a handful of values; a longer line is
-  // an error, so the tokens fit in a fixed array.
-  static constexpr int max_tokens = 16;
   const std::string& path_;
   int number_;
   std::string_view text_;
-  std::array<std::string_view, max_tokens> tokens_{};
-  int count_ = 0;
+  const std::vector<std::string_view>& tokens_;
 };
 
 // Calls f(line) for every line of `text`, numbered from 1.
 template <typename F>
 void for_each_line(std::string_view text, const std::string& path, F&& f) {
   int number = 0;
+  std::vector<std::string_view> tokens;
   // A UTF-8 byte order mark, as some Windows editors write, is not part of the first line.
   std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
     ++number;
-    f(Line(path, number, text.substr(start, end - start)));
+    f(Line(path, number, text.substr(start, end - start), tokens));
     start = end + 1;
   }
 }
@@ -189,7 +190,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
   auto lookup_bone = [&](const Line& line, std::string_view name) {
     if (name == "root") return -1;
     const auto it = raw_index.find(std::string(name));
-    if (it == raw_index.end()) line.fail("unknown bone '" + std::string(name) + "' in :hierarchy");
+    if (it == raw_index.end()) line.fail("unknown bone " + quote(name) + " in :hierarchy");
     return it->second;
   };
 
@@ -201,9 +202,9 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
     }
     const std::string_view key = line[0];
     if (key[0] == ':') {
-      if (in_bone) line.fail("section " + std::string(key) + " inside a bone (missing 'end')");
+      if (in_bone) line.fail("section " + quote(key) + " inside a bone (missing 'end')");
       if (section == Section::hierarchy && in_hierarchy)
-        line.fail("section " + std::string(key) + " inside :hierarchy (missing 'end')");
+        line.fail("section " + quote(key) + " inside :hierarchy (missing 'end')");
       if (key == ":version") {
         line.expect_values(1);
         skeleton.version = line[1];
@@ -239,7 +240,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
       } else if (key == ":skin") {
         section = Section::skin;  // names skin files; nothing kinema draws
       } else {
-        line.fail("unknown section '" + std::string(key) + "'");
+        line.fail("unknown section " + quote(key));
       }
       return;
     }
@@ -248,7 +249,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
       case Section::none:
       case Section::version:
       case Section::name:
-        line.fail("'" + std::string(key) + "' outside any section");
+        line.fail(quote(key) + " outside any section");
       case Section::skin:
         return;
       case Section::documentation: {
@@ -271,10 +272,10 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           } else if (iequals(line[1], "rad")) {
             angle_scale = 1.0;
           } else {
-            line.fail("angle unit must be 'deg' or 'rad', not '" + std::string(line[1]) + "'");
+            line.fail("angle unit must be 'deg' or 'rad', not " + quote(line[1]));
           }
         } else {
-          line.fail("unknown keyword '" + std::string(key) + "' in :units");
+          line.fail("unknown keyword " + quote(key) + " in :units");
         }
         return;
       case Section::root:
@@ -285,15 +286,15 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           for (int i = 1; i < line.size(); ++i) {
             Dof dof;
             if (!parse_dof(line[i], dof) || dof == Dof::l)
-              line.fail("unknown root channel '" + std::string(line[i]) + "'");
+              line.fail("unknown root channel " + quote(line[i]));
             if (std::find(root.dofs.begin(), root.dofs.end(), dof) != root.dofs.end())
-              line.fail("root channel '" + std::string(line[i]) + "' given twice");
+              line.fail("root channel " + quote(line[i]) + " given twice");
             root.dofs.push_back(dof);
           }
         } else if (key == "axis") {
           line.expect_values(1);
           if (!parse_axis_order(line[1], root.axis_order))
-            line.fail("'" + std::string(line[1]) + "' is not an axis order like XYZ");
+            line.fail(quote(line[1]) + " is not an axis order like XYZ");
         } else if (key == "position") {
           line.expect_values(3);
           skeleton.root_position = line.vector_at(1);
@@ -301,12 +302,12 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           line.expect_values(3);
           skeleton.root_orientation_rad = line.vector_at(1);  // scaled to radians below
         } else {
-          line.fail("unknown keyword '" + std::string(key) + "' in :root");
+          line.fail("unknown keyword " + quote(key) + " in :root");
         }
         return;
       case Section::bonedata: {
         if (!in_bone) {
-          if (key != "begin") line.fail("expected 'begin' in :bonedata, found '" + std::string(key) + "'");
+          if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
           line.expect_values(0);
           in_bone = true;
           raw.emplace_back();
@@ -328,10 +329,10 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
         if (key == "end") {
           line.expect_values(0);
           if (!b.has_name) fail_at(path, b.line, "bone without a 'name'");
-          if (!b.has_direction) fail_at(path, b.line, "bone '" + b.bone.name + "' has no 'direction'");
-          if (!b.has_length) fail_at(path, b.line, "bone '" + b.bone.name + "' has no 'length'");
+          if (!b.has_direction) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
+          if (!b.has_length) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
           if (b.bone.name == "root" || raw_index.count(b.bone.name))
-            fail_at(path, b.line, "duplicate bone name '" + b.bone.name + "'");
+            fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
           raw_index.emplace(b.bone.name, int(raw.size() - 1));
           in_bone = false;
         } else if (key == "id") {
@@ -358,16 +359,16 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           line.expect_values(4);
           b.bone.axis_angles_rad = line.vector_at(1);  // scaled to radians below
           if (!parse_axis_order(line[4], b.bone.axis_order))
-            line.fail("'" + std::string(line[4]) + "' is not an axis order like XYZ");
+            line.fail(quote(line[4]) + " is not an axis order like XYZ");
         } else if (key == "dof") {
           if (line.size() < 2) line.fail("too few values for 'dof'");
           if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
           b.bone.dofs.clear();
           for (int i = 1; i < line.size(); ++i) {
             Dof dof;
-            if (!parse_dof(line[i], dof)) line.fail("unknown dof '" + std::string(line[i]) + "'");
+            if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
             if (std::find(b.bone.dofs.begin(), b.bone.dofs.end(), dof) != b.bone.dofs.end())
-              line.fail("dof '" + std::string(line[i]) + "' given twice");
+              line.fail("dof " + quote(line[i]) + " given twice");
             b.bone.dofs.push_back(dof);
           }
         } else if (key == "limits") {
@@ -383,14 +384,14 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           line.expect_values(1);
           b.bone.center_of_mass = b.bone.direction * line.number_at(1);
         } else {
-          line.fail("unknown keyword '" + std::string(key) + "' in bone data");
+          line.fail("unknown keyword " + quote(key) + " in bone data");
         }
         return;
       }
       case Section::hierarchy: {
-        if (hierarchy_done) line.fail("'" + std::string(key) + "' after the end of :hierarchy");
+        if (hierarchy_done) line.fail(quote(key) + " after the end of :hierarchy");
         if (!in_hierarchy) {
-          if (key != "begin") line.fail("expected 'begin' in :hierarchy, found '" + std::string(key) + "'");
+          if (key != "begin") line.fail("expected 'begin' in :hierarchy, found " + quote(key));
           line.expect_values(0);
           in_hierarchy = true;
           return;
@@ -401,12 +402,12 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           hierarchy_done = true;
           return;
         }
-        if (line.size() < 2) line.fail("hierarchy line '" + std::string(key) + "' names no children");
+        if (line.size() < 2) line.fail("hierarchy line " + quote(key) + " names no children");
         const int parent = lookup_bone(line, key);
         for (int i = 1; i < line.size(); ++i) {
           const int child = lookup_bone(line, line[i]);
           if (child < 0) line.fail("'root' cannot be a child");
-          if (child == parent) line.fail("bone '" + std::string(line[i]) + "' is its own parent");
+          if (child == parent) line.fail("bone " + quote(line[i]) + " is its own parent");
           links.push_back({parent, child, line.number()});
         }
         return;
@@ -439,7 +440,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
   for (const Link& link : links) {
     if (parent_of[link.child] != -2)
       fail_at(path, link.line,
-              "bone '" + raw[link.child].bone.name + "' already has a parent (line " +
+              "bone " + quote(raw[link.child].bone.name) + " already has a parent (line " +
                   std::to_string(parent_line[link.child]) + ")");
     parent_of[link.child] = link.parent;
     parent_line[link.child] = link.line;
@@ -463,9 +464,9 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
   for (std::size_t r = 0; r < raw.size(); ++r) {
     if (new_index[r] >= 0) continue;
     if (parent_of[r] == -2)
-      fail_at(path, raw[r].line, "bone '" + raw[r].bone.name + "' has no parent in :hierarchy");
+      fail_at(path, raw[r].line, "bone " + quote(raw[r].bone.name) + " has no parent in :hierarchy");
     fail_at(path, parent_line[r],
-            "cycle in :hierarchy: bone '" + raw[r].bone.name + "' is not reachable from root");
+            "cycle in :hierarchy: bone " + quote(raw[r].bone.name) + " is not reachable from root");
   }
 
   int channel = 0;
@@ -509,7 +510,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     if (line.empty()) return;
     const std::string_view key = line[0];
     if (key[0] == ':') {
-      if (in_frames) line.fail("keyword " + std::string(key) + " after the first frame");
+      if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");
       line.expect_values(0);
       const bool degrees = iequals(key, ":DEGREES");
       if (iequals(key, ":FULLY-SPECIFIED")) {
@@ -520,7 +521,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
         angle_keyword_line = line.number();
         angle_scale = degrees ? deg_to_rad : 1.0;
       } else {
-        line.fail("unknown keyword '" + std::string(key) + "'");
+        line.fail("unknown keyword " + quote(key));
       }
       return;
     }
@@ -543,18 +544,18 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     const auto it = bone_index.find(key);
     if (it == bone_index.end()) {
       if (numeric) line.fail("a frame number stands alone on its line");
-      line.fail("bone '" + std::string(key) + "' is not in the skeleton " + skeleton.path);
+      line.fail("bone " + quote(key) + " is not in the skeleton " + skeleton.path);
     }
     if (!in_frames) line.fail("bone data before the first frame number");
     const Bone& bone = skeleton.bones[it->second];
     const int values = line.size() - 1;
     if (values != int(bone.dofs.size()))
       line.fail(std::string(values < int(bone.dofs.size()) ? "too few" : "too many") +
-                " values for bone '" + bone.name + "': expected " + std::to_string(bone.dofs.size()) +
+                " values for bone " + quote(bone.name) + ": expected " + std::to_string(bone.dofs.size()) +
                 ", found " + std::to_string(values));
     const int frame_index = frame_number - motion.first_frame;
     if (seen_in_frame[it->second] == frame_index)
-      line.fail("bone '" + bone.name + "' appears twice in frame " + std::to_string(frame_number));
+      line.fail("bone " + quote(bone.name) + " appears twice in frame " + std::to_string(frame_number));
     seen_in_frame[it->second] = frame_index;
     double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
                   bone.channel_offset;

@@ -1,18 +1,18 @@
 #include "kinema/image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <system_error>
 
 #include "kinema/error.h"
+#include "kinema/text.h"
 #include "kinema/file.h"
 
 namespace kinema {
@@ -60,52 +60,17 @@ void check_writable_format(const std::string& path) {
                      ": no file extension to choose an image format (.png, .jpg, .tif, .exr)");
   }
   auto output = OIIO::ImageOutput::create(path);
-  if (!output) {
+  if (!output || !output->supports("ioproxy")) {
     OIIO::geterror();  // clear OIIO's pending message; ours says it better
-    throw InputError(path + ": unknown image format '" + extension +
-                     "' (use .png, .jpg, .tif, .exr)");
+    throw InputError(path + ": unknown image format " + quote(extension) +
+                     " (use .png, .jpg, .tif, .exr)");
   }
-}
-
-void prepare_output_directory(const std::string& directory) {
-  const fs::path dir = directory.empty() ? fs::path(".") : fs::path(directory);
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (error || !fs::is_directory(dir)) {
-    throw InputError(dir.string() + ": cannot create output directory" +
-                     (error ? ": " + error.message() : ""));
-  }
-  // Permission bits do not tell the whole story (root, read-only mounts): try it.
-  const fs::path probe = dir / (".kinema-probe-" + std::to_string(::getpid()));
-  {
-    std::ofstream file(probe);
-    if (!file) throw InputError(dir.string() + ": output directory is not writable");
-  }
-  fs::remove(probe, error);
 }
 
 void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
-  const std::optional<std::string> target = atomic_target(path);
-  if (!target) throw InputError(path + ": not a regular file (images are written to files)");
-  const fs::path final_path(*target);
-  const fs::path dir = final_path.parent_path();
-  if (!dir.empty()) {
-    std::error_code error;
-    fs::create_directories(dir, error);
-    if (error) throw InputError(dir.string() + ": cannot create directory: " + error.message());
-  }
-  // The plugin is picked from the final name, so the temporary name may end in anything.
-  const fs::path temp_path = temporary_path_for(*target);
+  check_writable_format(path);
   auto output = OIIO::ImageOutput::create(path);
-  if (!output) {
-    OIIO::geterror();
-    throw InputError(path + ": unknown image format '" + final_path.extension().string() + "'");
-  }
-  auto fail = [&](const std::string& what) {
-    std::error_code ignored;
-    fs::remove(temp_path, ignored);
-    throw InputError(path + ": " + what);
-  };
+  const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   // OpenEXR and Radiance HDR hold linear light: decode 8-bit sRGB pixels into half floats.
   const std::string format = output->format_name();
   OIIO::ImageBuf linear;
@@ -114,18 +79,22 @@ void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
     OIIO::ImageBuf as_float;
     as_float.copy(image, OIIO::TypeDesc::FLOAT);
     linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
-    if (linear.has_error()) throw InputError(path + ": " + linear.geterror());
+    if (linear.has_error()) fail(linear.geterror());
     linear.set_write_format(OIIO::TypeDesc::HALF);
     source = &linear;
   }
   OIIO::ImageSpec spec = source->spec();
   if (source == &linear) spec.set_format(OIIO::TypeDesc::HALF);
-  if (!output->open(temp_path.string(), spec)) fail(output->geterror());
+  // Encoded into memory, because the image plugins do not report failed writes (a full
+  // disk left truncated PNGs behind): the file itself is written by checked system calls.
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  if (!output->set_ioproxy(&memory)) fail(output->geterror());
+  if (!output->open(path, spec)) fail(output->geterror());
   if (!source->write(output.get())) fail(source->geterror());
   if (!output->close()) fail(output->geterror());
-  std::error_code error;
-  fs::rename(temp_path, final_path, error);
-  if (error) fail("cannot rename into place: " + error.message());
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(encoded.data()),
+                                           encoded.size()));
 }
 
 OIIO::ImageBuf read_image(const std::string& path) {
@@ -249,7 +218,7 @@ bool find_frame_field(std::string_view pattern, std::size_t& begin, std::size_t&
                        "': only one %d, %5d or %05d field is allowed (%% for a literal %)");
     }
     if (found) {
-      throw InputError("output pattern '" + std::string(pattern) + "' has more than one %d field");
+      throw InputError("output pattern " + quote(pattern) + " has more than one %d field");
     }
     found = true;
     begin = i;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "kinema/error.h"
+#include "kinema/text.h"
 #include "kinema/rotation.h"
 
 namespace kinema {
@@ -99,7 +100,7 @@ std::vector<double> WarpCurve::old_frames() const {
 
 std::vector<WarpPin> parse_warp_pins(std::string_view text) {
   auto bad = [&](std::string_view what) -> std::vector<WarpPin> {
-    fail("warp map: expected OLD:NEW[,OLD:NEW...] (e.g. 328:300), got '" + std::string(what) + "'");
+    fail("warp map: expected OLD:NEW[,OLD:NEW...] (e.g. 328:300), got " + quote(what));
   };
   auto trim = [](std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

@@ -7,6 +7,7 @@ get_filename_component(KINEMA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
+  file_test.cpp
   kinematics_test.cpp
   cli_test.cpp
   rotation_test.cpp
@@ -29,6 +30,7 @@ add_executable(kinema_render_tests
   render_test.cpp
   golden_test.cpp
   strip_test.cpp
+  render_safety_test.cpp
 )
 target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")

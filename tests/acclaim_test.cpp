@@ -214,9 +214,47 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"bone named root", 39, "    name root", "test.asf:37: duplicate bone name 'root'"},
         AsfCase{"bone without name", 39, "", "test.asf:37: bone without a 'name'"},
         AsfCase{"missing end", 43, ":hierarchy\n  begin",
-                "test.asf:43: section :hierarchy inside a bone"},
+                "test.asf:43: section ':hierarchy' inside a bone"},
         AsfCase{"text outside a section", 2, "version 1.10", "test.asf:2: 'version' outside any section"}),
     case_name);
+
+// A skeleton whose root has `children` bones, all named on one :hierarchy line: the reader
+// once kept a line's tokens in a fixed array of 16 and read past it on such a line.
+std::string wide_asf(int children) {
+  std::string text = ":root\n  order TX TY TZ RX RY RZ\n:bonedata\n";
+  std::string line = "  root";
+  for (int i = 0; i < children; ++i) {
+    const std::string name = "bone_with_a_long_name_" + std::to_string(i);
+    text += "  begin\n    name " + name + "\n    direction 1 0 0\n    length 1\n  end\n";
+    line += " " + name;
+  }
+  return text + ":hierarchy\n  begin\n" + line + "\n  end\n";
+}
+
+TEST(ReadAsf, ManyChildrenOnOneHierarchyLine) {
+  const Skeleton s = parse_asf(wide_asf(300), "wide.asf");
+  ASSERT_EQ(s.bones.size(), 301u);
+  EXPECT_EQ(s.bones[17].name, "bone_with_a_long_name_16");
+  EXPECT_EQ(s.bones[300].name, "bone_with_a_long_name_299");
+  for (std::size_t i = 1; i < s.bones.size(); ++i) EXPECT_EQ(s.bones[i].parent, 0);
+}
+
+TEST(ReadAsf, TooManyTokensOnOneLineIsAnError) {
+  std::string line = "  root";
+  for (int i = 0; i < 5000; ++i) line += " x";
+  EXPECT_EQ(asf_error(":bonedata\n:hierarchy\n  begin\n" + line + "\n"),
+            "test.asf:4: more than 4096 values on one line");
+}
+
+TEST(ReadAsf, ErrorMessagesQuoteTokensSafely) {
+  // Control bytes are escaped and a huge token is cut, so an error cannot drive the
+  // terminal or flood it.
+  EXPECT_EQ(asf_error(":units\n  \x1b[2Jbad\x07 1\n"),
+            "test.asf:2: unknown keyword '\\x1b[2Jbad\\x07' in :units");
+  const std::string message = asf_error(":units\n  " + std::string(10'000'000, 'k') + " 1\n");
+  EXPECT_LT(message.size(), 120u);
+  EXPECT_NE(message.find("kkk\xE2\x80\xA6'"), std::string::npos) << message;
+}
 
 TEST(ReadAsf, MissingSections) {
   std::string text = small_asf;
@@ -304,7 +342,7 @@ INSTANTIATE_TEST_SUITE_P(
         AmcCase{"unknown keyword", 2, ":PARTIALLY-SPECIFIED", "test.amc:2: unknown keyword"},
         AmcCase{"two angle units", 2, ":RADIANS", "test.amc:3: second angle unit (the first is on line 2)"},
         AmcCase{"data before frame", 4, "", "test.amc:4: bone data before the first frame number"},
-        AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword :RADIANS after the first frame"}),
+        AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword ':RADIANS' after the first frame"}),
     case_name);
 
 TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {

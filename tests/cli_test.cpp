@@ -52,19 +52,21 @@ TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "only bad.amc";
   const auto missing = test::run_kinema("info /nonexistent.asf");
   EXPECT_EQ(missing.status, 2);
-  EXPECT_EQ(missing.err, "kinema: /nonexistent.asf: cannot open file\n");
+  EXPECT_EQ(missing.err, "kinema: /nonexistent.asf: cannot open file: No such file or directory\n");
   std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, OutputThroughSymlinksAndDevices) {
   const std::string dir = test::make_temp_dir();
   const std::string args = "positions '" + sample_asf + "' '" + sample_amc + "' -o ";
-  // A symlink stays a symlink; the file it points to gets the rows.
+  // A symlink at the output name is replaced, never followed: whoever planted it cannot
+  // make kinema overwrite the file it points to.
   test::write_text(dir + "/real.csv", "old");
   std::filesystem::create_symlink(dir + "/real.csv", dir + "/link.csv");
   ASSERT_EQ(test::run_kinema(args + "'" + dir + "/link.csv'").status, 0);
-  EXPECT_TRUE(std::filesystem::is_symlink(dir + "/link.csv"));
-  EXPECT_GT(std::filesystem::file_size(dir + "/real.csv"), 1000u);
+  EXPECT_FALSE(std::filesystem::is_symlink(dir + "/link.csv"));
+  EXPECT_GT(std::filesystem::file_size(dir + "/link.csv"), 1000u);
+  EXPECT_EQ(test::read_text(dir + "/real.csv"), "old");
   // A device is written to, not replaced (a copy of /dev/null, where mknod is allowed).
   const std::string device = dir + "/null";
   if (std::system(("mknod -m 666 '" + device + "' c 1 3 2>/dev/null").c_str()) == 0) {

@@ -1,4 +1,5 @@
 // kinema/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
+#include "kinema/file.h"
 #include "kinema/image.h"
 
 #include <OpenImageIO/imagebufalgo.h>
@@ -131,7 +132,7 @@ TEST(WriteImage, FormatsAreCheckedByExtension) {
 TEST(WriteImage, UnwritableDirectoryIsAnInputError) {
   const std::string dir = test::make_temp_dir();
   test::write_text(dir + "/file", "not a directory");
-  EXPECT_THROW(prepare_output_directory(dir + "/file/sub"), InputError);
+  EXPECT_THROW(ensure_writable_directory(dir + "/file/sub"), InputError);
   EXPECT_THROW(write_image_atomic(dir + "/file/a.png", flat(2, 2, 0)), InputError);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), {}), 1);
   fs::remove_all(dir);

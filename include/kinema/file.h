@@ -1,27 +1,46 @@
-// Whole-file reading and writing, for the text formats (ASF, AMC, CSV).
+// Reading and writing whole files, for every format kinema reads or writes. Both ends are
+// where untrusted paths meet the system: inputs are regular files of bounded size, outputs
+// are replaced atomically through temporary files that no one else can predict or pre-empt.
 #pragma once
 
-#include <optional>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace kinema {
 
-// The file's bytes; InputError "path: cannot open file" when it cannot be read.
+// Inputs larger than this are refused before they are read (a 2 GiB AMC is some 30 million
+// frames; a larger file is a mistake or an attack, and would exhaust memory).
+inline constexpr std::uint64_t default_max_input_bytes = std::uint64_t(2) << 30;
+
+// The limit read_file applies; process-wide, set once by the command line (--max-input-size).
+void set_max_input_bytes(std::uint64_t bytes);
+std::uint64_t max_input_bytes();
+
+// The file's bytes. `path` must be a regular file (a symlink to one is fine), or "-" for
+// standard input (read up to the limit). A FIFO, device, socket or directory is refused
+// without blocking on it. InputError "path: what is wrong" otherwise.
 std::string read_file(const std::string& path);
 
-// Writes `bytes` to a temporary file beside `path` and renames it into place, so that a
-// killed run never leaves a truncated file under the final name. Creates the directory
-// when missing; a symlink keeps pointing where it did; a device or pipe (-o /dev/stdout)
-// is written to directly. InputError on failure.
+// Replaces `path` with `bytes`, whole or not at all. The bytes go to a new temporary file
+// in the same directory, created exclusively under an unpredictable name (never through a
+// symlink), with mode 0666 & ~umask; every write, the fsync and the close are checked, and
+// only then is it renamed into place. On any failure the temporary file is removed and
+// InputError "path: cannot write: <reason>" is thrown (e.g. "No space left on device").
+// Creates missing directories. A symlink at `path` is replaced by the file, never followed,
+// so a planted link cannot redirect the write. "-", /dev/stdout and /dev/stderr write to
+// that stream, and an existing FIFO or character device named directly is written to.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
-// The file an atomic write renames onto: `path` itself, or what a symlink at `path` points
-// to; nullopt when `path` is an existing device, pipe or other non-regular file.
-std::optional<std::string> atomic_target(const std::string& path);
+// Creates `directory` when missing and checks that files can be made in it (permission bits
+// do not tell the whole story: root, read-only mounts), so that a run fails before its
+// first output rather than after hours of work. InputError otherwise.
+void ensure_writable_directory(const std::string& directory);
 
-// The temporary name write_file_atomic and the image writer use: in the same directory
-// (rename cannot cross file systems), unique per process.
-std::string temporary_path_for(const std::string& path);
+// For a process about to die of a signal: removes every temporary file that an atomic write
+// in progress has made, and makes every later atomic write fail instead of renaming. Safe to
+// call from any thread while writes are running on others. Returns how many atomic writes
+// this process completed (renamed into place), exactly: none can complete afterwards.
+long long abandon_temporary_files() noexcept;
 
 }  // namespace kinema

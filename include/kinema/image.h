@@ -32,16 +32,12 @@ void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_
 inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 // Throws InputError("path: ...") unless OpenImageIO can write the format that the file
-// extension of `path` names (.png, .jpg, .tif, .exr, ...).
+// extension of `path` names (.png, .jpg, .tif, .exr, ...) into memory.
 void check_writable_format(const std::string& path);
 
-// Creates `directory` (and its parents) when missing and proves that files can be made in
-// it by creating and removing a probe file. Throws InputError when it cannot.
-void prepare_output_directory(const std::string& directory);
-
-// Writes `image` to `path` atomically: into a temporary name in the same directory, then
-// renamed into place, so a killed run never leaves a truncated file under the final name.
-// The format follows the extension. Creates the directory when missing. Throws InputError.
+// Encodes `image` in the format its extension names, in memory, then writes the bytes with
+// write_file_atomic (file.h): whole or not at all, never through a planted symlink, every
+// write checked. Throws InputError "path: ..." on failure.
 void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image);
 
 // Reads a whole image into memory. Throws InputError("path: ...") when it cannot.

@@ -3,9 +3,12 @@
 #include <exception>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "kinema/error.h"
+#include "kinema/text.h"
 
 int main(int argc, char** argv) {
+  kinema::cli::handle_interruptions();
   CLI::App app{"kinema: Acclaim ASF/AMC motion capture to images, without a display"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
@@ -23,13 +26,16 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line and a hint; status 2 for every usage error.
-    std::fprintf(stderr, "kinema: %s (see 'kinema --help' or 'kinema COMMAND --help')\n", e.what());
+    std::fprintf(stderr, "kinema: %s (see 'kinema --help' or 'kinema COMMAND --help')\n",
+                 kinema::escape_for_terminal(e.what()).c_str());
     return 2;
   } catch (const kinema::InputError& e) {
-    std::fprintf(stderr, "kinema: %s\n", e.what());
+    // Escaped here as well as where tokens are quoted: paths and option values reach the
+    // message unquoted too.
+    std::fprintf(stderr, "kinema: %s\n", kinema::escape_for_terminal(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "kinema: internal error: %s\n", e.what());
+    std::fprintf(stderr, "kinema: internal error: %s\n", kinema::escape_for_terminal(e.what()).c_str());
     return 3;
   }
   return kinema::cli::exit_status;

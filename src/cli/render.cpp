@@ -10,9 +10,12 @@
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/text.h"
+#include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
 #include "kinema/timewarp.h"
@@ -31,7 +34,7 @@ FrameRange parse_frames(const std::string& text, const Motion& motion) {
   const int first = motion.first_frame, last = motion.frame_number(motion.frame_count() - 1);
   FrameRange range{first, last, 1};
   const auto bad = [&](const std::string& why) {
-    return InputError("--frames '" + text + "': " + why);
+    return InputError("--frames " + quote(text) + ": " + why);
   };
   const auto number = [&](const std::string& part, int fallback) {
     if (part.empty()) return fallback;
@@ -145,7 +148,7 @@ void add_render_command(CLI::App& app) {
     const FrameRange range = parse_frames(o->frames, motion);
     const int total = (range.last - range.first) / range.step + 1;
     if (total > 1 && !has_frame_field(o->output_pattern)) {
-      throw InputError("output pattern '" + o->output_pattern + "' has no %d field for " +
+      throw InputError("output pattern " + quote(o->output_pattern) + " has no %d field for " +
                        std::to_string(total) + " frames (e.g. out/walk_%05d.png)");
     }
     const std::string first_path = format_frame_path(o->output_pattern, range.first);
@@ -169,7 +172,7 @@ void add_render_command(CLI::App& app) {
     clip.transparent = o->transparent;
     clip.ground = !o->no_ground;
 
-    prepare_output_directory(std::filesystem::path(first_path).parent_path().string());
+    ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
     const render::ClipView view(skeleton, motion, clip);
     render::Renderer renderer;
 
@@ -182,11 +185,12 @@ void add_render_command(CLI::App& app) {
     // One frame is encoded and written on a second thread while the next one renders.
     std::future<void> writing;
     int done = 0;
+    frames_total = total;
     for (int k = 0; k < total; ++k) {  // counted, so that a large step cannot overflow
       const int number = range.first + k * range.step;
       OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
       if (writing.valid()) {
-        writing.get();
+        writing.get();  // a failed write stops the run here, with its error
         ++done;
       }
       writing = std::async(std::launch::async,

@@ -7,6 +7,7 @@
 #include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/strip.h"
 #include "size_option.h"
@@ -82,7 +83,7 @@ void add_strip_command(CLI::App& app) {
                                                 : "--fps " + CLI::detail::to_string(o->warp.fps);
       options.title = name + ", warped with " + how;
     }
-    prepare_output_directory(std::filesystem::path(o->output_path).parent_path().string());
+    ensure_writable_directory(std::filesystem::path(o->output_path).parent_path().string());
     render::Renderer renderer;
     const OIIO::ImageBuf strip =
         render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "kinema/error.h"
+#include "kinema/text.h"
 
 namespace kinema::render {
 
