@@ -33,6 +33,16 @@ bool iequals(std::string_view a, std::string_view b) {
          });
 }
 
+// Lengths, positions and angles beyond this are not measurements: a figure 1e12 units from
+// the origin cannot be framed in single-precision graphics (a blank image), and an angle of
+// 1e300 degrees would overflow in radians and back. Refused with a clear error instead.
+constexpr double max_magnitude = 1e12;
+
+// At most this many bones in a skeleton and values in a motion (8 bytes each: 1 GiB; CMU's
+// longest clips hold a few million), so that memory stays bounded however the input is made.
+constexpr int max_bones = 10000;
+constexpr std::size_t max_motion_values = std::size_t(1) << 27;
+
 // No ASF or AMC line needs more: the widest is a :hierarchy line naming a bone's children.
 // A longer line is an error, not a reason to grow without bound.
 constexpr int max_tokens_per_line = 4096;
@@ -82,6 +92,18 @@ class Line {
     const double value = limit_at(i);
     if (!std::isfinite(value)) fail(quote((*this)[i]) + " is not a finite number");
     return value;
+  }
+
+  // A length, position or angle: finite and at most max_magnitude either side of zero.
+  double bounded_at(int i) const {
+    const double value = number_at(i);
+    if (std::abs(value) > max_magnitude)
+      fail(quote((*this)[i]) + " is out of range: lengths and angles are at most 1e12 either side of 0");
+    return value;
+  }
+
+  Eigen::Vector3d bounded_vector_at(int i) const {
+    return {bounded_at(i), bounded_at(i + 1), bounded_at(i + 2)};
   }
 
   // A number that may also be `inf`/`-inf` (an open limit), but never NaN.
@@ -297,10 +319,10 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
             line.fail(quote(line[1]) + " is not an axis order like XYZ");
         } else if (key == "position") {
           line.expect_values(3);
-          skeleton.root_position = line.vector_at(1);
+          skeleton.root_position = line.bounded_vector_at(1);
         } else if (key == "orientation") {
           line.expect_values(3);
-          skeleton.root_orientation_rad = line.vector_at(1);  // scaled to radians below
+          skeleton.root_orientation_rad = line.bounded_vector_at(1);  // scaled to radians below
         } else {
           line.fail("unknown keyword " + quote(key) + " in :root");
         }
@@ -310,6 +332,8 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
           line.expect_values(0);
           in_bone = true;
+          if (int(raw.size()) + 1 >= max_bones)
+            line.fail("more than " + std::to_string(max_bones) + " bones");
           raw.emplace_back();
           raw.back().line = line.number();
           return;
@@ -352,12 +376,12 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           b.has_direction = true;
         } else if (key == "length") {
           line.expect_values(1);
-          b.bone.length = line.number_at(1);
+          b.bone.length = line.bounded_at(1);
           if (b.bone.length < 0) line.fail("negative bone length");
           b.has_length = true;
         } else if (key == "axis") {
           line.expect_values(4);
-          b.bone.axis_angles_rad = line.vector_at(1);  // scaled to radians below
+          b.bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians below
           if (!parse_axis_order(line[4], b.bone.axis_order))
             line.fail(quote(line[4]) + " is not an axis order like XYZ");
         } else if (key == "dof") {
@@ -382,7 +406,7 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           b.bone.body_mass = line.number_at(1);
         } else if (key == "cofmass") {
           line.expect_values(1);
-          b.bone.center_of_mass = b.bone.direction * line.number_at(1);
+          b.bone.center_of_mass = b.bone.direction * line.bounded_at(1);
         } else {
           line.fail("unknown keyword " + quote(key) + " in bone data");
         }
@@ -504,7 +528,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
   bool in_frames = false;
   int frame_number = 0;
   std::vector<int> seen_in_frame(skeleton.bones.size(), -1);  // last frame index a bone appeared
-  motion.channels.reserve(text.size() / 8);
+  motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
 
   for_each_line(text, path, [&](const Line& line) {
     if (line.empty()) return;
@@ -538,6 +562,10 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       if (!in_frames) motion.first_frame = number;
       in_frames = true;
       frame_number = number;
+      if (motion.channels.size() + skeleton.channel_count > max_motion_values)
+        line.fail("the motion is too long: more than " +
+                  std::to_string(max_motion_values / std::max(skeleton.channel_count, 1)) +
+                  " frames of " + std::to_string(skeleton.channel_count) + " channels");
       motion.channels.resize(motion.channels.size() + skeleton.channel_count, 0.0);
       return;
     }
@@ -560,8 +588,15 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
                   bone.channel_offset;
     for (int v = 0; v < values; ++v) {
-      const double value = line.number_at(v + 1);
-      out[v] = is_angle[bone.channel_offset + v] ? value * angle_scale : value;
+      if (!is_angle[bone.channel_offset + v]) {
+        out[v] = line.bounded_at(v + 1);
+        continue;
+      }
+      // Bounded in degrees whatever the file's unit, so that the writer can give it back
+      // in either unit.
+      out[v] = line.number_at(v + 1) * angle_scale;
+      if (std::abs(out[v]) > max_magnitude * deg_to_rad)
+        line.fail(quote(line[v + 1]) + " is out of range: angles are at most 1e12 degrees either side of 0");
     }
   });
   if (!in_frames) fail_at(path, 0, "no frames in motion");

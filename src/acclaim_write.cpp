@@ -1,6 +1,7 @@
 // Writing AMC motions (acclaim.h).
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -27,7 +28,11 @@ void append_number(std::string& out, double value) {
 // re-reads bit for bit. When no decimal does, the shortest round trip of the degree value.
 void append_degrees(std::string& out, double radians) {
   constexpr double deg_to_rad = std::numbers::pi / 180.0;
-  const double degrees = radians * 180.0 / std::numbers::pi;
+  // The inverse of the reader's step (·180 then /π overflowed to inf above about 1e306).
+  const double degrees = radians / deg_to_rad;
+  if (!std::isfinite(degrees))
+    throw InputError("an angle of " + std::to_string(radians) +
+                     " radians is too large to write in degrees (write radians instead)");
   char buffer[32];
   for (int precision = 1; precision <= 17; ++precision) {
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, degrees,

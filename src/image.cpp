@@ -210,7 +210,7 @@ bool find_frame_field(std::string_view pattern, std::size_t& begin, std::size_t&
     const bool zero = j < pattern.size() && pattern[j] == '0';
     int digits = 0;
     while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9') {
-      digits = digits * 10 + (pattern[j] - '0');
+      digits = std::min(digits * 10 + (pattern[j] - '0'), 1000);  // saturates: no overflow
       ++j;
     }
     if (j >= pattern.size() || pattern[j] != 'd' || digits > 32) {

@@ -79,6 +79,23 @@ bool parse_number(std::string_view text, double& value) {
   return parse_with_from_chars(text, value);
 }
 
+bool parse_byte_size(std::string_view text, std::uint64_t& bytes) {
+  int shift = 0;
+  if (!text.empty()) {
+    const std::string_view suffixes = "KMGT";
+    const std::size_t k = suffixes.find(char(text.back() & ~0x20));  // either case
+    if (k != std::string_view::npos) {
+      shift = 10 * int(k + 1);
+      text.remove_suffix(1);
+    }
+  }
+  long long count = 0;
+  if (text.empty() || text[0] == '-' || text[0] == '+' || !parse_number(text, count)) return false;
+  if (count <= 0 || count > (1LL << 62 >> shift)) return false;
+  bytes = std::uint64_t(count) << shift;
+  return true;
+}
+
 std::string escape_for_terminal(std::string_view text) {
   std::string out;
   out.reserve(text.size());

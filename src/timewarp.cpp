@@ -107,12 +107,8 @@ std::vector<WarpPin> parse_warp_pins(std::string_view text) {
     while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
     return s;
   };
-  auto parse_number = [&](std::string_view s, double& value) {
-    s = trim(s);
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
-    return !s.empty() && result.ec == std::errc() && result.ptr == s.data() + s.size() &&
-           std::isfinite(value);
+  auto parse_frame = [&](std::string_view s, double& value) {
+    return parse_number(trim(s), value) && std::isfinite(value);
   };
 
   std::vector<WarpPin> pins;
@@ -123,8 +119,8 @@ std::vector<WarpPin> parse_warp_pins(std::string_view text) {
     const std::string_view item = rest.substr(0, comma);
     const std::size_t colon = item.find(':');
     WarpPin pin;
-    if (colon == std::string_view::npos || !parse_number(item.substr(0, colon), pin.old_frame) ||
-        !parse_number(item.substr(colon + 1), pin.new_frame))
+    if (colon == std::string_view::npos || !parse_frame(item.substr(0, colon), pin.old_frame) ||
+        !parse_frame(item.substr(colon + 1), pin.new_frame))
       return bad(trim(item).empty() ? text : trim(item));
     pins.push_back(pin);
     if (comma == std::string_view::npos) break;

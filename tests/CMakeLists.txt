@@ -8,6 +8,7 @@ add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
   file_test.cpp
+  text_test.cpp
   kinematics_test.cpp
   cli_test.cpp
   rotation_test.cpp

@@ -355,6 +355,14 @@ TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {
             "of 0)");
 }
 
+TEST(ReadAmc, HugeValuesAreErrors) {
+  // A figure 1e13 units from the origin cannot be framed; it used to render blank frames.
+  EXPECT_EQ(amc_error("1\nroot 1e13 0 0 0 0 0\n"),
+            "test.amc:2: '1e13' is out of range: lengths and angles are at most 1e12 either side of 0");
+  EXPECT_EQ(asf_error(with_line(small_asf, 20, "    length 1e300")),
+            "test.asf:20: '1e300' is out of range: lengths and angles are at most 1e12 either side of 0");
+}
+
 TEST(ReadAmc, NoFrames) {
   EXPECT_EQ(amc_error(":FULLY-SPECIFIED\n:DEGREES\n"), "test.amc: no frames in motion");
   EXPECT_EQ(amc_error(""), "test.amc: no frames in motion");

@@ -416,6 +416,18 @@ TEST_F(RenderCli, BadRequestsFailWithOneLineAndWriteNothing) {
       "--bone-radius nan",
       "--fps-in 1e300",
       "--speed 1e-6",
+      // Numbers that used to wrap or imply unbounded work (issue 11).
+      "--size 4294967376x60",
+      "--size 64x4294967344",
+      "-o 'out/a_%4294967298d.png'",
+      "--frames 1:4294967297",
+      "--frames 1:10:99999999999999999999",
+      "--fps 1e6",
+      "--fps-in 100001",
+      "--speed 1e6",
+      "--max-input-size 10K",
+      "--max-input-size 0",
+      "--max-input-size -1G",
   };
   for (const char* args : cases) {
     const std::string a = args;

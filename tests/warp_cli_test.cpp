@@ -134,6 +134,38 @@ TEST(AmcWriter, RoundTripsThroughTheReader) {
   std::filesystem::remove_all(files.dir);
 }
 
+TEST(AmcWriter, EveryValueTheReaderTakesIsWrittenAndReadBack) {
+  // The extremes the reader accepts, in both units: the writer once multiplied by 180 before
+  // dividing by pi and wrote 'inf' for angles above about 5.7e307 degrees.
+  const Skeleton skeleton = parse_asf(arm_asf, "arm.asf");
+  // Angles may reach 1e12 degrees (1.745e10 radians), lengths 1e12 units.
+  for (const char* unit : {":DEGREES", ":RADIANS"}) {
+    const bool in_degrees = unit[1] == 'D';
+    for (const char* value : {in_degrees ? "1e12" : "1.745e10", in_degrees ? "-1e12" : "-1.745e10",
+                              in_degrees ? "999999999999.9999" : "17453292519.9",
+                              "4.9e-324", "-0", "1e-300", "123456789.123456789"}) {
+      const std::string amc = std::string(":FULLY-SPECIFIED\n") + unit + "\n1\nroot " + value +
+                              " " + value + " " + value + " " + value + " " + value + " " +
+                              value + "\nupper " + value + " " + value + " " + value +
+                              "\nlower " + value + "\n";
+      SCOPED_TRACE(std::string(unit) + " " + value);
+      const Motion motion = parse_amc(amc, "in.amc", skeleton);
+      for (bool degrees : {true, false}) {
+        const std::string text = format_amc(motion, skeleton, degrees);
+        EXPECT_EQ(text.find("inf"), std::string::npos) << text;
+        const Motion again = parse_amc(text, "out.amc", skeleton);
+        for (std::size_t i = 0; i < motion.channels.size(); ++i)
+          EXPECT_NEAR(again.channels[i], motion.channels[i],
+                      1e-15 * std::max(1.0, std::abs(motion.channels[i])));
+      }
+    }
+  }
+  // Beyond what the reader takes: a clear error, not a file it would then refuse.
+  EXPECT_THROW(parse_amc(":FULLY-SPECIFIED\n:RADIANS\n1\nroot 0 0 0 1e300 0 0\n", "in.amc",
+                         skeleton),
+               InputError);
+}
+
 TEST(AmcWriter, DegreesKeepTheInputsDigits) {
   const Skeleton skeleton = parse_asf(arm_asf, "arm.asf");
   const std::string amc =

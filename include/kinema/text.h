@@ -2,6 +2,7 @@
 // and option uses, and the quoting that makes untrusted text safe to print.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -14,6 +15,10 @@ namespace kinema {
 bool parse_number(std::string_view text, int& value);
 bool parse_number(std::string_view text, long long& value);
 bool parse_number(std::string_view text, double& value);
+
+// A size in bytes: a whole number with an optional binary suffix K, M, G or T (KiB, MiB,
+// GiB, TiB; "2G" is 2^31). False on anything else, zero, or a size beyond 2^62.
+bool parse_byte_size(std::string_view text, std::uint64_t& bytes);
 
 // `text` made safe to print on one terminal line: control bytes (ESC, BEL, newlines...)
 // and bytes that are not UTF-8 become \xNN escapes, a backslash becomes two.

@@ -1,10 +1,13 @@
 // kinema: headless renderer from Acclaim motion capture to image sequences.
 #include <cstdio>
+#include <cstdint>
 #include <exception>
+#include <string>
 
 #include "commands.h"
 #include "interrupt.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/text.h"
 
 int main(int argc, char** argv) {
@@ -12,6 +15,17 @@ int main(int argc, char** argv) {
   CLI::App app{"kinema: Acclaim ASF/AMC motion capture to images, without a display"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
+  // Accepted before or after the command's name.
+  app.fallthrough();
+  std::string max_input_size;
+  app.add_option("--max-input-size", max_input_size,
+                 "Refuse input files larger than this: bytes, or with K, M, G (default 2G)")
+      ->each([](const std::string& text) {
+        std::uint64_t bytes = 0;
+        if (!kinema::parse_byte_size(text, bytes))
+          throw CLI::ValidationError(kinema::quote(text) + " is not a size such as 4096, 500M or 4G");
+        kinema::set_max_input_bytes(bytes);
+      });
   kinema::cli::add_info_command(app);
   kinema::cli::add_positions_command(app);
   kinema::cli::add_render_command(app);

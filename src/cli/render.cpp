@@ -26,7 +26,7 @@ namespace kinema::cli {
 namespace {
 
 struct FrameRange {
-  int first = 0, last = 0, step = 1;  // AMC frame numbers, inclusive
+  long long first = 0, last = 0, step = 1;  // AMC frame numbers, inclusive
 };
 
 // "A:B", "A:B:STEP", "A" (one frame), "A:" or ":B" (to the end, from the start).
@@ -36,16 +36,11 @@ FrameRange parse_frames(const std::string& text, const Motion& motion) {
   const auto bad = [&](const std::string& why) {
     return InputError("--frames " + quote(text) + ": " + why);
   };
-  const auto number = [&](const std::string& part, int fallback) {
+  // Wider than the frame numbers, so that a number beyond them is outside the motion.
+  const auto number = [&](const std::string& part, long long fallback) {
     if (part.empty()) return fallback;
-    std::size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(part, &used);
-    } catch (const std::exception&) {
-      throw bad("expected A:B or A:B:STEP with frame numbers");
-    }
-    if (used != part.size()) throw bad("expected A:B or A:B:STEP with frame numbers");
+    long long value = 0;
+    if (!parse_number(part, value)) throw bad("expected A:B or A:B:STEP with frame numbers");
     return value;
   };
   if (text.empty()) return range;
@@ -146,12 +141,12 @@ void add_render_command(CLI::App& app) {
     // A warp renders the retimed motion directly; --frames then counts its frames.
     if (o->warp.requested()) motion = warp_motion(skeleton, motion, make_warp_curve(motion, o->warp));
     const FrameRange range = parse_frames(o->frames, motion);
-    const int total = (range.last - range.first) / range.step + 1;
+    const int total = int((range.last - range.first) / range.step + 1);  // within the motion
     if (total > 1 && !has_frame_field(o->output_pattern)) {
       throw InputError("output pattern " + quote(o->output_pattern) + " has no %d field for " +
                        std::to_string(total) + " frames (e.g. out/walk_%05d.png)");
     }
-    const std::string first_path = format_frame_path(o->output_pattern, range.first);
+    const std::string first_path = format_frame_path(o->output_pattern, int(range.first));
     check_writable_format(first_path);
     if (o->transparent) {
       const std::string extension = std::filesystem::path(first_path).extension().string();
@@ -187,7 +182,7 @@ void add_render_command(CLI::App& app) {
     int done = 0;
     frames_total = total;
     for (int k = 0; k < total; ++k) {  // counted, so that a large step cannot overflow
-      const int number = range.first + k * range.step;
+      const int number = int(range.first + k * range.step);
       OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
       if (writing.valid()) {
         writing.get();  // a failed write stops the run here, with its error

@@ -1,11 +1,12 @@
 // WIDTHxHEIGHT options (--size, --cell).
 #pragma once
 
-#include <cstdio>
 #include <string>
+#include <string_view>
 
 #include "kinema/error.h"
 #include "kinema/render/renderer.h"
+#include "kinema/text.h"
 
 namespace kinema::cli {
 
@@ -13,14 +14,16 @@ namespace kinema::cli {
 // `option` otherwise.
 inline void parse_size(const std::string& option, const std::string& text, int& width,
                        int& height) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
-    throw InputError(option + " '" + text + "': expected WIDTHxHEIGHT, e.g. 640x480");
+  const std::size_t x = text.find_first_of("xX");
+  long long w = 0, h = 0;  // wide enough that an overflowing size is out of range, not wrapped
+  if (x == std::string::npos || !parse_number(std::string_view(text).substr(0, x), w) ||
+      !parse_number(std::string_view(text).substr(x + 1), h))
+    throw InputError(option + " " + quote(text) + ": expected WIDTHxHEIGHT, e.g. 640x480");
   if (w < 1 || h < 1 || w > render::Renderer::max_size || h > render::Renderer::max_size)
-    throw InputError(option + " '" + text + "': width and height must be 1 to 16384");
-  width = w;
-  height = h;
+    throw InputError(option + " " + quote(text) + ": width and height must be 1 to " +
+                     std::to_string(render::Renderer::max_size));
+  width = int(w);
+  height = int(h);
 }
 
 }  // namespace kinema::cli

@@ -3,18 +3,17 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <string>
+
+#include "kinema/text.h"
 
 namespace kinema::cli {
 
 namespace detail {
 inline bool parse_finite(const std::string& text, double& value) {
-  const char* first = text.data() + (!text.empty() && text[0] == '+');
-  const auto [end, ec] = std::from_chars(first, text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size() && std::isfinite(value);
+  return parse_number(text, value) && std::isfinite(value);
 }
 }  // namespace detail
 
@@ -23,7 +22,7 @@ inline CLI::Validator number_in(double lo = -HUGE_VAL, double hi = HUGE_VAL) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         double value = 0;
-        if (!detail::parse_finite(text, value)) return "'" + text + "' is not a finite number";
+        if (!detail::parse_finite(text, value)) return quote(text) + " is not a finite number";
         if (value < lo || value > hi) {
           std::ostringstream range;
           range << "must be from " << lo << " to " << hi << ", not " << text;
@@ -39,7 +38,7 @@ inline CLI::Validator positive_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         double value = 0;
-        if (!detail::parse_finite(text, value)) return "'" + text + "' is not a finite number";
+        if (!detail::parse_finite(text, value)) return quote(text) + " is not a finite number";
         if (!(value > 0)) return "must be a positive number, not " + text;
         return "";
       },
@@ -51,8 +50,9 @@ inline CLI::Validator non_negative_number() {
   return number_in(0.0);
 }
 
-// Frames per second: far beyond any capture rate is a typing error, and would make time
-// windows (camera smoothing, floor tracking) overflow.
-inline CLI::Validator frame_rate() { return number_in(0.001, 1e6); }
+// Frames per second: far beyond any capture rate (high-speed capture reaches a few
+// thousand) is a typing error, and bounds the work a resampling implies.
+inline constexpr double max_frame_rate = 10000.0;
+inline CLI::Validator frame_rate() { return number_in(0.001, max_frame_rate); }
 
 }  // namespace kinema::cli

@@ -1,5 +1,5 @@
-// The warp options shared by the commands that retime a motion (`kinema warp`, and later
-// `render` and `strip`): one of --map, --speed, --fps, plus --fps-in for the source rate.
+// The warp options shared by the commands that retime a motion (`kinema warp`, `render`
+// and `strip`): one of --map, --speed, --fps, plus --fps-in for the source rate.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -38,12 +38,16 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
       "Keyframe retiming OLD:NEW[,OLD:NEW...] in AMC frame numbers: old frame OLD lands on new "
       "frame NEW, linear in between; the first frame stays, and after the last pin the motion "
       "plays on at its own speed. Pins must increase in both columns");
-  options.speed_option = group->add_option(
-      "--speed", options.speed, "Uniform speed change: 2 plays twice as fast (half the frames)");
+  options.speed_option =
+      group
+          ->add_option("--speed", options.speed,
+                       "Uniform speed change: 2 plays twice as fast (half the frames); 0.001 to "
+                       "1000, and the warped motion may have at most 1,000,000 frames")
+          ->check(number_in(0.001, 1000.0));
   options.fps_option = group
                            ->add_option("--fps", options.fps,
                                         "Resample to this many frames per second, keeping the "
-                                        "duration")
+                                        "duration (at most 10000)")
                            ->check(frame_rate());
   if (required)
     group->require_option(1);
@@ -51,7 +55,8 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
     group->require_option(0, 1);
   options.fps_in_option = command.add_option(
       "--fps-in", options.fps_in,
-      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's)")
+      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's; "
+      "at most 10000)")
       ->check(frame_rate());
   return group;
 }
