@@ -9,10 +9,25 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra)
 
+option(KINEMA_BUILD_TESTS "Build the tests (GoogleTest)" ON)
+option(KINEMA_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+option(KINEMA_BUILD_FUZZ "Build the fuzz targets as libFuzzer programs (clang; scripts/fuzz.sh)" OFF)
+# Sanitizers for the whole build, e.g. address,undefined (scripts/test.sh with
+# KINEMA_SANITIZE set; CI runs the suite so). Any report stops the program.
+set(KINEMA_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target")
+if(KINEMA_SANITIZE)
+  add_compile_options(-fsanitize=${KINEMA_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${KINEMA_SANITIZE})
+endif()
+if(KINEMA_BUILD_FUZZ)
+  # Coverage for the fuzzer in every library; the targets add -fsanitize=fuzzer to link.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
-find_package(GTest REQUIRED)
 
 # The library: everything but the command line.
 add_library(kinema_lib STATIC
@@ -39,7 +54,7 @@ add_executable(kinema
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 
-# The renderer (issue 3): OpenGL 3.3 core through OSMesa (software, no display), images
+# The renderer: OpenGL 3.3 core through OSMesa (software, no display), images
 # through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
@@ -76,5 +91,12 @@ target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.
 target_link_libraries(kinema PRIVATE kinema_render)
 
 enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+if(KINEMA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(KINEMA_BUILD_TESTS OR KINEMA_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+if(KINEMA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

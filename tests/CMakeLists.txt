@@ -1,3 +1,4 @@
+find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Tests that read ../shared (real CMU clips) find it here; they skip when it is absent

@@ -1,0 +1,72 @@
+// libFuzzer target: every parser of option values. The first byte picks the parser, the
+// rest is the option's text. Each parser returns a value within its documented bounds or
+// throws InputError (or returns false); the quoting never lets a control byte through.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "../../src/cli/size_option.h"
+#include "kinema/error.h"
+#include "kinema/image.h"
+#include "kinema/render/scene.h"
+#include "kinema/text.h"
+#include "kinema/timewarp.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
+  try {
+    switch (data[0] % 7) {
+      case 0: {
+        int width = 0, height = 0;
+        kinema::cli::parse_size("--size", text, width, height);
+        if (width < 1 || height < 1 || width > kinema::render::Renderer::max_size ||
+            height > kinema::render::Renderer::max_size)
+          std::abort();
+        break;
+      }
+      case 1:
+        for (const kinema::WarpPin& pin : kinema::parse_warp_pins(text))
+          if (!std::isfinite(pin.old_frame) || !std::isfinite(pin.new_frame)) std::abort();
+        break;
+      case 2: {
+        const int frame = int(std::hash<std::string>{}(text) % 2000001) - 1000000;
+        const std::string path = kinema::format_frame_path(text, frame);
+        if (path.size() > text.size() + 64) std::abort();  // a width is at most 32
+        kinema::has_frame_field(text);
+        break;
+      }
+      case 3: {
+        std::uint64_t bytes = 0;
+        if (kinema::parse_byte_size(text, bytes) && (bytes == 0 || bytes > (std::uint64_t(1) << 62)))
+          std::abort();
+        break;
+      }
+      case 4: {
+        const kinema::render::Color c = kinema::render::parse_color(text);
+        for (float v : {c.r, c.g, c.b})
+          if (!(v >= 0.0f && v <= 1.0f)) std::abort();
+        break;
+      }
+      case 5: {
+        int i = 0;
+        long long l = 0;
+        double d = 0;
+        kinema::parse_number(text, i);
+        kinema::parse_number(text, l);
+        kinema::parse_number(text, d);
+        break;
+      }
+      case 6: {
+        for (const std::string& out : {kinema::quote(text), kinema::escape_for_terminal(text)})
+          for (unsigned char c : out)
+            if (c < 0x20 || c == 0x7f) std::abort();
+        break;
+      }
+    }
+  } catch (const kinema::InputError&) {
+  }
+  return 0;
+}
