@@ -37,6 +37,13 @@ add_executable(kinema
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 
+# PNG encoding (issue 7): a small PNG writer over libdeflate, with no OpenGL and no
+# OpenImageIO, chosen by measurement (include/kinema/png.h, bench/RESULTS.md).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+add_library(kinema_png STATIC src/png.cpp)
+target_include_directories(kinema_png PUBLIC include)
+target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE)
+
 # The renderer (issue 3): OpenGL 3.3 core through OSMesa (software, no display), images
 # through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -68,7 +75,7 @@ add_library(kinema_render STATIC
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib PkgConfig::OIIO
+target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
                       PRIVATE PkgConfig::OSMESA)
 target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
+  libdeflate-dev
 )
 
 missing=()

@@ -1,0 +1,108 @@
+#include "kinema/png.h"
+
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace kinema {
+namespace {
+
+// What each thread keeps between frames. Fresh buffers cost more than the compression on
+// this machine: with a new 1 MB filtered image and output per call (glibc hands blocks
+// that size out by mmap and faults every page in again), a 640x480 frame took 10-16 ms
+// instead of 2.6 ms. libdeflate's compressors are not thread-safe, hence one per thread.
+struct Scratch {
+  std::vector<std::uint8_t> rows;        // each row: its filter byte (0, None), then pixels
+  std::vector<std::uint8_t> compressed;  // the zlib stream that becomes the IDAT data
+  std::array<libdeflate_compressor*, max_png_level + 1> compressors{};
+
+  Scratch() = default;
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  ~Scratch() {
+    for (libdeflate_compressor* c : compressors) libdeflate_free_compressor(c);
+  }
+
+  libdeflate_compressor* compressor(int level) {
+    if (!compressors[level]) {
+      compressors[level] = libdeflate_alloc_compressor(level);
+      if (!compressors[level]) throw std::bad_alloc();
+    }
+    return compressors[level];
+  }
+};
+
+void append_u32(std::string& out, std::uint32_t value) {
+  const char bytes[4] = {char(value >> 24), char(value >> 16), char(value >> 8), char(value)};
+  out.append(bytes, 4);
+}
+
+// One chunk: length, type, data, and the CRC-32 of type and data (PNG spec, section 5.3).
+void append_chunk(std::string& out, const char (&type)[5], const std::uint8_t* data,
+                  std::size_t size) {
+  append_u32(out, std::uint32_t(size));
+  const std::size_t start = out.size();
+  out.append(type, 4);
+  if (size > 0) out.append(reinterpret_cast<const char*>(data), size);
+  append_u32(out, libdeflate_crc32(0, out.data() + start, size + 4));
+}
+
+}  // namespace
+
+std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels,
+                       std::ptrdiff_t row_stride_bytes, int level) {
+  if (width < 1 || height < 1) throw std::invalid_argument("PNG width and height must be >= 1");
+  if (channels != 3 && channels != 4) throw std::invalid_argument("PNG channels must be 3 or 4");
+  const std::size_t row_bytes = std::size_t(width) * channels;
+  if (row_stride_bytes < std::ptrdiff_t(row_bytes)) {
+    throw std::invalid_argument("PNG row stride must be at least width * channels bytes");
+  }
+  if (level < min_png_level || level > max_png_level) {
+    throw std::invalid_argument("PNG level must be 0 to 9");
+  }
+
+  thread_local Scratch scratch;
+  scratch.rows.resize(std::size_t(height) * (1 + row_bytes));
+  for (int y = 0; y < height; ++y) {
+    std::uint8_t* row = scratch.rows.data() + std::size_t(y) * (1 + row_bytes);
+    row[0] = 0;  // filter None: measured best for these frames, see png.h
+    std::memcpy(row + 1, pixels + std::ptrdiff_t(y) * row_stride_bytes, row_bytes);
+  }
+  libdeflate_compressor* compressor = scratch.compressor(level);
+  scratch.compressed.resize(libdeflate_zlib_compress_bound(compressor, scratch.rows.size()));
+  const std::size_t compressed_size =
+      libdeflate_zlib_compress(compressor, scratch.rows.data(), scratch.rows.size(),
+                               scratch.compressed.data(), scratch.compressed.size());
+  if (compressed_size == 0) throw std::logic_error("libdeflate: output exceeded its own bound");
+
+  // A chunk holds at most 2^31 - 1 bytes; only a picture of gigabytes needs more than one.
+  constexpr std::size_t max_chunk = std::numeric_limits<std::int32_t>::max();
+  std::string png;
+  png.reserve(8 + 25 + 13 + compressed_size + 12 * (1 + compressed_size / max_chunk) + 12);
+  png.append("\x89PNG\r\n\x1a\n", 8);
+  std::uint8_t header[13] = {};
+  for (int i = 0; i < 4; ++i) {
+    header[i] = std::uint8_t(std::uint32_t(width) >> (24 - 8 * i));
+    header[4 + i] = std::uint8_t(std::uint32_t(height) >> (24 - 8 * i));
+  }
+  header[8] = 8;                      // bits per channel
+  header[9] = channels == 4 ? 6 : 2;  // colour type: 6 RGBA, 2 RGB
+  // header[10..12]: deflate compression, adaptive filtering (method 0), no interlace.
+  append_chunk(png, "IHDR", header, sizeof header);
+  // The renderer's framebuffer encodes to sRGB; rendering intent 0 (perceptual).
+  const std::uint8_t intent = 0;
+  append_chunk(png, "sRGB", &intent, 1);
+  for (std::size_t offset = 0; offset < compressed_size; offset += max_chunk) {
+    append_chunk(png, "IDAT", scratch.compressed.data() + offset,
+                 std::min(max_chunk, compressed_size - offset));
+  }
+  append_chunk(png, "IEND", nullptr, 0);
+  return png;
+}
+
+}  // namespace kinema
