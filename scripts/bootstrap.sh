@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libdeflate-dev
+  libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
 )
 
 missing=()

@@ -29,8 +29,12 @@ add_executable(kinema_render_tests
   render_test.cpp
   golden_test.cpp
   strip_test.cpp
+  png_test.cpp
 )
-target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
+# libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
+target_link_libraries(kinema_render_tests PRIVATE kinema_render PkgConfig::LIBPNG
+                      GTest::gtest_main)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
 target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
