@@ -7,3 +7,15 @@ target_compile_definitions(kinema_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOU
 add_executable(kinema_encode_bench encode_bench.cpp)
 target_link_libraries(kinema_encode_bench PRIVATE kinema_render benchmark::benchmark)
 target_compile_definitions(kinema_encode_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The measurement that chose the PNG encoder (bench/RESULTS.md, "Encoding one frame"):
+# zlib, libdeflate, ISA-L, libspng and OpenImageIO side by side. Built when ISA-L and
+# libspng are installed (scripts/bootstrap.sh installs them).
+pkg_check_modules(ISAL QUIET IMPORTED_TARGET libisal)
+pkg_check_modules(SPNG QUIET IMPORTED_TARGET spng)
+find_package(ZLIB)
+if(ISAL_FOUND AND SPNG_FOUND AND ZLIB_FOUND)
+  add_executable(png_candidates png_candidates.cpp)
+  target_link_libraries(png_candidates PRIVATE PkgConfig::OIIO PkgConfig::LIBDEFLATE
+                        PkgConfig::ISAL PkgConfig::SPNG ZLIB::ZLIB)
+endif()

@@ -9,6 +9,7 @@ packages=(
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libdeflate-dev
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
+  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
 )
 
 missing=()
