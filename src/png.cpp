@@ -12,10 +12,11 @@
 namespace kinema {
 namespace {
 
-// What each thread keeps between frames. Fresh buffers cost more than the compression on
-// this machine: with a new 1 MB filtered image and output per call (glibc hands blocks
-// that size out by mmap and faults every page in again), a 640x480 frame took 10-16 ms
-// instead of 2.6 ms. libdeflate's compressors are not thread-safe, hence one per thread.
+// What each thread keeps between frames. A fresh megabyte costs about 4 ms on this machine
+// in page faults (glibc serves blocks that large by mmap and unmaps them on free): with
+// buffers made per call, level 0 took 12.9 ms a frame instead of 0.45 ms. libdeflate's
+// compressors are not thread-safe, hence one set per thread. The buffers stay as large as
+// the largest frame the thread has encoded (3.7 MB each at 1280x720 RGBA).
 struct Scratch {
   std::vector<std::uint8_t> rows;        // each row: its filter byte (0, None), then pixels
   std::vector<std::uint8_t> compressed;  // the zlib stream that becomes the IDAT data

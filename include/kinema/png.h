@@ -3,10 +3,12 @@
 //
 // Chosen by measurement on kinema's own frames (bench/RESULTS.md, "Encoding one frame"):
 // every row with PNG filter None, compressed by libdeflate. Frames are mostly flat background
-// and floor, which DEFLATE's LZ77 matches at distance 3 (or 4) already take apart; Sub, Up,
-// Paeth and the per-row adaptive choice made the files no smaller (up to 15% larger) and the
-// encode slower. At level 1 that is 2.6 ms and 99 KB for a 640x480 CMU walk frame, against
-// OpenImageIO's default PNG settings at 20 ms and 92 KB.
+// and floor, which DEFLATE's LZ77 already takes apart with matches 3 or 4 bytes back. At
+// level 1 on the CMU walk at 640x480, None gives 99 KB in 2.5 ms; Sub 98 KB but 3.8 ms (the
+// compressor finds more, shorter matches); Up 114 KB, Paeth 104 KB, and the per-row
+// adaptive choice (minimum sum of absolute differences) 101 KB in 6.1 ms. OpenImageIO's
+// default settings took 21 ms for 92 KB; ISA-L's igzip, the fastest (1.0 ms), could not get
+// below 106 KB at any level or filter, too close to the 110 KB budget.
 #pragma once
 
 #include <cstddef>
@@ -17,20 +19,21 @@ namespace kinema {
 
 // Levels are libdeflate's, which follow zlib's scale: 0 stores the rows uncompressed
 // (DEFLATE "stored" blocks: fastest, about width * height * channels bytes), 1 is the
-// fastest compression, 9 the smallest file; 6 is zlib's usual default. Measured on the CMU
-// walk at 640x480 (ms/frame, KB/frame): 1: 2.6, 99; 2: 3.8, 94; 6: 5.2, 89; 9: 16, 87.
+// fastest compression, 9 the smallest file. (libdeflate's 10 to 12 are left out: its 12
+// took 90 times as long as 1 for 17% fewer bytes.) On the CMU walk at 640x480 (ms/frame,
+// KB/frame): 0: 0.4, 922; 1: 2.5, 99; 2: 3.1, 94; 4: 3.4, 92; 6: 4.3, 89; 9: 15, 87.
 inline constexpr int min_png_level = 0;
 inline constexpr int max_png_level = 9;
 
-// Level 1: meets the 110 KB/frame budget at 640x480 with 10% to spare, and each step
-// up buys about 5% fewer bytes for at least 45% more time.
+// Level 1: within the 110 KB/frame budget at 640x480 with 10% to spare (101 KB with the
+// label); level 2 saves another 5% of the bytes for 28% more time.
 inline constexpr int default_png_level = 1;
 
 // The bytes of a complete PNG file (signature, IHDR, sRGB, IDAT, IEND) holding `pixels`:
 // `height` rows, top row first, each `width * channels` bytes (channels 3: RGB, 4: RGBA with
 // straight alpha), successive rows `row_stride_bytes` apart (>= width * channels).
-// Throws std::invalid_argument for sizes outside 1..2^31-1, channels other than 3 or 4, a
-// short stride, or a level outside min_png_level..max_png_level.
+// Throws std::invalid_argument for a width or height below 1, channels other than 3 or 4,
+// a stride shorter than a row, or a level outside min_png_level..max_png_level.
 // Safe to call from many threads at once; each thread keeps its own compressor and buffer.
 std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels,
                        std::ptrdiff_t row_stride_bytes, int level = default_png_level);
