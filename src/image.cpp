@@ -67,9 +67,20 @@ void check_writable_format(const std::string& path) {
   }
 }
 
-void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
+std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
+                               int png_level) {
   check_writable_format(path);
   auto output = OIIO::ImageOutput::create(path);
+  const OIIO::ImageSpec& in = image.spec();
+  if (std::string_view(output->format_name()) == "png" && in.format == OIIO::TypeDesc::UINT8 &&
+      (in.nchannels == 3 || in.nchannels == 4) && image.localpixels()) {
+    // kinema's own encoder: 6 to 9 times faster than OpenImageIO's PNG plugin (png.h).
+    const std::string encoded =
+        encode_png(static_cast<const std::uint8_t*>(image.localpixels()), in.width, in.height,
+                   in.nchannels, std::ptrdiff_t(image.scanline_stride()), png_level);
+    write_file_atomic(path, encoded);
+    return encoded.size();
+  }
   const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   // OpenEXR and Radiance HDR hold linear light: decode 8-bit sRGB pixels into half floats.
   const std::string format = output->format_name();
@@ -95,6 +106,7 @@ void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image) {
   if (!output->close()) fail(output->geterror());
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(encoded.data()),
                                            encoded.size()));
+  return encoded.size();
 }
 
 OIIO::ImageBuf read_image(const std::string& path) {

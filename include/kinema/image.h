@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "kinema/png.h"
+
 namespace kinema {
 
 // 8-bit RGBA as the renderer reads it back: rows top to bottom, sRGB-encoded colour,
@@ -37,8 +39,11 @@ void check_writable_format(const std::string& path);
 
 // Encodes `image` in the format its extension names, in memory, then writes the bytes with
 // write_file_atomic (file.h): whole or not at all, never through a planted symlink, every
-// write checked. Throws InputError "path: ..." on failure.
-void write_image_atomic(const std::string& path, const OIIO::ImageBuf& image);
+// write checked. 8-bit RGB and RGBA PNGs go through encode_png (png.h) at `png_level`, the
+// rest through OpenImageIO. Returns the file's size in bytes; throws InputError "path: ..."
+// on failure.
+std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
+                               int png_level = default_png_level);
 
 // Reads a whole image into memory. Throws InputError("path: ...") when it cannot.
 OIIO::ImageBuf read_image(const std::string& path);

@@ -1,6 +1,7 @@
 // kinema render: a skeleton and a motion to one image per frame, with no display.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -86,6 +87,7 @@ void add_render_command(CLI::App& app) {
     std::string background = "#f3f2ee";
     std::string up;
     bool label = false, transparent = false, quiet = false, no_ground = false;
+    int png_level = default_png_level;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -128,6 +130,11 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--label", o->label, "Burn the frame number and time into a corner");
   cmd->add_flag("--transparent", o->transparent, "Transparent background (RGBA output)");
   cmd->add_flag("--no-ground", o->no_ground, "Leave out the ground grid and the shadow");
+  cmd->add_option("--png-level", o->png_level,
+                  "PNG compression: 0 stores (fastest, largest), 1 is fast (the default), 9 the "
+                  "smallest files")
+      ->check(CLI::Range(min_png_level, max_png_level))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
 
   cmd->callback([o] {
@@ -179,6 +186,7 @@ void add_render_command(CLI::App& app) {
     };
     // One frame is encoded and written on a second thread while the next one renders.
     std::future<void> writing;
+    std::atomic<long long> bytes{0};
     int done = 0;
     frames_total = total;
     for (int k = 0; k < total; ++k) {  // counted, so that a large step cannot overflow
@@ -188,9 +196,11 @@ void add_render_command(CLI::App& app) {
         writing.get();  // a failed write stops the run here, with its error
         ++done;
       }
-      writing = std::async(std::launch::async,
-                           [path = format_frame_path(o->output_pattern, number),
-                            image = std::move(image)] { write_image_atomic(path, image); });
+      writing = std::async(std::launch::async, [&bytes, level = o->png_level,
+                                                path = format_frame_path(o->output_pattern, number),
+                                                image = std::move(image)] {
+        bytes += write_image_atomic(path, image, level);
+      });
       if (progress && seconds_since(last_report) > 0.25) {
         last_report = std::chrono::steady_clock::now();
         const double elapsed = seconds_since(started);
@@ -205,9 +215,11 @@ void add_render_command(CLI::App& app) {
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
     if (!o->quiet) {
       const double elapsed = seconds_since(started);
-      std::fprintf(stderr, "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s\n",
-                   done, done == 1 ? "" : "s", clip.width, clip.height, o->output_pattern.c_str(),
-                   elapsed, done / std::max(elapsed, 1e-9));
+      std::fprintf(stderr,
+                   "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s, %.1f KB/frame\n",
+                   done, done == 1 ? "" : "s", clip.width, clip.height,
+                   escape_for_terminal(o->output_pattern).c_str(), elapsed,
+                   done / std::max(elapsed, 1e-9), double(bytes) / 1000.0 / std::max(done, 1));
     }
   });
 }
