@@ -57,7 +57,6 @@ add_library(kinema_render STATIC
   src/render/gl.cpp
   src/render/context.cpp
   src/render/shader.cpp
-  src/render/mesh.cpp
   src/render/framebuffer.cpp
   src/render/scene.cpp
   src/render/renderer.cpp

@@ -49,10 +49,10 @@ Scene capsule_scene(Color color, float opacity = 1.0f) {
   return scene;
 }
 
-TEST(Renderer, UsesOsmesaSoftwareContextWithMultisampling) {
+TEST(Renderer, UsesOsmesaSoftwareContextAtOneSample) {
   EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos)
       << renderer().gl_renderer();
-  EXPECT_GE(renderer().samples(), 4);
+  EXPECT_EQ(renderer().samples(), 1);  // edges are anti-aliased in the shaders
 }
 
 TEST(Renderer, ShaderErrorsNameTheFileAndGiveTheDriversLog) {
@@ -76,8 +76,8 @@ TEST(Renderer, ShaderErrorsNameTheFileAndGiveTheDriversLog) {
                   "#version 330 core\nout vec4 c;\nvoid shade() { c = vec4(1.0); }\n");
     ADD_FAILURE() << "a mismatched program linked";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("shaders/a.vert.glsl + shaders/b.frag.glsl: link error", 0),
-              0u)
+    EXPECT_EQ(
+        std::string(e.what()).rfind("shaders/a.vert.glsl + shaders/b.frag.glsl: link error", 0), 0u)
         << e.what();
   }
   EXPECT_NO_THROW(ShaderProgram("a.vert.glsl", vertex, "ok.frag.glsl", fragment_ok));
@@ -152,22 +152,17 @@ TEST(Renderer, LinesAreDrawnInPixels) {
   EXPECT_LT(pixel(p, 20, 20)[0], 5);
 }
 
-TEST(Renderer, FramebuffersTheDriverCannotMultisampleAreSingleSampled) {
-  // llvmpipe leaves a renderbuffer over 2 GiB without storage, as from 16384x8193 at 4x:
-  // too slow to render here (about 9 s). A sample count over GL_MAX_SAMPLES leaves it
-  // without storage the same way, at any size, and adds a GL error to get past.
+TEST(Renderer, FramebuffersReadBackWhatWasDrawn) {
   renderer().render(capsule_scene(parse_color("#e02020")));  // its context is current
-  Framebuffers framebuffers(renderer().samples() * 2);
+  Framebuffers framebuffers;
   framebuffers.begin(300, 200);
-  EXPECT_EQ(framebuffers.samples(), 1);
   gl::ClearColor(0.0f, 1.0f, 0.0f, 1.0f);
   gl::Clear(GL_COLOR_BUFFER_BIT);
   std::vector<std::uint8_t> rgba;
-  framebuffers.resolve_and_read(rgba);
+  framebuffers.read(rgba);
   ASSERT_EQ(rgba.size(), 300u * 200 * 4);
   EXPECT_EQ(std::count(rgba.begin(), rgba.end(), 255), 2 * 300 * 200);  // green, opaque
-  // The renderer itself still multisamples, and renders, after that.
-  EXPECT_GE(renderer().samples(), 4);
+  // The renderer's own framebuffer is untouched by another one.
   const Pixels p = renderer().render(capsule_scene(parse_color("#e02020")));
   EXPECT_NEAR(pixel(p, 1, 1)[0], 128, 1);
 }

@@ -10,16 +10,52 @@
 #include "framebuffer.h"
 #include "gl.h"
 #include "kinema/error.h"
-#include "mesh.h"
 #include "shader.h"
+
+// How a frame is drawn, at one sample per pixel. 4x multisampling cost llvmpipe about 5x
+// in every pass (an empty 640x480 frame cleared, resolved and read 2.67 ms against 0.57 ms;
+// a full-screen grid 5.5 ms against 1.15 ms), so edges are anti-aliased in the shaders:
+// the grid's lines from their screen-space width (fwidth), and the capsules, ray-cast in
+// screen-aligned rectangles, from the distance of each pixel's ray to the capsule
+// (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
+// behind it, so the solid figures are drawn in two passes around the ground:
+//
+//   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane);
+//   1. the background, by glClear (any full-screen pass costs llvmpipe some 2 ms of CPU);
+//   2. solid figures' fully covered pixels, opaque, writing depth;
+//   3. the ground's grid and shadows, over the background, behind the figures;
+//   4. solid figures' partly covered pixels, over all that (depth tested, not written);
+//   5. ghosts: their front-most surface once (depth, then colour where equal), their edges
+//      once per pixel (the stencil);
+//   6. 2-D lines.
+//
+// Two partly covered pixels of solid figures in one pixel blend in drawing order: right
+// when the later one is in front, off by a fraction of a pixel's colour otherwise. Where a
+// bone enters its joint's sphere the two surfaces meet in a crease that is not smoothed
+// (both are fully covering there); the joint's lighter shade makes it a small step.
+//
+// The picture is drawn upside down (the projection flips y), so that glReadPixels, which
+// starts at y = 0, gives the rows top first with no copy.
 
 namespace kinema::render {
 namespace {
 
-constexpr int max_shadow_casters = 128;  // shaders/ground.frag.glsl's max_shadows
-
-// Per instance: start.xyz, radius, end.xyz, colour rgba (linear, alpha = opacity).
-constexpr int floats_per_instance = 11;
+// Per capsule: start.xyz, radius, end.xyz, colour rgba (linear, alpha = opacity).
+constexpr int floats_per_capsule = 11;
+// Shadows (shaders/ground.frag.glsl's limits): casters, tiles per side of their box, and
+// entries in the tiles' lists of casters; the shadow map's size.
+constexpr int max_casters = 128, max_tiles_per_side = 8, max_tile_entries = 1024;
+constexpr int shadow_map_size = 64;
+// A caster goes into the shadow map when its shadow's edge (the smoothstep from r - blur/2
+// to r + blur) is at least this many texels wide everywhere: bilinear interpolation of a
+// smoothstep over 12 texels is off by under 0.6% of its strength, and where two shadows
+// cross, by under 6% of the fainter (these are at least 0.23 figure heights up, so at
+// most 0.24 dark: 1.5% of full scale). The CMU walk's shadow over its box took 37 casters a
+// pixel computed exactly, a million fragments as one quad per caster at full resolution.
+constexpr double shadow_map_edge_texels = 12.0;
+// A caster's shadow is left out of a tile where it is fainter than this (alpha): less than
+// a quarter of an 8-bit step of the final colour.
+constexpr double shadow_epsilon = 1.0 / 512;
 
 Eigen::Vector3f linear(const Color& c) {
   return {float(srgb_to_linear(c.r)), float(srgb_to_linear(c.g)), float(srgb_to_linear(c.b))};
@@ -28,9 +64,12 @@ Eigen::Vector3f linear(const Color& c) {
 struct View {
   Eigen::Matrix4f view_projection;
   Eigen::Vector3f eye, right, up, back;  // camera frame in world space
+  float focal;                           // 1 / tan(fov / 2)
+  Eigen::Vector3f ray_x, ray_y;          // view ray change per unit of device x and y
 };
 
-View make_view(const Camera& camera, double aspect) {
+View make_view(const Camera& camera, int width, int height) {
+  const double aspect = double(width) / height;
   const Eigen::Vector3d forward = (camera.target - camera.eye).normalized();
   const Eigen::Vector3d right = forward.cross(camera.up).normalized();
   const Eigen::Vector3d up = right.cross(forward);
@@ -40,16 +79,22 @@ View make_view(const Camera& camera, double aspect) {
   view.block<1, 3>(2, 0) = -forward.transpose();
   view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * camera.eye;
 
-  const double f = 1.0 / std::tan(camera.fov_y_deg * std::numbers::pi / 360.0);
+  const double tan_half = std::tan(camera.fov_y_deg * std::numbers::pi / 360.0);
   const double n = camera.near_distance, far = camera.far_distance;
   Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
-  projection(0, 0) = f / aspect;
-  projection(1, 1) = f;
+  projection(0, 0) = 1.0 / (tan_half * aspect);
+  projection(1, 1) = -1.0 / tan_half;  // upside down: the top row at y = 0
   projection(2, 2) = (far + n) / (n - far);
   projection(2, 3) = 2.0 * far * n / (n - far);
   projection(3, 2) = -1.0;
-  return {(projection * view).cast<float>(), camera.eye.cast<float>(), right.cast<float>(),
-          up.cast<float>(), (-forward).cast<float>()};
+  return {(projection * view).cast<float>(),
+          camera.eye.cast<float>(),
+          right.cast<float>(),
+          up.cast<float>(),
+          (-forward).cast<float>(),
+          float(1.0 / tan_half),
+          (right * tan_half * aspect).cast<float>(),
+          (-up * tan_half).cast<float>()};
 }
 
 // The in-plane axes of the ground: u is the coordinate axis least aligned with `up`
@@ -71,229 +116,450 @@ void ground_axes(const Eigen::Vector3d& up, Eigen::Vector3d& u, Eigen::Vector3d&
   v = up.cross(u);
 }
 
+// A buffer rewritten every frame: grown (glBufferData) only when a frame needs more than
+// it holds, otherwise overwritten in place (glBufferSubData).
+struct StreamBuffer {
+  GLuint id = 0;
+  std::size_t capacity = 0;  // bytes
+
+  void upload(const std::vector<float>& data) {
+    const std::size_t bytes = data.size() * sizeof(float);
+    gl::BindBuffer(GL_ARRAY_BUFFER, id);
+    if (bytes > capacity) {
+      capacity = std::max(bytes, 2 * capacity);
+      gl::BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity), nullptr, GL_DYNAMIC_DRAW);
+    }
+    if (bytes > 0) gl::BufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data.data());
+  }
+};
+
+// A vertex array reading `floats` per vertex from `buffer`: attribute i of `sizes`,
+// divisor `divisor` (1: per instance), from `first_float` on.
+void point_attributes(GLuint buffer, std::initializer_list<int> sizes, GLuint first_location,
+                      GLuint divisor, std::size_t first_float = 0) {
+  int stride = 0;
+  for (int size : sizes) stride += size;
+  gl::BindBuffer(GL_ARRAY_BUFFER, buffer);
+  std::size_t offset = first_float;
+  GLuint location = first_location;
+  for (int size : sizes) {
+    gl::EnableVertexAttribArray(location);
+    gl::VertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, GLsizei(stride * sizeof(float)),
+                            reinterpret_cast<const void*>(offset * sizeof(float)));
+    gl::VertexAttribDivisor(location, divisor);
+    offset += std::size_t(size);
+    ++location;
+  }
+}
+
+// The ground plane of a scene, in the terms the shaders use.
+struct Plane {
+  Eigen::Vector3d up, axis_u, axis_v;
+  double height;           // along up
+  Eigen::Vector2d centre;  // the fade's centre, plane u, v
+};
+
+Plane make_plane(const Ground& ground) {
+  Plane plane;
+  plane.up = ground.up.normalized();
+  ground_axes(plane.up, plane.axis_u, plane.axis_v);
+  plane.height = plane.up.dot(ground.centre);
+  plane.centre = {plane.axis_u.dot(ground.centre), plane.axis_v.dot(ground.centre)};
+  return plane;
+}
+
+void uniform3(GLint location, const Eigen::Vector3d& value) {
+  gl::Uniform3f(location, float(value.x()), float(value.y()), float(value.z()));
+}
+void uniform3(GLint location, const Eigen::Vector3f& value) {
+  gl::Uniform3f(location, value.x(), value.y(), value.z());
+}
+
+// Inverse of smoothstep(0, 1, x) = 3x² - 2x³ on 0..1.
+double inverse_smoothstep(double y) { return 0.5 - std::sin(std::asin(1.0 - 2.0 * y) / 3.0); }
+
 }  // namespace
 
 struct Renderer::Impl {
   GlContext context;
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
+  ShaderProgram shadow_program{"shadow.vert.glsl", "shadow.frag.glsl"};
   ShaderProgram overlay_program{"overlay.vert.glsl", "overlay.frag.glsl"};
-  Framebuffers framebuffers{std::min(4, max_samples())};
+  Framebuffers framebuffers;
 
-  GLuint capsule_vao = 0, capsule_vertices = 0, capsule_indices = 0, instances = 0;
-  GLsizei capsule_index_count = 0;
-  std::size_t instance_capacity = 0;  // floats
+  // Uniform locations, looked up once.
+  struct {
+    GLint view_projection, eye, half_size, focal, ray_centre, ray_x, ray_y, up, light_direction,
+        edges;
+  } figure_uniforms;
+  struct {
+    GLint view_projection, origin, axis_u, axis_v, centre, fade_radius, grid_spacing, line_color,
+        strength, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists, tile_casters,
+        shadow_map;
+  } ground_uniforms;
+  GLint shadow_map_box = shadow_program.uniform("u_shadow_box");
+  GLint shadow_map_falloff = shadow_program.uniform("u_shadow_falloff");
+  struct {
+    GLint size, color;
+  } overlay_uniforms;
+
+  static constexpr int ground_sides = 16;  // of the polygon around the grid's disc
+
+  GLuint quad_vao = 0, quad_vertices = 0;  // capsules: a rectangle per instance
   GLuint ground_vao = 0, ground_vertices = 0;
-  GLuint overlay_vao = 0, overlay_vertices = 0;
+  GLuint overlay_vao = 0;
+  GLuint shadow_vao = 0, shadow_map = 0, shadow_framebuffer = 0;
+  StreamBuffer capsules, overlay, map_casters;
 
-  std::vector<float> instance_data;  // reused between frames
-  std::vector<std::uint8_t> bottom_up;
-
-  static int max_samples() {
-    GLint samples = 0;
-    gl::GetIntegerv(GL_MAX_SAMPLES, &samples);
-    return std::max(1, int(samples));
-  }
+  // Reused between frames.
+  std::vector<float> capsule_data, line_data;
+  std::vector<float> caster_start, caster_end;    // 4 floats per caster, as the shader's
+  std::vector<float> map_caster_data;             // start and end, for the shadow map
+  std::vector<Eigen::AlignedBox2d> caster_reach;  // where each caster's shadow can show
+  std::vector<int> tile_lists, tile_casters;      // as the shader's u_tile_*
+  struct Range {
+    GLsizei first, count;
+  };
+  std::vector<Range> ghosts;
+  std::vector<std::uint8_t> unpremultiplied;  // see unpremultiply()
 
   Impl() {
-    make_capsule();
-    make_ground();
-    gl::GenVertexArrays(1, &overlay_vao);
+    gl::Enable(GL_FRAMEBUFFER_SRGB);
+    find_uniforms();
+    GLuint buffers[5];
+    gl::GenBuffers(5, buffers);
+    quad_vertices = buffers[0];
+    ground_vertices = buffers[1];
+    capsules.id = buffers[2];
+    overlay.id = buffers[3];
+    map_casters.id = buffers[4];
+    GLuint arrays[4];
+    gl::GenVertexArrays(4, arrays);
+    quad_vao = arrays[0];
+    ground_vao = arrays[1];
+    overlay_vao = arrays[2];
+    shadow_vao = arrays[3];
+
+    const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
+    gl::BindVertexArray(quad_vao);
+    gl::BindBuffer(GL_ARRAY_BUFFER, quad_vertices);
+    gl::BufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+    point_attributes(quad_vertices, {2}, 0, 0);
+    point_capsules(0);
+    gl::BindVertexArray(shadow_vao);
+    point_attributes(quad_vertices, {2}, 0, 0);
+    point_attributes(map_casters.id, {4, 4}, 1, 1);
+    make_shadow_map();
+
+    // A polygon around the unit circle (a triangle fan), its sides tangent to the circle.
+    float polygon[2 * ground_sides];
+    const double corner = 1.0 / std::cos(std::numbers::pi / ground_sides);
+    for (int i = 0; i < ground_sides; ++i) {
+      const double angle = 2.0 * std::numbers::pi * i / ground_sides;
+      polygon[2 * i] = float(corner * std::cos(angle));
+      polygon[2 * i + 1] = float(corner * std::sin(angle));
+    }
+    gl::BindVertexArray(ground_vao);
+    gl::BindBuffer(GL_ARRAY_BUFFER, ground_vertices);
+    gl::BufferData(GL_ARRAY_BUFFER, sizeof polygon, polygon, GL_STATIC_DRAW);
+    point_attributes(ground_vertices, {2}, 0, 0);
+
     gl::BindVertexArray(overlay_vao);
-    gl::GenBuffers(1, &overlay_vertices);
-    gl::BindBuffer(GL_ARRAY_BUFFER, overlay_vertices);
-    gl::EnableVertexAttribArray(0);
-    gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    point_attributes(overlay.id, {2}, 0, 0);
     gl::BindVertexArray(0);
     gl::check("creating meshes");
   }
 
   ~Impl() {
-    const GLuint buffers[] = {capsule_vertices, capsule_indices, instances, ground_vertices,
-                              overlay_vertices};
+    const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
+                              map_casters.id};
     gl::DeleteBuffers(5, buffers);
-    const GLuint arrays[] = {capsule_vao, ground_vao, overlay_vao};
-    gl::DeleteVertexArrays(3, arrays);
+    const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, shadow_vao};
+    gl::DeleteVertexArrays(4, arrays);
+    gl::DeleteFramebuffers(1, &shadow_framebuffer);
+    gl::DeleteTextures(1, &shadow_map);
   }
 
-  void make_capsule() {
-    const CapsuleMesh mesh = make_capsule_mesh();
-    capsule_index_count = GLsizei(mesh.indices.size());
-    gl::GenVertexArrays(1, &capsule_vao);
-    gl::BindVertexArray(capsule_vao);
-    gl::GenBuffers(1, &capsule_vertices);
-    gl::BindBuffer(GL_ARRAY_BUFFER, capsule_vertices);
-    gl::BufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * sizeof(float)),
-                   mesh.vertices.data(), GL_STATIC_DRAW);
-    const GLsizei stride = CapsuleMesh::floats_per_vertex * sizeof(float);
-    gl::EnableVertexAttribArray(0);
-    gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-    gl::EnableVertexAttribArray(1);
-    gl::VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride,
-                            reinterpret_cast<const void*>(3 * sizeof(float)));
-    gl::GenBuffers(1, &capsule_indices);
-    gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, capsule_indices);
-    gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)),
-                   mesh.indices.data(), GL_STATIC_DRAW);
-
-    gl::GenBuffers(1, &instances);
-    gl::BindBuffer(GL_ARRAY_BUFFER, instances);
-    const GLsizei instance_stride = floats_per_instance * sizeof(float);
-    const int sizes[] = {4, 3, 4};
-    int offset = 0;
-    for (int i = 0; i < 3; ++i) {
-      gl::EnableVertexAttribArray(2 + i);
-      gl::VertexAttribPointer(2 + i, sizes[i], GL_FLOAT, GL_FALSE, instance_stride,
-                              reinterpret_cast<const void*>(offset * sizeof(float)));
-      gl::VertexAttribDivisor(2 + i, 1);
-      offset += sizes[i];
+  void make_shadow_map() {
+    gl::GenTextures(1, &shadow_map);
+    gl::BindTexture(GL_TEXTURE_2D, shadow_map);
+    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_R8, shadow_map_size, shadow_map_size, 0, GL_RED,
+                   GL_UNSIGNED_BYTE, nullptr);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl::GenFramebuffers(1, &shadow_framebuffer);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer);
+    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, shadow_map, 0);
+    if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("shadow map framebuffer incomplete");
     }
-    gl::BindVertexArray(0);
+    ground_program.use();
+    gl::Uniform1i(ground_uniforms.shadow_map, 0);  // texture unit 0, bound for good
   }
 
-  void make_ground() {
-    const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
-    gl::GenVertexArrays(1, &ground_vao);
-    gl::BindVertexArray(ground_vao);
-    gl::GenBuffers(1, &ground_vertices);
-    gl::BindBuffer(GL_ARRAY_BUFFER, ground_vertices);
-    gl::BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
-    gl::EnableVertexAttribArray(0);
-    gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    gl::BindVertexArray(0);
+  void find_uniforms() {
+    const auto f = [&](const char* name) { return figure_program.uniform(name); };
+    figure_uniforms = {f("u_view_projection"), f("u_eye"),   f("u_half_size"), f("u_focal"),
+                       f("u_ray_centre"),      f("u_ray_x"), f("u_ray_y"),     f("u_up"),
+                       f("u_light_direction"), f("u_edges")};
+    const auto g = [&](const char* name) { return ground_program.uniform(name); };
+    ground_uniforms = {g("u_view_projection"), g("u_origin"),       g("u_axis_u"),
+                       g("u_axis_v"),          g("u_centre"),       g("u_fade_radius"),
+                       g("u_grid_spacing"),    g("u_line_color"),   g("u_shadow_strength"),
+                       g("u_shadow_falloff"),  g("u_caster_start"), g("u_caster_end"),
+                       g("u_tiles"),           g("u_shadow_box"),   g("u_tile_lists"),
+                       g("u_tile_casters"),    g("u_shadow_map")};
+    overlay_uniforms = {overlay_program.uniform("u_size"), overlay_program.uniform("u_color")};
   }
 
-  // Uploads the capsules of `figure` and returns how many instances there are.
-  GLsizei upload(const Figure& figure) {
-    instance_data.clear();
+  // Points the rectangle's per-instance attributes at capsule `first` of the capsule buffer
+  // (OpenGL 3.3 has no base instance for instanced draws).
+  void point_capsules(GLsizei first) {
+    gl::BindVertexArray(quad_vao);
+    point_attributes(capsules.id, {4, 3, 4}, 1, 1, std::size_t(first) * floats_per_capsule);
+  }
+
+  void append_capsules(const Figure& figure) {
+    const float opacity = std::min(figure.opacity, 1.0f);
     for (const Capsule& capsule : figure.capsules) {
       const Eigen::Vector3f color = linear(capsule.color);
-      instance_data.insert(
-          instance_data.end(),
+      capsule_data.insert(
+          capsule_data.end(),
           {capsule.start.x(), capsule.start.y(), capsule.start.z(), capsule.radius, capsule.end.x(),
-           capsule.end.y(), capsule.end.z(), color.x(), color.y(), color.z(), figure.opacity});
+           capsule.end.y(), capsule.end.z(), color.x(), color.y(), color.z(), opacity});
     }
-    gl::BindBuffer(GL_ARRAY_BUFFER, instances);
-    if (instance_data.size() > instance_capacity) {
-      instance_capacity = std::max<std::size_t>(instance_data.size(), 2 * instance_capacity);
-      gl::BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instance_capacity * sizeof(float)), nullptr,
-                     GL_DYNAMIC_DRAW);
-    }
-    gl::BufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(instance_data.size() * sizeof(float)),
-                      instance_data.data());
-    return GLsizei(figure.capsules.size());
   }
 
-  void draw_figure(const Figure& figure, const View& view, const Eigen::Vector3f& world_up) {
-    const GLsizei count = upload(figure);
-    if (count == 0) return;
+  // Uploads every capsule, the solid figures' first (drawn together), then each ghost's;
+  // returns how many are solid.
+  GLsizei upload_capsules(const Scene& scene) {
+    capsule_data.clear();
+    ghosts.clear();
+    for (const Figure& figure : scene.figures) {
+      if (figure.opacity >= 1.0f) append_capsules(figure);
+    }
+    const GLsizei solid = GLsizei(capsule_data.size() / floats_per_capsule);
+    for (const Figure& figure : scene.figures) {
+      if (figure.opacity >= 1.0f || figure.opacity <= 0.0f || figure.capsules.empty()) continue;
+      ghosts.push_back(
+          {GLsizei(capsule_data.size() / floats_per_capsule), GLsizei(figure.capsules.size())});
+      append_capsules(figure);
+    }
+    capsules.upload(capsule_data);
+    return solid;
+  }
+
+  // Uniforms keep their values in the program, so this is done once per frame.
+  void set_figure_uniforms(const Scene& scene, const View& view, const Eigen::Vector3f& world_up) {
     figure_program.use();
-    gl::UniformMatrix4fv(figure_program.uniform("u_view_projection"), 1, GL_FALSE,
-                         view.view_projection.data());
-    gl::Uniform3f(figure_program.uniform("u_eye"), view.eye.x(), view.eye.y(), view.eye.z());
-    gl::Uniform3f(figure_program.uniform("u_up"), world_up.x(), world_up.y(), world_up.z());
+    const auto& u = figure_uniforms;
+    gl::UniformMatrix4fv(u.view_projection, 1, GL_FALSE, view.view_projection.data());
+    uniform3(u.eye, view.eye);
+    gl::Uniform2f(u.half_size, 0.5f * float(scene.width), 0.5f * float(scene.height));
+    gl::Uniform1f(u.focal, view.focal);
+    uniform3(u.ray_centre, Eigen::Vector3f(-view.back));
+    uniform3(u.ray_x, view.ray_x);
+    uniform3(u.ray_y, view.ray_y);
+    uniform3(u.up, world_up);
     // The key light moves with the camera (above, to the left, in front), so the figure is
     // lit the same from every azimuth.
     const Eigen::Vector3f light =
         (-0.45f * view.right + 0.85f * world_up + 0.55f * view.back).normalized();
-    gl::Uniform3f(figure_program.uniform("u_light_direction"), light.x(), light.y(), light.z());
-    gl::BindVertexArray(capsule_vao);
-    gl::Enable(GL_CULL_FACE);
-    gl::CullFace(GL_BACK);
-    if (figure.opacity >= 1.0f) {
-      gl::DrawElementsInstanced(GL_TRIANGLES, capsule_index_count, GL_UNSIGNED_INT, nullptr, count);
-    } else {
-      // A ghost: depth first, then colour where it is the front-most surface, so its own
-      // overlapping capsules do not stack up into darker patches.
-      gl::ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      gl::DrawElementsInstanced(GL_TRIANGLES, capsule_index_count, GL_UNSIGNED_INT, nullptr, count);
-      gl::ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      gl::DepthMask(GL_FALSE);
-      gl::DepthFunc(GL_LEQUAL);
-      gl::DrawElementsInstanced(GL_TRIANGLES, capsule_index_count, GL_UNSIGNED_INT, nullptr, count);
-      gl::DepthFunc(GL_LESS);
-      gl::DepthMask(GL_TRUE);
-    }
-    gl::Disable(GL_CULL_FACE);
+    uniform3(u.light_direction, light);
+  }
+
+  // The pixels the capsules of `range` cover fully, or those they cover partly.
+  void draw_capsules(Range range, bool edges) {
+    gl::Uniform1i(figure_uniforms.edges, edges);
+    gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, range.count);
+  }
+
+  void draw_ghost(std::size_t index) {
+    const Range range = ghosts[index];
+    point_capsules(range.first);
+    // Depth first, then colour where it is the front-most surface, so that its own
+    // overlapping capsules do not stack up into darker patches; its edges where no part of
+    // it has coloured the pixel yet (the stencil holds the ghost's number there).
+    const GLint mark = GLint(index % 255) + 1;
+    gl::DepthMask(GL_TRUE);
+    gl::ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    draw_capsules(range, false);
+    gl::ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl::DepthMask(GL_FALSE);
+    gl::Enable(GL_STENCIL_TEST);
+    gl::StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    gl::StencilFunc(GL_ALWAYS, mark, 0xff);
+    gl::DepthFunc(GL_LEQUAL);
+    draw_capsules(range, false);
+    gl::DepthFunc(GL_LESS);
+    gl::StencilFunc(GL_NOTEQUAL, mark, 0xff);
+    draw_capsules(range, true);
+    gl::Disable(GL_STENCIL_TEST);
   }
 
   void draw_ground(const Scene& scene, const View& view) {
     const Ground& ground = *scene.ground;
-    Eigen::Vector3d up = ground.up.normalized(), axis_u, axis_v;
-    ground_axes(up, axis_u, axis_v);
-    const double plane_height = up.dot(ground.centre);
+    const Plane plane = make_plane(ground);
+    ground_program.use();
+    const auto& u = ground_uniforms;
+    gl::UniformMatrix4fv(u.view_projection, 1, GL_FALSE, view.view_projection.data());
+    uniform3(u.origin, Eigen::Vector3d(plane.up * plane.height));
+    uniform3(u.axis_u, plane.axis_u);
+    uniform3(u.axis_v, plane.axis_v);
+    gl::Uniform2f(u.centre, float(plane.centre.x()), float(plane.centre.y()));
+    gl::Uniform1f(u.fade_radius, float(ground.fade_radius));
+    gl::Uniform1f(u.grid_spacing, float(ground.grid_spacing));
+    uniform3(u.line_color, linear(ground.line_color));
+    gl::Uniform1f(u.strength, ground.shadow_strength);
+    // Tested against the figures' depth, but never hiding them: the plane is below.
+    gl::BindVertexArray(ground_vao);
+    gl::DrawArrays(GL_TRIANGLE_FAN, 0, ground_sides);
+  }
 
-    // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
-    // too high above the floor to leave a visible mark.
+  // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
+  // too high above the floor to leave a visible mark. The blurred ones are drawn into the
+  // shadow map now (so before the frame, which is drawn into another framebuffer); the
+  // sharp ones are listed per tile for the ground's shader.
+  void prepare_shadows(const Scene& scene) {
+    const Plane plane = make_plane(*scene.ground);
+    const Eigen::Vector3d& up = plane.up;
     double tallest = 0.0;
     for (const Figure& figure : scene.figures) {
       for (const Capsule& capsule : figure.capsules) {
-        tallest = std::max({tallest, up.dot(capsule.start.cast<double>()) - plane_height,
-                            up.dot(capsule.end.cast<double>()) - plane_height});
+        tallest = std::max({tallest, up.dot(capsule.start.cast<double>()) - plane.height,
+                            up.dot(capsule.end.cast<double>()) - plane.height});
       }
     }
     // A body a quarter of the figure's height above the floor casts a shadow e times fainter
     // than one touching it.
     const double falloff = std::max(0.25 * tallest, 1e-6);
-    std::vector<float> a, b;
-    Eigen::Vector2d box_min(1e300, 1e300), box_max(-1e300, -1e300);
+    const double strength = scene.ground->shadow_strength;
+    caster_start.clear();  // every caster, for now
+    caster_end.clear();
+    caster_reach.clear();
+    Eigen::AlignedBox2d box;
     for (const Figure& figure : scene.figures) {
       for (const Capsule& capsule : figure.capsules) {
-        if (int(a.size()) / 4 >= max_shadow_casters) break;
+        if (int(caster_reach.size()) >= max_casters) break;
         const Eigen::Vector3d s = capsule.start.cast<double>(), e = capsule.end.cast<double>();
-        const double hs = std::max(0.0, up.dot(s) - plane_height - capsule.radius);
-        const double he = std::max(0.0, up.dot(e) - plane_height - capsule.radius);
-        if (std::exp(-std::min(hs, he) / falloff) * figure.opacity < 0.01) continue;
-        a.insert(a.end(), {float(axis_u.dot(s)), float(axis_v.dot(s)), float(hs), capsule.radius});
-        b.insert(b.end(), {float(axis_u.dot(e)), float(axis_v.dot(e)), float(he), figure.opacity});
-        // The shader's reach: radius + blur, blur = 0.6 radius + 0.45 height.
-        const double reach = 1.6 * capsule.radius + 0.45 * std::max(hs, he);
-        for (const Eigen::Vector3d& p : {s, e}) {
-          const Eigen::Vector2d q(axis_u.dot(p), axis_v.dot(p));
-          box_min = box_min.cwiseMin(q - Eigen::Vector2d::Constant(reach));
-          box_max = box_max.cwiseMax(q + Eigen::Vector2d::Constant(reach));
-        }
+        const double hs = std::max(0.0, up.dot(s) - plane.height - capsule.radius);
+        const double he = std::max(0.0, up.dot(e) - plane.height - capsule.radius);
+        const double darkest = std::exp(-std::min(hs, he) / falloff) * figure.opacity;
+        if (darkest < 0.01 || darkest * strength <= shadow_epsilon) continue;
+        // The shadow is 1 - smoothstep(r - blur / 2, r + blur, d), times at most `darkest`
+        // x strength; it stays under shadow_epsilon beyond `reach`.
+        const double blur = 0.6 * capsule.radius + 0.45 * std::max(hs, he);
+        const double x = inverse_smoothstep(1.0 - shadow_epsilon / (darkest * strength));
+        const double reach = capsule.radius + std::max(1.5 * x - 0.5, 0.0) * blur;
+        const Eigen::Vector2d a(plane.axis_u.dot(s), plane.axis_v.dot(s));
+        const Eigen::Vector2d b(plane.axis_u.dot(e), plane.axis_v.dot(e));
+        Eigen::AlignedBox2d footprint(a.cwiseMin(b), a.cwiseMax(b));
+        footprint.min().array() -= reach;
+        footprint.max().array() += reach;
+        caster_reach.push_back(footprint);
+        box.extend(footprint);
+        caster_start.insert(caster_start.end(),
+                            {float(a.x()), float(a.y()), float(hs), capsule.radius});
+        caster_end.insert(caster_end.end(),
+                          {float(b.x()), float(b.y()), float(he), std::min(figure.opacity, 1.0f)});
       }
     }
     ground_program.use();
-    const auto u3 = [&](const char* name, const Eigen::Vector3d& value) {
-      gl::Uniform3f(ground_program.uniform(name), float(value.x()), float(value.y()),
-                    float(value.z()));
-    };
-    gl::UniformMatrix4fv(ground_program.uniform("u_view_projection"), 1, GL_FALSE,
-                         view.view_projection.data());
-    u3("u_centre", ground.centre);
-    u3("u_axis_u", axis_u);
-    u3("u_axis_v", axis_v);
-    u3("u_line_color", linear(ground.line_color).cast<double>());
-    gl::Uniform1f(ground_program.uniform("u_fade_radius"), float(ground.fade_radius));
-    gl::Uniform1f(ground_program.uniform("u_grid_spacing"), float(ground.grid_spacing));
-    gl::Uniform1f(ground_program.uniform("u_shadow_strength"), ground.shadow_strength);
-    gl::Uniform1f(ground_program.uniform("u_shadow_falloff"), float(falloff));
-    gl::Uniform4f(ground_program.uniform("u_shadow_box"), float(box_min.x()), float(box_min.y()),
-                  float(box_max.x()), float(box_max.y()));
-    const GLsizei casters = GLsizei(a.size() / 4);
-    gl::Uniform1i(ground_program.uniform("u_shadow_count"), casters);
-    if (casters > 0) {
-      gl::Uniform4fv(ground_program.uniform("u_shadow_a"), casters, a.data());
-      gl::Uniform4fv(ground_program.uniform("u_shadow_b"), casters, b.data());
+    const auto& u = ground_uniforms;
+    gl::Uniform1f(u.falloff, float(falloff));
+    if (caster_reach.empty()) {
+      gl::Uniform1i(u.tiles, 0);
+      return;
     }
-    // Tested against the figures' depth, but never hiding them: the plane is below.
-    gl::DepthMask(GL_FALSE);
-    gl::BindVertexArray(ground_vao);
-    gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    gl::DepthMask(GL_TRUE);
+    // Blurred casters to the map, the others kept (in order) for the exact lists.
+    const Eigen::Vector2d size = box.sizes();
+    const double texel = size.maxCoeff() / shadow_map_size;
+    map_caster_data.clear();
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < caster_reach.size(); ++i) {
+      const float* start = &caster_start[4 * i];
+      const float* end = &caster_end[4 * i];
+      const double sharpest_edge = 1.5 * (0.6 * start[3] + 0.45 * std::min(start[2], end[2]));
+      if (sharpest_edge >= shadow_map_edge_texels * texel) {
+        map_caster_data.insert(map_caster_data.end(), start, start + 4);
+        map_caster_data.insert(map_caster_data.end(), end, end + 4);
+      } else {
+        std::copy(start, start + 4, &caster_start[4 * kept]);
+        std::copy(end, end + 4, &caster_end[4 * kept]);
+        caster_reach[kept++] = caster_reach[i];
+      }
+    }
+    caster_reach.resize(kept);
+    draw_shadow_map(box, falloff);
+
+    // The finest tiling whose lists fit.
+    const int casters = int(kept);
+    int tiles = max_tiles_per_side;
+    const auto tile_box = [&](int tiles, int tx, int ty) {
+      const Eigen::Vector2d step = size / tiles;
+      const Eigen::Vector2d corner = box.min() + Eigen::Vector2d(tx * step.x(), ty * step.y());
+      return Eigen::AlignedBox2d(corner, corner + step);
+    };
+    for (;; tiles /= 2) {
+      tile_lists.clear();
+      tile_casters.clear();
+      for (int ty = 0; ty < tiles; ++ty) {
+        for (int tx = 0; tx < tiles; ++tx) {
+          const Eigen::AlignedBox2d tile = tile_box(tiles, tx, ty);
+          tile_lists.push_back(int(tile_casters.size()));
+          for (int i = 0; i < casters; ++i) {
+            if (caster_reach[std::size_t(i)].intersects(tile)) tile_casters.push_back(i);
+          }
+          tile_lists.push_back(int(tile_casters.size()) - tile_lists.back());
+        }
+      }
+      if (int(tile_casters.size()) <= max_tile_entries || tiles == 1) break;
+    }
+    tile_casters.resize((tile_casters.size() + 3) / 4 * 4, 0);
+    ground_program.use();
+    if (casters > 0) {
+      gl::Uniform4fv(u.caster_start, casters, caster_start.data());
+      gl::Uniform4fv(u.caster_end, casters, caster_end.data());
+    }
+    gl::Uniform1i(u.tiles, tiles);
+    gl::Uniform4f(u.shadow_box, float(box.min().x()), float(box.min().y()), float(tiles / size.x()),
+                  float(tiles / size.y()));
+    gl::Uniform2iv(u.tile_lists, tiles * tiles, tile_lists.data());
+    if (!tile_casters.empty()) {
+      gl::Uniform4iv(u.tile_casters, GLsizei(tile_casters.size() / 4), tile_casters.data());
+    }
+  }
+
+  // The strongest of the blurred casters' shadows over `box`, into the shadow map.
+  void draw_shadow_map(const Eigen::AlignedBox2d& box, double falloff) {
+    gl::BindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer);
+    gl::Viewport(0, 0, shadow_map_size, shadow_map_size);
+    gl::ClearColor(0, 0, 0, 0);
+    gl::Clear(GL_COLOR_BUFFER_BIT);
+    if (!map_caster_data.empty()) {
+      map_casters.upload(map_caster_data);
+      shadow_program.use();
+      gl::Uniform4f(shadow_map_box, float(box.min().x()), float(box.min().y()),
+                    float(1.0 / box.sizes().x()), float(1.0 / box.sizes().y()));
+      gl::Uniform1f(shadow_map_falloff, float(falloff));
+      gl::Enable(GL_BLEND);
+      gl::BlendEquation(GL_MAX);
+      gl::BindVertexArray(shadow_vao);
+      gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(map_caster_data.size() / 8));
+      gl::BlendEquation(GL_FUNC_ADD);
+      gl::Disable(GL_BLEND);
+    }
   }
 
   void draw_lines(const Scene& scene) {
-    gl::Disable(GL_DEPTH_TEST);
     overlay_program.use();
-    gl::Uniform2f(overlay_program.uniform("u_size"), float(scene.width), float(scene.height));
+    gl::Uniform2f(overlay_uniforms.size, float(scene.width), float(scene.height));
     gl::BindVertexArray(overlay_vao);
-    gl::BindBuffer(GL_ARRAY_BUFFER, overlay_vertices);
-    std::vector<float> triangles;
     for (const Polyline2D& line : scene.lines) {
-      triangles.clear();
+      line_data.clear();
       const float half = line.width_px / 2;
       for (std::size_t i = 0; i + 1 < line.points.size(); ++i) {
         Eigen::Vector2f p0 = line.points[i], p1 = line.points[i + 1];
@@ -305,16 +571,14 @@ struct Renderer::Impl {
         p1 += direction * half;
         const Eigen::Vector2f n = Eigen::Vector2f(-direction.y(), direction.x()) * half;
         const Eigen::Vector2f q[4] = {p0 + n, p0 - n, p1 + n, p1 - n};
-        for (int k : {0, 1, 2, 2, 1, 3}) triangles.insert(triangles.end(), {q[k].x(), q[k].y()});
+        for (int k : {0, 1, 2, 2, 1, 3}) line_data.insert(line_data.end(), {q[k].x(), q[k].y()});
       }
-      if (triangles.empty()) continue;
+      if (line_data.empty()) continue;
       const Eigen::Vector3f color = linear(line.color);
-      gl::Uniform4f(overlay_program.uniform("u_color"), color.x(), color.y(), color.z(), 1.0f);
-      gl::BufferData(GL_ARRAY_BUFFER, GLsizeiptr(triangles.size() * sizeof(float)),
-                     triangles.data(), GL_STREAM_DRAW);
-      gl::DrawArrays(GL_TRIANGLES, 0, GLsizei(triangles.size() / 2));
+      gl::Uniform4f(overlay_uniforms.color, color.x(), color.y(), color.z(), 1.0f);
+      overlay.upload(line_data);
+      gl::DrawArrays(GL_TRIANGLES, 0, GLsizei(line_data.size() / 2));
     }
-    gl::Enable(GL_DEPTH_TEST);
   }
 
   void render(const Scene& scene, Pixels& out) {
@@ -323,8 +587,8 @@ struct Renderer::Impl {
                        std::to_string(scene.height) + " is outside 1x1 .. 16384x16384");
     }
     context.make_current();
+    if (scene.ground) prepare_shadows(scene);
     framebuffers.begin(scene.width, scene.height);
-    gl::Enable(GL_FRAMEBUFFER_SRGB);
     const Eigen::Vector3f background = linear(scene.background);
     if (scene.transparent) {
       gl::ClearColor(0, 0, 0, 0);
@@ -332,48 +596,69 @@ struct Renderer::Impl {
       gl::ClearColor(background.x(), background.y(), background.z(), 1);
     }
     gl::ClearDepth(1.0);
-    gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    gl::Enable(GL_DEPTH_TEST);
-    gl::DepthFunc(GL_LESS);
-    gl::Enable(GL_BLEND);
-    gl::BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha everywhere
+    gl::ClearStencil(0);
+    gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
-    const View view = make_view(scene.camera, double(scene.width) / scene.height);
+    const View view = make_view(scene.camera, scene.width, scene.height);
     const Eigen::Vector3f world_up =
         (scene.ground ? scene.ground->up : scene.camera.up).normalized().cast<float>();
-    // Solid figures, then the ground blended over the background (behind them), then
-    // ghosts over both, then the 2-D overlay.
-    for (const Figure& figure : scene.figures) {
-      if (figure.opacity >= 1.0f) draw_figure(figure, view, world_up);
+    const Range solid{0, upload_capsules(scene)};
+    if (!capsule_data.empty()) set_figure_uniforms(scene, view, world_up);
+    gl::Enable(GL_DEPTH_TEST);
+    gl::DepthFunc(GL_LESS);
+    if (solid.count > 0) {
+      figure_program.use();
+      point_capsules(0);
+      draw_capsules(solid, false);  // opaque: no blending
     }
+    gl::Enable(GL_BLEND);
+    gl::BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
+    gl::DepthMask(GL_FALSE);
     if (scene.ground) draw_ground(scene, view);
-    for (const Figure& figure : scene.figures) {
-      if (figure.opacity < 1.0f && figure.opacity > 0.0f) draw_figure(figure, view, world_up);
+    if (solid.count > 0) {
+      figure_program.use();
+      gl::BindVertexArray(quad_vao);
+      draw_capsules(solid, true);
     }
+    if (!ghosts.empty()) {
+      figure_program.use();
+      for (std::size_t i = 0; i < ghosts.size(); ++i) draw_ghost(i);
+    }
+    gl::Disable(GL_DEPTH_TEST);
     if (!scene.lines.empty()) draw_lines(scene);
+    gl::Disable(GL_BLEND);
+    gl::DepthMask(GL_TRUE);
     gl::check("rendering");
 
-    framebuffers.resolve_and_read(bottom_up);
     out.width = scene.width;
     out.height = scene.height;
-    out.rgba.resize(bottom_up.size());
-    const std::size_t row = std::size_t(scene.width) * 4;
-    for (int y = 0; y < scene.height; ++y) {
-      std::memcpy(out.rgba.data() + row * y, bottom_up.data() + row * (scene.height - 1 - y), row);
-    }
+    framebuffers.read(out.rgba);  // top row first: drawn upside down
     if (scene.transparent) unpremultiply(out);
   }
 
   // The framebuffer holds premultiplied linear colour, sRGB-encoded. Image files want
-  // straight alpha: decode, divide, encode.
-  static void unpremultiply(Pixels& pixels) {
-    for (std::size_t i = 0; i < pixels.rgba.size(); i += 4) {
-      const int alpha = pixels.rgba[i + 3];
-      if (alpha == 0 || alpha == 255) continue;
-      for (int c = 0; c < 3; ++c) {
-        const double value = srgb_to_linear(pixels.rgba[i + c] / 255.0) * 255.0 / alpha;
-        pixels.rgba[i + c] = std::uint8_t(std::lround(linear_to_srgb(value) * 255.0));
+  // straight alpha: decode, divide, encode. Through a table of every (alpha, stored value)
+  // pair, made on first use: the ground's faint floor tone leaves most of a frame partly
+  // transparent, and three pow() per pixel took longer than drawing it.
+  void unpremultiply(Pixels& pixels) {
+    if (unpremultiplied.empty()) {
+      unpremultiplied.resize(256 * 256);
+      for (int alpha = 1; alpha < 256; ++alpha) {
+        for (int stored = 0; stored < 256; ++stored) {
+          const double value = srgb_to_linear(stored / 255.0) * 255.0 / alpha;
+          unpremultiplied[std::size_t(alpha) * 256 + stored] =
+              std::uint8_t(std::lround(linear_to_srgb(value) * 255.0));
+        }
       }
+    }
+    std::uint8_t* p = pixels.rgba.data();
+    for (std::size_t i = 0; i < pixels.rgba.size(); i += 4) {
+      const int alpha = p[i + 3];
+      if (alpha == 0 || alpha == 255) continue;
+      const std::uint8_t* row = unpremultiplied.data() + std::size_t(alpha) * 256;
+      p[i] = row[p[i]];
+      p[i + 1] = row[p[i + 1]];
+      p[i + 2] = row[p[i + 2]];
     }
   }
 };
@@ -390,6 +675,6 @@ Pixels Renderer::render(const Scene& scene) {
 }
 
 std::string Renderer::gl_renderer() const { return impl_->context.renderer_name(); }
-int Renderer::samples() const { return impl_->framebuffers.samples(); }
+int Renderer::samples() const { return 1; }
 
 }  // namespace kinema::render

@@ -1,11 +1,12 @@
 // The frame renderer: one offscreen OpenGL 3.3 context (OSMesa, llvmpipe) with its
 // shaders and meshes made once, then any number of Scenes rendered to pixels.
 //
-// Each render draws into a 4x multisampled sRGB framebuffer (lighting in linear light,
-// encoded to sRGB once by the framebuffer), resolves it into a single-sampled one and
-// reads it back. (Above about 11585x11585 llvmpipe cannot hold a 4x target; such frames
-// are drawn single-sampled, see src/render/framebuffer.cpp.) Figures are instanced draws of one capsule mesh; nothing is compiled or
-// built per frame except the small per-instance buffers.
+// Each render draws at one sample per pixel into an sRGB framebuffer (lighting in linear
+// light, encoded to sRGB once by the framebuffer) and reads it back. Edges are smooth all
+// the same: the shaders compute how much of each pixel a capsule or a grid line covers
+// (see src/render/renderer.cpp). Figures are instanced draws of one box, in which each
+// capsule is ray-cast; nothing is compiled or built per frame, and the per-instance
+// buffers are rewritten in place.
 #pragma once
 
 #include <memory>
@@ -30,7 +31,7 @@ class Renderer {
   Pixels render(const Scene& scene);
 
   std::string gl_renderer() const;  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
-  int samples() const;              // MSAA samples per pixel in use
+  int samples() const;              // samples per pixel: 1 (edges are anti-aliased in the shaders)
 
   static constexpr int max_size = 16384;  // the largest width or height accepted
 
