@@ -3,7 +3,7 @@ add_executable(kinema_bench acclaim_bench.cpp)
 target_link_libraries(kinema_bench PRIVATE kinema_lib benchmark::benchmark)
 target_compile_definitions(kinema_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# One frame's PNG encode (issue 7), on a frame the renderer draws first.
+# One frame's PNG encode, on a frame the renderer draws first.
 add_executable(kinema_encode_bench encode_bench.cpp)
 target_link_libraries(kinema_encode_bench PRIVATE kinema_render benchmark::benchmark)
 target_compile_definitions(kinema_encode_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -19,3 +19,8 @@ if(ISAL_FOUND AND SPNG_FOUND AND ZLIB_FOUND)
   target_link_libraries(png_candidates PRIVATE PkgConfig::OIIO PkgConfig::LIBDEFLATE
                         PkgConfig::ISAL PkgConfig::SPNG ZLIB::ZLIB)
 endif()
+
+# One frame's render, without encoding: a program of its own, as it needs OpenGL.
+add_executable(kinema_render_bench render_bench.cpp)
+target_link_libraries(kinema_render_bench PRIVATE kinema_render benchmark::benchmark)
+target_compile_definitions(kinema_render_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
