@@ -139,14 +139,20 @@ TEST_F(RenderSafety, SignalsStopCleanlyAtRandomMoments) {
   std::mt19937 random(20261214);
   const int signals[] = {SIGTERM, SIGINT, SIGHUP, SIGTERM, SIGINT, SIGHUP, SIGTERM};
   int mid_render = 0;
-  for (int signal_number : signals) {
-    const std::string out = dir_ + "/out" + std::to_string(random());
+  for (std::size_t run = 0; run < std::size(signals); ++run) {
+    const int signal_number = signals[run];
+    const std::string out = dir_ + "/out" + std::to_string(run);
     const std::string err = out + ".err";
-    // About 0.6 s of start-up, then some tens of frames per second: signals land before
-    // the first frame, between frames and mid-write.
-    const double delay_s = std::uniform_real_distribution<double>(0.8, 3.0)(random);
     const pid_t pid = start_render(out, err);
     ASSERT_GT(pid, 0);
+    // The first two runs are signalled at once (during start-up or set-up); the others once
+    // the first frame is on disk and a random moment later, so that they land between
+    // frames and mid-write whatever the machine's load.
+    double delay_s = std::uniform_real_distribution<double>(0.0, 0.4)(random);
+    if (run >= 2) {
+      for (int waited_ms = 0; waited_ms < 60000 && !fs::exists(out + "/f_00001.png"); waited_ms += 5)
+        ::usleep(5000);
+    }
     ::usleep(useconds_t(delay_s * 1e6));
     ::kill(pid, signal_number);
     int raw = 0;
