@@ -24,3 +24,7 @@ endif()
 add_executable(kinema_render_bench render_bench.cpp)
 target_link_libraries(kinema_render_bench PRIVATE kinema_render benchmark::benchmark)
 target_compile_definitions(kinema_render_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The encode floor that scripts/bench.sh compares end-to-end rendering with.
+add_executable(kinema_encode_floor encode_floor.cpp)
+target_link_libraries(kinema_encode_floor PRIVATE kinema_png PkgConfig::OIIO)

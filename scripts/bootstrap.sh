@@ -10,6 +10,7 @@ packages=(
   libdeflate-dev
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
+  time  # scripts/bench.sh measures peak memory with /usr/bin/time
 )
 
 missing=()

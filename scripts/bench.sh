@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# End-to-end throughput of `kinema render` on the CMU 07_05 walk (../shared) at 640x480 and
+# 1280x720 with the default look: frames per second, peak resident memory, bytes per frame,
+# and the encode floor (the same frames encoded from memory alone, same level, same number
+# of threads) with the ratio end-to-end / floor. Each is the median of RUNS runs (default 3;
+# machines here are shared and noisy). Record what it prints in bench/RESULTS.md.
+# Usage: scripts/bench.sh [RUNS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+runs=${1:-3}
+"$root/scripts/bootstrap.sh"
+"$root/scripts/build.sh" Release >/dev/null
+build=${KINEMA_BUILD_DIR:-$root/build}
+asf="$root/../shared/mocap/cmu/07-walk.asf"
+amc="$root/../shared/mocap/cmu/07_05-walk.amc"
+[ -f "$amc" ] || { echo "bench: $amc is missing (../shared)" >&2; exit 2; }
+command -v /usr/bin/time >/dev/null || { echo "bench: needs /usr/bin/time (Debian package time)" >&2; exit 2; }
+threads=$(nproc)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+median() { sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
+
+printf '%-9s %8s %10s %9s %11s %7s\n' size frames/s "peak MB" KB/frame "floor f/s" ratio
+for size in 640x480 1280x720; do
+  : >"$work/fps"; : >"$work/rss"; : >"$work/floor"
+  for _ in $(seq "$runs"); do
+    rm -rf "$work/frames"
+    /usr/bin/time -f '%e %M' -o "$work/time" "$build/kinema" render "$asf" "$amc" \
+      --size "$size" -q -o "$work/frames/f_%05d.png"
+    read -r seconds rss_kb <"$work/time"
+    frames=$(find "$work/frames" -name '*.png' | wc -l)
+    awk -v f="$frames" -v s="$seconds" 'BEGIN {print f / s}' >>"$work/fps"
+    awk -v k="$rss_kb" 'BEGIN {print k / 1024}' >>"$work/rss"
+    bytes=$(du -cb "$work/frames"/*.png | tail -1 | cut -f1)
+    read -r _ _ floor_fps _ < <("$build/bench/kinema_encode_floor" "$work/frames" 1 "$threads")
+    echo "$floor_fps" >>"$work/floor"
+  done
+  fps=$(median <"$work/fps"); rss=$(median <"$work/rss"); floor=$(median <"$work/floor")
+  kb=$(awk -v b="$bytes" -v f="$frames" 'BEGIN {printf "%.1f", b / f / 1000}')
+  printf '%-9s %8.1f %10.0f %9s %11.1f %7.2f\n' "$size" "$fps" "$rss" "$kb" "$floor" \
+    "$(awk -v a="$floor" -v b="$fps" 'BEGIN {print a / b}')"
+done
+echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
