@@ -31,6 +31,7 @@ add_executable(kinema_render_tests
   golden_test.cpp
   strip_test.cpp
   render_safety_test.cpp
+  smoothing_test.cpp
 )
 target_link_libraries(kinema_render_tests PRIVATE kinema_render GTest::gtest_main)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
