@@ -40,6 +40,14 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
   }
 }
 
+void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& pose) {
+  const std::size_t n = skeleton.bones.size();
+  pose.rotation.resize(n);
+  pose.start.resize(n);
+  pose.tip.resize(n);
+  forward_kinematics(skeleton, frame, pose.rotation, pose.start, pose.tip);
+}
+
 Poses forward_kinematics(const Skeleton& skeleton, const Motion& motion) {
   Poses poses;
   poses.bone_count = int(skeleton.bones.size());

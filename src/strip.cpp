@@ -28,11 +28,18 @@ Motion both_motions(const Motion& before, const Motion& after) {
 
 // The azimuth that puts the camera at the side of the travel from the first root position
 // to the last, so that the figure moves left to right; none when it hardly travels.
-std::optional<double> side_azimuth_deg(const Poses& poses, const Eigen::Vector3d& up,
-                                       double figure_height) {
-  const int n = poses.frame_count();
+std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& motion,
+                                       const render::ClipOptions& clip) {
+  const int n = motion.frame_count();
   if (n < 2) return std::nullopt;
-  Eigen::Vector3d travel = poses.tips(n - 1)[0] - poses.tips(0)[0];
+  const Eigen::Vector3d up =
+      Eigen::Vector3d::Unit(int(clip.up ? *clip.up : render::detect_up_axis(skeleton)));
+  const double figure_height = render::rest_height(skeleton, up);
+  if (!(figure_height > 1e-9)) return std::nullopt;
+  Pose first, last;
+  forward_kinematics(skeleton, motion.frame(0), first);
+  forward_kinematics(skeleton, motion.frame(n - 1), last);
+  Eigen::Vector3d travel = last.tip[0] - first.tip[0];
   travel -= up * up.dot(travel);
   if (travel.norm() < 0.5 * figure_height) return std::nullopt;
   // Screen right is forward × up with forward = −eye direction, so the eye direction
@@ -61,9 +68,9 @@ void text(OIIO::ImageBuf& image, int x, int y, const std::string& s, int size, c
 std::string cell_label(const Motion& motion, double seconds) {
   const int index = frame_index_at(motion, seconds);
   char s[64];
-  std::snprintf(s, sizeof s, "%.2f s  frame %d%s", seconds, motion.frame_number(index),
-                seconds > (motion.frame_count() - 1) / motion.frames_per_second + 1e-9 ? " (end)"
-                                                                                      : "");
+  std::snprintf(
+      s, sizeof s, "%.2f s  frame %d%s", seconds, motion.frame_number(index),
+      seconds > (motion.frame_count() - 1) / motion.frames_per_second + 1e-9 ? " (end)" : "");
   return s;
 }
 
@@ -97,9 +104,8 @@ struct PlotFrame {
 
 // The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text).
 OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, const Motion& after,
-                           const WarpCurve& curve, const std::vector<double>& instants,
-                           int width, int height, int font, const Color& background,
-                           const Color& ink) {
+                           const WarpCurve& curve, const std::vector<double>& instants, int width,
+                           int height, int font, const Color& background, const Color& ink) {
   const Color faint = mix(background, ink, 0.18f);
   const Color mid = mix(background, ink, 0.45f);
   const Color curve_color{0.80f, 0.16f, 0.30f};
@@ -107,8 +113,8 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   const int first = before.first_frame;
   const double last_old = before.frame_number(before.frame_count() - 1);
   const double last_new = after.frame_number(after.frame_count() - 1);
-  PlotFrame f{font * 5, font * 2, width - font * 5 - font * 14, height - font * 5, double(first),
-              std::max({last_old, last_new, double(first + 1)})};
+  PlotFrame f{font * 5,          font * 2,      width - font * 5 - font * 14,
+              height - font * 5, double(first), std::max({last_old, last_new, double(first + 1)})};
 
   render::Scene scene;
   scene.width = width;
@@ -124,10 +130,13 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   const Eigen::Vector2f a = f.at(f.lo, f.lo), b = f.at(f.hi, f.hi);
   const float length = (b - a).norm(), dash = 8.0f;
   for (float s = 0; s < length; s += 2 * dash)
-    scene.lines.push_back({{a + (b - a) * (s / length), a + (b - a) * (std::min(s + dash, length) / length)},
-                           mid, 1.5f});
+    scene.lines.push_back(
+        {{a + (b - a) * (s / length), a + (b - a) * (std::min(s + dash, length) / length)},
+         mid,
+         1.5f});
   Polyline2D warp{{}, curve_color, 2.5f};
-  for (const WarpKnot& k : curve.knots()) warp.points.push_back(f.at(first + k.old_frame, first + k.new_frame));
+  for (const WarpKnot& k : curve.knots())
+    warp.points.push_back(f.at(first + k.old_frame, first + k.new_frame));
   scene.lines.push_back(warp);
   // Where the columns sample the curve: the pose the bottom row shows at each instant.
   for (double t : instants) {
@@ -139,9 +148,13 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
     if (!k.pinned) continue;
     const Eigen::Vector2f p = f.at(first + k.old_frame, first + k.new_frame);
     const float r = 6.0f;
-    scene.lines.push_back({{{p.x() - r, p.y()}, {p.x(), p.y() - r}, {p.x() + r, p.y()},
-                            {p.x(), p.y() + r}, {p.x() - r, p.y()}},
-                           pin_color, 2.0f});
+    scene.lines.push_back({{{p.x() - r, p.y()},
+                            {p.x(), p.y() - r},
+                            {p.x() + r, p.y()},
+                            {p.x(), p.y() + r},
+                            {p.x() - r, p.y()}},
+                           pin_color,
+                           2.0f});
   }
   OIIO::ImageBuf plot = to_image_buf(renderer.render(scene), 3);
 
@@ -171,7 +184,8 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   const auto legend = [&](const std::string& s, const Color& c) {
     text(plot, lx + font * 2, ly, s, small, ink, AlignX::Left, AlignY::Baseline);
     const float row[] = {c.r, c.g, c.b};
-    OIIO::ImageBufAlgo::fill(plot, row, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
+    OIIO::ImageBufAlgo::fill(
+        plot, row, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
     ly += font * 3 / 2;
   };
   legend("warp curve", curve_color);
@@ -207,16 +221,15 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   clip.camera.mode = render::CameraMode::fixed;
   clip.label = false;
   clip.transparent = false;
-  // The rows' own cameras are never used: every cell gets the camera and floor of
-  // `framing`, which sees both motions.
-  const render::ClipView before_view(skeleton, before, clip);
-  const render::ClipView after_view(skeleton, after, clip);
-  if (!clip.camera.azimuth_deg) {
-    clip.camera.azimuth_deg =
-        side_azimuth_deg(before_view.poses(), before_view.up(), before_view.figure_height());
-  }
-  const render::ClipView framing(skeleton, both_motions(before, after), clip);
-  const render::Scene frame_scene = framing.scene(0);
+  if (!clip.camera.azimuth_deg) clip.camera.azimuth_deg = side_azimuth_deg(skeleton, before, clip);
+  // One view of both motions, one after the other, so that one fixed camera frames every
+  // cell of either row and one floor lies under both. Frame b of `before` is its frame b,
+  // frame a of `after` its frame after_start + a. Every cell takes frame 0's camera: the
+  // fixed camera's target at later frames is not quite frame 0's (camera_path).
+  const Motion both = both_motions(before, after);
+  const render::ClipView view = render::ClipView::analyse(skeleton, both, clip);
+  const render::Scene frame_scene = view.scene(0);
+  const int after_start = before.frame_count();
 
   const std::vector<double> instants = strip_instants(before, after, options.columns);
   const Color background = clip.background;
@@ -236,8 +249,8 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
           ? 0
           : OIIO::ImageBufAlgo::text_size(options.title, font, label_font_path).width();
   const int width = margin + std::max({grid_width, plot_width, title_width}) + gap_px;
-  const int height = title_height + rows * (options.cell_height + gap_px) +
-                     (curve ? plot_height + gap_px : 0);
+  const int height =
+      title_height + rows * (options.cell_height + gap_px) + (curve ? plot_height + gap_px : 0);
   if (width > render::Renderer::max_size || height > render::Renderer::max_size)
     throw InputError("the strip would be " + std::to_string(width) + "x" + std::to_string(height) +
                      " pixels, over 16384: use fewer --columns or a smaller --cell");
@@ -272,15 +285,15 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
     const double t = instants[std::size_t(c)];
     const int x = margin + c * (options.cell_width + gap_px);
     const int b = frame_index_at(before, t), a = frame_index_at(after, t);
-    render::Scene after_scene = after_view.scene(a);
+    render::Scene after_scene = view.scene(after_start + a);
     after_scene.camera = frame_scene.camera;
     after_scene.ground = frame_scene.ground;
     if (options.overlay) {
-      after_scene.figures.push_back(before_view.figure(b, ghost_style));
+      after_scene.figures.push_back(view.figure(b, ghost_style));
       paste(after_scene, cell_label(after, t), x, title_height);
       continue;
     }
-    render::Scene before_scene = before_view.scene(b);
+    render::Scene before_scene = view.scene(b);
     before_scene.camera = frame_scene.camera;
     before_scene.ground = frame_scene.ground;
     paste(before_scene, cell_label(before, t), x, title_height);

@@ -92,7 +92,7 @@ ClipOptions options(int width, int height, CameraMode mode, bool label) {
 }
 
 OIIO::ImageBuf render(const Clip& clip, const ClipOptions& options, int frame_number) {
-  const ClipView view(clip.skeleton, clip.motion, options);
+  const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, options);
   return render_frame(renderer(), view, frame_number - clip.motion.first_frame);
 }
 
@@ -236,7 +236,7 @@ TEST(Perturbation, OneDegreeOfCameraFails) {
   const OIIO::ImageBuf unchanged = unchanged_render();
   // The default azimuth, plus one degree.
   ClipOptions o = options(640, 480, CameraMode::follow, false);
-  const ClipView view(sample().skeleton, sample().motion, o);
+  const ClipView view = ClipView::analyse(sample().skeleton, sample().motion, o);
   const Eigen::Vector3d eye = view.camera(0).eye - view.camera(0).target;
   o.camera.azimuth_deg = std::atan2(eye.x(), eye.z()) * 180.0 / 3.14159265358979 + 1.0;
   const CompareResult r = against_unchanged(unchanged, render(sample(), o, perturbed_frame));

@@ -2,9 +2,11 @@
 // `kinema render` / `kinema diff` from the command line.
 #include <OpenImageIO/imagebuf.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <set>
 
@@ -76,8 +78,8 @@ TEST(Renderer, ShaderErrorsNameTheFileAndGiveTheDriversLog) {
                   "#version 330 core\nout vec4 c;\nvoid shade() { c = vec4(1.0); }\n");
     ADD_FAILURE() << "a mismatched program linked";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("shaders/a.vert.glsl + shaders/b.frag.glsl: link error", 0),
-              0u)
+    EXPECT_EQ(
+        std::string(e.what()).rfind("shaders/a.vert.glsl + shaders/b.frag.glsl: link error", 0), 0u)
         << e.what();
   }
   EXPECT_NO_THROW(ShaderProgram("a.vert.glsl", vertex, "ok.frag.glsl", fragment_ok));
@@ -228,7 +230,7 @@ TEST(ClipView, SampleFigureShowsThreeSidesAndStaysInFrame) {
     options.width = 320;
     options.height = 240;
     options.camera.mode = mode;
-    const ClipView clip(skeleton, motion, options);
+    const ClipView clip = ClipView::analyse(skeleton, motion, options);
     EXPECT_EQ(clip.up(), Eigen::Vector3d::UnitY());
     for (int f = 0; f < clip.frame_count(); f += 60) {
       const Pixels p = renderer().render(clip.scene(f));
@@ -270,7 +272,7 @@ TEST(ClipView, UpAxisFollowsTheData) {
 TEST(ClipView, FloorIsUnderTheFeet) {
   const Skeleton skeleton = read_asf(sample_asf);
   const Motion motion = read_amc(sample_amc, skeleton);
-  const ClipView clip(skeleton, motion, {});
+  const ClipView clip = ClipView::analyse(skeleton, motion, {});
   // The lowest surface of the figure in any frame touches the floor.
   double lowest = 1e300;
   for (int f = 0; f < clip.frame_count(); ++f) {
@@ -285,17 +287,64 @@ TEST(ClipView, FloorIsUnderTheFeet) {
 TEST(ClipView, FollowCameraIsSmooth) {
   const Skeleton skeleton = read_asf(sample_asf);
   const Motion motion = read_amc(sample_amc, skeleton);
-  const ClipView clip(skeleton, motion, {});
+  const ClipView clip = ClipView::analyse(skeleton, motion, {});
   // Frame-to-frame the target moves smoothly: its acceleration stays far below that of
   // the root, which sways and bobs with every step.
   double target_jerk = 0, root_jerk = 0;
   for (int f = 1; f + 1 < clip.frame_count(); ++f) {
     const auto t = [&](int g) { return clip.camera(g).target; };
-    const auto r = [&](int g) { return clip.poses().tips(g)[0]; };
+    const auto r = [&](int g) { return clip.pose(g).tip[0]; };
     target_jerk = std::max(target_jerk, (t(f + 1) - 2 * t(f) + t(f - 1)).norm());
     root_jerk = std::max(root_jerk, (r(f + 1) - 2 * r(f) + r(f - 1)).norm());
   }
   EXPECT_LT(target_jerk, 0.2 * root_jerk);
+}
+
+TEST(ClipView, PoseOfAFrameIsItsForwardKinematics) {
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion motion = read_amc(sample_amc, skeleton);
+  const ClipView clip = ClipView::analyse(skeleton, motion, {});
+  const Poses all = forward_kinematics(skeleton, motion);
+  for (int f : {0, 123, clip.frame_count() - 1}) {
+    const Pose pose = clip.pose(f);
+    EXPECT_TRUE(std::equal(pose.tip.begin(), pose.tip.end(), all.tips(f).begin())) << f;
+    EXPECT_TRUE(std::equal(pose.start.begin(), pose.start.end(), all.starts(f).begin())) << f;
+  }
+}
+
+// A long motion (issue 11: a 20 MB AMC took 11.5 GB, some 4.2 KB a frame) is analysed in
+// bounded time and keeps a few bytes a frame, not every bone's pose.
+TEST(ClipView, LongMotionIsQuickAndSmall) {
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion sample = read_amc(sample_amc, skeleton);
+  Motion motion = sample;
+  const int frames = 200000;
+  motion.channels.clear();
+  motion.channels.reserve(std::size_t(frames) * std::size_t(motion.channel_count));
+  for (int f = 0; f < frames; ++f) {
+    const auto row = sample.frame(f % 40);  // a stride, repeated: the root jumps back
+    motion.channels.insert(motion.channels.end(), row.begin(), row.end());
+  }
+  for (CameraMode mode : {CameraMode::follow, CameraMode::fixed}) {
+    ClipOptions options;
+    options.camera.mode = mode;
+    // Processor time, not wall time: the machines running the tests are shared.
+    const std::clock_t start = std::clock();
+    const ClipView clip = ClipView::analyse(skeleton, motion, options);
+    const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+    ASSERT_EQ(clip.frame_count(), frames);
+    std::printf("%d frames, %s camera: analysed in %.2f s of processor time, %zu bytes kept\n",
+                frames, mode == CameraMode::follow ? "follow" : "fixed", seconds,
+                clip.summary_bytes());
+    // Forward kinematics (some 370k frames/s) in three passes for the follow camera, seven
+    // for the fixed one (its fit is refined twice); before, 0.75 GB of poses.
+    EXPECT_LT(seconds, mode == CameraMode::follow ? 3.0 : 8.0) << frames << " frames";
+    // The floor's height and the camera's target: 32 bytes a frame.
+    EXPECT_LE(clip.summary_bytes(), 32u * frames);
+    const Scene scene = clip.scene(frames - 1);
+    EXPECT_EQ(scene.figures.size(), 1u);
+    EXPECT_TRUE(scene.camera.eye.allFinite());
+  }
 }
 
 // --- the command line --------------------------------------------------------------------
@@ -382,6 +431,28 @@ TEST_F(RenderCli, WarpsRenderTheRetimedMotion) {
 TEST_F(RenderCli, HugeStepGivesTheFirstFrameOnly) {
   ASSERT_EQ(render_in(dir_, "--size 32x24 --frames 1:396:2147483647 -o '%d.png' -q").status, 0);
   EXPECT_EQ(files_in(dir_), (std::set<std::string>{"1.png"}));
+}
+
+// Issue 11: the camera's and the floor's smoothing cost frames × frame rate, so that a
+// high rate never finished (--fps 1e6) or took seconds for one frame (--fps-in 1e6).
+TEST_F(RenderCli, HighFrameRatesRenderOneFrameQuickly) {
+  // Processor time of the child, not wall time: the machines running the tests are shared.
+  const auto children_seconds = [] {
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    const auto seconds = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * t.tv_usec; };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+  };
+  // Before: 17.8 s for --fps 10000 (33,000 frames), 12 s for --fps-in 1e6.
+  for (const char* rate : {"--fps-in 100000", "--fps-in 1000000", "--fps 10000"}) {
+    const double before = children_seconds();
+    const auto r = render_in(dir_, std::string(rate) + " --size 64x48 --frames 1 -o x.png -q");
+    const double seconds = children_seconds() - before;
+    EXPECT_EQ(r.status, 0) << rate << ": " << r.err;
+    // Mostly the process's start-up (some 260 shared libraries) and the one frame.
+    EXPECT_LT(seconds, 4.0) << rate;
+    std::printf("%s: %.2f s of processor time\n", rate, seconds);
+  }
 }
 
 TEST_F(RenderCli, QuietPrintsNothing) {

@@ -45,6 +45,19 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame_
                         std::span<Eigen::Matrix3d> rotation, std::span<Eigen::Vector3d> start,
                         std::span<Eigen::Vector3d> tip);
 
+// One frame's pose, bone by bone. Kept between frames, it makes forward kinematics frame
+// by frame allocate nothing: a whole motion's Poses (some 3.7 KB a frame for CMU's 31
+// bones) is needed only when every frame is wanted at once.
+struct Pose {
+  std::vector<Eigen::Matrix3d> rotation;
+  std::vector<Eigen::Vector3d> start;
+  std::vector<Eigen::Vector3d> tip;
+};
+
+// One frame's channels → `pose`, resized to the skeleton's bones.
+void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame_channels,
+                        Pose& pose);
+
 // Every frame of `motion`.
 Poses forward_kinematics(const Skeleton& skeleton, const Motion& motion);
 

@@ -173,7 +173,7 @@ void add_render_command(CLI::App& app) {
     clip.ground = !o->no_ground;
 
     ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
-    const render::ClipView view(skeleton, motion, clip);
+    const render::ClipView view = render::ClipView::analyse(skeleton, motion, clip);
     render::Renderer renderer;
 
     const bool progress = !o->quiet && ::isatty(STDERR_FILENO);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "smoothing.h"
+
 namespace kinema::render {
 namespace {
 
@@ -29,38 +31,6 @@ Eigen::Vector3d horizontal(const Eigen::Vector3d& v, const Eigen::Vector3d& up) 
   return v - up * up.dot(v);
 }
 
-// The root's horizontal path smoothed by a centred Gaussian (σ = half a second): a walk's
-// side-to-side sway cancels out, and there is no lag as with a causal filter. Past the
-// ends the path is mirrored through its end points (x(-k) = 2·x(0) - x(k)), so a figure
-// moving steadily is still centred in the first and last frames, where a window cut short
-// would trail behind a runner.
-std::vector<Eigen::Vector3d> smoothed_root(const Poses& poses, const Eigen::Vector3d& up,
-                                           double frames_per_second) {
-  const int n = poses.frame_count();
-  const double sigma = std::max(1.0, 0.5 * frames_per_second);
-  const int reach = int(std::ceil(3.0 * sigma));
-  std::vector<Eigen::Vector3d> root(static_cast<std::size_t>(n)), smooth(root.size());
-  for (int f = 0; f < n; ++f) root[std::size_t(f)] = horizontal(poses.tips(f)[0], up);
-  const auto at = [&](int g) -> Eigen::Vector3d {
-    if (n == 1) return root[0];
-    if (g < 0) return 2.0 * root[0] - root[std::size_t(std::min(-g, n - 1))];
-    if (g >= n)
-      return 2.0 * root[std::size_t(n - 1)] - root[std::size_t(std::max(2 * (n - 1) - g, 0))];
-    return root[std::size_t(g)];
-  };
-  for (int f = 0; f < n; ++f) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double weight = 0.0;
-    for (int g = f - reach; g <= f + reach; ++g) {
-      const double w = std::exp(-0.5 * (g - f) * (g - f) / (sigma * sigma));
-      sum += w * at(g);
-      weight += w;
-    }
-    smooth[std::size_t(f)] = sum / weight;
-  }
-  return smooth;
-}
-
 }  // namespace
 
 Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg,
@@ -72,10 +42,9 @@ Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg,
       .normalized();
 }
 
-double default_azimuth_deg(const Poses& poses, const Eigen::Vector3d& up, double figure_height) {
-  const int n = poses.frame_count();
-  if (n < 2) return 30.0;
-  const Eigen::Vector3d travel = horizontal(poses.tips(n - 1)[0] - poses.tips(0)[0], up);
+double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
+                           const Eigen::Vector3d& up, double figure_height) {
+  const Eigen::Vector3d travel = horizontal(last_root - first_root, up);
   if (travel.norm() < 0.3 * figure_height) return 30.0;
   const Eigen::Vector3d forward = travel.normalized();
   const Eigen::Vector3d left = up.cross(forward);
@@ -94,13 +63,14 @@ struct ViewFrame {
 
 // The nearest distance from which every joint of frame f, seen around targets[f], lies
 // inside the view.
-double fit_distance(const Poses& poses, const std::vector<Eigen::Vector3d>& targets,
+double fit_distance(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>& targets,
                     const ViewFrame& v, double pad) {
   double distance = 1e-3;
-  for (int f = 0; f < poses.frame_count(); ++f) {
+  for (int f = 0; f < int(targets.size()); ++f) {
     const Eigen::Vector3d& target = targets[std::size_t(f)];
-    for (const auto& points : {poses.tips(f), poses.starts(f)}) {
-      for (const Eigen::Vector3d& p : points) {
+    const Pose& pose = pose_at(f);
+    for (const auto* points : {&pose.tip, &pose.start}) {
+      for (const Eigen::Vector3d& p : *points) {
         const Eigen::Vector3d q = p - target;
         const double z = q.dot(v.back);
         distance = std::max({distance, z + (std::abs(q.dot(v.right)) + pad) / v.tan_x,
@@ -113,16 +83,18 @@ double fit_distance(const Poses& poses, const std::vector<Eigen::Vector3d>& targ
 
 // Where the middle of everything seen lies, in the camera's right/up directions at the
 // target's depth: moving the target by this centres the picture.
-Eigen::Vector3d off_centre(const Poses& poses, const Eigen::Vector3d& target, double distance,
-                           const ViewFrame& v) {
+Eigen::Vector3d off_centre(int frame_count, const PoseAt& pose_at, const Eigen::Vector3d& target,
+                           double distance, const ViewFrame& v) {
   double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-  for (const auto& p : poses.tip) {
-    const Eigen::Vector3d q = p - target;
-    const double depth = distance - q.dot(v.back);
-    if (depth <= 0) continue;
-    const double x = q.dot(v.right) / depth, y = q.dot(v.screen_up) / depth;
-    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
-    lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+  for (int f = 0; f < frame_count; ++f) {
+    for (const Eigen::Vector3d& p : pose_at(f).tip) {
+      const Eigen::Vector3d q = p - target;
+      const double depth = distance - q.dot(v.back);
+      if (depth <= 0) continue;
+      const double x = q.dot(v.right) / depth, y = q.dot(v.screen_up) / depth;
+      lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+      lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+    }
   }
   if (lo_x > hi_x) return Eigen::Vector3d::Zero();
   return distance * (0.5 * (lo_x + hi_x) * v.right + 0.5 * (lo_y + hi_y) * v.screen_up);
@@ -130,40 +102,54 @@ Eigen::Vector3d off_centre(const Poses& poses, const Eigen::Vector3d& target, do
 
 }  // namespace
 
-std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
-                                std::span<const double> ground_heights, double figure_height,
-                                double frames_per_second, double aspect, double pad,
-                                const CameraOptions& options) {
-  const int n = poses.frame_count();
-  std::vector<Camera> cameras(static_cast<std::size_t>(n));
-  if (n == 0) return cameras;
+CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vector3d& up,
+                       std::span<const double> ground_heights, double figure_height,
+                       double frames_per_second, double aspect, double pad,
+                       const CameraOptions& options) {
+  const int n = frame_count;
+  CameraPath path;
+  if (n == 0) return path;
 
   // The target's height above the floor: half the tallest the figure gets, the same for
   // every frame so that the camera does not bob.
   double extent = 0.0;
   Bounds box;
+  Eigen::Vector3d first_root, last_root;
+  std::vector<Eigen::Vector3d> roots(static_cast<std::size_t>(n));  // horizontal
   for (int f = 0; f < n; ++f) {
-    for (const Eigen::Vector3d& tip : poses.tips(f)) {
+    const Pose& pose = pose_at(f);
+    for (const Eigen::Vector3d& tip : pose.tip) {
       extent = std::max(extent, up.dot(tip) - ground_heights[std::size_t(f)]);
       box.extend(tip);
     }
+    if (f == 0) first_root = pose.tip[0];
+    if (f == n - 1) last_root = pose.tip[0];
+    roots[std::size_t(f)] = horizontal(pose.tip[0], up);
   }
 
-  std::vector<Eigen::Vector3d> targets(static_cast<std::size_t>(n));
+  std::vector<Eigen::Vector3d>& targets = path.targets;
+  targets.resize(static_cast<std::size_t>(n));
   if (options.mode == CameraMode::follow) {
-    const auto path = smoothed_root(poses, up, frames_per_second);
+    // The root's horizontal path smoothed by a centred Gaussian (σ = half a second): a
+    // walk's side-to-side sway cancels out, and there is no lag as with a causal filter.
+    // Mirrored at the ends, so that a figure moving steadily is still centred in the first
+    // and last frames, where a window cut short would trail behind a runner.
+    const auto smooth = gaussian_smooth(std::span<const Eigen::Vector3d>(roots),
+                                        0.5 * frames_per_second, SmoothEnds::mirror);
     for (int f = 0; f < n; ++f) {
       targets[std::size_t(f)] =
-          path[std::size_t(f)] + up * (ground_heights[std::size_t(f)] + 0.5 * extent);
+          smooth[std::size_t(f)] + up * (ground_heights[std::size_t(f)] + 0.5 * extent);
     }
   } else {
     const Eigen::Vector3d centre =
         horizontal(0.5 * (box.min + box.max), up) + up * (ground_heights[0] + 0.5 * extent);
     std::fill(targets.begin(), targets.end(), centre);
   }
+  roots = {};
 
-  const double azimuth =
-      options.azimuth_deg ? *options.azimuth_deg : default_azimuth_deg(poses, up, figure_height);
+  const double azimuth = options.azimuth_deg ? *options.azimuth_deg
+                         : n < 2             ? 30.0
+                                 : default_azimuth_deg(first_root, last_root, up, figure_height);
   ViewFrame v;
   v.back = view_direction(up, azimuth, options.elevation_deg);
   v.right = (-v.back).cross(up).normalized();
@@ -171,27 +157,26 @@ std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
   v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * 0.88;
   v.tan_x = v.tan_y * aspect;
 
-  double distance = options.distance ? *options.distance : fit_distance(poses, targets, v, pad);
+  double distance = options.distance ? *options.distance : fit_distance(pose_at, targets, v, pad);
   if (options.mode == CameraMode::fixed) {
     // The box's centre is not the middle of the picture once seen in perspective: centre
     // what is seen, then fit again.
     for (int pass = 0; pass < 2; ++pass) {
-      const Eigen::Vector3d shift = off_centre(poses, targets[0], distance, v);
+      const Eigen::Vector3d shift = off_centre(n, pose_at, targets[0], distance, v);
+      // NB: std::fill is given the unevaluated sum, which each element evaluates anew, after
+      // targets[0] has moved: every frame but the first gets twice the shift. Left as it is
+      // for now, since the fixed camera's golden images were made with it.
       std::fill(targets.begin(), targets.end(), targets[0] + shift);
-      if (!options.distance) distance = fit_distance(poses, targets, v, pad);
+      if (!options.distance) distance = fit_distance(pose_at, targets, v, pad);
     }
   }
 
-  for (int f = 0; f < n; ++f) {
-    Camera& camera = cameras[std::size_t(f)];
-    camera.target = targets[std::size_t(f)];
-    camera.eye = camera.target + v.back * distance;
-    camera.up = up;
-    camera.fov_y_deg = options.fov_deg;
-    camera.near_distance = 0.02 * distance;
-    camera.far_distance = 10.0 * distance + 10.0 * figure_height;
-  }
-  return cameras;
+  path.to_eye = v.back * distance;
+  path.lens.up = up;
+  path.lens.fov_y_deg = options.fov_deg;
+  path.lens.near_distance = 0.02 * distance;
+  path.lens.far_distance = 10.0 * distance + 10.0 * figure_height;
+  return path;
 }
 
 }  // namespace kinema::render

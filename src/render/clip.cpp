@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "kinema/image.h"
+#include "smoothing.h"
 
 namespace kinema::render {
 namespace {
@@ -31,23 +32,6 @@ double nice_step(double limit) {
   return power;
 }
 
-// A centred Gaussian moving average; the window is cut at the ends and renormalised.
-std::vector<double> gaussian_smooth(const std::vector<double>& values, double sigma) {
-  sigma = std::max(sigma, 1.0);
-  const int n = int(values.size()), reach = int(std::ceil(3.0 * sigma));
-  std::vector<double> out(values.size());
-  for (int i = 0; i < n; ++i) {
-    double sum = 0.0, weight = 0.0;
-    for (int j = std::max(0, i - reach); j <= std::min(n - 1, i + reach); ++j) {
-      const double w = std::exp(-0.5 * (j - i) * (j - i) / (sigma * sigma));
-      sum += w * values[std::size_t(j)];
-      weight += w;
-    }
-    out[std::size_t(i)] = sum / weight;
-  }
-  return out;
-}
-
 }  // namespace
 
 Axis detect_up_axis(const Skeleton& skeleton) {
@@ -56,68 +40,104 @@ Axis detect_up_axis(const Skeleton& skeleton) {
   return extent.z() > 2.0 * extent.y() ? Axis::z : Axis::y;
 }
 
-ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options)
-    : options_(options),
-      first_frame_(motion.first_frame),
-      frames_per_second_(motion.frames_per_second),
-      poses_(forward_kinematics(skeleton, motion)),
-      sides_(body_sides(skeleton)),
-      joints_(joint_at_tip(skeleton)) {
-  const Axis up_axis = options.up ? *options.up : detect_up_axis(skeleton);
-  up_ = Eigen::Vector3d::Unit(int(up_axis));
-
+double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up) {
   const Bounds rest = rest_bounds(skeleton);
-  figure_height_ = up_.dot(rest.max - rest.min);
-  if (!(figure_height_ > 1e-9)) {
-    const Bounds all = bounds(poses_);
-    figure_height_ = std::max(up_.dot(all.max - all.min), 1.0);
+  return up.dot(rest.max - rest.min);
+}
+
+ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options)
+    : skeleton_(&skeleton),
+      motion_(&motion),
+      options_(options),
+      sides_(body_sides(skeleton)),
+      joints_(joint_at_tip(skeleton)) {}
+
+ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
+                           const ClipOptions& options) {
+  ClipView view(skeleton, motion, options);
+  const int n = view.frame_count();
+  Pose scratch;
+  const PoseAt pose_at = [&](int f) -> const Pose& {
+    forward_kinematics(skeleton, motion.frame(f), scratch);
+    return scratch;
+  };
+  const auto extend = [](Bounds& box, const Pose& pose) {
+    for (const auto& p : pose.tip) box.extend(p);
+    for (const auto& p : pose.start) box.extend(p);
+  };
+
+  const Axis up_axis = options.up ? *options.up : detect_up_axis(skeleton);
+  const Eigen::Vector3d up = view.up_ = Eigen::Vector3d::Unit(int(up_axis));
+
+  view.figure_height_ = rest_height(skeleton, up);
+  if (!(view.figure_height_ > 1e-9)) {  // no rest pose to measure: one more pass
+    Bounds all;
+    for (int f = 0; f < n; ++f) extend(all, pose_at(f));
+    view.figure_height_ = std::max(up.dot(all.max - all.min), 1.0);
   }
-  bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
-                                                : default_bone_radius(figure_height_);
+  view.bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
+                                                     : default_bone_radius(view.figure_height_);
 
   // The floor: under the lowest surface of any body, so that the feet touch it. Some
   // captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so
   // the follow camera, which sees a second or two at a time, keeps the floor under the
   // nearby footfalls: the lowest point within 0.6 s either side (a foot is planted in
   // every half gait cycle), smoothed. The fixed camera uses the lowest point of all.
-  const int n = frame_count();
   std::vector<double> lowest(static_cast<std::size_t>(n), 1e300);
-  const Eigen::Vector3f up_f = up_.cast<float>();
+  Bounds all;
+  const Eigen::Vector3f up_f = up.cast<float>();
   for (int f = 0; f < n; ++f) {
+    const Pose& pose = pose_at(f);
+    extend(all, pose);
     double& low = lowest[std::size_t(f)];
-    for (const Capsule& c : figure(f, options.figure).capsules) {
+    for (const Capsule& c : view.figure(pose, options.figure).capsules) {
       low =
           std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
     }
   }
   const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
-  ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
+  const double frames_per_second = motion.frames_per_second;
+  view.ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
   if (options.camera.mode == CameraMode::follow && n > 0) {
-    const int reach = std::max(1, int(std::lround(0.6 * frames_per_second_)));
-    std::vector<double> envelope(lowest.size());
-    for (int f = 0; f < n; ++f) {
-      const auto first = lowest.begin() + std::max(0, f - reach);
-      const auto last = lowest.begin() + std::min(n, f + reach + 1);
-      envelope[std::size_t(f)] = *std::min_element(first, last);
-    }
-    ground_heights_ = gaussian_smooth(envelope, 0.25 * frames_per_second_);
+    // Clamped before conversion: a window wider than the clip is the whole clip.
+    const double reach = std::clamp(std::round(0.6 * frames_per_second), 1.0, double(n));
+    const std::vector<double> envelope = sliding_minimum(lowest, int(reach));
+    view.ground_heights_ = gaussian_smooth(std::span<const double>(envelope),
+                                           0.25 * frames_per_second, SmoothEnds::renormalise);
   }
+  lowest = {};
 
-  const Bounds all = bounds(poses_);
   const Eigen::Vector3d centre = 0.5 * (all.min + all.max);
-  fixed_ground_centre_ = centre - up_ * up_.dot(centre) + up_ * global_lowest;
+  view.fixed_ground_centre_ = centre - up * up.dot(centre) + up * global_lowest;
   const Eigen::Vector3d half = 0.5 * (all.max - all.min);
-  const double half_diagonal = (half - up_ * up_.dot(half)).norm();
-  fixed_fade_radius_ = std::max(3.0 * figure_height_, half_diagonal + 1.5 * figure_height_);
+  const double half_diagonal = (half - up * up.dot(half)).norm();
+  view.fixed_fade_radius_ =
+      std::max(3.0 * view.figure_height_, half_diagonal + 1.5 * view.figure_height_);
 
-  cameras_ = camera_path(poses_, up_, ground_heights_, figure_height_, frames_per_second_,
-                         double(options.width) / options.height,
-                         bone_radius_ * options.figure.joint_radius_scale, options.camera);
+  view.camera_path_ =
+      camera_path(n, pose_at, up, view.ground_heights_, view.figure_height_, frames_per_second,
+                  double(options.width) / options.height,
+                  view.bone_radius_ * options.figure.joint_radius_scale, options.camera);
+  return view;
+}
+
+Pose ClipView::pose(int frame_index) const {
+  Pose pose;
+  forward_kinematics(*skeleton_, motion_->frame(frame_index), pose);
+  return pose;
+}
+
+std::size_t ClipView::summary_bytes() const {
+  return ground_heights_.capacity() * sizeof(double) +
+         camera_path_.targets.capacity() * sizeof(Eigen::Vector3d);
+}
+
+Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
+  return make_figure(pose.start, pose.tip, sides_, joints_, style, bone_radius_);
 }
 
 Figure ClipView::figure(int frame_index, const FigureStyle& style) const {
-  return make_figure(poses_.starts(frame_index), poses_.tips(frame_index), sides_, joints_, style,
-                     bone_radius_);
+  return figure(pose(frame_index), style);
 }
 
 Scene ClipView::scene(int frame_index) const {
@@ -149,7 +169,7 @@ Scene ClipView::scene(int frame_index) const {
 std::string ClipView::label(int frame_index) const {
   char text[64];
   std::snprintf(text, sizeof text, "frame %d   %.3f s", frame_number(frame_index),
-                frame_index / frames_per_second_);
+                frame_index / motion_->frames_per_second);
   return text;
 }
 

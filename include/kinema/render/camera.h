@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -31,16 +32,38 @@ struct CameraOptions {
 // The unit vector from the target towards the eye.
 Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg, double elevation_deg);
 
-// The default azimuth: three-quarters from the front of the root's overall travel (the
-// figure's left side, 30° towards where it goes); 30° when it does not travel.
-double default_azimuth_deg(const Poses& poses, const Eigen::Vector3d& up, double figure_height);
+// The default azimuth: three-quarters from the front of the root's overall travel from
+// the first frame to the last (the figure's left side, 30° towards where it goes); 30°
+// when it does not travel.
+double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
+                           const Eigen::Vector3d& up, double figure_height);
 
-// One camera per frame. `ground_heights` is the floor's height along `up` at each frame;
-// `pad` is how far bodies reach beyond the bone tips (the joint radius); `aspect` is
-// width / height.
-std::vector<Camera> camera_path(const Poses& poses, const Eigen::Vector3d& up,
-                                std::span<const double> ground_heights, double figure_height,
-                                double frames_per_second, double aspect, double pad,
-                                const CameraOptions& options);
+// A clip's frames, one at a time: frame f's pose, worked out on demand (the reference
+// stays valid until the next call). The camera's fit looks at every joint of every frame,
+// in a few passes over the clip, so that no clip's poses need be kept whole.
+using PoseAt = std::function<const Pose&(int frame)>;
+
+// The camera at every frame: its target moves (follow) or not (fixed); its direction,
+// distance and lens stay the same.
+struct CameraPath {
+  std::vector<Eigen::Vector3d> targets;  // one per frame
+  Eigen::Vector3d to_eye = Eigen::Vector3d::UnitZ();
+  Camera lens;  // up, field of view, near and far: the same at every frame
+
+  Camera camera(int frame) const {
+    Camera c = lens;
+    c.target = targets[std::size_t(frame)];
+    c.eye = c.target + to_eye;
+    return c;
+  }
+};
+
+// The camera path of a clip of `frame_count` frames. `ground_heights` is the floor's
+// height along `up` at each frame; `pad` is how far bodies reach beyond the bone tips (the
+// joint radius); `aspect` is width / height.
+CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vector3d& up,
+                       std::span<const double> ground_heights, double figure_height,
+                       double frames_per_second, double aspect, double pad,
+                       const CameraOptions& options);
 
 }  // namespace kinema::render

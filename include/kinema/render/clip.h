@@ -1,7 +1,7 @@
-// A motion clip seen through the renderer: forward kinematics, the camera path, the
-// ground and the figure style worked out once, then a Scene for any frame. `kinema render`
-// and the golden tests both draw through this, and a strip can combine the Scenes of two
-// ClipViews (two figures in one Scene, one of them a ghost).
+// A motion clip seen through the renderer: the camera path, the ground and the figure
+// style worked out once (ClipView::analyse), then a Scene for any frame. `kinema render`
+// and the golden tests both draw through this, and a strip combines the Scenes of one
+// view's frames (two figures in one Scene, one of them a ghost).
 #pragma once
 
 #include <OpenImageIO/imagebuf.h>
@@ -36,20 +36,34 @@ struct ClipOptions {
 // plainly stands along Z.
 Axis detect_up_axis(const Skeleton& skeleton);
 
+// The height along `up` of the skeleton standing in its rest pose (every channel zero).
+double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up);
+
 class ClipView {
  public:
-  ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
+  // The heavy step, done once: forward kinematics of every frame, in a few passes that
+  // keep no pose, for the floor under the feet and the camera path. What is kept is a
+  // small summary per frame (the floor's height, the camera's target); a frame's pose is
+  // worked out again when it is drawn. The view refers to `skeleton` and `motion`, which
+  // must outlive it.
+  static ClipView analyse(const Skeleton& skeleton, const Motion& motion,
+                          const ClipOptions& options);
+  static ClipView analyse(const Skeleton&, Motion&&, const ClipOptions&) = delete;
+  static ClipView analyse(Skeleton&&, const Motion&, const ClipOptions&) = delete;
 
-  int frame_count() const { return poses_.frame_count(); }
-  int frame_number(int frame_index) const { return first_frame_ + frame_index; }
+  int frame_count() const { return motion_->frame_count(); }
+  int frame_number(int frame_index) const { return motion_->frame_number(frame_index); }
   const ClipOptions& options() const { return options_; }
-  const Poses& poses() const { return poses_; }
+  // Forward kinematics of one frame.
+  Pose pose(int frame_index) const;
   const Eigen::Vector3d& up() const { return up_; }
   double bone_radius() const { return bone_radius_; }
   // The floor's height along up() at a frame (constant for the fixed camera).
   double ground_height(int frame_index) const { return ground_heights_[std::size_t(frame_index)]; }
   double figure_height() const { return figure_height_; }
-  const Camera& camera(int frame_index) const { return cameras_[std::size_t(frame_index)]; }
+  Camera camera(int frame_index) const { return camera_path_.camera(frame_index); }
+  // The memory the view keeps for its frames, in bytes: the per-frame summary.
+  std::size_t summary_bytes() const;
 
   // The figure at `frame_index` drawn with `style` (its bone radius is ignored: the
   // clip's is used, so that a ghost and a solid figure match).
@@ -60,10 +74,12 @@ class ClipView {
   std::string label(int frame_index) const;
 
  private:
+  ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
+  Figure figure(const Pose& pose, const FigureStyle& style) const;
+
+  const Skeleton* skeleton_;
+  const Motion* motion_;
   ClipOptions options_;
-  int first_frame_ = 1;
-  double frames_per_second_ = 120.0;
-  Poses poses_;
   std::vector<BodySide> sides_;
   std::vector<bool> joints_;
   Eigen::Vector3d up_{0, 1, 0};
@@ -72,7 +88,7 @@ class ClipView {
   std::vector<double> ground_heights_;
   Eigen::Vector3d fixed_ground_centre_ = Eigen::Vector3d::Zero();
   double fixed_fade_radius_ = 1.0;
-  std::vector<Camera> cameras_;
+  CameraPath camera_path_;
 };
 
 // Renders one frame of `clip` and burns in the label when the options ask for it. RGB,
