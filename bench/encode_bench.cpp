@@ -34,7 +34,7 @@ const OIIO::ImageBuf& frame(int width, int height) {
     options.width = width;
     options.height = height;
     static kinema::render::Renderer renderer;
-    const kinema::render::ClipView view(skeleton, motion, options);
+    const auto view = kinema::render::ClipView::analyse(skeleton, motion, options);
     it->second = kinema::render::render_frame(renderer, view, 249);
   }
   return it->second;

@@ -66,7 +66,7 @@ void report(benchmark::State& state) {
 void BM_RenderFrame(benchmark::State& state, const Clip* (*clip)(), int width, int height) {
   const Clip* c = clip();
   if (!c) return state.SkipWithError("../shared absent");
-  const render::ClipView view(c->skeleton, c->motion, options(width, height));
+  const auto view = render::ClipView::analyse(c->skeleton, c->motion, options(width, height));
   render::render_frame(renderer(), view, 0);  // llvmpipe compiles shader variants on first use
   int frame = 0;
   for (auto _ : state) {
@@ -85,7 +85,7 @@ void BM_Renderer(benchmark::State& state, const Clip* (*clip)(), int width, int 
                  Parts parts = Parts::all) {
   const Clip* c = clip();
   if (!c) return state.SkipWithError("../shared absent");
-  const render::ClipView view(c->skeleton, c->motion, options(width, height));
+  const auto view = render::ClipView::analyse(c->skeleton, c->motion, options(width, height));
   std::vector<render::Scene> scenes;
   for (int f = 0; f < view.frame_count(); ++f) {
     render::Scene scene = view.scene(f);
