@@ -40,6 +40,7 @@ add_library(kinema_lib STATIC
   src/acclaim_write.cpp
   src/kinematics.cpp
   src/timewarp.cpp
+  src/shard.cpp
 )
 target_include_directories(kinema_lib PUBLIC include)
 target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen)

@@ -15,6 +15,7 @@ add_executable(kinema_tests
   rotation_test.cpp
   timewarp_test.cpp
   warp_cli_test.cpp
+  shard_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE
