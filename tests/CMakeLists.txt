@@ -16,6 +16,7 @@ add_executable(kinema_tests
   timewarp_test.cpp
   warp_cli_test.cpp
   shard_test.cpp
+  shard_cli_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE

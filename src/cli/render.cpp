@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "commands.h"
 #include "interrupt.h"
@@ -19,6 +21,7 @@
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
+#include "kinema/shard.h"
 #include "kinema/timewarp.h"
 #include "size_option.h"
 #include "warp_options.h"
@@ -65,6 +68,38 @@ FrameRange parse_frames(const std::string& text, const Motion& motion) {
   return range;
 }
 
+// The shard --shard (and --shard-count) name; the whole run without --shard.
+Shard resolve_shard(const std::string& text, const std::string& count_text) {
+  if (!count_text.empty() && text != "auto") {
+    throw InputError("--shard-count goes with --shard auto (--shard I/N names its own count)");
+  }
+  if (text.empty()) return {};
+  if (text != "auto") {
+    try {
+      return parse_shard(text);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--shard: ") + e.what());
+    }
+  }
+  std::optional<int> count;
+  try {
+    if (!count_text.empty()) count = parse_shard_count(count_text);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--shard-count: ") + e.what());
+  }
+  if (!count && process_environment("JOB_COMPLETION_INDEX") &&
+      !process_environment("SLURM_ARRAY_TASK_ID")) {
+    throw InputError(
+        "--shard auto: JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job): give the Job's "
+        "completions as --shard-count N");
+  }
+  try {
+    return shard_from_environment(process_environment, count);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--shard auto: ") + e.what());
+  }
+}
+
 std::string clock(double seconds) {
   const int s = int(seconds + 0.5);
   char text[32];
@@ -88,6 +123,8 @@ void add_render_command(CLI::App& app) {
     std::string up;
     bool label = false, transparent = false, quiet = false, no_ground = false;
     int png_level = default_png_level;
+    std::string shard, shard_count;
+    bool skip_existing = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -136,6 +173,19 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(min_png_level, max_png_level))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+  cmd->add_option("--shard", o->shard,
+                  "Render only shard I of N (from 0) of the frames: a contiguous block, the same "
+                  "pixels as in a single run; 'auto' takes I and N from a Slurm job array "
+                  "(SLURM_ARRAY_TASK_ID) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, "
+                  "with --shard-count)")
+      ->type_name("I/N|auto");
+  cmd->add_option("--shard-count", o->shard_count,
+                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
+                  "completions)")
+      ->type_name("N");
+  cmd->add_flag("--skip-existing", o->skip_existing,
+                "Leave out frames whose file exists (files are renamed into place whole), so "
+                "a re-run resumes");
 
   cmd->callback([o] {
     // Every check that can fail comes before the first file is written.
@@ -153,6 +203,7 @@ void add_render_command(CLI::App& app) {
       throw InputError("output pattern " + quote(o->output_pattern) + " has no %d field for " +
                        std::to_string(total) + " frames (e.g. out/walk_%05d.png)");
     }
+    const Shard shard = resolve_shard(o->shard, o->shard_count);
     const std::string first_path = format_frame_path(o->output_pattern, int(range.first));
     check_writable_format(first_path);
     if (o->transparent) {
@@ -174,6 +225,24 @@ void add_render_command(CLI::App& app) {
     clip.transparent = o->transparent;
     clip.ground = !o->no_ground;
 
+    // This process's frames: its shard's block of the run, less the files already there
+    // with --skip-existing. The view below still sees the whole motion (framing, floor and
+    // camera path come from all of it), so every shard's files match a single run's.
+    const ShardBlock block = shard_block(shard, total);
+    std::vector<int> numbers;
+    int skipped = 0;
+    for (int k = block.begin; k < block.end; ++k) {  // counted: a large step cannot overflow
+      const int number = int(range.first + k * range.step);
+      std::error_code unreadable;  // counts as missing: rendering it then reports the problem
+      if (o->skip_existing &&
+          std::filesystem::exists(format_frame_path(o->output_pattern, number), unreadable)) {
+        ++skipped;
+      } else {
+        numbers.push_back(number);
+      }
+    }
+    const int todo = int(numbers.size());
+
     ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
     const render::ClipView view(skeleton, motion, clip);
     render::Renderer renderer;
@@ -188,9 +257,8 @@ void add_render_command(CLI::App& app) {
     std::future<void> writing;
     std::atomic<long long> bytes{0};
     int done = 0;
-    frames_total = total;
-    for (int k = 0; k < total; ++k) {  // counted, so that a large step cannot overflow
-      const int number = int(range.first + k * range.step);
+    frames_total = todo;
+    for (const int number : numbers) {
       OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
       if (writing.valid()) {
         writing.get();  // a failed write stops the run here, with its error
@@ -205,21 +273,30 @@ void add_render_command(CLI::App& app) {
         last_report = std::chrono::steady_clock::now();
         const double elapsed = seconds_since(started);
         const double rate = done / std::max(elapsed, 1e-9);
-        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, total, rate,
-                     rate > 0 ? clock((total - done) / rate).c_str() : "?:??");
+        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, todo, rate,
+                     rate > 0 ? clock((todo - done) / rate).c_str() : "?:??");
         std::fflush(stderr);
       }
     }
-    writing.get();
-    ++done;
+    if (writing.valid()) {
+      writing.get();
+      ++done;
+    }
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
     if (!o->quiet) {
       const double elapsed = seconds_since(started);
+      std::string part;
+      if (!o->shard.empty()) {
+        part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+      }
+      if (o->skip_existing) part += ", skipped " + std::to_string(skipped) + " that existed";
       std::fprintf(stderr,
-                   "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s, %.1f KB/frame\n",
+                   "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s, "
+                   "%.1f KB/frame%s\n",
                    done, done == 1 ? "" : "s", clip.width, clip.height,
                    escape_for_terminal(o->output_pattern).c_str(), elapsed,
-                   done / std::max(elapsed, 1e-9), double(bytes) / 1000.0 / std::max(done, 1));
+                   done / std::max(elapsed, 1e-9), double(bytes) / 1000.0 / std::max(done, 1),
+                   part.c_str());
     }
   });
 }
