@@ -50,3 +50,12 @@ target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output")
 add_dependencies(kinema_render_tests kinema)
 gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60)
+
+# A real Slurm cluster on this machine (scripts/slurm-test.sh: a job array renders the sample
+# in shards). It installs slurm-wlm and munge and starts daemons, which a new user running
+# scripts/test.sh has not asked for, so it runs only when CI or KINEMA_SLURM_TEST=1 is set and
+# is reported as skipped otherwise. `ctest -L slurm` runs just it.
+add_test(NAME slurm_job_array
+         COMMAND "${PROJECT_SOURCE_DIR}/scripts/slurm-test.sh" --if-enabled
+                 "$<TARGET_FILE:kinema>")
+set_tests_properties(slurm_job_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
