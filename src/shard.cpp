@@ -36,8 +36,8 @@ Shard slurm_shard(const Environment& environment, std::optional<int> count) {
   const auto has = [&](const char* name) { return environment(name).has_value(); };
   if (!has("SLURM_ARRAY_TASK_COUNT")) {
     throw InputError(
-        "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (Slurm sets both for a "
-        "job array since version 15.08)");
+        "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (Slurm sets both in a "
+        "job array)");
   }
   const long long id = integer_variable(environment, "SLURM_ARRAY_TASK_ID");
   const long long tasks = integer_variable(environment, "SLURM_ARRAY_TASK_COUNT");
