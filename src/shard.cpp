@@ -1,22 +1,21 @@
 #include "kinema/shard.h"
 
-#include <charconv>
 #include <cstdlib>
 #include <limits>
 
 #include "kinema/error.h"
+#include "kinema/text.h"
 
 namespace kinema {
 namespace {
 
-// Decimal digits only, within int: from_chars alone would take a leading '-'.
+// Decimal digits only, within int: parse_number alone would take a sign.
 std::optional<int> parse_digits(std::string_view text) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos) {
+  int value = 0;
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos ||
+      !parse_number(text, value)) {
     return std::nullopt;
   }
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return value;
 }
 
@@ -27,7 +26,7 @@ int integer_variable(const Environment& environment, const std::string& name) {
   const std::string value = environment(name).value_or("");
   const std::optional<int> number = parse_digits(value);
   if (!number) {
-    throw InputError(name + "='" + value + "': expected a whole number from 0 to " + int_max);
+    throw InputError(name + "=" + quote(value) + ": expected a whole number from 0 to " + int_max);
   }
   return *number;
 }
@@ -69,7 +68,7 @@ Shard slurm_shard(const Environment& environment, std::optional<int> count) {
 }  // namespace
 
 Shard parse_shard(std::string_view text) {
-  const std::string quoted = "shard '" + std::string(text) + "'";
+  const std::string quoted = "shard " + quote(text);
   const std::size_t slash = text.find('/');
   const std::optional<int> index =
       slash == std::string_view::npos ? std::nullopt : parse_digits(text.substr(0, slash));
@@ -89,7 +88,7 @@ Shard parse_shard(std::string_view text) {
 int parse_shard_count(std::string_view text) {
   const std::optional<int> count = parse_digits(text);
   if (!count || *count < 1) {
-    throw InputError("shard count '" + std::string(text) + "': expected a whole number from 1 to " +
+    throw InputError("shard count " + quote(text) + ": expected a whole number from 1 to " +
                      int_max);
   }
   return *count;

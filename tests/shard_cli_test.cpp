@@ -86,7 +86,9 @@ class ShardCli : public ::testing::Test {
     EXPECT_EQ(names_of(sharded), names_of(single)) << count << " shards";
     for (const auto& [file, bytes] : single) {
       const auto it = sharded.find(file);
-      if (it != sharded.end()) EXPECT_TRUE(it->second == bytes) << file << " differs";
+      if (it != sharded.end()) {
+        EXPECT_TRUE(it->second == bytes) << file << " differs";
+      }
     }
   }
   std::string dir_;
@@ -171,16 +173,18 @@ TEST_F(ShardCli, SkipExistingRendersNothingTheSecondTimeAndTouchesNoFile) {
   // A pre-empted run: two files missing, and a temporary file a killed writer left behind.
   fs::remove(dir_ + "/out/f_00011.png");
   fs::remove(dir_ + "/out/f_00029.png");
-  test::write_text(dir_ + "/out/f_00011.png.tmp12345", "half a PNG");
+  test::write_text(dir_ + "/out/.f_00011.png.kinema-Zq3xK9pLmW2a", "half a PNG");
   const auto resumed = render(args);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("wrote 2 frames"), std::string::npos) << resumed.err;
   EXPECT_NE(resumed.err.find("skipped 19 that existed"), std::string::npos) << resumed.err;
-  fs::remove(dir_ + "/out/f_00011.png.tmp12345");
+  fs::remove(dir_ + "/out/.f_00011.png.kinema-Zq3xK9pLmW2a");
   EXPECT_EQ(files_with_bytes(dir_ + "/out"), bytes);
   const auto after = stamps(dir_ + "/out");
   for (const auto& [name, stamp] : before) {
-    if (name != "f_00011.png" && name != "f_00029.png") EXPECT_EQ(after.at(name), stamp) << name;
+    if (name != "f_00011.png" && name != "f_00029.png") {
+      EXPECT_EQ(after.at(name), stamp) << name;
+    }
   }
 
   // With a shard, only its own block is looked at.
@@ -190,6 +194,16 @@ TEST_F(ShardCli, SkipExistingRendersNothingTheSecondTimeAndTouchesNoFile) {
   EXPECT_NE(shard.err.find("wrote 0 frames"), std::string::npos) << shard.err;
   EXPECT_NE(shard.err.find("skipped 7 that existed"), std::string::npos) << shard.err;
   EXPECT_FALSE(fs::exists(dir_ + "/out/f_00010.png"));
+
+  // A symlink at a frame's name is not a frame kinema wrote: it is rendered, and the file
+  // replaces the link.
+  fs::remove(dir_ + "/out/f_00012.png");
+  fs::create_symlink("f_00013.png", dir_ + "/out/f_00012.png");
+  const auto linked = render(args);
+  ASSERT_EQ(linked.status, 0) << linked.err;
+  EXPECT_NE(linked.err.find("wrote 2 frames"), std::string::npos) << linked.err;
+  EXPECT_FALSE(fs::is_symlink(dir_ + "/out/f_00012.png"));
+  EXPECT_EQ(files_with_bytes(dir_ + "/out"), bytes);
 }
 
 TEST_F(ShardCli, AutoReadsASlurmJobArray) {

@@ -233,9 +233,12 @@ void add_render_command(CLI::App& app) {
     int skipped = 0;
     for (int k = block.begin; k < block.end; ++k) {  // counted: a large step cannot overflow
       const int number = int(range.first + k * range.step);
-      std::error_code unreadable;  // counts as missing: rendering it then reports the problem
+      // Only a regular file is a frame kinema wrote (a symlink there would be replaced); what
+      // cannot be looked at counts as missing, and rendering it then reports the problem.
+      std::error_code unreadable;
       if (o->skip_existing &&
-          std::filesystem::exists(format_frame_path(o->output_pattern, number), unreadable)) {
+          std::filesystem::is_regular_file(std::filesystem::symlink_status(
+              format_frame_path(o->output_pattern, number), unreadable))) {
         ++skipped;
       } else {
         numbers.push_back(number);
