@@ -440,7 +440,7 @@ TEST_F(RenderCli, HighFrameRatesRenderOneFrameQuickly) {
   };
   // Before: 17.8 s for --fps 10000 (33,000 frames), 12 s for --fps-in 1e6. Rates above
   // 10000 are refused now (BadRequestsFailWithOneLineAndWriteNothing); these are the highest.
-  for (const char* rate : {"--fps-in 10000", "--fps 10000", "--fps-in 0.5 --fps 10000"}) {
+  for (const char* rate : {"--fps-in 10000", "--fps 10000", "--fps-in 10000 --fps 10000"}) {
     const double before = children_seconds();
     const auto r = render_in(dir_, std::string(rate) + " --size 64x48 --frames 1 -o x.png -q");
     const double seconds = children_seconds() - before;
@@ -449,6 +449,20 @@ TEST_F(RenderCli, HighFrameRatesRenderOneFrameQuickly) {
     EXPECT_LT(seconds, 4.0) << rate;
     std::printf("%s: %.2f s of processor time\n", rate, seconds);
   }
+}
+
+// Issue 11: coordinates that single precision cannot draw rendered blank frames, exit 0.
+TEST_F(RenderCli, FigureTooFarFromTheOriginIsAnError) {
+  std::string amc = test::read_text(sample_amc);
+  const std::size_t root = amc.find("\nroot ");
+  ASSERT_NE(root, std::string::npos);
+  amc.replace(root + 6, 8, "1e9");  // the first frame's tx, 0.000000, becomes 1e9
+  test::write_text(dir_ + "/far.amc", amc);
+  const auto r = test::run_kinema(
+      "render '" + sample_asf + "' far.amc --size 64x48 --frames 1 -o x.png", dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("too far to draw in single precision"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/x.png"));
 }
 
 TEST_F(RenderCli, QuietPrintsNothing) {

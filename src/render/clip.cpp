@@ -4,11 +4,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kinema/error.h"
 #include "kinema/image.h"
 #include "smoothing.h"
 
 namespace kinema::render {
 namespace {
+
+// How far from the origin, in figure heights, a figure may reach and still be drawn
+// (analyse() says why).
+constexpr double max_distance_in_heights = 1e4;
 
 // The rest pose: every channel zero.
 Bounds rest_bounds(const Skeleton& skeleton) {
@@ -94,6 +99,19 @@ ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
       low =
           std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
     }
+  }
+  // The renderer draws in single precision: a figure far from the origin compared with its
+  // own size loses its shape, or vanishes (a figure 1e12 units out rendered blank frames
+  // with exit 0). At 10^4 heights out, float's step is 6e-4 of the height, under a pixel at
+  // 720 rows. Refused rather than drawn wrong.
+  const double farthest = std::max(all.max.cwiseAbs().maxCoeff(), all.min.cwiseAbs().maxCoeff());
+  if (n > 0 && farthest > max_distance_in_heights * view.figure_height_) {
+    char message[200];
+    std::snprintf(message, sizeof message,
+                  "the figure (%.3g high) reaches %.3g length units from the origin, more than "
+                  "%.0f times its height: too far to draw in single precision",
+                  view.figure_height_, farthest, max_distance_in_heights);
+    throw InputError(message);
   }
   const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
   const double frames_per_second = motion.frames_per_second;
