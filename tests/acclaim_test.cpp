@@ -239,6 +239,11 @@ TEST(ReadAsf, ManyChildrenOnOneHierarchyLine) {
   for (std::size_t i = 1; i < s.bones.size(); ++i) EXPECT_EQ(s.bones[i].parent, 0);
 }
 
+TEST(ReadAsf, TooManyBonesIsAnError) {
+  const std::string message = asf_error(wide_asf(10000));
+  EXPECT_NE(message.find(": more than 10000 bones"), std::string::npos) << message;
+}
+
 TEST(ReadAsf, TooManyTokensOnOneLineIsAnError) {
   std::string line = "  root";
   for (int i = 0; i < 5000; ++i) line += " x";
