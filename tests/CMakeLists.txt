@@ -60,3 +60,9 @@ add_test(NAME slurm_job_array
          COMMAND "${PROJECT_SOURCE_DIR}/scripts/slurm-test.sh" --if-enabled
                  "$<TARGET_FILE:kinema>")
 set_tests_properties(slurm_job_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Under sanitizers the tests' time limits are longer (test_support.h, time_limit_scale).
+if(KINEMA_SANITIZE)
+  target_compile_definitions(kinema_tests PRIVATE KINEMA_SANITIZED)
+  target_compile_definitions(kinema_render_tests PRIVATE KINEMA_SANITIZED)
+endif()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "test_support.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 
@@ -397,7 +398,7 @@ TEST(ReadAmc, HundredThousandLinesQuickly) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(m.frame_count(), 25000);
   EXPECT_DOUBLE_EQ(m.frame(24999)[7], 0.25 * deg);
-  EXPECT_LT(seconds, 0.5) << "100,000 lines took " << seconds << " s";
+  EXPECT_LT(seconds, 0.5 * test::time_limit_scale) << "100,000 lines took " << seconds << " s";
 }
 
 }  // namespace

@@ -313,7 +313,8 @@ TEST(ClipView, LongMotionIsQuickAndSmall) {
   const Skeleton skeleton = read_asf(sample_asf);
   const Motion sample = read_amc(sample_amc, skeleton);
   Motion motion = sample;
-  const int frames = 200000;
+  // Fewer under sanitizers, which make forward kinematics some 50 times slower.
+  const int frames = test::time_limit_scale > 1 ? 20000 : 200000;
   motion.channels.clear();
   motion.channels.reserve(std::size_t(frames) * std::size_t(motion.channel_count));
   for (int f = 0; f < frames; ++f) {
@@ -333,7 +334,8 @@ TEST(ClipView, LongMotionIsQuickAndSmall) {
                 clip.summary_bytes());
     // Forward kinematics (some 370k frames/s) in three passes for the follow camera, seven
     // for the fixed one (its fit is refined twice); before, 0.75 GB of poses.
-    EXPECT_LT(seconds, mode == CameraMode::follow ? 3.0 : 8.0) << frames << " frames";
+    EXPECT_LT(seconds, (mode == CameraMode::follow ? 3.0 : 8.0) * test::time_limit_scale)
+        << frames << " frames";
     // The floor's height and the camera's target: 32 bytes a frame.
     EXPECT_LE(clip.summary_bytes(), 32u * frames);
     const Scene scene = clip.scene(frames - 1);
@@ -446,7 +448,7 @@ TEST_F(RenderCli, HighFrameRatesRenderOneFrameQuickly) {
     const double seconds = children_seconds() - before;
     EXPECT_EQ(r.status, 0) << rate << ": " << r.err;
     // Mostly the process's start-up (some 260 shared libraries) and the one frame.
-    EXPECT_LT(seconds, 4.0) << rate;
+    EXPECT_LT(seconds, 4.0 * test::time_limit_scale) << rate;
     std::printf("%s: %.2f s of processor time\n", rate, seconds);
   }
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -133,7 +135,7 @@ TEST(GaussianSmooth, CostDoesNotGrowWithSigma) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(smooth.size(), p.size());
-  EXPECT_LT(seconds, 2.0);
+  EXPECT_LT(seconds, 2.0 * test::time_limit_scale);
   for (const auto& q : smooth) ASSERT_TRUE(q.allFinite());
 }
 

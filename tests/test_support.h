@@ -21,6 +21,14 @@ std::string shared_path(const std::string& relative);
     }                                                                                 \
   } while (0)
 
+// Time limits in tests are for an optimised build; a sanitizer build (KINEMA_SANITIZE) runs
+// the same code several times slower, and its limits are this many times longer.
+#ifdef KINEMA_SANITIZED
+inline constexpr double time_limit_scale = 10.0;
+#else
+inline constexpr double time_limit_scale = 1.0;
+#endif
+
 struct RunResult {
   int status = -1;  // exit status
   std::string out, err;
