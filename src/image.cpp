@@ -19,8 +19,17 @@ namespace kinema {
 namespace fs = std::filesystem;
 
 OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
-  OIIO::ImageBuf image(
-      OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
+  OIIO::ImageBuf image;
+  to_image_buf(pixels, channels, image);
+  return image;
+}
+
+void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& image) {
+  const OIIO::ImageSpec& spec = image.spec();
+  if (!image.localpixels() || spec.width != pixels.width || spec.height != pixels.height ||
+      spec.nchannels != channels || spec.format != OIIO::TypeDesc::UINT8) {
+    image.reset(OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
+  }
   // A plain loop into the buffer's own memory: ImageBufAlgo::channels() costs more than
   // rendering the frame did.
   auto* out = static_cast<std::uint8_t*>(image.localpixels());
@@ -32,7 +41,6 @@ OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
       for (int c = 0; c < channels; ++c) out[i * channels + c] = pixels.rgba[i * 4 + c];
     }
   }
-  return image;
 }
 
 void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {

@@ -24,6 +24,9 @@ struct Pixels {
 
 // An 8-bit ImageBuf of `channels` (3: RGB, alpha dropped; 4: RGBA) holding `pixels`.
 OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels);
+// The same into `out`, whose memory is reused when it has that size and channel count
+// already: a sequence of frames then allocates no image per frame.
+void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& out);
 
 // Burns `text` into the lower-left corner of `image` with OpenImageIO's text rendering and
 // the DejaVu Sans font, dark or light so that it reads on `background_luminance` (0..1).

@@ -174,14 +174,19 @@ std::string ClipView::label(int frame_index) const {
 }
 
 OIIO::ImageBuf render_frame(Renderer& renderer, const ClipView& clip, int frame_index) {
-  const Pixels pixels = renderer.render(clip.scene(frame_index));
-  OIIO::ImageBuf image = to_image_buf(pixels, clip.options().transparent ? 4 : 3);
+  OIIO::ImageBuf image;
+  finish_frame(clip, frame_index, renderer.render(clip.scene(frame_index)), image);
+  return image;
+}
+
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels,
+                  OIIO::ImageBuf& out) {
+  to_image_buf(pixels, clip.options().transparent ? 4 : 3, out);
   if (clip.options().label) {
     // On a transparent background the text is dark, as for a light page.
     const double behind = clip.options().transparent ? 1.0 : luminance(clip.options().background);
-    draw_label(image, clip.label(frame_index), behind);
+    draw_label(out, clip.label(frame_index), behind);
   }
-  return image;
 }
 
 }  // namespace kinema::render
