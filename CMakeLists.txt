@@ -88,6 +88,7 @@ add_library(kinema_render STATIC
   src/render/camera.cpp
   src/render/figure.cpp
   src/render/clip.cpp
+  src/render/sequence.cpp
   src/strip.cpp
   "${KINEMA_SHADER_CPP}"
 )

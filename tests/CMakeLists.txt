@@ -37,6 +37,7 @@ add_executable(kinema_render_tests
   render_safety_test.cpp
   png_test.cpp
   smoothing_test.cpp
+  sequence_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)

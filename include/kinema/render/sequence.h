@@ -1,0 +1,53 @@
+// Rendering many frames of a clip to files: the pipeline behind `kinema render`.
+//
+// The calling thread renders (one OpenGL context, so rendering stays on one thread) and a
+// pool of worker threads turns the pixels into images, encodes and writes them with
+// write_image_atomic. Between them is a fixed set of frame buffers, about two per worker:
+// rendering waits for a free one, so memory stays bounded however long the clip, and no
+// frame allocates pixel memory of its own.
+#pragma once
+
+#include <functional>
+#include <span>
+#include <string>
+
+#include "kinema/png.h"
+#include "kinema/render/clip.h"
+#include "kinema/render/renderer.h"
+
+namespace kinema::render {
+
+struct SequenceProgress {
+  int frames_written = 0;  // files renamed into place so far
+  long long bytes_written = 0;
+};
+
+struct SequenceOptions {
+  // The file for each frame: the AMC frame number through format_frame_path.
+  std::string output_pattern;
+  int png_level = default_png_level;
+  int threads = 1;  // encoder and writer threads, 1 or more
+  // Called on the calling thread, whenever frames have been written since the last call,
+  // and once at the end with the final counts.
+  std::function<void(const SequenceProgress&)> progress;
+};
+
+struct SequenceSummary {
+  int frames_written = 0;
+  long long bytes_written = 0;
+  double seconds = 0.0;  // wall-clock time of the whole sequence
+};
+
+// Renders the frames `frame_indices` (indices into `view`, in this order) and writes each
+// to its file. The first error, in rendering or in writing, stops the run: no frame is
+// rendered after it, the frames waiting to be written are dropped, the workers finish the
+// file in hand and stop, and the error is rethrown here. Files already written stay; the
+// writer never leaves a partial or temporary file.
+SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
+                                std::span<const int> frame_indices, const SequenceOptions& options);
+
+// The number of CPUs this process may run on: its CPU affinity (sched_getaffinity), which
+// Slurm, taskset and cgroup cpusets set, rather than the machine's core count. At least 1.
+int usable_cpu_count();
+
+}  // namespace kinema::render
