@@ -1,11 +1,9 @@
 // kinema render: a skeleton and a motion to one image per frame, with no display.
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +19,7 @@
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
+#include "kinema/render/sequence.h"
 #include "kinema/shard.h"
 #include "kinema/timewarp.h"
 #include "size_option.h"
@@ -123,6 +122,7 @@ void add_render_command(CLI::App& app) {
     std::string up;
     bool label = false, transparent = false, quiet = false, no_ground = false;
     int png_level = default_png_level;
+    int threads = render::usable_cpu_count();
     std::string shard, shard_count;
     bool skip_existing = false;
   };
@@ -171,6 +171,11 @@ void add_render_command(CLI::App& app) {
                   "PNG compression: 0 stores (fastest, largest), 1 is fast (the default), 9 the "
                   "smallest files")
       ->check(CLI::Range(min_png_level, max_png_level))
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "Threads that encode and write frames while the next ones render (default: "
+                  "the CPUs this process may use)")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
   cmd->add_option("--shard", o->shard,
@@ -229,7 +234,7 @@ void add_render_command(CLI::App& app) {
     // with --skip-existing. The view below still sees the whole motion (framing, floor and
     // camera path come from all of it), so every shard's files match a single run's.
     const ShardBlock block = shard_block(shard, total);
-    std::vector<int> numbers;
+    std::vector<int> frame_indices;
     int skipped = 0;
     for (int k = block.begin; k < block.end; ++k) {  // counted: a large step cannot overflow
       const int number = int(range.first + k * range.step);
@@ -241,10 +246,10 @@ void add_render_command(CLI::App& app) {
               format_frame_path(o->output_pattern, number), unreadable))) {
         ++skipped;
       } else {
-        numbers.push_back(number);
+        frame_indices.push_back(number - motion.first_frame);
       }
     }
-    const int todo = int(numbers.size());
+    const int todo = int(frame_indices.size());
 
     ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
     const render::ClipView view = render::ClipView::analyse(skeleton, motion, clip);
@@ -256,38 +261,29 @@ void add_render_command(CLI::App& app) {
     const auto seconds_since = [](auto t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
-    // One frame is encoded and written on a second thread while the next one renders.
-    std::future<void> writing;
-    std::atomic<long long> bytes{0};
-    int done = 0;
-    frames_total = todo;
-    for (const int number : numbers) {
-      OIIO::ImageBuf image = render::render_frame(renderer, view, number - motion.first_frame);
-      if (writing.valid()) {
-        writing.get();  // a failed write stops the run here, with its error
-        ++done;
-      }
-      writing = std::async(std::launch::async, [&bytes, level = o->png_level,
-                                                path = format_frame_path(o->output_pattern, number),
-                                                image = std::move(image)] {
-        bytes += write_image_atomic(path, image, level);
-      });
-      if (progress && seconds_since(last_report) > 0.25) {
+    render::SequenceOptions sequence;
+    sequence.output_pattern = o->output_pattern;
+    sequence.png_level = o->png_level;
+    sequence.threads = o->threads;
+    if (progress) {
+      sequence.progress = [&](const render::SequenceProgress& now) {
+        if (seconds_since(last_report) <= 0.25) return;
         last_report = std::chrono::steady_clock::now();
-        const double elapsed = seconds_since(started);
-        const double rate = done / std::max(elapsed, 1e-9);
+        const int done = now.frames_written;
+        const double rate = done / std::max(seconds_since(started), 1e-9);
         std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, todo, rate,
                      rate > 0 ? clock((todo - done) / rate).c_str() : "?:??");
         std::fflush(stderr);
-      }
+      };
     }
-    if (writing.valid()) {
-      writing.get();
-      ++done;
-    }
+    frames_total = todo;
+    const render::SequenceSummary summary =
+        render::render_sequence(view, renderer, frame_indices, sequence);
+    const int done = summary.frames_written;
+    const long long bytes = summary.bytes_written;
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
     if (!o->quiet) {
-      const double elapsed = seconds_since(started);
+      const double elapsed = summary.seconds;
       std::string part;
       if (!o->shard.empty()) {
         part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
