@@ -122,6 +122,10 @@ void add_render_command(CLI::App& app) {
     std::string up;
     bool label = false, transparent = false, quiet = false, no_ground = false;
     int png_level = default_png_level;
+    // One encoder per core, beside llvmpipe's one rasteriser thread per core: on the CMU
+    // walk at 640x480 (2 cores, shared and loaded) 2 encoders ran 1.22x today's single
+    // writer thread (median of 5 interleaved runs), 1 encoder 1.07x; with LP_NUM_THREADS=1
+    // 1.19x and 1.06x, with 0 1.07x and 1.01x (bench/RESULTS.md).
     int threads = render::usable_cpu_count();
     std::string shard, shard_count;
     bool skip_existing = false;

@@ -12,8 +12,9 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "kinema/render/sequence.h"
 
 namespace kinema::render {
 
@@ -32,9 +33,12 @@ GlContext::GlContext() : state_(std::make_unique<State>()) {
   // llvmpipe rasterises on LP_NUM_THREADS threads. Unset, Mesa 22 here rendered as slowly
   // as with 0 (about 14 against 19-25 frames/s for the CMU walk at 640x480, 2 cores). Its
   // tiles are binned and shaded the same way whatever the count, so the pixels do not
-  // depend on it. A value the user set wins.
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16u)).c_str(), 0);
+  // depend on it. A value the user set wins. The cores are the ones this process may use
+  // (its CPU affinity: Slurm, taskset, a cgroup cpuset), not the machine's. They are
+  // shared with render_sequence's encoder threads, one per core by default too: that split
+  // was the fastest measured (bench/RESULTS.md, "End to end: the render pipeline").
+  const int cores = usable_cpu_count();
+  ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16)).c_str(), 0);
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,
