@@ -125,8 +125,9 @@ TEST_F(Sequence, AFailedWriteStopsTheRunWithItsError) {
   } catch (const InputError& e) {
     message = e.what();
   }
-  EXPECT_NE(message.find(": cannot create directory: Not a directory"), std::string::npos)
-      << message;
+  // The earliest frame that failed, whichever worker failed first.
+  EXPECT_EQ(message, dir + "/d" + std::to_string(view_->frame_number(5)) +
+                         ": cannot create directory: Not a directory");
   for (const auto& [name, bytes] : files_under(dir)) {
     if (bytes == "in the way") continue;
     // Only frames 0 to 4, whole (the same as rendered alone), and no temporary files.
@@ -160,7 +161,8 @@ TEST_F(Sequence, AFileTooLargeLeavesNoFileBehind) {
   }
   ::setrlimit(RLIMIT_FSIZE, &old_limit);
   std::signal(SIGXFSZ, old_handler);
-  EXPECT_NE(message.find(": cannot write: File too large"), std::string::npos) << message;
+  EXPECT_EQ(message, format_frame_path(options.output_pattern, view_->frame_number(frames_[0])) +
+                         ": cannot write: File too large");
   EXPECT_TRUE(fs::is_empty(dir));
 }
 

@@ -23,6 +23,7 @@ struct Slot {
   Pixels pixels;
   OIIO::ImageBuf image;
   int frame_index = 0;
+  std::size_t position = 0;  // in frame_indices
 };
 
 // What the calling thread and the workers share, under one mutex.
@@ -98,7 +99,12 @@ class Pipeline {
       --busy_workers_;
       free_.push_back(slot);
       if (failure) {
-        if (!error_) error_ = failure;  // the first error is the one reported
+        // Of the frames that failed, the earliest in the sequence is the one reported, so
+        // that the message does not depend on which worker was quicker.
+        if (!error_ || slot->position < error_position_) {
+          error_ = failure;
+          error_position_ = slot->position;
+        }
       } else {
         ++progress_.frames_written;
         progress_.bytes_written += (long long)bytes;
@@ -139,6 +145,7 @@ class Pipeline {
   bool closed_ = false;      // no more frames will be submitted
   int busy_workers_ = 0;     // workers with a frame in hand
   std::exception_ptr error_;
+  std::size_t error_position_ = 0;
   SequenceProgress progress_;
   int reported_ = -1;
 };
@@ -155,11 +162,12 @@ SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
   std::exception_ptr render_error;
   try {
     for (int i = 0; i < options.threads; ++i) workers.emplace_back([&] { pipeline.work(); });
-    for (const int frame_index : frame_indices) {
+    for (std::size_t position = 0; position < frame_indices.size(); ++position) {
       Slot* slot = pipeline.take_free_slot();
       if (!slot) break;  // a write failed: render nothing more
-      renderer.render(view.scene(frame_index), slot->pixels);
-      slot->frame_index = frame_index;
+      slot->frame_index = frame_indices[position];
+      slot->position = position;
+      renderer.render(view.scene(slot->frame_index), slot->pixels);
       pipeline.submit(slot);
     }
   } catch (...) {

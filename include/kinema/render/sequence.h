@@ -41,7 +41,8 @@ struct SequenceSummary {
 // Renders the frames `frame_indices` (indices into `view`, in this order) and writes each
 // to its file. The first error, in rendering or in writing, stops the run: no frame is
 // rendered after it, the frames waiting to be written are dropped, the workers finish the
-// file in hand and stop, and the error is rethrown here. Files already written stay; the
+// file in hand and stop, and the error is rethrown here (of writes failing together, that
+// of the earliest frame in `frame_indices`). Files already written stay; the
 // writer never leaves a partial or temporary file.
 SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
                                 std::span<const int> frame_indices, const SequenceOptions& options);
