@@ -1,6 +1,7 @@
 // libFuzzer target: every parser of option values. The first byte picks the parser, the
 // rest is the option's text. Each parser returns a value within its documented bounds or
-// throws InputError (or returns false); the quoting never lets a control byte through.
+// throws InputError (or returns false); the quoting never lets a control byte through;
+// a shard is within its count and its block within the run.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include "kinema/error.h"
 #include "kinema/image.h"
 #include "kinema/render/scene.h"
+#include "kinema/shard.h"
 #include "kinema/text.h"
 #include "kinema/timewarp.h"
 
@@ -18,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
-    switch (data[0] % 7) {
+    switch (data[0] % 8) {
       case 0: {
         int width = 0, height = 0;
         kinema::cli::parse_size("--size", text, width, height);
@@ -63,6 +65,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (const std::string& out : {kinema::quote(text), kinema::escape_for_terminal(text)})
           for (unsigned char c : out)
             if (c < 0x20 || c == 0x7f) std::abort();
+        break;
+      }
+      case 7: {
+        // --shard I/N, and the blocks it gives of a run of any length.
+        const kinema::Shard shard = kinema::parse_shard(text);
+        if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) std::abort();
+        const int total = int(std::hash<std::string>{}(text) % 100000);
+        const kinema::ShardBlock block = kinema::shard_block(shard, total);
+        if (block.begin < 0 || block.begin > block.end || block.end > total) std::abort();
         break;
       }
     }
