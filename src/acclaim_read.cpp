@@ -9,8 +9,8 @@
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
-#include "kinema/text.h"
 #include "kinema/file.h"
+#include "kinema/text.h"
 
 namespace kinema {
 namespace {
@@ -98,7 +98,8 @@ class Line {
   double bounded_at(int i) const {
     const double value = number_at(i);
     if (std::abs(value) > max_magnitude)
-      fail(quote((*this)[i]) + " is out of range: lengths and angles are at most 1e12 either side of 0");
+      fail(quote((*this)[i]) +
+           " is out of range: lengths and angles are at most 1e12 either side of 0");
     return value;
   }
 
@@ -339,9 +340,9 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           return;
         }
         AsfBone& b = raw.back();
-        if (b.limits_pending > 0 && key != "end" && (key[0] == '-' || key[0] == '+' ||
-                                                     key[0] == '.' || std::isdigit(key[0]) ||
-                                                     iequals(key, "inf") || iequals(key, "-inf"))) {
+        if (b.limits_pending > 0 && key != "end" &&
+            (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
+             iequals(key, "inf") || iequals(key, "-inf"))) {
           // A continuation line of `limits`: one (min max) pair.
           if (line.size() != 2) line.fail("a limits line holds one (min max) pair");
           b.bone.limits.push_back(limit_pair(line, 0));
@@ -349,12 +350,15 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
           return;
         }
         if (b.limits_pending > 0)
-          line.fail("too few limits: " + std::to_string(b.limits_pending) + " (min max) pairs missing");
+          line.fail("too few limits: " + std::to_string(b.limits_pending) +
+                    " (min max) pairs missing");
         if (key == "end") {
           line.expect_values(0);
           if (!b.has_name) fail_at(path, b.line, "bone without a 'name'");
-          if (!b.has_direction) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
-          if (!b.has_length) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
+          if (!b.has_direction)
+            fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
+          if (!b.has_length)
+            fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
           if (b.bone.name == "root" || raw_index.count(b.bone.name))
             fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
           raw_index.emplace(b.bone.name, int(raw.size() - 1));
@@ -488,15 +492,16 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
   for (std::size_t r = 0; r < raw.size(); ++r) {
     if (new_index[r] >= 0) continue;
     if (parent_of[r] == -2)
-      fail_at(path, raw[r].line, "bone " + quote(raw[r].bone.name) + " has no parent in :hierarchy");
+      fail_at(path, raw[r].line,
+              "bone " + quote(raw[r].bone.name) + " has no parent in :hierarchy");
     fail_at(path, parent_line[r],
             "cycle in :hierarchy: bone " + quote(raw[r].bone.name) + " is not reachable from root");
   }
 
   int channel = 0;
   for (Bone& bone : skeleton.bones) {
-    bone.axis = euler_to_matrix(std::span<const double>(bone.axis_angles_rad.data(), 3),
-                                bone.axis_order);
+    bone.axis =
+        euler_to_matrix(std::span<const double>(bone.axis_angles_rad.data(), 3), bone.axis_order);
     bone.axis_inverse = bone.axis.transpose();
     bone.channel_offset = channel;
     channel += int(bone.dofs.size());
@@ -507,7 +512,8 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
     if (i) skeleton.documentation += '\n';
     skeleton.documentation += documentation[i];
   }
-  while (!skeleton.documentation.empty() && std::isspace(static_cast<unsigned char>(skeleton.documentation.back())))
+  while (!skeleton.documentation.empty() &&
+         std::isspace(static_cast<unsigned char>(skeleton.documentation.back())))
     skeleton.documentation.pop_back();
   return skeleton;
 }
@@ -516,7 +522,8 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
   Motion motion;
   motion.channel_count = skeleton.channel_count;
   std::unordered_map<std::string_view, int> bone_index;
-  for (std::size_t i = 0; i < skeleton.bones.size(); ++i) bone_index.emplace(skeleton.bones[i].name, int(i));
+  for (std::size_t i = 0; i < skeleton.bones.size(); ++i)
+    bone_index.emplace(skeleton.bones[i].name, int(i));
   // Which channels hold angles, to scale them once per frame.
   std::vector<char> is_angle(skeleton.channel_count, 0);
   for (const Bone& bone : skeleton.bones)
@@ -549,8 +556,8 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       }
       return;
     }
-    const bool numeric = std::isdigit(static_cast<unsigned char>(key[0])) ||
-                         (key[0] == '-' && key.size() > 1);
+    const bool numeric =
+        std::isdigit(static_cast<unsigned char>(key[0])) || (key[0] == '-' && key.size() > 1);
     if (line.size() == 1 && numeric) {
       const int number = line.integer_at(0);
       if (number < -max_frame_number || number > max_frame_number)
@@ -579,11 +586,12 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     const int values = line.size() - 1;
     if (values != int(bone.dofs.size()))
       line.fail(std::string(values < int(bone.dofs.size()) ? "too few" : "too many") +
-                " values for bone " + quote(bone.name) + ": expected " + std::to_string(bone.dofs.size()) +
-                ", found " + std::to_string(values));
+                " values for bone " + quote(bone.name) + ": expected " +
+                std::to_string(bone.dofs.size()) + ", found " + std::to_string(values));
     const int frame_index = frame_number - motion.first_frame;
     if (seen_in_frame[it->second] == frame_index)
-      line.fail("bone " + quote(bone.name) + " appears twice in frame " + std::to_string(frame_number));
+      line.fail("bone " + quote(bone.name) + " appears twice in frame " +
+                std::to_string(frame_number));
     seen_in_frame[it->second] = frame_index;
     double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
                   bone.channel_offset;
@@ -596,7 +604,8 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       // in either unit.
       out[v] = line.number_at(v + 1) * angle_scale;
       if (std::abs(out[v]) > max_magnitude * deg_to_rad)
-        line.fail(quote(line[v + 1]) + " is out of range: angles are at most 1e12 degrees either side of 0");
+        line.fail(quote(line[v + 1]) +
+                  " is out of range: angles are at most 1e12 degrees either side of 0");
     }
   });
   if (!in_frames) fail_at(path, 0, "no frames in motion");

@@ -1,6 +1,6 @@
 // kinema: headless renderer from Acclaim motion capture to image sequences.
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <string>
 
@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
       ->each([](const std::string& text) {
         std::uint64_t bytes = 0;
         if (!kinema::parse_byte_size(text, bytes))
-          throw CLI::ValidationError(kinema::quote(text) + " is not a size such as 4096, 500M or 4G");
+          throw CLI::ValidationError(kinema::quote(text) +
+                                     " is not a size such as 4096, 500M or 4G");
         kinema::set_max_input_bytes(bytes);
       });
   kinema::cli::add_info_command(app);
@@ -49,7 +50,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "kinema: %s\n", kinema::escape_for_terminal(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "kinema: internal error: %s\n", kinema::escape_for_terminal(e.what()).c_str());
+    std::fprintf(stderr, "kinema: internal error: %s\n",
+                 kinema::escape_for_terminal(e.what()).c_str());
     return 3;
   }
   return kinema::cli::exit_status;

@@ -18,7 +18,8 @@ void add_positions_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "positions", "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z)");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
-  cmd->add_option("-o,--output", options->output_path, "CSV file to write (default: standard output)");
+  cmd->add_option("-o,--output", options->output_path,
+                  "CSV file to write (default: standard output)");
   cmd->callback([options] {
     const Skeleton skeleton = read_asf(options->skeleton_path);
     const Motion motion = read_amc(options->motion_path, skeleton);
@@ -31,9 +32,9 @@ void add_positions_command(CLI::App& app) {
       const auto tips = poses.tips(f);
       for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
         // %.9g: well past the 6 significant digits promised, still short.
-        const int n = std::snprintf(row, sizeof row, "%d,%s,%.9g,%.9g,%.9g\n",
-                                    motion.frame_number(f), skeleton.bones[b].name.c_str(),
-                                    tips[b].x(), tips[b].y(), tips[b].z());
+        const int n =
+            std::snprintf(row, sizeof row, "%d,%s,%.9g,%.9g,%.9g\n", motion.frame_number(f),
+                          skeleton.bones[b].name.c_str(), tips[b].x(), tips[b].y(), tips[b].z());
         csv.append(row, std::size_t(n));
       }
     }

@@ -12,17 +12,17 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
-#include "kinema/text.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/sequence.h"
 #include "kinema/shard.h"
+#include "kinema/text.h"
 #include "kinema/timewarp.h"
 #include "size_option.h"
+#include "validators.h"
 #include "warp_options.h"
 
 namespace kinema::cli {
@@ -205,7 +205,8 @@ void add_render_command(CLI::App& app) {
     Motion motion = read_amc(o->motion_path, skeleton);
     apply_input_rate(motion, o->warp);
     // A warp renders the retimed motion directly; --frames then counts its frames.
-    if (o->warp.requested()) motion = warp_motion(skeleton, motion, make_warp_curve(motion, o->warp));
+    if (o->warp.requested())
+      motion = warp_motion(skeleton, motion, make_warp_curve(motion, o->warp));
     const FrameRange range = parse_frames(o->frames, motion);
     const int total = int((range.last - range.first) / range.step + 1);  // within the motion
     if (total > 1 && !has_frame_field(o->output_pattern)) {
@@ -245,9 +246,8 @@ void add_render_command(CLI::App& app) {
       // Only a regular file is a frame kinema wrote (a symlink there would be replaced); what
       // cannot be looked at counts as missing, and rendering it then reports the problem.
       std::error_code unreadable;
-      if (o->skip_existing &&
-          std::filesystem::is_regular_file(std::filesystem::symlink_status(
-              format_frame_path(o->output_pattern, number), unreadable))) {
+      if (o->skip_existing && std::filesystem::is_regular_file(std::filesystem::symlink_status(
+                                  format_frame_path(o->output_pattern, number), unreadable))) {
         ++skipped;
       } else {
         frame_indices.push_back(number - motion.first_frame);

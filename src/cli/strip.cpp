@@ -1,16 +1,17 @@
 // kinema strip: a before/after picture of a time warp (or of two motions).
+#include "kinema/strip.h"
+
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "commands.h"
-#include "validators.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
-#include "kinema/strip.h"
 #include "size_option.h"
+#include "validators.h"
 #include "warp_options.h"
 
 namespace kinema::cli {

@@ -46,9 +46,7 @@ inline CLI::Validator positive_number() {
 }
 
 // A finite number of zero or more.
-inline CLI::Validator non_negative_number() {
-  return number_in(0.0);
-}
+inline CLI::Validator non_negative_number() { return number_in(0.0); }
 
 // Frames per second: far beyond any capture rate (high-speed capture reaches a few
 // thousand) is a typing error, and bounds the work a resampling implies.

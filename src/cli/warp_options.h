@@ -53,11 +53,13 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
     group->require_option(1);
   else
     group->require_option(0, 1);
-  options.fps_in_option = command.add_option(
-      "--fps-in", options.fps_in,
-      "Frames per second of the input motion (AMC files carry none; default 120, as CMU's; "
-      "at most 10000)")
-      ->check(frame_rate());
+  options.fps_in_option =
+      command
+          .add_option(
+              "--fps-in", options.fps_in,
+              "Frames per second of the input motion (AMC files carry none; default 120, as CMU's; "
+              "at most 10000)")
+          ->check(frame_rate());
   return group;
 }
 

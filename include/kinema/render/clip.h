@@ -97,7 +97,6 @@ OIIO::ImageBuf render_frame(Renderer& renderer, const ClipView& clip, int frame_
 // The second half of render_frame, which needs no OpenGL and so runs on any thread: the
 // image of frame `frame_index` from the pixels the renderer drew for it, into `out`
 // (its memory reused, see to_image_buf).
-void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels,
-                  OIIO::ImageBuf& out);
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, OIIO::ImageBuf& out);
 
 }  // namespace kinema::render
