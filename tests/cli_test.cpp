@@ -11,8 +11,8 @@
 namespace kinema {
 namespace {
 
-const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
-const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+using test::sample_amc;
+using test::sample_asf;
 
 TEST(Cli, HelpListsCommands) {
   const auto r = test::run_kinema("--help");

@@ -21,8 +21,8 @@ namespace kinema {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string sample_asf = KINEMA_SOURCE_DIR "/data/sample.asf";
-const std::string sample_amc = KINEMA_SOURCE_DIR "/data/sample.amc";
+using test::sample_amc;
+using test::sample_asf;
 const std::string binary = KINEMA_BINARY;
 
 struct OutputCheck {

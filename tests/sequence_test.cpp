@@ -21,8 +21,8 @@ namespace kinema::render {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
-const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+using test::sample_amc;
+using test::sample_asf;
 
 // One context for the whole test program, as in the CLI.
 Renderer& renderer() {

@@ -15,8 +15,8 @@ namespace kinema {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
-const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+using test::sample_amc;
+using test::sample_asf;
 
 // Every regular file under `dir` (relative name) with its bytes.
 std::map<std::string, std::string> files_with_bytes(const std::string& dir) {

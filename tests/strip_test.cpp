@@ -15,8 +15,8 @@
 namespace kinema {
 namespace {
 
-const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
-const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+using test::sample_amc;
+using test::sample_asf;
 
 Motion frames(int count, double fps) {
   Motion m;

@@ -8,6 +8,10 @@
 
 namespace kinema::test {
 
+// The sample skeleton and motion in data/, which most tests run on.
+inline const std::string sample_asf = std::string(KINEMA_SOURCE_DIR) + "/data/sample.asf";
+inline const std::string sample_amc = std::string(KINEMA_SOURCE_DIR) + "/data/sample.amc";
+
 // Path of a file under ../shared, or "" when ../shared is absent.
 std::string shared_path(const std::string& relative);
 
