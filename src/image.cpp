@@ -5,6 +5,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cctype>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,8 +14,8 @@
 #include <system_error>
 
 #include "kinema/error.h"
-#include "kinema/text.h"
 #include "kinema/file.h"
+#include "kinema/text.h"
 
 namespace kinema {
 namespace fs = std::filesystem;
@@ -61,7 +63,10 @@ void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_
   }
 }
 
-void check_writable_format(const std::string& path) {
+namespace {
+// The OpenImageIO writer for the format `path`'s extension names, able to write into memory;
+// InputError otherwise.
+std::unique_ptr<OIIO::ImageOutput> create_output(const std::string& path) {
   const std::string extension = fs::path(path).extension().string();
   if (extension.empty()) {
     throw InputError(path +
@@ -73,22 +78,33 @@ void check_writable_format(const std::string& path) {
     throw InputError(path + ": unknown image format " + quote(extension) +
                      " (use .png, .jpg, .tif, .exr)");
   }
+  return output;
 }
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+}  // namespace
+
+void check_writable_format(const std::string& path) { create_output(path); }
 
 std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
                                int png_level) {
-  check_writable_format(path);
-  auto output = OIIO::ImageOutput::create(path);
   const OIIO::ImageSpec& in = image.spec();
-  if (std::string_view(output->format_name()) == "png" && in.format == OIIO::TypeDesc::UINT8 &&
+  // kinema's own encoder: 6 to 9 times faster than OpenImageIO's PNG plugin (png.h). Chosen
+  // by the extension, as OpenImageIO chooses its plugin, without looking one up per frame.
+  if (iequals(fs::path(path).extension().string(), ".png") && in.format == OIIO::TypeDesc::UINT8 &&
       (in.nchannels == 3 || in.nchannels == 4) && image.localpixels()) {
-    // kinema's own encoder: 6 to 9 times faster than OpenImageIO's PNG plugin (png.h).
     const std::string encoded =
         encode_png(static_cast<const std::uint8_t*>(image.localpixels()), in.width, in.height,
                    in.nchannels, std::ptrdiff_t(image.scanline_stride()), png_level);
     write_file_atomic(path, encoded);
     return encoded.size();
   }
+  auto output = create_output(path);
   const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   // OpenEXR and Radiance HDR hold linear light: decode 8-bit sRGB pixels into half floats.
   const std::string format = output->format_name();
@@ -112,8 +128,8 @@ std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& im
   if (!output->open(path, spec)) fail(output->geterror());
   if (!source->write(output.get())) fail(source->geterror());
   if (!output->close()) fail(output->geterror());
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(encoded.data()),
-                                           encoded.size()));
+  write_file_atomic(
+      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
   return encoded.size();
 }
 
