@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "kinema/error.h"
@@ -63,21 +64,57 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
   return group;
 }
 
+// The warp a command line asked for, as plain values (WarpOptions holds the CLI11 options
+// too, which belong to one parse): `kinema batch` lays a manifest line's choice over the
+// one from its own command line.
+struct WarpChoice {
+  enum class Kind { none, map, speed, fps };
+  Kind kind = Kind::none;
+  std::string map;
+  double speed = 0.0, fps = 0.0;
+  std::optional<double> fps_in;  // --fps-in, when given
+
+  bool requested() const { return kind != Kind::none; }
+};
+
+// What `options` hold after their command line was parsed.
+inline WarpChoice warp_choice(const WarpOptions& options) {
+  WarpChoice choice;
+  if (*options.map_option) {
+    choice.kind = WarpChoice::Kind::map;
+    choice.map = options.map;
+  } else if (*options.speed_option) {
+    choice.kind = WarpChoice::Kind::speed;
+    choice.speed = options.speed;
+  } else if (*options.fps_option) {
+    choice.kind = WarpChoice::Kind::fps;
+    choice.fps = options.fps;
+  }
+  if (*options.fps_in_option) choice.fps_in = options.fps_in;
+  return choice;
+}
+
 // Applies --fps-in, when given, to `motion`. InputError on a bad value.
-inline void apply_input_rate(Motion& motion, const WarpOptions& options) {
-  if (!*options.fps_in_option) return;
-  if (!(options.fps_in > 0) || !std::isfinite(options.fps_in))
+inline void apply_input_rate(Motion& motion, const WarpChoice& choice) {
+  if (!choice.fps_in) return;
+  if (!(*choice.fps_in > 0) || !std::isfinite(*choice.fps_in))
     throw InputError("--fps-in must be a positive number");
-  motion.frames_per_second = options.fps_in;
+  motion.frames_per_second = *choice.fps_in;
+}
+inline void apply_input_rate(Motion& motion, const WarpOptions& options) {
+  apply_input_rate(motion, warp_choice(options));
 }
 
 // Applies --fps-in to `motion`, then builds the requested curve. InputError on bad values.
-// Call only when options.requested().
+// Call only when the choice is requested().
+inline WarpCurve make_warp_curve(Motion& motion, const WarpChoice& choice) {
+  apply_input_rate(motion, choice);
+  if (choice.kind == WarpChoice::Kind::map) return map_warp(motion, parse_warp_pins(choice.map));
+  if (choice.kind == WarpChoice::Kind::speed) return speed_warp(motion, choice.speed);
+  return fps_warp(motion, choice.fps);
+}
 inline WarpCurve make_warp_curve(Motion& motion, const WarpOptions& options) {
-  apply_input_rate(motion, options);
-  if (*options.map_option) return map_warp(motion, parse_warp_pins(options.map));
-  if (*options.speed_option) return speed_warp(motion, options.speed);
-  return fps_warp(motion, options.fps);
+  return make_warp_curve(motion, warp_choice(options));
 }
 
 }  // namespace kinema::cli
