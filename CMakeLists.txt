@@ -41,9 +41,14 @@ add_library(kinema_lib STATIC
   src/kinematics.cpp
   src/timewarp.cpp
   src/shard.cpp
+  src/csv.cpp
 )
 target_include_directories(kinema_lib PUBLIC include)
-target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen)
+# RFC 4180 CSV (kinema batch's manifests): Debian's libcsv, which has no pkg-config file.
+find_path(LIBCSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(LIBCSV_LIBRARY csv REQUIRED)
+target_include_directories(kinema_lib PRIVATE "${LIBCSV_INCLUDE_DIR}")
+target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen PRIVATE "${LIBCSV_LIBRARY}")
 
 # The command-line tool: one file per command, thin over the library.
 add_executable(kinema

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libdeflate-dev
+  libcsv-dev  # kinema batch reads its CSV manifests with libcsv
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
   time  # scripts/bench.sh measures peak memory with /usr/bin/time

@@ -17,6 +17,7 @@ add_executable(kinema_tests
   warp_cli_test.cpp
   shard_test.cpp
   shard_cli_test.cpp
+  csv_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE

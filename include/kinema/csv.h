@@ -1,0 +1,24 @@
+// Reading CSV (RFC 4180) into records that know their line, for files people write by hand
+// (kinema batch's manifests). The parsing is libcsv's, in its strict mode.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kinema {
+
+struct CsvRecord {
+  int line = 0;  // 1-based line of the file on which the record starts
+  std::vector<std::string> cells;
+};
+
+// The records of `text`, in order. Cells are separated by commas; a cell in double quotes
+// may hold commas, line breaks and quotes (doubled: "a ""b"""); spaces and tabs around an
+// unquoted cell are dropped (quote a cell to keep them). Lines end in LF or CRLF. Between
+// records, a line whose first character is '#' is a comment and a line of nothing but white
+// space is left out. InputError "path:line: what is wrong" on a stray quote, text after a
+// closing quote or a quote never closed.
+std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& path);
+
+}  // namespace kinema
