@@ -100,7 +100,7 @@ add_library(kinema_render STATIC
 target_include_directories(kinema_render PRIVATE src/render)
 target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
                       PRIVATE PkgConfig::OSMESA)
-target_sources(kinema PRIVATE src/cli/render.cpp src/cli/render_job.cpp
+target_sources(kinema PRIVATE src/cli/render.cpp src/cli/render_job.cpp src/cli/batch.cpp
                               src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)
 

@@ -18,6 +18,7 @@ add_executable(kinema_tests
   shard_test.cpp
   shard_cli_test.cpp
   csv_test.cpp
+  batch_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE

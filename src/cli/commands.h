@@ -22,6 +22,7 @@ inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
 void add_info_command(CLI::App& app);
 void add_positions_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_batch_command(CLI::App& app);
 void add_diff_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 void add_strip_command(CLI::App& app);

@@ -34,8 +34,12 @@ void handle_interruptions() {
     const long long written = abandon_temporary_files();
     const long long total = frames_total;
     char message[128];
+    const long long jobs = jobs_total;
     const int length =
-        total > 0
+        jobs > 0 ? std::snprintf(message, sizeof message,
+                                 "\nkinema: interrupted after %lld of %lld jobs and %lld frames\n",
+                                 (long long)jobs_finished, jobs, written)
+        : total > 0
             ? std::snprintf(message, sizeof message,
                             "\nkinema: interrupted after %lld of %lld frames\n", written, total)
             : std::snprintf(message, sizeof message, "\nkinema: interrupted\n");

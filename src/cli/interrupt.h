@@ -16,4 +16,10 @@ void handle_interruptions();
 // file per frame sets the total before its first; N counts the files renamed into place.
 inline std::atomic<long long> frames_total{0};
 
+// For "kinema: interrupted after J of K jobs and N frames": a command that runs jobs (kinema
+// batch) sets the total before the first and counts the jobs it has finished; N is then all
+// the files renamed into place.
+inline std::atomic<long long> jobs_total{0};
+inline std::atomic<long long> jobs_finished{0};
+
 }  // namespace kinema::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   kinema::cli::add_info_command(app);
   kinema::cli::add_positions_command(app);
   kinema::cli::add_render_command(app);
+  kinema::cli::add_batch_command(app);
   kinema::cli::add_diff_command(app);
   kinema::cli::add_warp_command(app);
   kinema::cli::add_strip_command(app);
