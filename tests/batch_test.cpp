@@ -2,7 +2,10 @@
 // per-job options, relative paths and quoting; bad manifests fail before anything is
 // written; a failing job does not stop the others; shards over jobs; --skip-existing.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -308,6 +311,45 @@ TEST_F(BatchCli, SkipExistingResumesFrameByFrame) {
   const auto again = batch("jobs.csv", manifest_of(jobs), "--skip-existing");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.err.find(" 0 frames in"), std::string::npos) << again.err;
+}
+
+TEST_F(BatchCli, AnInterruptStopsTheWholeBatchCleanly) {
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  test::write_text(dir_ + "/jobs.csv", "skeleton,motion,output,frames\n" + row +
+                                           "out/a/f_%05d.png,1:10\n" + row + "out/b/f_%05d.png,\n" +
+                                           row + "out/c/f_%05d.png,\n");
+  const std::string err = dir_ + "/err";
+  const std::string binary = KINEMA_BINARY;
+  // Started directly, not through a shell, which would make a background job ignore SIGINT.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir_.c_str()) != 0) ::_exit(126);
+    std::freopen(err.c_str(), "w", stderr);
+    ::unsetenv("DISPLAY");
+    ::execl(binary.c_str(), binary.c_str(), "batch", "jobs.csv", "--size", "160x120", "-q",
+            nullptr);
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Once the second job has written its first frame (all 396 of the sample take seconds).
+  for (int waited_ms = 0; waited_ms < 60000 && !fs::exists(dir_ + "/out/b/f_00001.png");
+       waited_ms += 5)
+    ::usleep(5000);
+  ::usleep(50000);
+  ::kill(pid, SIGTERM);
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 128 + SIGTERM);
+  int frames = 0, others = 0;
+  for (const auto& [name, bytes] : files_with_bytes(dir_ + "/out"))
+    (name.ends_with(".png") && name.find("/.") == std::string::npos ? frames : others)++;
+  EXPECT_EQ(others, 0) << "no temporary file left";
+  EXPECT_GT(frames, 10);
+  EXPECT_LT(frames, 10 + 396) << "stopped during the second job";
+  EXPECT_EQ(test::read_text(err),
+            "kinema: interrupted after 1 of 3 jobs and " + std::to_string(frames) + " frames\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/out/c")) << "the third job never started";
 }
 
 TEST_F(BatchCli, RealClipsMatchRender) {
