@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf amc options)
+[ ${#targets[@]} -gt 0 ] || targets=(asf amc options csv)
 
 "$root/scripts/bootstrap.sh"
 missing=()
