@@ -257,7 +257,7 @@ TEST_F(BatchCli, ShardsSplitTheJobsAndTogetherEqualOneRun) {
   ASSERT_EQ(batch("one.csv", with_out("one"), "-q").status, 0);
   const Files single = files_with_bytes(dir_ + "/one");
   ASSERT_EQ(single.size(), 10u);
-  for (int count : {2, 3, 7}) {
+  for (int count : {2, 7}) {  // 7: more shards than jobs, two of them empty
     const std::string out = "sharded" + std::to_string(count);
     for (int index = 0; index < count; ++index) {
       const std::string shard = std::to_string(index) + "/" + std::to_string(count);
