@@ -33,6 +33,7 @@ find_package(PkgConfig REQUIRED)
 add_library(kinema_lib STATIC
   src/error.cpp
   src/text.cpp
+  src/color.cpp
   src/file.cpp
   src/skeleton.cpp
   src/rotation.cpp

@@ -6,11 +6,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <system_error>
 
 #include "kinema/error.h"
@@ -19,6 +19,10 @@
 
 namespace kinema {
 namespace fs = std::filesystem;
+namespace {
+// Where to_image_buf leaves Pixels::background for write_image_atomic.
+constexpr const char* background_attribute = "kinema:background";
+}  // namespace
 
 OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
   OIIO::ImageBuf image;
@@ -38,6 +42,11 @@ void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& image) {
   const std::size_t count = std::size_t(pixels.width) * pixels.height;
   if (channels == 4) {
     std::memcpy(out, pixels.rgba.data(), count * 4);
+    // What the straight colours are relative to, for linear formats (color.h).
+    const float background[3] = {float(pixels.background[0]), float(pixels.background[1]),
+                                 float(pixels.background[2])};
+    image.specmod().attribute(background_attribute, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 3),
+                              background);
   } else {
     for (std::size_t i = 0; i < count; ++i) {
       for (int c = 0; c < channels; ++c) out[i * channels + c] = pixels.rgba[i * 4 + c];
@@ -106,20 +115,38 @@ std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& im
   }
   auto output = create_output(path);
   const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
-  // OpenEXR and Radiance HDR hold linear light: decode 8-bit sRGB pixels into half floats.
+  // OpenEXR and Radiance HDR hold linear light, premultiplied; the others straight
+  // sRGB-encoded values as rendered (color.h).
   const std::string format = output->format_name();
   OIIO::ImageBuf linear;
   const OIIO::ImageBuf* source = &image;
-  if ((format == "openexr" || format == "hdr") && image.spec().format == OIIO::TypeDesc::UINT8) {
-    OIIO::ImageBuf as_float;
-    as_float.copy(image, OIIO::TypeDesc::FLOAT);
-    linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
-    if (linear.has_error()) fail(linear.geterror());
-    linear.set_write_format(OIIO::TypeDesc::HALF);
+  if ((format == "openexr" || format == "hdr") && in.format == OIIO::TypeDesc::UINT8 &&
+      image.localpixels()) {
+    if (in.nchannels == 4) {
+      float background[3] = {1, 1, 1};
+      in.getattribute(background_attribute, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 3), background);
+      linear.reset(OIIO::ImageSpec(in.width, in.height, 4, OIIO::TypeDesc::FLOAT));
+      const std::size_t values = std::size_t(in.width) * in.height * 4;
+      straight_to_premultiplied_linear(
+          {static_cast<const std::uint8_t*>(image.localpixels()), values},
+          {background[0], background[1], background[2]},
+          {static_cast<float*>(linear.localpixels()), values});
+    } else {
+      OIIO::ImageBuf as_float;
+      as_float.copy(image, OIIO::TypeDesc::FLOAT);
+      linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
+      if (linear.has_error()) fail(linear.geterror());
+    }
     source = &linear;
   }
   OIIO::ImageSpec spec = source->spec();
-  if (source == &linear) spec.set_format(OIIO::TypeDesc::HALF);
+  spec.erase_attribute(background_attribute);
+  if (source == &linear) {
+    spec.set_format(OIIO::TypeDesc::HALF);
+    spec.attribute("oiio:ColorSpace", "Linear");
+  } else if (spec.nchannels == 4) {
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // TIFF: ExtraSamples = unassociated
+  }
   // Encoded into memory, because the image plugins do not report failed writes (a full
   // disk left truncated PNGs behind): the file itself is written by checked system calls.
   std::vector<unsigned char> encoded;

@@ -10,16 +10,19 @@
 #include <string_view>
 #include <vector>
 
+#include "kinema/color.h"
 #include "kinema/png.h"
 
 namespace kinema {
 
 // 8-bit RGBA as the renderer reads it back: rows top to bottom, sRGB-encoded colour,
-// straight (not premultiplied) alpha.
+// straight (not premultiplied) alpha, relative to `background` where partly transparent
+// (kinema/color.h).
 struct Pixels {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4
+  Rgb background{1.0, 1.0, 1.0};
 };
 
 // An 8-bit ImageBuf of `channels` (3: RGB, alpha dropped; 4: RGBA) holding `pixels`.

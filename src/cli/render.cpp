@@ -169,7 +169,10 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"x", "y", "z"}));
   add_warp_options(*cmd, o->warp, /*required=*/false);
   cmd->add_flag("--label", o->label, "Burn the frame number and time into a corner");
-  cmd->add_flag("--transparent", o->transparent, "Transparent background (RGBA output)");
+  cmd->add_flag("--transparent", o->transparent,
+                "Transparent background (RGBA). Composited over the --background colour, a\n"
+                "frame gives back the opaque render exactly (PNG, TIFF: straight alpha;\n"
+                "EXR: premultiplied linear), so choose the colour you will put it over");
   cmd->add_flag("--no-ground", o->no_ground, "Leave out the ground grid and the shadow");
   cmd->add_option("--png-level", o->png_level,
                   "PNG compression: 0 stores (fastest, largest), 1 is fast (the default), 9 the "

@@ -201,9 +201,7 @@ void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels,
                   OIIO::ImageBuf& out) {
   to_image_buf(pixels, clip.options().transparent ? 4 : 3, out);
   if (clip.options().label) {
-    // On a transparent background the text is dark, as for a light page.
-    const double behind = clip.options().transparent ? 1.0 : luminance(clip.options().background);
-    draw_label(out, clip.label(frame_index), behind);
+    draw_label(out, clip.label(frame_index), luminance(clip.options().background));
   }
 }
 

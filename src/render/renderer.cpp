@@ -222,7 +222,7 @@ struct Renderer::Impl {
     GLsizei first, count;
   };
   std::vector<Range> ghosts;
-  std::vector<std::uint8_t> unpremultiplied;  // see unpremultiply()
+  std::vector<std::uint8_t> coverage;  // a transparent frame's second drawing
 
   Impl() {
     gl::Enable(GL_FRAMEBUFFER_SRGB);
@@ -588,9 +588,26 @@ struct Renderer::Impl {
     }
     context.make_current();
     if (scene.ground) prepare_shadows(scene);
+    out.width = scene.width;
+    out.height = scene.height;
+    out.background = {scene.background.r, scene.background.g, scene.background.b};
+    // Top row first: drawn upside down.
+    draw(scene, false);
+    framebuffers.read(out.rgba);
+    if (!scene.transparent) return;
+    // A transparent frame is the opaque one with the coverage of a second drawing on a
+    // clear background as its alpha: the colours then composite back to the opaque render
+    // exactly, which colours blended without the background cannot (the figure's
+    // highlights saturate over it: 5 levels off at edges; color.h).
+    draw(scene, true);
+    framebuffers.read(coverage);
+    straighten_alpha(out.rgba, coverage, out.background);
+  }
+
+  void draw(const Scene& scene, bool clear) {
     framebuffers.begin(scene.width, scene.height);
     const Eigen::Vector3f background = linear(scene.background);
-    if (scene.transparent) {
+    if (clear) {
       gl::ClearColor(0, 0, 0, 0);
     } else {
       gl::ClearColor(background.x(), background.y(), background.z(), 1);
@@ -629,37 +646,6 @@ struct Renderer::Impl {
     gl::Disable(GL_BLEND);
     gl::DepthMask(GL_TRUE);
     gl::check("rendering");
-
-    out.width = scene.width;
-    out.height = scene.height;
-    framebuffers.read(out.rgba);  // top row first: drawn upside down
-    if (scene.transparent) unpremultiply(out);
-  }
-
-  // The framebuffer holds premultiplied linear colour, sRGB-encoded. Image files want
-  // straight alpha: decode, divide, encode. Through a table of every (alpha, stored value)
-  // pair, made on first use: the ground's faint floor tone leaves most of a frame partly
-  // transparent, and three pow() per pixel took longer than drawing it.
-  void unpremultiply(Pixels& pixels) {
-    if (unpremultiplied.empty()) {
-      unpremultiplied.resize(256 * 256);
-      for (int alpha = 1; alpha < 256; ++alpha) {
-        for (int stored = 0; stored < 256; ++stored) {
-          const double value = srgb_to_linear(stored / 255.0) * 255.0 / alpha;
-          unpremultiplied[std::size_t(alpha) * 256 + stored] =
-              std::uint8_t(std::lround(linear_to_srgb(value) * 255.0));
-        }
-      }
-    }
-    std::uint8_t* p = pixels.rgba.data();
-    for (std::size_t i = 0; i < pixels.rgba.size(); i += 4) {
-      const int alpha = p[i + 3];
-      if (alpha == 0 || alpha == 255) continue;
-      const std::uint8_t* row = unpremultiplied.data() + std::size_t(alpha) * 256;
-      p[i] = row[p[i]];
-      p[i + 1] = row[p[i + 1]];
-      p[i + 2] = row[p[i + 2]];
-    }
   }
 };
 

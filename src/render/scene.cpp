@@ -10,15 +10,6 @@
 
 namespace kinema::render {
 
-double srgb_to_linear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-
-double linear_to_srgb(double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-}
-
 double luminance(const Color& color) {
   return 0.2126 * srgb_to_linear(color.r) + 0.7152 * srgb_to_linear(color.g) +
          0.0722 * srgb_to_linear(color.b);

@@ -8,10 +8,12 @@
 #include <string_view>
 #include <vector>
 
+#include "kinema/color.h"
+
 namespace kinema::render {
 
-// A colour as written in `#rrggbb`: sRGB-encoded components in 0..1. The renderer
-// decodes to linear light for shading and encodes once when it stores the pixel.
+// A colour as written in `#rrggbb`: sRGB-encoded components in 0..1 (kinema/color.h says
+// which space each buffer holds).
 struct Color {
   float r = 0, g = 0, b = 0;
   friend bool operator==(const Color&, const Color&) = default;
@@ -21,8 +23,6 @@ struct Color {
 // blue, orange, yellow, cyan, magenta, navy, teal, ivory, cream, charcoal, sky). Throws
 // InputError naming the text otherwise.
 Color parse_color(std::string_view text);
-double srgb_to_linear(double encoded);
-double linear_to_srgb(double linear);
 double luminance(const Color& color);  // relative luminance, 0..1, of the decoded colour
 
 // A capsule: a cylinder between two points with hemispherical caps. A joint is a capsule
