@@ -32,6 +32,7 @@ find_package(PkgConfig REQUIRED)
 # The library: everything but the command line.
 add_library(kinema_lib STATIC
   src/error.cpp
+  src/cpu.cpp
   src/text.cpp
   src/file.cpp
   src/skeleton.cpp

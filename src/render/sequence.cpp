@@ -1,7 +1,5 @@
 #include "kinema/render/sequence.h"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -179,13 +177,6 @@ SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
   const SequenceProgress done = pipeline.progress();
   return {done.frames_written, done.bytes_written,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()};
-}
-
-int usable_cpu_count() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-  return int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace kinema::render

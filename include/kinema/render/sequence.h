@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "kinema/cpu.h"
 #include "kinema/png.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
@@ -47,8 +48,7 @@ struct SequenceSummary {
 SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
                                 std::span<const int> frame_indices, const SequenceOptions& options);
 
-// The number of CPUs this process may run on: its CPU affinity (sched_getaffinity), which
-// Slurm, taskset and cgroup cpusets set, rather than the machine's core count. At least 1.
-int usable_cpu_count();
+// The renderer's callers knew it here first; it lives in kinema/cpu.h, needing no OpenGL.
+using kinema::usable_cpu_count;
 
 }  // namespace kinema::render
