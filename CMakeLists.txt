@@ -59,9 +59,12 @@ target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 # PNG encoding: a small PNG writer over libdeflate, with no OpenGL and no
 # OpenImageIO, chosen by measurement (include/kinema/png.h, bench/RESULTS.md).
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# PNG decoding for comparisons: libspng (png.h, decode_png; bench/RESULTS.md, "Comparing
+# directories").
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 add_library(kinema_png STATIC src/png.cpp)
 target_include_directories(kinema_png PUBLIC include)
-target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE)
+target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE PkgConfig::SPNG)
 
 # The renderer: OpenGL 3.3 core through OSMesa (software, no display), images
 # through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
@@ -69,6 +72,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which only exists with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Images without OpenGL: reading, writing, comparing single images and whole directories,
+# and the comparison reports (JUnit, HTML), for `kinema diff`.
+add_library(kinema_image STATIC src/image.cpp src/compare.cpp src/compare_report.cpp)
+target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png PkgConfig::OIIO)
 file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
 set(KINEMA_SHADER_CPP "${PROJECT_BINARY_DIR}/generated/shader_sources.cpp")
 add_custom_command(
@@ -79,7 +86,6 @@ add_custom_command(
   COMMENT "Embedding shaders/*.glsl"
   VERBATIM)
 add_library(kinema_render STATIC
-  src/image.cpp
   src/render/gl.cpp
   src/render/context.cpp
   src/render/shader.cpp
@@ -94,7 +100,7 @@ add_library(kinema_render STATIC
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
+target_link_libraries(kinema_render PUBLIC kinema_lib kinema_image kinema_png PkgConfig::OIIO
                       PRIVATE PkgConfig::OSMESA)
 target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)

@@ -28,3 +28,8 @@ target_compile_definitions(kinema_render_bench PRIVATE KINEMA_SOURCE_DIR="${PROJ
 # The encode floor that scripts/bench.sh compares end-to-end rendering with.
 add_executable(kinema_encode_floor encode_floor.cpp)
 target_link_libraries(kinema_encode_floor PRIVATE kinema_png PkgConfig::OIIO)
+
+# The measurement behind directory comparisons (bench/RESULTS.md, "Comparing directories"):
+# reading, decoding (OpenImageIO, libspng) and comparing a pair of frames.
+add_executable(decode_compare_bench decode_compare_bench.cpp)
+target_link_libraries(decode_compare_bench PRIVATE kinema_image)

@@ -9,8 +9,12 @@ packages=(
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libdeflate-dev
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
-  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
+  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate; kinema diff
+  # decodes PNGs with libspng (png.h, decode_png)
   time  # scripts/bench.sh measures peak memory with /usr/bin/time
+  # tests/compare_test.cpp: JUnit reports against tests/junit/junit.xsd and read by a JUnit
+  # consumer; the HTML report in a real browser (headless)
+  libxml2-utils python3-junitparser chromium
 )
 
 missing=()

@@ -5,12 +5,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
-#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <system_error>
 
 #include "kinema/error.h"
@@ -143,8 +144,103 @@ OIIO::ImageBuf read_image(const std::string& path) {
   return image;
 }
 
+OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
+                            std::vector<std::uint8_t>* storage) {
+  try {
+    PngLayout layout;
+    if (!png_layout(bytes, layout)) return read_image(path);
+    const OIIO::ImageSpec spec(layout.width, layout.height, layout.channels, OIIO::TypeDesc::UINT8);
+    if (storage) {
+      storage->resize(layout.size_bytes);
+      decode_png(bytes, layout, storage->data());
+      return OIIO::ImageBuf(spec, storage->data());
+    }
+    // Not zero-filled first: OpenImageIO does that through an iterator, which cost as much
+    // as decoding.
+    OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
+    decode_png(bytes, layout, static_cast<std::uint8_t*>(image.localpixels()));
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // libspng's
+    throw InputError(path + ": cannot read image: " + e.what());
+  }
+}
+
+namespace {
+
+// ImageBufAlgo::compare's figures for two 8-bit images in memory, computed directly: the
+// same values as OpenImageIO gives (tests/image_test.cpp checks them against it on
+// rendered frames) in 0.5 ms per 640x480 pair instead of 9.8 ms, which made comparing a
+// directory of frames cost four times as much as decoding it (bench/RESULTS.md,
+// "Comparing directories"). False, computing nothing, for any other pair of images.
+bool compare_8bit(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                  const CompareThresholds& thresholds, CompareResult& result) {
+  const OIIO::ImageSpec& spec = a.spec();
+  if (spec.format != OIIO::TypeDesc::UINT8 || b.spec().format != OIIO::TypeDesc::UINT8 ||
+      !a.localpixels() || !b.localpixels() || spec.depth > 1 || spec.x != 0 || spec.y != 0 ||
+      b.spec().x != 0 || b.spec().y != 0) {
+    return false;
+  }
+  const int channels = spec.nchannels;
+  // Each difference of two levels as OpenImageIO computes it: both values converted to
+  // float (v / 255) and subtracted, so that thresholds compare exactly as they do there.
+  static const std::array<float, 256> level = [] {
+    std::array<float, 256> table{};
+    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = float(v) * (1.0f / 255.0f);
+    return table;
+  }();
+  const float fail = float(thresholds.fail), warn = float(thresholds.warn);
+  double total = 0.0, total_squares = 0.0;
+  float largest = 0.0f;
+  long long over_fail = 0, over_warn = 0;
+  const auto* pa = static_cast<const std::uint8_t*>(a.localpixels());
+  const auto* pb = static_cast<const std::uint8_t*>(b.localpixels());
+  const std::ptrdiff_t stride_a = std::ptrdiff_t(a.scanline_stride());
+  const std::ptrdiff_t stride_b = std::ptrdiff_t(b.scanline_stride());
+  for (int y = 0; y < spec.height; ++y) {
+    const std::uint8_t* ra = pa + y * stride_a;
+    const std::uint8_t* rb = pb + y * stride_b;
+    // Rows that match byte for byte (most of a frame: background, floor) add nothing.
+    if (std::memcmp(ra, rb, std::size_t(spec.width) * channels) == 0) continue;
+    for (int x = 0; x < spec.width; ++x) {
+      bool failed = false, warned = false;
+      for (int c = 0; c < channels; ++c) {
+        const std::size_t i = std::size_t(x) * channels + c;
+        if (ra[i] == rb[i]) continue;
+        const float f = std::fabs(level[ra[i]] - level[rb[i]]);
+        total += f;
+        total_squares += double(f) * f;
+        if (f > largest) {
+          largest = f;
+          result.max_x = x;
+          result.max_y = y;
+          result.max_channel = c;
+        }
+        failed = failed || f > fail;
+        warned = warned || f > warn;
+      }
+      over_fail += failed;
+      over_warn += warned;
+    }
+  }
+  const double values = double(spec.width) * spec.height * channels;
+  result.mean_error = values > 0 ? total / values : 0.0;
+  result.rms_error = values > 0 ? std::sqrt(total_squares / values) : 0.0;
+  // As OpenImageIO: 20 log10(1 / RMS), infinite for identical images.
+  result.peak_snr_db = result.rms_error > 0 ? 20.0 * std::log10(1.0 / result.rms_error)
+                                            : std::numeric_limits<double>::infinity();
+  result.max_error = largest;
+  result.pixels_over = over_fail;
+  result.pixels_over_warn = over_warn;
+  return true;
+}
+
+}  // namespace
+
 CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                             const CompareThresholds& thresholds, const std::string& what) {
+                             const CompareThresholds& thresholds, const std::string& what,
+                             int threads) {
   const OIIO::ImageSpec& sa = a.spec();
   const OIIO::ImageSpec& sb = b.spec();
   if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels) {
@@ -155,19 +251,21 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                   sb.nchannels);
     throw InputError(message);
   }
-  // The warning threshold is unused; give it the failure one so nwarn is meaningful.
-  const auto oiio =
-      OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail), float(thresholds.fail));
-  // oiio.error only says that some value was over the threshold; the sizes were checked.
   CompareResult result;
-  result.mean_error = oiio.meanerror;
-  result.rms_error = oiio.rms_error;
-  result.peak_snr_db = oiio.PSNR;
-  result.max_error = oiio.maxerror;
-  result.max_x = oiio.maxx;
-  result.max_y = oiio.maxy;
-  result.max_channel = oiio.maxc;
-  result.pixels_over = (long long)oiio.nfail;
+  if (!compare_8bit(a, b, thresholds, result)) {
+    const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),
+                                                  float(thresholds.warn), OIIO::ROI(), threads);
+    // oiio.error only says that some value was over the threshold; the sizes were checked.
+    result.mean_error = oiio.meanerror;
+    result.rms_error = oiio.rms_error;
+    result.peak_snr_db = oiio.PSNR;
+    result.max_error = oiio.maxerror;
+    result.max_x = oiio.maxx;
+    result.max_y = oiio.maxy;
+    result.max_channel = oiio.maxc;
+    result.pixels_over = (long long)oiio.nfail;
+    result.pixels_over_warn = (long long)oiio.nwarn;
+  }
   result.pixel_count = (long long)sa.width * sa.height;
   // As idiff 2.4 decides (checked against it): FAIL when the failing pixels exceed
   // failpercent of all pixels, or when some pixel fails and a value is off by more than
@@ -175,6 +273,11 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
   result.passed =
       !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
         (result.pixels_over > 0 && result.max_error > thresholds.hard_fail));
+  // A warning on the same terms, for a comparison that passed.
+  result.warned =
+      result.passed &&
+      (double(result.pixels_over_warn) > thresholds.warn_percent / 100.0 * result.pixel_count ||
+       (result.pixels_over_warn > 0 && result.max_error > thresholds.hard_warn));
   return result;
 }
 
@@ -212,6 +315,43 @@ OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b
   return out;
 }
 
+OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                                            double fail_threshold) {
+  const int width = a.spec().width, height = a.spec().height;
+  const int na = a.nchannels(), nb = b.nchannels();
+  // Whole images as floats at once: getpixel() per pixel took 40 ms at 640x480.
+  std::vector<float> pa(std::size_t(width) * height * na), pb(std::size_t(width) * height * nb);
+  a.get_pixels(a.roi(), OIIO::TypeDesc::FLOAT, pa.data());
+  b.get_pixels(b.roi(), OIIO::TypeDesc::FLOAT, pb.data());
+  OIIO::ImageBuf out(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
+  auto* rgb = static_cast<std::uint8_t*>(out.localpixels());
+  const int colour = std::min(3, std::min(na, nb));
+  const bool alpha = na > 3 && nb > 3;
+  for (std::size_t i = 0, n = std::size_t(width) * height; i < n; ++i) {
+    const float* x = &pa[i * na];
+    const float* y = &pb[i * nb];
+    float largest = 0.0f, luminance = 0.0f;
+    for (int c = 0; c < colour; ++c) {
+      largest = std::max(largest, std::fabs(x[c] - y[c]));
+      luminance += y[c] / float(colour);
+    }
+    if (alpha) largest = std::max(largest, std::fabs(x[3] - y[3]));
+    std::uint8_t* p = rgb + i * 3;
+    if (largest > fail_threshold) {
+      p[0] = 255, p[1] = 0, p[2] = 255;  // magenta: over the threshold
+    } else if (largest > 0.0f) {
+      // One level (1/255) gives (184, 64, 0) against a ghost of at most 51: plain to see.
+      const float amount = std::min(1.0f, largest * 64.0f);
+      p[0] = std::uint8_t(std::lround(160.0f + 95.0f * amount));
+      p[1] = std::uint8_t(std::lround(255.0f * amount));
+      p[2] = 0;
+    } else {
+      p[0] = p[1] = p[2] = std::uint8_t(std::lround(std::clamp(luminance, 0.0f, 1.0f) * 51.0f));
+    }
+  }
+  return out;
+}
+
 std::string format_comparison(const CompareResult& r, const CompareThresholds& t) {
   static const char* channel_names[] = {"R", "G", "B", "A"};
   char text[512];
@@ -224,7 +364,10 @@ std::string format_comparison(const CompareResult& r, const CompareThresholds& t
                 "%s\n",
                 r.mean_error, r.rms_error, r.peak_snr_db, r.max_error, r.max_x, r.max_y,
                 r.max_channel >= 0 && r.max_channel < 4 ? channel_names[r.max_channel] : "?",
-                r.pixels_over, r.percent_over(), t.fail, r.passed ? "PASS" : "FAIL");
+                r.pixels_over, r.percent_over(), t.fail,
+                !r.passed  ? "FAIL"
+                : r.warned ? "WARNING"
+                           : "PASS");
   return text;
 }
 

@@ -1,11 +1,13 @@
 #include "kinema/png.h"
 
 #include <libdeflate.h>
+#include <spng.h>
 
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -104,6 +106,48 @@ std::string encode_png(const std::uint8_t* pixels, int width, int height, int ch
   }
   append_chunk(png, "IEND", nullptr, 0);
   return png;
+}
+
+namespace {
+
+using SpngContext = std::unique_ptr<spng_ctx, void (*)(spng_ctx*)>;
+
+void check_spng(int error) {
+  if (error) throw std::runtime_error(std::string("PNG: ") + spng_strerror(error));
+}
+
+SpngContext open_png(std::string_view png, int max_side) {
+  SpngContext context(spng_ctx_new(0), spng_ctx_free);
+  if (!context) throw std::bad_alloc();
+  // Bounded before anything is allocated: a 20-byte header can claim 2^31 x 2^31 pixels.
+  check_spng(
+      spng_set_image_limits(context.get(), std::uint32_t(max_side), std::uint32_t(max_side)));
+  check_spng(spng_set_png_buffer(context.get(), png.data(), png.size()));
+  return context;
+}
+
+spng_format format_for(int channels) { return channels == 4 ? SPNG_FMT_RGBA8 : SPNG_FMT_RGB8; }
+
+}  // namespace
+
+bool png_layout(std::string_view png, PngLayout& layout, int max_side) {
+  const SpngContext context = open_png(png, max_side);
+  spng_ihdr header{};
+  check_spng(spng_get_ihdr(context.get(), &header));
+  int channels = 0;
+  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR) channels = 3;
+  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR_ALPHA) channels = 4;
+  if (channels == 0) return false;
+  std::size_t size = 0;
+  check_spng(spng_decoded_image_size(context.get(), format_for(channels), &size));
+  layout = {int(header.width), int(header.height), channels, size};
+  return true;
+}
+
+void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels) {
+  const SpngContext context = open_png(png, std::max(layout.width, layout.height));
+  check_spng(
+      spng_decode_image(context.get(), pixels, layout.size_bytes, format_for(layout.channels), 0));
 }
 
 }  // namespace kinema

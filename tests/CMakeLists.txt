@@ -38,6 +38,7 @@ add_executable(kinema_render_tests
   png_test.cpp
   smoothing_test.cpp
   sequence_test.cpp
+  compare_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)

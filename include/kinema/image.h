@@ -51,13 +51,27 @@ std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& im
 // Reads a whole image into memory. Throws InputError("path: ...") when it cannot.
 OIIO::ImageBuf read_image(const std::string& path);
 
+// The image in `bytes`, the contents of the file `path`, for comparing: 8-bit RGB and RGBA
+// PNGs (all that kinema writes) decoded by decode_png (png.h) into 8-bit pixels, the rest
+// read by OpenImageIO as read_image does. With `storage`, a PNG's pixels go there (reused
+// from call to call: fresh memory costs more in page faults than decoding) and the image
+// refers to them, so `storage` must outlive it. Throws InputError("path: ...") when it
+// cannot.
+OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
+                            std::vector<std::uint8_t>* storage = nullptr);
+
 // Thresholds with the meaning of idiff's -fail, -failpercent and -hardfail: a channel value
 // "fails" when |A - B| > fail; the comparison fails when more than fail_percent of the
-// pixels have a failing channel, or when a channel fails by more than hard_fail.
+// pixels have a failing channel, or when a channel fails by more than hard_fail. The warn
+// three (idiff's -warn, -warnpercent, -hardwarn) decide the same way whether a comparison
+// that passed gives a warning.
 struct CompareThresholds {
   double fail = 1e-6;
   double fail_percent = 0.0;
   double hard_fail = std::numeric_limits<double>::infinity();
+  double warn = 1e-6;
+  double warn_percent = 0.0;
+  double hard_warn = std::numeric_limits<double>::infinity();
 };
 
 struct CompareResult {
@@ -67,16 +81,20 @@ struct CompareResult {
   double max_error = 0.0;
   int max_x = 0, max_y = 0, max_channel = 0;  // where max_error was found
   long long pixels_over = 0;                  // pixels with a channel over `fail`
+  long long pixels_over_warn = 0;             // pixels with a channel over `warn`
   long long pixel_count = 0;
   double percent_over() const { return pixel_count ? 100.0 * pixels_over / pixel_count : 0.0; }
   bool passed = true;
+  bool warned = false;  // passed, but over the warn thresholds (never set when failed)
 };
 
-// Compares with OIIO::ImageBufAlgo::compare. Throws InputError when the images differ in
+// Compares with OIIO::ImageBufAlgo::compare, on `threads` threads (0: OpenImageIO's pool,
+// all cores; 1 when the caller runs many comparisons on threads of its own). The images may
+// hold any pixel type (values compare as 0..1). Throws InputError when the images differ in
 // size or channel count (`what` names them in the message).
 CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                              const CompareThresholds& thresholds,
-                             const std::string& what = "images");
+                             const std::string& what = "images", int threads = 0);
 
 // A difference image a person can read: B dimmed to a grey ghost for context, the
 // absolute difference added on top amplified 4x, and every pixel over `fail_threshold`
@@ -84,8 +102,15 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
 OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                                 double fail_threshold);
 
+// A difference image in which a change of one level in 255 shows: B dimmed to a dark grey
+// ghost, every differing pixel at least half-bright red rising to yellow with the size of
+// the difference (amplified 64x), and every pixel over `fail_threshold` in magenta. RGB,
+// 8-bit, the size of the inputs. For reports, where a person looks for where it changed.
+OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
+                                            double fail_threshold);
+
 // The lines `kinema diff` prints: mean, RMS, PSNR, max error, count over the threshold,
-// then PASS or FAIL.
+// then PASS, WARNING or FAIL.
 std::string format_comparison(const CompareResult& result, const CompareThresholds& thresholds);
 
 }  // namespace kinema

@@ -1,5 +1,5 @@
 // PNG files in memory, made quickly from rendered frames: 8-bit RGB or RGBA, non-interlaced,
-// sRGB. Needs no OpenGL and no OpenImageIO.
+// sRGB; and read back quickly for comparisons. Needs no OpenGL and no OpenImageIO.
 //
 // Chosen by measurement on kinema's own frames (bench/RESULTS.md, "Encoding one frame"):
 // every row with PNG filter None, compressed by libdeflate. Frames are mostly flat background
@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace kinema {
 
@@ -37,5 +39,25 @@ inline constexpr int default_png_level = 1;
 // Safe to call from many threads at once; each thread keeps its own compressor and buffer.
 std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels,
                        std::ptrdiff_t row_stride_bytes, int level = default_png_level);
+
+// What decode_png makes of a PNG: `height` rows, top row first, each `width * channels`
+// bytes (channels 3: RGB, 4: RGBA with straight alpha), `size_bytes` in all.
+struct PngLayout {
+  int width = 0, height = 0, channels = 0;
+  std::size_t size_bytes = 0;
+};
+
+// The layout of `png` when it is an 8-bit RGB or RGBA PNG (what encode_png writes) of at
+// most `max_side` pixels a side; false for any other kind (grey, palette, 16-bit:
+// OpenImageIO reads those). Reads only the header. Throws std::runtime_error with
+// libspng's reason when the header is damaged.
+bool png_layout(std::string_view png, PngLayout& layout, int max_side = 16384);
+
+// Decodes such a PNG with libspng into `pixels` (layout.size_bytes of them, from
+// png_layout). Colour values come out as stored, with no gamma applied, as OpenImageIO
+// gives them. Throws std::runtime_error with libspng's reason when the file is damaged.
+// Chosen by measurement on kinema's frames (bench/RESULTS.md, "Comparing directories"):
+// 1.4 ms per 640x480 frame against OpenImageIO's 4.9 ms. Safe to call from many threads.
+void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels);
 
 }  // namespace kinema
