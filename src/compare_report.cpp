@@ -320,18 +320,25 @@ document.querySelectorAll('.compare').forEach(function (compare) {
 document.documentElement.dataset.ready = '1';
 )";
 
+// The first failing pairs' images load at once, as the page opens (lazily loaded, they were
+// still blank in a headless browser's screenshot); everything further down loads when
+// scrolled to, so that a page of thousands of frames opens fast.
+constexpr std::size_t eager_failures = 10;
+
 std::string image_tag(const std::string& src, const std::string& alt, int width, int height,
-                      const std::string& extra = "") {
+                      bool lazy, const std::string& extra = "") {
   std::string tag = "<img src=\"" + escape_xml(src) + "\" alt=\"" + escape_xml(alt) + "\"";
   if (width > 0)
     tag += " width=\"" + std::to_string(width) + "\" height=\"" + std::to_string(height) + "\"";
-  return tag + " loading=\"lazy\" decoding=\"async\"" + extra + ">";
+  return tag + (lazy ? " loading=\"lazy\"" : "") + extra + ">";
 }
 
-std::string figure(const std::string& src, const std::string& caption, int width, int height) {
+std::string figure(const std::string& src, const std::string& caption, int width, int height,
+                   bool lazy) {
   if (src.empty()) return "";
-  return "<figure><a href=\"" + escape_xml(src) + "\">" + image_tag(src, caption, width, height) +
-         "</a><figcaption>" + caption + "</figcaption></figure>";
+  return "<figure><a href=\"" + escape_xml(src) + "\">" +
+         image_tag(src, caption, width, height, lazy) + "</a><figcaption>" + caption +
+         "</figcaption></figure>";
 }
 
 }  // namespace
@@ -372,7 +379,9 @@ std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new
           "shows), over <code>--fail</code> magenta.</p>\n";
 
   html += "<main id=\"failures\">\n";
-  for (const std::size_t i : failing) {
+  for (std::size_t k = 0; k < failing.size(); ++k) {
+    const std::size_t i = failing[k];
+    const bool lazy = k >= eager_failures;
     const PairResult& pair = c.pairs[i];
     const State::Images images = images_of(i);
     const char* verdict = pair.status == PairStatus::failed    ? "FAIL"
@@ -389,19 +398,20 @@ std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new
     if (!images.problem.empty())
       html += "<p class=\"problem\">" + escape_xml(images.problem) + "</p>\n";
     html += "<div class=\"images\">\n";
-    html += figure(images.expected, "expected", images.width, images.height);
-    html += figure(images.actual, "actual", images.width, images.height);
-    html += figure(images.difference, "difference", images.width, images.height);
+    html += figure(images.expected, "expected", images.width, images.height, lazy);
+    html += figure(images.actual, "actual", images.width, images.height, lazy);
+    html += figure(images.difference, "difference", images.width, images.height, lazy);
     if (!images.expected.empty() && !images.actual.empty() && pair.compared) {
-      html += "<figure class=\"compare\"><div class=\"stack\">" +
-              image_tag(images.expected, "expected", images.width, images.height) +
-              image_tag(images.actual, "actual", images.width, images.height, " class=\"over\"") +
-              "<div class=\"line\"></div></div>"
-              "<div class=\"controls\"><input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
-              "aria-label=\"split between expected and actual\"><button "
-              "type=\"button\">flip</button><span class=\"showing\">expected | "
-              "actual</span></div><figcaption>expected left of the line, actual right; flip "
-              "(or click the picture) to switch between them whole</figcaption></figure>\n";
+      html +=
+          "<figure class=\"compare\"><div class=\"stack\">" +
+          image_tag(images.expected, "expected", images.width, images.height, lazy) +
+          image_tag(images.actual, "actual", images.width, images.height, lazy, " class=\"over\"") +
+          "<div class=\"line\"></div></div>"
+          "<div class=\"controls\"><input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
+          "aria-label=\"split between expected and actual\"><button "
+          "type=\"button\">flip</button><span class=\"showing\">expected | "
+          "actual</span></div><figcaption>expected left of the line, actual right; flip "
+          "(or click the picture) to switch between them whole</figcaption></figure>\n";
     }
     html += "</div>\n</article>\n";
   }
@@ -416,7 +426,7 @@ std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new
     html += "<figure" + std::string(warned ? " class=\"warn\"" : "") + ">";
     if (!images.thumbnail.empty()) {
       html += image_tag(images.thumbnail, pair.relative_path, images.thumbnail_width,
-                        images.thumbnail_height);
+                        images.thumbnail_height, true);
     }
     html += "<figcaption>" + std::string(warned ? "WARN " : "") + escape_xml(pair.relative_path) +
             "</figcaption></figure>\n";

@@ -407,7 +407,8 @@ TEST_F(GoldenDirectory, HtmlReportLoadsInChromiumWithTheFailureFirst) {
         "timeout 120 chromium --headless --disable-gpu --no-sandbox --no-first-run "
         "--user-data-dir=" +
         shell_quote(*root_ + "/profile-" + what) +
-        " --enable-logging=stderr --v=0 --window-size=1280,1100 --screenshot=" +
+        " --enable-logging=stderr --v=0 --window-size=1280,1100 "
+        "--virtual-time-budget=10000 --screenshot=" +
         shell_quote(*root_ + "/" + what + ".png") + " --dump-dom " + shell_quote("file://" + page) +
         " >" + shell_quote(out) + " 2>" + shell_quote(err);
     EXPECT_EQ(std::system(command.c_str()), 0) << test::read_text(err);
@@ -423,8 +424,20 @@ TEST_F(GoldenDirectory, HtmlReportLoadsInChromiumWithTheFailureFirst) {
   EXPECT_NE(dom.find("sample_follow_640x480_f0034.png", first_article), std::string::npos);
   EXPECT_LT(dom.find("FAIL", first_article), dom.find("<details"));
   EXPECT_GT(dom.find("sample_follow_640x480_f0001.png"), dom.find("<details"));
-  // The screenshot, for a person to look at, beside the golden tests' failure images.
+  // The screenshot shows the failing pair's images (not blank frames still loading): the
+  // figure's orange limbs, in the expected, actual and slider images at the top of the page.
   ASSERT_TRUE(fs::exists(*root_ + "/report.png"));
+  const OIIO::ImageBuf shot = read_image(*root_ + "/report.png");
+  long long orange = 0;
+  for (int y = 0; y < shot.spec().height; ++y) {
+    for (int x = 0; x < shot.spec().width; ++x) {
+      float p[4];
+      shot.getpixel(x, y, p, 4);
+      orange += p[0] > 0.7f && p[1] > 0.3f && p[1] < 0.6f && p[2] < 0.3f;
+    }
+  }
+  EXPECT_GT(orange, 2000) << "the screenshot " << *root_ << "/report.png shows no figure";
+  // For a person to look at, beside the golden tests' failure images.
   fs::create_directories(KINEMA_GOLDEN_OUTPUT_DIR);
   fs::copy_file(*root_ + "/report.png", std::string(KINEMA_GOLDEN_OUTPUT_DIR) + "/diff-report.png",
                 fs::copy_options::overwrite_existing);
