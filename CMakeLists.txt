@@ -62,9 +62,33 @@ add_library(kinema_png STATIC src/png.cpp)
 target_include_directories(kinema_png PUBLIC include)
 target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE)
 
-# The renderer: OpenGL 3.3 core through OSMesa (software, no display), images
-# through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# The renderer: OpenGL 3.3 core through EGL (surfaceless) or OSMesa, both llvmpipe in
+# software with no display (include/kinema/render/gl_backend.h); images through
+# OpenImageIO; shaders/ embedded into the binary so it runs from any directory.
+# Each backend: AUTO (if pkg-config finds it), ON (required) or OFF; at least one.
+set(KINEMA_WITH_EGL AUTO CACHE STRING "The EGL backend (libegl-dev): AUTO, ON or OFF")
+set(KINEMA_WITH_OSMESA AUTO CACHE STRING "The OSMesa backend (libosmesa6-dev): AUTO, ON or OFF")
+set_property(CACHE KINEMA_WITH_EGL PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE KINEMA_WITH_OSMESA PROPERTY STRINGS AUTO ON OFF)
+set(KINEMA_GL_BACKENDS "")
+foreach(backend IN ITEMS EGL OSMESA)
+  string(TOLOWER "${backend}" module)
+  if(KINEMA_WITH_${backend} STREQUAL "ON")
+    pkg_check_modules(${backend} REQUIRED IMPORTED_TARGET ${module})
+  elseif(KINEMA_WITH_${backend} STREQUAL "AUTO")
+    pkg_check_modules(${backend} IMPORTED_TARGET ${module})
+  elseif(NOT KINEMA_WITH_${backend} STREQUAL "OFF")
+    message(FATAL_ERROR "KINEMA_WITH_${backend} must be AUTO, ON or OFF, not ${KINEMA_WITH_${backend}}")
+  endif()
+  if(NOT KINEMA_WITH_${backend} STREQUAL "OFF" AND ${backend}_FOUND)
+    list(APPEND KINEMA_GL_BACKENDS ${module})
+  endif()
+endforeach()
+if(NOT KINEMA_GL_BACKENDS)
+  message(FATAL_ERROR "No OpenGL backend: install libegl-dev (EGL) or libosmesa6-dev (OSMesa), "
+                      "or do not turn both off")
+endif()
+message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which only exists with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -93,8 +117,13 @@ add_library(kinema_render STATIC
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
-                      PRIVATE PkgConfig::OSMESA)
+target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO)
+foreach(module IN LISTS KINEMA_GL_BACKENDS)
+  string(TOUPPER "${module}" backend)
+  target_sources(kinema_render PRIVATE src/render/context_${module}.cpp)
+  target_link_libraries(kinema_render PRIVATE PkgConfig::${backend})
+  target_compile_definitions(kinema_render PRIVATE KINEMA_WITH_${backend})
+endforeach()
 target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)
 

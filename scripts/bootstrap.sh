@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
+  libegl-dev libegl-mesa0  # the EGL backend: glvnd's libEGL and Mesa's surfaceless llvmpipe
   libdeflate-dev
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate

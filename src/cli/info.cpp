@@ -1,29 +1,70 @@
-// kinema info: what a skeleton (and optionally a motion) holds.
+// kinema info: what a skeleton (and optionally a motion) holds; with --gl, which OpenGL
+// backend renders and what it is.
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "commands.h"
-#include "validators.h"
+#include "gl_option.h"
 #include "kinema/acclaim.h"
+#include "kinema/error.h"
 #include "kinema/kinematics.h"
+#include "kinema/render/renderer.h"
+#include "validators.h"
 
 namespace kinema::cli {
+namespace {
+
+// Makes a renderer of `backend` (so the backend is proven to work, shaders and all) and
+// says what it is: enough to tell a golden image's failure on another machine from a
+// regression.
+void print_gl(const std::string& backend) {
+  const render::Renderer renderer(to_gl_backend(backend));
+  const render::GlInfo& gl = renderer.gl_info();
+  std::string built;
+  for (render::GlBackend b : render::built_gl_backends()) {
+    built += (built.empty() ? "" : " ") + std::string(render::gl_backend_name(b));
+  }
+  std::printf("gl       %s (%s)\n", std::string(render::gl_backend_name(gl.backend)).c_str(),
+              gl.platform.c_str());
+  std::printf("renderer %s\n", gl.renderer.c_str());
+  std::printf("version  %s\n", gl.version.c_str());
+  std::printf("mesa     %s\n", gl.mesa_version.empty() ? "-" : gl.mesa_version.c_str());
+  std::printf("built    %s\n", built.c_str());
+}
+
+}  // namespace
 
 void add_info_command(CLI::App& app) {
   struct Options {
     std::string skeleton_path, motion_path;
     double fps = Motion::default_frames_per_second;
+    std::string gl;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("info", "Describe a skeleton and, optionally, a motion");
-  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Describe a skeleton and, optionally, a motion; or the OpenGL backend (--gl)");
+  cmd->add_option("SKELETON", options->skeleton_path,
+                  "Acclaim skeleton (.asf); required unless --gl is given");
   cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
   cmd->add_option("--fps-in", options->fps,
                   "Frames per second of the motion (AMC files carry none; default 120, as CMU's)")
       ->check(frame_rate())
       ->capture_default_str();
+  // A flag with an optional value (--gl, --gl=egl), so that `info --gl walk.asf` does not
+  // take the skeleton for a backend.
+  cmd->add_flag("--gl{auto}", options->gl,
+                "Print the OpenGL backend that renders (--gl=BACKEND: that one), its "
+                "GL_RENDERER, GL_VERSION and Mesa version")
+      ->check(gl_backend_name());
   cmd->callback([options] {
+    if (!options->gl.empty()) {
+      print_gl(options->gl);
+      if (options->skeleton_path.empty()) return;
+      std::printf("\n");
+    } else if (options->skeleton_path.empty()) {
+      throw InputError("info: give a SKELETON (.asf), or --gl");
+    }
     const Skeleton skeleton = read_asf(options->skeleton_path);
     std::printf("skeleton %s\n", skeleton.path.c_str());
     if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "gl_option.h"
 #include "interrupt.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
@@ -129,6 +130,7 @@ void add_render_command(CLI::App& app) {
     int threads = render::usable_cpu_count();
     std::string shard, shard_count;
     bool skip_existing = false;
+    std::string gl = "auto";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -182,6 +184,7 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+  add_gl_option(*cmd, o->gl);
   cmd->add_option("--shard", o->shard,
                   "Render only shard I of N (from 0) of the frames: a contiguous block, the same "
                   "pixels as in a single run; 'auto' takes I and N from a Slurm job array "
@@ -257,7 +260,7 @@ void add_render_command(CLI::App& app) {
 
     ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
     const render::ClipView view = render::ClipView::analyse(skeleton, motion, clip);
-    render::Renderer renderer;
+    render::Renderer renderer(to_gl_backend(o->gl));
 
     const bool progress = !o->quiet && ::isatty(STDERR_FILENO);
     const auto started = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "gl_option.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
@@ -26,6 +27,7 @@ void add_strip_command(CLI::App& app) {
     double elevation = 12.0;
     int columns = 6;
     bool overlay = false;
+    std::string gl = "auto";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -53,6 +55,7 @@ void add_strip_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
       ->capture_default_str();
+  add_gl_option(*cmd, o->gl);
 
   cmd->callback([o] {
     StripOptions options;
@@ -85,7 +88,7 @@ void add_strip_command(CLI::App& app) {
       options.title = name + ", warped with " + how;
     }
     ensure_writable_directory(std::filesystem::path(o->output_path).parent_path().string());
-    render::Renderer renderer;
+    render::Renderer renderer(to_gl_backend(o->gl));
     const OIIO::ImageBuf strip =
         render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
     write_image_atomic(o->output_path, strip);

@@ -1,80 +1,162 @@
 #include "context.h"
 
-// gl.h (glcorearb.h) before osmesa.h (which pulls in the legacy GL/gl.h): in the other
-// order glcorearb.h would skip the OpenGL 1.x declarations that gl.h already made.
-#include "gl.h"
-// clang-format off
-#include <GL/osmesa.h>
-// clang-format on
-
 #include <algorithm>
-#include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
+#include "gl.h"
 #include "kinema/render/sequence.h"
 
 namespace kinema::render {
 
-struct GlContext::State {
-  OSMesaContext context = nullptr;
-  // OSMesa insists on a default framebuffer in client memory. Everything is drawn into
-  // framebuffer objects, so a tiny one is enough.
-  std::vector<std::uint8_t> default_buffer = std::vector<std::uint8_t>(4 * 4 * 4);
-};
+std::string_view gl_backend_name(GlBackend backend) {
+  switch (backend) {
+    case GlBackend::automatic:
+      return "auto";
+    case GlBackend::egl:
+      return "egl";
+    case GlBackend::egl_gpu:
+      return "egl-gpu";
+    case GlBackend::osmesa:
+      return "osmesa";
+  }
+  return "?";
+}
+
+std::optional<GlBackend> parse_gl_backend(std::string_view name) {
+  for (GlBackend b :
+       {GlBackend::automatic, GlBackend::egl, GlBackend::egl_gpu, GlBackend::osmesa}) {
+    if (name == gl_backend_name(b)) return b;
+  }
+  return std::nullopt;
+}
+
+std::vector<GlBackend> built_gl_backends() {
+  std::vector<GlBackend> built;
+#ifdef KINEMA_WITH_EGL
+  built.push_back(GlBackend::egl);
+#endif
+#ifdef KINEMA_WITH_OSMESA
+  built.push_back(GlBackend::osmesa);
+#endif
+  return built;
+}
+
+bool gl_backend_built(GlBackend backend) {
+  if (backend == GlBackend::automatic) return true;
+  if (backend == GlBackend::egl_gpu) backend = GlBackend::egl;
+  const std::vector<GlBackend> built = built_gl_backends();
+  return std::find(built.begin(), built.end(), backend) != built.end();
+}
+
+std::string GlInfo::summary() const {
+  std::string text = std::string(gl_backend_name(backend)) + " (" + platform + "), " + renderer;
+  text += mesa_version.empty() ? ", " + version : ", Mesa " + mesa_version;
+  return text;
+}
 
 namespace {
-void* proc_address(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+
+// The backends whose gl.h pointers work together: EGL's come from glvnd's dispatch for
+// either platform, OSMesa's from Mesa's own.
+bool same_dispatch(GlBackend a, GlBackend b) {
+  return (a == GlBackend::osmesa) == (b == GlBackend::osmesa);
+}
+
+std::mutex contexts_mutex;
+int live_contexts = 0;                          // under contexts_mutex
+GlBackend live_backend = GlBackend::automatic;  // of the live contexts
+
+std::unique_ptr<GlContext> make(GlBackend backend) {
+  switch (backend) {
+    case GlBackend::egl:
+    case GlBackend::egl_gpu:
+#ifdef KINEMA_WITH_EGL
+      return make_egl_context(backend == GlBackend::egl_gpu);
+#else
+      throw std::runtime_error("this kinema was built without EGL (KINEMA_WITH_EGL)");
+#endif
+    case GlBackend::osmesa:
+#ifdef KINEMA_WITH_OSMESA
+      return make_osmesa_context();
+#else
+      throw std::runtime_error("this kinema was built without OSMesa (KINEMA_WITH_OSMESA)");
+#endif
+    case GlBackend::automatic:
+      break;
+  }
+  throw std::logic_error("no backend to make");
+}
+
 }  // namespace
 
-GlContext::GlContext() : state_(std::make_unique<State>()) {
-  // llvmpipe rasterises on LP_NUM_THREADS threads. Unset, Mesa 22 here rendered as slowly
-  // as with 0 (about 14 against 19-25 frames/s for the CMU walk at 640x480, 2 cores). Its
-  // tiles are binned and shaded the same way whatever the count, so the pixels do not
-  // depend on it. A value the user set wins. The cores are the ones this process may use
-  // (its CPU affinity: Slurm, taskset, a cgroup cpuset), not the machine's. They are
-  // shared with render_sequence's encoder threads, one per core by default too: that split
-  // was the fastest measured (bench/RESULTS.md, "End to end: the render pipeline").
+std::unique_ptr<GlContext> GlContext::create(GlBackend backend) {
+  // llvmpipe rasterises on LP_NUM_THREADS threads, read when its screen is made (OSMesa's
+  // first context, EGL's eglInitialize). Unset, Mesa 22 here rendered as slowly as with 0
+  // (about 14 against 19-25 frames/s for the CMU walk at 640x480, 2 cores). Its tiles are
+  // binned and shaded the same way whatever the count, so the pixels do not depend on it
+  // (docs/regression-testing.md measures it). A value the user set wins. The cores are the
+  // ones this process may use (its CPU affinity: Slurm, taskset, a cgroup cpuset), not the
+  // machine's. They are shared with render_sequence's encoder threads, one per core by
+  // default too: that split was the fastest measured (bench/RESULTS.md, "End to end: the
+  // render pipeline").
   const int cores = usable_cpu_count();
   ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16)).c_str(), 0);
-  const int attributes[] = {OSMESA_FORMAT,
-                            OSMESA_RGBA,
-                            OSMESA_DEPTH_BITS,
-                            0,
-                            OSMESA_STENCIL_BITS,
-                            0,
-                            OSMESA_ACCUM_BITS,
-                            0,
-                            OSMESA_PROFILE,
-                            OSMESA_CORE_PROFILE,
-                            OSMESA_CONTEXT_MAJOR_VERSION,
-                            3,
-                            OSMESA_CONTEXT_MINOR_VERSION,
-                            3,
-                            0};
-  state_->context = OSMesaCreateContextAttribs(attributes, nullptr);
-  if (!state_->context) {
-    throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core-profile context");
+
+  const std::lock_guard<std::mutex> lock(contexts_mutex);
+  if (live_contexts > 0) {
+    if (backend == GlBackend::automatic) backend = live_backend;
+    if (!same_dispatch(backend, live_backend)) {
+      throw std::runtime_error("cannot make an " + std::string(gl_backend_name(backend)) +
+                               " context while " + std::string(gl_backend_name(live_backend)) +
+                               " ones exist: one OpenGL backend per process");
+    }
   }
-  make_current();
-  gl::load(&proc_address);
+  std::unique_ptr<GlContext> context;
+  if (backend != GlBackend::automatic) {
+    context = make(backend);
+  } else {
+    std::string why;
+    for (GlBackend candidate : built_gl_backends()) {
+      try {
+        context = make(candidate);
+        break;
+      } catch (const std::runtime_error& e) {
+        why += std::string(why.empty() ? "" : "; ") + std::string(gl_backend_name(candidate)) +
+               ": " + e.what();
+      }
+    }
+    if (!context) throw std::runtime_error("no OpenGL backend works: " + why);
+  }
+  ++live_contexts;
+  live_backend = context->info().backend;
+  return context;
 }
 
 GlContext::~GlContext() {
-  if (state_->context) OSMesaDestroyContext(state_->context);
+  if (info_.backend == GlBackend::automatic) return;  // never finished: never counted
+  const std::lock_guard<std::mutex> lock(contexts_mutex);
+  --live_contexts;
 }
 
-void GlContext::make_current() {
-  if (!OSMesaMakeCurrent(state_->context, state_->default_buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
-    throw std::runtime_error("OSMesaMakeCurrent failed");
+void GlContext::finish_setup(GlBackend backend, std::string platform,
+                             void* (*get_proc)(const char*)) {
+  gl::load(get_proc);
+  const auto text = [](GLenum name) {
+    const auto* value = reinterpret_cast<const char*>(gl::GetString(name));
+    return std::string(value ? value : "unknown");
+  };
+  info_.renderer = text(GL_RENDERER);
+  info_.version = text(GL_VERSION);
+  info_.platform = std::move(platform);
+  const std::size_t mesa = info_.version.find("Mesa ");
+  if (mesa != std::string::npos) {
+    const std::size_t start = mesa + 5;
+    info_.mesa_version = info_.version.substr(start, info_.version.find(' ', start) - start);
   }
-}
-
-std::string GlContext::renderer_name() const {
-  const auto* name = reinterpret_cast<const char*>(gl::GetString(GL_RENDERER));
-  return name ? name : "unknown";
+  info_.backend = backend;
 }
 
 }  // namespace kinema::render

@@ -1,5 +1,5 @@
-// The OpenGL 3.3 core functions the renderer calls, loaded once through
-// OSMesaGetProcAddress (see context.cpp). Internal to src/render/.
+// The OpenGL 3.3 core functions the renderer calls, loaded once per context through the
+// backend's eglGetProcAddress or OSMesaGetProcAddress (context_*.cpp). Internal to src/render/.
 //
 // Why a hand-written loader: libepoxy decides between GLX and EGL by asking the window
 // system for the current context, and OSMesa is neither; glad would mean vendoring

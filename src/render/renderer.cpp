@@ -181,7 +181,8 @@ double inverse_smoothstep(double y) { return 0.5 - std::sin(std::asin(1.0 - 2.0 
 }  // namespace
 
 struct Renderer::Impl {
-  GlContext context;
+  // First: everything below needs it current.
+  std::unique_ptr<GlContext> context;
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
   ShaderProgram shadow_program{"shadow.vert.glsl", "shadow.frag.glsl"};
@@ -224,7 +225,7 @@ struct Renderer::Impl {
   std::vector<Range> ghosts;
   std::vector<std::uint8_t> unpremultiplied;  // see unpremultiply()
 
-  Impl() {
+  explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
     gl::Enable(GL_FRAMEBUFFER_SRGB);
     find_uniforms();
     GLuint buffers[5];
@@ -272,6 +273,12 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
+    // Another renderer's context may be current on this thread: these names are ours.
+    try {
+      context->make_current();
+    } catch (const std::runtime_error&) {
+      return;  // the context is gone or lost: so are its objects
+    }
     const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
                               map_casters.id};
     gl::DeleteBuffers(5, buffers);
@@ -586,7 +593,7 @@ struct Renderer::Impl {
       throw InputError("image size " + std::to_string(scene.width) + "x" +
                        std::to_string(scene.height) + " is outside 1x1 .. 16384x16384");
     }
-    context.make_current();
+    context->make_current();
     if (scene.ground) prepare_shadows(scene);
     framebuffers.begin(scene.width, scene.height);
     const Eigen::Vector3f background = linear(scene.background);
@@ -663,7 +670,7 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::Renderer(GlBackend backend) : impl_(std::make_unique<Impl>(backend)) {}
 Renderer::~Renderer() = default;
 
 void Renderer::render(const Scene& scene, Pixels& out) { impl_->render(scene, out); }
@@ -674,7 +681,8 @@ Pixels Renderer::render(const Scene& scene) {
   return out;
 }
 
-std::string Renderer::gl_renderer() const { return impl_->context.renderer_name(); }
+std::string Renderer::gl_renderer() const { return impl_->context->info().renderer; }
+const GlInfo& Renderer::gl_info() const { return impl_->context->info(); }
 int Renderer::samples() const { return 1; }
 
 }  // namespace kinema::render
