@@ -38,6 +38,7 @@ add_executable(kinema_render_tests
   png_test.cpp
   smoothing_test.cpp
   sequence_test.cpp
+  gl_backend_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
@@ -51,7 +52,17 @@ target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/golden"
   KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output")
 add_dependencies(kinema_render_tests kinema)
-gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
+# Those draw with auto: the first of KINEMA_GL_BACKENDS (egl when built). The tests that
+# draw in-process run again on every other backend built, KINEMA_GL naming it
+# (tests/render_support.h): e.g. `ctest -R '^osmesa\.'`.
+set(KINEMA_OTHER_GL_BACKENDS ${KINEMA_GL_BACKENDS})
+list(POP_FRONT KINEMA_OTHER_GL_BACKENDS)
+foreach(backend IN LISTS KINEMA_OTHER_GL_BACKENDS)
+  gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "${backend}."
+    TEST_FILTER "Renderer.*:ClipView.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
+    PROPERTIES ENVIRONMENT KINEMA_GL=${backend} LABELS render)
+endforeach()
 
 # A real Slurm cluster on this machine (scripts/slurm-test.sh: a job array renders the sample
 # in shards). It installs slurm-wlm and munge and starts daemons, which a new user running

@@ -1,14 +1,17 @@
 // Golden images: the renderer's output for fixed scenes, compared with references in
 // golden/ through the same comparison as `kinema diff`.
 //
-// llvmpipe gives the same bytes for the same scene on the same machine; the thresholds
-// below leave room for rasterisation details along a few edges and no more. A bone
-// turned by 3°, the camera turned by 1° or a colour changed by 4% fails, as the
-// Perturbation tests show. On failure the actual and difference images are written to
-// KINEMA_GOLDEN_OUTPUT_DIR and named in the message.
+// llvmpipe gives the same bytes for the same scene on the same machine, through EGL or
+// OSMesa alike (gl_backend_test.cpp); the thresholds (render_support.h) leave room for
+// rasterisation details along a few edges and no more. A bone turned by 2°, the camera
+// turned by 1° or a colour changed by 4% fails, as the Perturbation tests show. On failure
+// the actual and difference images are written to KINEMA_GOLDEN_OUTPUT_DIR and named in
+// the message, with the OpenGL backend, renderer and Mesa version that drew them: a
+// failure on another machine or Mesa is then told from a regression at a glance.
 //
 // KINEMA_UPDATE_GOLDEN=1 (e.g. `KINEMA_UPDATE_GOLDEN=1 scripts/test.sh`) rewrites the
 // references instead of comparing; nothing else writes to golden/.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -21,21 +24,14 @@
 #include "kinema/render/clip.h"
 #include "kinema/strip.h"
 #include "kinema/timewarp.h"
+#include "render_support.h"
 #include "test_support.h"
 
 namespace kinema::render {
 namespace {
 namespace fs = std::filesystem;
 
-// A channel fails when it is off by more than 0.02 (5 of 255); the image fails when more
-// than 0.05% of its pixels do (153 pixels at 640x480, 38 at 320x240). Turning a forearm by
-// 3° changes ten times as many.
-CompareThresholds golden_thresholds() {
-  CompareThresholds t;
-  t.fail = 0.02;
-  t.fail_percent = 0.05;
-  return t;
-}
+using test::golden_thresholds;
 
 bool updating() {
   const char* update = std::getenv("KINEMA_UPDATE_GOLDEN");
@@ -43,8 +39,25 @@ bool updating() {
 }
 
 Renderer& renderer() {
-  static Renderer instance;
+  static Renderer instance(test::gl_backend());
   return instance;
+}
+
+// What drew golden/ (`kinema info --gl` on Debian 12). A failure drawn by anything else
+// may be that difference rather than a regression.
+constexpr const char* references_renderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
+constexpr const char* references_mesa = "22.3.6";
+
+std::string drawn_with() {
+  const GlInfo& gl = renderer().gl_info();
+  std::string text = "drawn with " + gl.summary() + "; the references with " + references_renderer +
+                     ", Mesa " + references_mesa;
+  if (gl.renderer != references_renderer || gl.mesa_version != references_mesa) {
+    text +=
+        ": another renderer or Mesa, which may be the difference (see "
+        "docs/regression-testing.md)";
+  }
+  return text;
 }
 
 struct Clip {
@@ -96,8 +109,10 @@ OIIO::ImageBuf render(const Clip& clip, const ClipOptions& options, int frame_nu
   return render_frame(renderer(), view, frame_number - clip.motion.first_frame);
 }
 
-// Compares with golden/<name>.png (or rewrites it when updating).
-void check_golden(const std::string& name, const OIIO::ImageBuf& actual) {
+// Compares with golden/<name>.png (or rewrites it when updating). On failure the images
+// go to KINEMA_GOLDEN_OUTPUT_DIR/<output_name, default name>.{actual,diff}.png.
+void check_golden(const std::string& name, const OIIO::ImageBuf& actual,
+                  const std::string& output_name = "") {
   const std::string reference = std::string(KINEMA_GOLDEN_DIR) + "/" + name + ".png";
   if (updating()) {
     write_image_atomic(reference, actual);
@@ -105,8 +120,9 @@ void check_golden(const std::string& name, const OIIO::ImageBuf& actual) {
     return;
   }
   const std::string out_dir = KINEMA_GOLDEN_OUTPUT_DIR;
-  const std::string actual_path = out_dir + "/" + name + ".actual.png";
-  const std::string diff_path = out_dir + "/" + name + ".diff.png";
+  const std::string out_name = output_name.empty() ? name : output_name;
+  const std::string actual_path = out_dir + "/" + out_name + ".actual.png";
+  const std::string diff_path = out_dir + "/" + out_name + ".diff.png";
   if (!fs::exists(reference)) {
     write_image_atomic(actual_path, actual);
     FAIL() << reference << " is missing; the image rendered now is " << actual_path
@@ -121,7 +137,8 @@ void check_golden(const std::string& name, const OIIO::ImageBuf& actual) {
   }
   EXPECT_TRUE(r.passed) << name << " differs from " << reference << ":\n"
                         << format_comparison(r, t) << "actual: " << actual_path
-                        << "\ndifference: " << diff_path;
+                        << "\ndifference: " << diff_path << "\n"
+                        << drawn_with();
 }
 
 class SampleGolden : public ::testing::TestWithParam<GoldenCase> {};
@@ -131,22 +148,20 @@ TEST_P(SampleGolden, MatchesReference) {
   check_golden(c.name, render(sample(), c.options, c.frame_number));
 }
 
-INSTANTIATE_TEST_SUITE_P(Sample, SampleGolden,
-                         ::testing::Values(GoldenCase{"sample_follow_640x480_f0001", 1,
-                                                      options(640, 480, CameraMode::follow, false)},
-                                           GoldenCase{"sample_follow_640x480_f0034", 34,
-                                                      options(640, 480, CameraMode::follow, false)},
-                                           GoldenCase{"sample_follow_640x480_f0200", 200,
-                                                      options(640, 480, CameraMode::follow, false)},
-                                           GoldenCase{"sample_fixed_640x480_f0060", 60,
-                                                      options(640, 480, CameraMode::fixed, false)},
-                                           GoldenCase{"sample_fixed_640x480_f0330", 330,
-                                                      options(640, 480, CameraMode::fixed, false)},
-                                           GoldenCase{"sample_follow_320x240_label_f0100", 100,
-                                                      options(320, 240, CameraMode::follow, true)},
-                                           GoldenCase{"sample_fixed_320x240_label_f0396", 396,
-                                                      options(320, 240, CameraMode::fixed, true)}),
-                         [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(
+    Sample, SampleGolden,
+    ::testing::Values(
+        GoldenCase{"sample_follow_640x480_f0001", 1, options(640, 480, CameraMode::follow, false)},
+        GoldenCase{"sample_follow_640x480_f0034", 34, options(640, 480, CameraMode::follow, false)},
+        GoldenCase{"sample_follow_640x480_f0200", 200,
+                   options(640, 480, CameraMode::follow, false)},
+        GoldenCase{"sample_fixed_640x480_f0060", 60, options(640, 480, CameraMode::fixed, false)},
+        GoldenCase{"sample_fixed_640x480_f0330", 330, options(640, 480, CameraMode::fixed, false)},
+        GoldenCase{"sample_follow_320x240_label_f0100", 100,
+                   options(320, 240, CameraMode::follow, true)},
+        GoldenCase{"sample_fixed_320x240_label_f0396", 396,
+                   options(320, 240, CameraMode::fixed, true)}),
+    [](const auto& info) { return info.param.name; });
 
 TEST(CmuGolden, WalkFollowWithLabel) {
   KINEMA_REQUIRE_SHARED();
@@ -160,6 +175,18 @@ TEST(CmuGolden, RunFixed) {
   const Clip& run = cmu("09-run.asf", "09_06-run.amc");
   check_golden("cmu_09_06_run_fixed_320x240_f0070",
                render(run, options(320, 240, CameraMode::fixed, false), 70));
+}
+
+// A failure says what drew the picture, so that another machine's renderer or Mesa is told
+// from a regression at a glance.
+TEST(GoldenFailure, NamesTheBackendRendererAndMesaVersion) {
+  if (updating()) GTEST_SKIP() << "updating the references";
+  static OIIO::ImageBuf wrong;  // static: EXPECT_NONFATAL_FAILURE's statement sees no locals
+  wrong = render(sample(), options(640, 480, CameraMode::follow, false), 34);
+  const std::string expected = "drawn with " + renderer().gl_info().summary() +
+                               "; the references with " + references_renderer;
+  EXPECT_NONFATAL_FAILURE(
+      check_golden("sample_follow_640x480_f0001", wrong, "failure_message_test"), expected);
 }
 
 // --- the comparison catches small changes ------------------------------------------------
@@ -219,15 +246,15 @@ Clip turn_bone(const std::string& bone_name, int dof_index, double degrees) {
   return clip;
 }
 
-TEST(Perturbation, ThreeDegreesOfOneBoneFails) {
+TEST(Perturbation, TwoDegreesOfOneBoneFails) {
   const OIIO::ImageBuf unchanged = unchanged_render();
   for (const char* bone : {"lfemur", "rhumerus", "lradius"}) {
-    const Clip clip = turn_bone(bone, 0, 3.0);
+    const Clip clip = turn_bone(bone, 0, 2.0);
     const CompareResult r = against_unchanged(
         unchanged, render(clip, options(640, 480, CameraMode::follow, false), perturbed_frame));
-    EXPECT_FALSE(r.passed) << bone << " turned by 3°:\n"
+    EXPECT_FALSE(r.passed) << bone << " turned by 2°:\n"
                            << format_comparison(r, golden_thresholds());
-    std::printf("%s turned by 3 degrees: %lld pixels (%.3f%%) over %g\n", bone, r.pixels_over,
+    std::printf("%s turned by 2 degrees: %lld pixels (%.3f%%) over %g\n", bone, r.pixels_over,
                 r.percent_over(), golden_thresholds().fail);
   }
 }

@@ -17,6 +17,7 @@
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
+#include "render_support.h"
 #include "shader.h"  // src/render: the renderer's own shader programs
 #include "test_support.h"
 
@@ -29,7 +30,7 @@ using test::sample_asf;
 
 // One context for the whole test program, as in the CLI.
 Renderer& renderer() {
-  static Renderer instance;
+  static Renderer instance(test::gl_backend());
   return instance;
 }
 
@@ -51,16 +52,20 @@ Scene capsule_scene(Color color, float opacity = 1.0f) {
   return scene;
 }
 
-TEST(Renderer, UsesOsmesaSoftwareContextAtOneSample) {
+TEST(Renderer, UsesLlvmpipeOnTheBackendAskedForAtOneSample) {
   EXPECT_NE(renderer().gl_renderer().find("llvmpipe"), std::string::npos)
       << renderer().gl_renderer();
+  const GlBackend asked = test::gl_backend();
+  const GlBackend got = renderer().gl_info().backend;
+  EXPECT_EQ(got, asked == GlBackend::automatic ? built_gl_backends().front() : asked)
+      << renderer().gl_info().summary();
   EXPECT_EQ(renderer().samples(), 1);  // edges are anti-aliased in the shaders
 }
 
 TEST(Renderer, ShaderErrorsNameTheFileAndGiveTheDriversLog) {
   Scene tiny;
   tiny.width = tiny.height = 8;
-  renderer().render(tiny);  // leaves the renderer's OSMesa context current
+  renderer().render(tiny);  // leaves the renderer's context current
   const char* vertex = "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n";
   const char* fragment_ok = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n";
   try {

@@ -15,6 +15,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
+#include "render_support.h"
 #include "test_support.h"
 
 namespace kinema::render {
@@ -26,7 +27,7 @@ using test::sample_asf;
 
 // One context for the whole test program, as in the CLI.
 Renderer& renderer() {
-  static Renderer instance;
+  static Renderer instance(test::gl_backend());
   return instance;
 }
 

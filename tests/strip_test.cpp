@@ -1,15 +1,16 @@
 // Comparison strips: which instants and frames the columns show, the layout, and the
 // command line. The pictures themselves are in the golden suite.
+#include "kinema/strip.h"
+
+#include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image.h"
-#include "kinema/strip.h"
+#include "render_support.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -41,14 +42,14 @@ TEST(Strip, FrameAtAnInstantIsTheNearestClamped) {
   EXPECT_EQ(frame_index_at(m, 0.5), 60);
   EXPECT_EQ(frame_index_at(m, 0.504), 60);
   EXPECT_EQ(frame_index_at(m, 0.505), 61);
-  EXPECT_EQ(frame_index_at(m, 5.0), 120);  // past the end: the last frame
+  EXPECT_EQ(frame_index_at(m, 5.0), 120);              // past the end: the last frame
   EXPECT_EQ(frame_index_at(frames(31, 30), 0.5), 15);  // at its own rate
 }
 
 class StripRender : public testing::Test {
  protected:
   static render::Renderer& renderer() {
-    static render::Renderer instance;
+    static render::Renderer instance(test::gl_backend());
     return instance;
   }
   Skeleton skeleton = read_asf(sample_asf);
@@ -64,7 +65,8 @@ TEST_F(StripRender, LayoutOfRowsOverlayAndNoCurve) {
   const Motion warped = warp_motion(skeleton, motion, curve);
   const OIIO::ImageBuf rows = render_strip(renderer(), skeleton, motion, warped, &curve, options);
   options.overlay = true;
-  const OIIO::ImageBuf overlay = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const OIIO::ImageBuf overlay =
+      render_strip(renderer(), skeleton, motion, warped, &curve, options);
   options.overlay = false;
   const OIIO::ImageBuf plain = render_strip(renderer(), skeleton, motion, warped, nullptr, options);
   // Same width; the overlay has one row fewer, the strip without a curve no plot.
@@ -82,10 +84,9 @@ TEST_F(StripRender, OneColumnStillFitsThePlotAndTitle) {
   options.cell_height = 80;
   options.title = "a title far wider than one narrow column of the strip";
   const WarpCurve curve = speed_warp(motion, 2);
-  const OIIO::ImageBuf strip =
-      render_strip(renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options);
-  const int title_width =
-      OIIO::ImageBufAlgo::text_size(options.title, 12, label_font_path).width();
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
+                                            warp_motion(skeleton, motion, curve), &curve, options);
+  const int title_width = OIIO::ImageBufAlgo::text_size(options.title, 12, label_font_path).width();
   EXPECT_GT(strip.spec().width, std::max(100 + 12 * 9, title_width));
   EXPECT_GE(strip.spec().width, 12 * 48);
 }
@@ -100,9 +101,9 @@ TEST_F(StripRender, TooLargeIsAnInputError) {
 
 TEST(StripCli, WritesOnePngOfTheExpectedSize) {
   const std::string dir = test::make_temp_dir();
-  const auto r = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
-                                  "' --map 100:150 --columns 4 --cell 160x120 -o '" + dir +
-                                  "/sub/strip.png'");
+  const auto r =
+      test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                       "' --map 100:150 --columns 4 --cell 160x120 -o '" + dir + "/sub/strip.png'");
   ASSERT_EQ(r.status, 0) << r.err;
   const OIIO::ImageBuf strip = read_image(dir + "/sub/strip.png");
   EXPECT_GT(strip.spec().width, 4 * 160);
@@ -117,8 +118,9 @@ TEST(StripCli, AfterAnotherMotion) {
                              dir + "/slow.amc'")
                 .status,
             0);
-  const auto r = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc + "' --after '" + dir +
-                                  "/slow.amc' --columns 3 --cell 160x120 -o '" + dir + "/s.png'");
+  const auto r =
+      test::run_kinema("strip '" + sample_asf + "' '" + sample_amc + "' --after '" + dir +
+                       "/slow.amc' --columns 3 --cell 160x120 -o '" + dir + "/s.png'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/s.png"));
   std::filesystem::remove_all(dir);
@@ -128,16 +130,16 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
   const std::string dir = test::make_temp_dir();
   const std::string out = " -o '" + dir + "/s.png'";
   const std::string base = "strip '" + sample_asf + "' '" + sample_amc + "' ";
-  for (const std::string& args : std::vector<std::string>
-       {base + out,                                         // no warp
-        base + "--map 100:150 --speed 2" + out,             // two warps
-        base + "--map 150:100,120:130" + out,               // pins not increasing
-        base + "--speed 0" + out,                           // speed 0
-        base + "--speed 2 --columns 0" + out,               // no columns
-        base + "--speed 2 --cell 0x10" + out,               // empty cell
-        base + "--speed 2 --after /nonexistent.amc" + out,  // two sources
-        base + "--speed 2 -o '" + dir + "/s.xyz'",          // unknown format
-        "strip '" + sample_asf + "' /nonexistent.amc --speed 2" + out}) {
+  for (const std::string& args :
+       std::vector<std::string>{base + out,                              // no warp
+                                base + "--map 100:150 --speed 2" + out,  // two warps
+                                base + "--map 150:100,120:130" + out,    // pins not increasing
+                                base + "--speed 0" + out,                // speed 0
+                                base + "--speed 2 --columns 0" + out,    // no columns
+                                base + "--speed 2 --cell 0x10" + out,    // empty cell
+                                base + "--speed 2 --after /nonexistent.amc" + out,  // two sources
+                                base + "--speed 2 -o '" + dir + "/s.xyz'",  // unknown format
+                                "strip '" + sample_asf + "' /nonexistent.amc --speed 2" + out}) {
     const auto r = test::run_kinema(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
