@@ -98,6 +98,14 @@ target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
 target_sources(kinema PRIVATE src/cli/render.cpp src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)
 
+# Video and animated GIF output through FFmpeg's libraries (include/kinema/render/video.h),
+# a library of its own so that the rest of kinema does not depend on FFmpeg.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
+                  libavformat libavcodec libavfilter libswscale libavutil)
+add_library(kinema_video STATIC src/render/video.cpp)
+target_link_libraries(kinema_video PUBLIC kinema_render PRIVATE PkgConfig::FFMPEG)
+target_link_libraries(kinema PRIVATE kinema_video)
+
 enable_testing()
 if(KINEMA_BUILD_TESTS)
   add_subdirectory(tests)

@@ -11,6 +11,8 @@ packages=(
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
   time  # scripts/bench.sh measures peak memory with /usr/bin/time
+  # Video output (src/render/video.cpp); ffmpeg's ffprobe checks it in tests/video_test.cpp
+  libavformat-dev libavcodec-dev libavfilter-dev libswscale-dev libavutil-dev ffmpeg
 )
 
 missing=()

@@ -89,7 +89,7 @@ int standard_stream(const std::string& path) {
 
 // Creates a temporary file named after `target` in its directory and registers it; returns
 // its path, or "" with errno set. Fails with EINTR once the process has abandoned its writes.
-std::string create_temporary(const fs::path& target, FileDescriptor& file) {
+std::string create_temporary(const fs::path& target, FileDescriptor& file, int access = O_WRONLY) {
   TemporaryFiles& files = temporary_files();
   std::lock_guard lock(files.mutex);
   if (files.abandoned) {
@@ -98,11 +98,15 @@ std::string create_temporary(const fs::path& target, FileDescriptor& file) {
   }
   for (int attempt = 0; attempt < 100; ++attempt) {
     // Hidden, named after its target so that one left by a SIGKILL tells what it was.
-    const fs::path name =
-        target.parent_path() / ("." + target.filename().string() + ".kinema-" + random_suffix());
+    // (Appended, not `"." + ...`: GCC 12 warns falsely of -Wrestrict on that form here.)
+    std::string hidden = ".";
+    hidden += target.filename().string();
+    hidden += ".kinema-";
+    hidden += random_suffix();
+    const fs::path name = target.parent_path() / hidden;
     // O_EXCL makes open fail on any existing name, a symlink included (O_NOFOLLOW says so
     // twice); mode 0666 is reduced by the umask, as for any newly created file.
-    file.fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    file.fd = ::open(name.c_str(), access | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (file.fd >= 0) {
       files.paths.insert(name.string());
       return name.string();
@@ -130,6 +134,14 @@ void rename_into_place(const std::string& temporary, const fs::path& target) {
     throw InputError(target.string() + ": cannot write: " + reason(error));
   }
   ++files.completed;
+}
+
+void create_parent_directories(const fs::path& target) {
+  if (target.parent_path().empty()) return;
+  std::error_code error;
+  fs::create_directories(target.parent_path(), error);
+  if (error)
+    fail_at(target.parent_path().string(), 0, "cannot create directory: " + error.message());
 }
 
 void write_to_existing(const std::string& path, int fd, std::string_view bytes) {
@@ -200,12 +212,7 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
       fail_at(path, 0, "is not a regular file");
   }
   const fs::path target(path);
-  if (!target.parent_path().empty()) {
-    std::error_code error;
-    fs::create_directories(target.parent_path(), error);
-    if (error)
-      fail_at(target.parent_path().string(), 0, "cannot create directory: " + error.message());
-  }
+  create_parent_directories(target);
   FileDescriptor file;
   const std::string temporary = create_temporary(target, file);
   if (temporary.empty()) fail_at(path, 0, "cannot write: " + reason(errno));
@@ -219,6 +226,42 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
     fail_at(path, 0, "cannot write: " + reason(error));
   }
   rename_into_place(temporary, target);
+}
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+  struct stat status {};
+  if (::lstat(path.c_str(), &status) == 0) {
+    if (S_ISDIR(status.st_mode)) fail_at(path, 0, "is a directory, not a file");
+    if (!S_ISREG(status.st_mode) && !S_ISLNK(status.st_mode))
+      fail_at(path, 0, "is not a regular file");
+  }
+  const fs::path target(path);
+  create_parent_directories(target);
+  FileDescriptor file;
+  temporary_ = create_temporary(target, file, O_RDWR);
+  if (temporary_.empty()) cannot_write(errno);
+  fd_ = file.fd;
+  file.fd = -1;
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  if (fd_ >= 0) ::close(fd_);
+  remove_temporary(temporary_);
+}
+
+void AtomicFile::commit() {
+  int error = 0;
+  if (::fsync(fd_) != 0) error = errno;
+  if (::close(fd_) != 0 && error == 0) error = errno;
+  fd_ = -1;
+  if (error) cannot_write(error);  // the destructor removes the temporary file
+  committed_ = true;
+  rename_into_place(temporary_, fs::path(path_));
+}
+
+void AtomicFile::cannot_write(int error_number) const {
+  fail_at(path_, 0, "cannot write: " + reason(error_number));
 }
 
 void ensure_writable_directory(const std::string& directory) {

@@ -32,6 +32,40 @@ std::string read_file(const std::string& path);
 // that stream, and an existing FIFO or character device named directly is written to.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
+// A file written in pieces and put in place whole, as write_file_atomic puts bytes held in
+// memory: for a video, whose muxer writes, seeks back and reads as it goes. The temporary
+// file is made as write_file_atomic makes its own (same directory, unpredictable name,
+// O_EXCL | O_NOFOLLOW, registered so that abandon_temporary_files removes it), but open
+// for reading and writing. Only a regular file (or a symlink, replaced) may be in the way;
+// missing directories are created. InputError "path: cannot write: <reason>" on failure.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path);
+  // Removes the temporary file unless commit() renamed it into place.
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& path() const { return path_; }  // the final name
+  const std::string& temporary_path() const { return temporary_; }
+  // The temporary file's descriptor, for write(), lseek() and read(); the caller reports
+  // their errors (cannot_write below gives the message).
+  int descriptor() const { return fd_; }
+
+  // fsync, close and rename into place (checked, as write_file_atomic does); on failure the
+  // temporary file is removed and InputError thrown.
+  void commit();
+
+  // InputError "path: cannot write: <strerror(error_number)>".
+  [[noreturn]] void cannot_write(int error_number) const;
+
+ private:
+  std::string path_;
+  std::string temporary_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
 // Creates `directory` when missing and checks that files can be made in it (permission bits
 // do not tell the whole story: root, read-only mounts), so that a run fails before its
 // first output rather than after hours of work. InputError otherwise.

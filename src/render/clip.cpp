@@ -186,8 +186,14 @@ Scene ClipView::scene(int frame_index) const {
 
 std::string ClipView::label(int frame_index) const {
   char text[64];
-  std::snprintf(text, sizeof text, "frame %d   %.3f s", frame_number(frame_index),
-                frame_index / motion_->frames_per_second);
+  const double seconds = frame_index / motion_->frames_per_second;
+  // Resampled (a video): the source's frame shown nearest this instant. fps_warp keeps the
+  // first frame's number and the duration, so the instant is the same in both.
+  const double source_rate = options_.label_frames_per_second;
+  const int number = source_rate > 0
+                         ? motion_->first_frame + int(std::lround(seconds * source_rate))
+                         : frame_number(frame_index);
+  std::snprintf(text, sizeof text, "frame %d   %.3f s", number, seconds);
   return text;
 }
 

@@ -30,6 +30,10 @@ struct ClipOptions {
   bool ground = true;
   bool label = false;      // frame number and time in the lower-left corner
   std::optional<Axis> up;  // default: detect_up_axis()
+  // The rate of the motion whose frame numbers the label shows, when the clip was resampled
+  // from it with fps_warp (a video at --fps-out): the label then shows that motion's frame
+  // nearest the instant, not the clip's own index. 0: the clip's own frames.
+  double label_frames_per_second = 0.0;
 };
 
 // The up axis of a skeleton's data: Y (Acclaim and CMU convention) unless the rest pose
@@ -70,7 +74,8 @@ class ClipView {
   Figure figure(int frame_index, const FigureStyle& style) const;
   // Everything for one picture: background, camera, ground, the clip's figure.
   Scene scene(int frame_index) const;
-  // "frame 123   1.017 s": the AMC frame number and the time since the clip's start.
+  // "frame 123   1.017 s": the AMC frame number (see label_frames_per_second) and the time
+  // since the clip's start.
   std::string label(int frame_index) const;
 
  private:

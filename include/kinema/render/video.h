@@ -1,0 +1,85 @@
+// A clip rendered to one video file (MP4, MKV, WebM) or animated GIF through FFmpeg's own
+// libraries (libavformat, libavcodec, libswscale, libavfilter), never an ffmpeg binary.
+// Its own library (kinema_video), so that the rest of kinema stays free of FFmpeg.
+//
+// The pipeline is render_sequence's with an encoder at its end: the calling thread renders
+// (one OpenGL context), a pool of workers labels each frame and converts it (RGB to YUV
+// 4:2:0 for H.264 and VP9), and one encoder thread takes the frames in order and hands them
+// to the codec, which has threads of its own (x264's frame threads, libvpx's row threads).
+// A fixed set of frame buffers sits between them, so memory stays bounded.
+//
+// Time: frame i of the clip is shown at i / frames_per_second, exactly: the codec's time
+// base is 1/frames_per_second (a rational, so 29.97 is 2997/100) and every frame lasts
+// one tick, so the file lasts frame_count / frames_per_second.
+//
+// The file is written through an AtomicFile (file.h): a temporary file beside it, renamed
+// into place when the trailer is written and the file synced; on any error, and on an
+// interruption, the temporary file is removed, and nothing appears under the final name.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "kinema/render/clip.h"
+#include "kinema/render/renderer.h"
+#include "kinema/render/sequence.h"
+
+namespace kinema::render {
+
+enum class VideoFormat {
+  mp4,   // H.264 (libx264), yuv420p, MP4 with its index at the front (plays while it loads)
+  mkv,   // H.264 (libx264), yuv420p, Matroska
+  webm,  // VP9 (libvpx-vp9), yuv420p, WebM
+  gif,   // animated GIF, one palette for the clip, looping forever
+};
+
+// The format a file name's extension names (.mp4, .mkv, .webm, .gif, in any case), or none.
+std::optional<VideoFormat> video_format_for_path(std::string_view path);
+const char* video_format_name(VideoFormat format);  // "MP4", "GIF", ...
+
+// H.264's constant rate factor: 18 is close to visually lossless; kinema's pictures (flat
+// colours, smooth shading) look clean at 20 and decode to within 35 dB PSNR of the PNGs
+// (tests/video_test.cpp). 0 to 51, lower is better and larger.
+inline constexpr int default_h264_crf = 20;
+// VP9's constant quality (crf with a bit rate of 0): 0 to 63. 32 gives a picture like
+// H.264's at 20 on kinema's frames.
+inline constexpr int default_vp9_crf = 32;
+// x264's speed preset: on kinema's frames "veryfast" costs about a third of "medium" per
+// frame for files some 10% larger, and keeps MP4 output faster than PNG frames
+// (bench/RESULTS.md).
+inline constexpr const char* default_h264_preset = "veryfast";
+// The highest GIF frame rate: GIF counts delays in hundredths of a second, and browsers
+// show a delay under 2/100 s as 1/10 s, so faster GIFs would play slower.
+inline constexpr double max_gif_frames_per_second = 50.0;
+
+struct VideoOptions {
+  std::string path;
+  VideoFormat format = VideoFormat::mp4;
+  // The clip's frame rate: frame i is shown at i / frames_per_second. Resample the motion
+  // to this rate first (fps_warp), so that the video lasts as long as the motion.
+  double frames_per_second = 30.0;
+  int crf = -1;        // -1: the codec's default above; H.264 0..51, VP9 0..63
+  std::string preset;  // x264 preset (ultrafast ... veryslow); empty: default_h264_preset
+  int threads = 1;     // conversion workers, and the codec's own threads; 1 or more
+  // Called on the calling thread whenever frames have been encoded since the last call,
+  // and once at the end. frames_written counts frames handed to the encoder, bytes_written
+  // the bytes written to the file so far.
+  std::function<void(const SequenceProgress&)> progress;
+};
+
+// Throws InputError ("path: what is wrong", in the library's words) for what the format
+// cannot hold: an odd width or height for H.264 and VP9 (yuv420p halves the colour
+// resolution, so both must be even: kinema refuses rather than change the picture's size),
+// transparency (none of these has an alpha channel kinema writes), a GIF above
+// max_gif_frames_per_second, a crf outside the codec's range, an unknown preset.
+void check_video_options(const VideoOptions& options, int width, int height, bool transparent);
+
+// Renders every frame of `view`, in order, into the video `options.path`. The first error,
+// in rendering, converting, encoding or writing, stops the run and is rethrown here; the
+// temporary file is removed then, and the final name is never touched. A write error is
+// InputError "path: cannot write: <reason>" (e.g. "No space left on device").
+SequenceSummary render_video(const ClipView& view, Renderer& renderer, const VideoOptions& options);
+
+}  // namespace kinema::render
