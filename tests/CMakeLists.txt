@@ -38,10 +38,11 @@ add_executable(kinema_render_tests
   png_test.cpp
   smoothing_test.cpp
   sequence_test.cpp
+  video_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
-target_link_libraries(kinema_render_tests PRIVATE kinema_render PkgConfig::LIBPNG
+target_link_libraries(kinema_render_tests PRIVATE kinema_render kinema_video PkgConfig::LIBPNG
                       GTest::gtest_main)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
 target_compile_definitions(kinema_render_tests PRIVATE

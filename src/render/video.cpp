@@ -252,11 +252,20 @@ class Encoder {
       throw std::runtime_error("cannot copy the codec's parameters to the stream");
   }
 
-  void write_header(const VideoOptions& options) {
+  void write_header(const VideoOptions& options, int frame_count) {
     AVDictionary* settings = nullptr;
     // The index at the front: the file plays while it downloads.
     if (options.format == VideoFormat::mp4) av_dict_set(&settings, "movflags", "+faststart", 0);
-    if (options.format == VideoFormat::gif) av_dict_set(&settings, "loop", "0", 0);  // forever
+    if (options.format == VideoFormat::gif) {
+      av_dict_set(&settings, "loop", "0", 0);  // forever
+      // The muxer shows the last frame as long as the one before it unless told: it lasts
+      // from its rounded start to the rounded end of the clip.
+      const auto hundredths = [&](int frame) {
+        return av_rescale_q(frame, codec_->time_base, {1, 100});
+      };
+      av_dict_set(&settings, "final_delay",
+                  std::to_string(hundredths(frame_count) - hundredths(frame_count - 1)).c_str(), 0);
+    }
     const int result = avformat_write_header(output_.context(), &settings);
     av_dict_free(&settings);
     output_.check(result, "header");
@@ -273,10 +282,14 @@ class Encoder {
       if (received < 0)
         fail_at(output_.path(), 0, "cannot encode a frame: " + av_error_text(received));
       // Every frame lasts one tick, the last one included, so the file lasts exactly
-      // frame_count / frames_per_second.
-      if (packet_->duration <= 0) packet_->duration = 1;
+      // frame_count / frames_per_second. In a coarser stream time base (GIF's hundredths,
+      // Matroska's milliseconds) a frame lasts from its rounded start to the next one's, so
+      // that rounding never adds up.
+      const std::int64_t pts = packet_->pts;
       packet_->stream_index = stream_->index;
       av_packet_rescale_ts(packet_.get(), codec_->time_base, stream_->time_base);
+      packet_->duration = av_rescale_q(pts + 1, codec_->time_base, stream_->time_base) -
+                          av_rescale_q(pts, codec_->time_base, stream_->time_base);
       output_.check(av_interleaved_write_frame(output_.context(), packet_.get()), "frame");
     }
   }
@@ -716,7 +729,7 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
   const AVRational time_base = av_inv_q(frame_rate_of(options.frames_per_second));
   Output output(options);
   Encoder encoder(options, width, height, output);
-  encoder.write_header(options);
+  encoder.write_header(options, view.frame_count());
   std::unique_ptr<PaletteMapper> mapper;
   if (gif) {
     const FramePtr palette = make_palette(view, renderer, time_base);
