@@ -42,3 +42,36 @@ for size in 640x480 1280x720; do
     "$(awk -v a="$floor" -v b="$fps" 'BEGIN {print a / b}')"
 done
 echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
+
+# Video against frames (issue 8): the same 517 frames at 640x480 as PNGs and as one MP4
+# (--fps-out 120, the motion's own rate, so nothing is resampled), then the default MP4
+# (30 frames/s: 130 frames) and GIF. Runs interleaved, so that a change in the machine's load
+# touches all alike.
+echo
+printf '%-22s %8s %9s %10s\n' output frames frames/s "KB total"
+: >"$work/v_png"; : >"$work/v_mp4"; : >"$work/v_mp4_30"; : >"$work/v_gif"
+for _ in $(seq "$runs"); do
+  rm -rf "$work/vframes"
+  /usr/bin/time -f '%e' -o "$work/time" "$build/kinema" render "$asf" "$amc" -q \
+    -o "$work/vframes/f_%05d.png"
+  echo "$(cat "$work/time")" >>"$work/v_png"
+  for kind in mp4:120 mp4_30:30 gif:30; do
+    name=${kind%%:*}; rate=${kind##*:}
+    extension=${name%%_*}
+    /usr/bin/time -f '%e' -o "$work/time" "$build/kinema" render "$asf" "$amc" -q \
+      --fps-out "$rate" -o "$work/v.$extension"
+    echo "$(cat "$work/time")" >>"$work/v_$name"
+    stat -c %s "$work/v.$extension" >"$work/size_$name"
+  done
+done
+png_bytes=$(du -cb "$work/vframes"/*.png | tail -1 | cut -f1)
+row() {  # label, frames, seconds file, bytes
+  local seconds; seconds=$(median <"$2")
+  printf '%-22s %8d %9.1f %10.0f\n' "$1" "$3" "$(awk -v f="$3" -v s="$seconds" 'BEGIN {print f / s}')" \
+    "$(awk -v b="$4" 'BEGIN {print b / 1000}')"
+}
+row "PNG frames" "$work/v_png" 517 "$png_bytes"
+row "MP4, --fps-out 120" "$work/v_mp4" 517 "$(cat "$work/size_mp4")"
+row "MP4, 30 frames/s" "$work/v_mp4_30" 130 "$(cat "$work/size_mp4_30")"
+row "GIF, 30 frames/s" "$work/v_gif" 130 "$(cat "$work/size_gif")"
+echo "(640x480, medians of $runs interleaved runs, the whole process)"

@@ -330,7 +330,7 @@ void add_render_command(CLI::App& app) {
                         std::string("x264's speed preset for MP4 and MKV, ultrafast ... veryslow "
                                     "(default ") +
                             render::default_h264_preset +
-                            ": faster than writing PNG frames, files about 10% larger than "
+                            ": faster than writing PNG frames, files about 7% larger than "
                             "medium's)");
 
   cmd->callback([o] {

@@ -309,10 +309,9 @@ class Encoder {
 // ---------------------------------------------------------------------------------------------
 // RGB to YUV 4:2:0, one converter per worker (a SwsContext is not shared between threads).
 
-ScalerPtr make_scaler(int width, int height) {
-  ScalerPtr scaler(sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height,
-                                  AV_PIX_FMT_YUV420P, SWS_BILINEAR | SWS_ACCURATE_RND, nullptr,
-                                  nullptr, nullptr));
+ScalerPtr make_scaler(int width, int height, AVPixelFormat from) {
+  ScalerPtr scaler(sws_getContext(width, height, from, width, height, AV_PIX_FMT_YUV420P,
+                                  SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
   if (!scaler) throw std::runtime_error("cannot convert RGB to YUV at this size");
   // BT.709 in limited range, as the stream is tagged (swscale's default matrix is BT.601).
   const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
@@ -486,15 +485,24 @@ struct Slot {
   int frame_index = 0;
 };
 
-// The image (labelled) of a rendered frame into `frame`, RGB24 or through `scaler` to YUV.
+// A rendered frame into `slot.frame`: RGB24 for a GIF, or through `scaler` to YUV. Only a
+// labelled frame goes through an image (the label is drawn with OpenImageIO); the others are
+// converted straight from the renderer's RGBA, which saves a copy of every pixel.
 void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
-  finish_frame(view, slot.frame_index, slot.pixels, slot.image);
   AVFrame* frame = slot.frame.get();
   // The encoder may still hold a reference to the frame's last contents.
   if (const int result = av_frame_make_writable(frame); result < 0)
     throw std::runtime_error("cannot allocate a video frame: " + av_error_text(result));
-  const auto* rgb = static_cast<const std::uint8_t*>(slot.image.localpixels());
+  frame->pts = slot.frame_index;
   const int width = slot.pixels.width, height = slot.pixels.height;
+  if (scaler && !view.options().label) {
+    const std::uint8_t* rgba = slot.pixels.rgba.data();
+    const int stride = width * 4;
+    sws_scale(scaler, &rgba, &stride, 0, height, frame->data, frame->linesize);
+    return;
+  }
+  finish_frame(view, slot.frame_index, slot.pixels, slot.image);
+  const auto* rgb = static_cast<const std::uint8_t*>(slot.image.localpixels());
   const int stride = width * 3;
   if (scaler) {
     sws_scale(scaler, &rgb, &stride, 0, height, frame->data, frame->linesize);
@@ -503,7 +511,6 @@ void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
       std::memcpy(frame->data[0] + std::ptrdiff_t(y) * frame->linesize[0],
                   rgb + std::ptrdiff_t(y) * stride, std::size_t(stride));
   }
-  frame->pts = slot.frame_index;
 }
 
 // What the three stages share, under one mutex: render (the calling thread) → convert (the
@@ -763,7 +770,10 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
   for (int i = 0; i < options.threads; ++i) {
     workers.emplace_back([&] {
       try {
-        const ScalerPtr scaler = gif ? nullptr : make_scaler(width, height);
+        const ScalerPtr scaler =
+            gif ? nullptr
+                : make_scaler(width, height,
+                              view.options().label ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_RGBA);
         while (Slot* slot = stages.take_rendered()) {
           convert(view, *slot, scaler.get());
           stages.converted(slot);

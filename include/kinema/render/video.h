@@ -43,12 +43,13 @@ const char* video_format_name(VideoFormat format);  // "MP4", "GIF", ...
 // colours, smooth shading) look clean at 20 and decode to within 35 dB PSNR of the PNGs
 // (tests/video_test.cpp). 0 to 51, lower is better and larger.
 inline constexpr int default_h264_crf = 20;
-// VP9's constant quality (crf with a bit rate of 0): 0 to 63. 32 gives a picture like
-// H.264's at 20 on kinema's frames.
+// VP9's constant quality (crf with a bit rate of 0): 0 to 63. On the sample at 640x480
+// (frame 41 against its PNG) 32 gives 39.9 dB PSNR in 382 KB, H.264 at 20 38.6 dB in 304 KB.
 inline constexpr int default_vp9_crf = 32;
-// x264's speed preset: on kinema's frames "veryfast" costs about a third of "medium" per
-// frame for files some 10% larger, and keeps MP4 output faster than PNG frames
-// (bench/RESULTS.md).
+// x264's speed preset. The CMU walk at 640x480, 130 frames, whole process (CPU seconds,
+// file): ultrafast 3.2 s, 1529 KB; superfast 3.5 s, 830 KB; veryfast 3.9 s, 463 KB; faster
+// 4.3 s, 450 KB; medium 5.2 s, 433 KB. veryfast is 7% larger than medium for three quarters
+// of the CPU, and keeps MP4 output at least as fast as PNG frames (bench/RESULTS.md).
 inline constexpr const char* default_h264_preset = "veryfast";
 // The highest GIF frame rate: GIF counts delays in hundredths of a second, and browsers
 // show a delay under 2/100 s as 1/10 s, so faster GIFs would play slower.
