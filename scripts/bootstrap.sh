@@ -16,6 +16,8 @@ packages=(
   # tests/compare_test.cpp: JUnit reports against tests/junit/junit.xsd and read by a JUnit
   # consumer; the HTML report in a real browser (headless)
   libxml2-utils python3-junitparser chromium
+  # Video output (src/render/video.cpp); ffmpeg's ffprobe checks it in tests/video_test.cpp
+  libavformat-dev libavcodec-dev libavfilter-dev libswscale-dev libavutil-dev ffmpeg
 )
 
 missing=()
