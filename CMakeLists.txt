@@ -35,6 +35,7 @@ add_library(kinema_lib STATIC
   src/text.cpp
   src/file.cpp
   src/skeleton.cpp
+  src/skeleton_builder.cpp
   src/rotation.cpp
   src/acclaim_read.cpp
   src/acclaim_write.cpp

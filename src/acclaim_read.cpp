@@ -10,6 +10,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/skeleton_builder.h"
 #include "kinema/text.h"
 
 namespace kinema {
@@ -38,9 +39,9 @@ bool iequals(std::string_view a, std::string_view b) {
 // 1e300 degrees would overflow in radians and back. Refused with a clear error instead.
 constexpr double max_magnitude = 1e12;
 
-// At most this many bones in a skeleton and values in a motion (8 bytes each: 1 GiB; CMU's
-// longest clips hold a few million), so that memory stays bounded however the input is made.
-constexpr int max_bones = 10000;
+// At most this many values in a motion (8 bytes each: 1 GiB; CMU's longest clips hold a few
+// million), so that memory stays bounded however the input is made (skeleton_builder.h
+// bounds the bones).
 constexpr std::size_t max_motion_values = std::size_t(1) << 27;
 
 // No ASF or AMC line needs more: the widest is a :hierarchy line naming a bone's children.
@@ -171,14 +172,6 @@ bool parse_dof(std::string_view token, Dof& dof) {
   return false;
 }
 
-// Raw ASF contents before the hierarchy orders them.
-struct AsfBone {
-  Bone bone;
-  int line = 0;
-  bool has_name = false, has_direction = false, has_length = false;
-  int limits_pending = 0;  // limit pairs still to come on following lines
-};
-
 // One (min max) pair of a `limits` entry, starting at token `first`.
 DofLimit limit_pair(const Line& line, int first) {
   const DofLimit limit{line.limit_at(first), line.limit_at(first + 1)};
@@ -188,334 +181,313 @@ DofLimit limit_pair(const Line& line, int first) {
 
 enum class Section { none, version, name, units, documentation, root, bonedata, hierarchy, skin };
 
-}  // namespace
+// Reads an ASF into a SkeletonDocument line by line: the section keywords here, each
+// section's lines in a function of its own. Document bone 0 is the root.
+class AsfReader {
+ public:
+  explicit AsfReader(const std::string& path) {
+    document_.path = path;
+    DocumentBone root;
+    root.bone.name = "root";
+    root.bone.dofs = {Dof::tx, Dof::ty, Dof::tz, Dof::rx, Dof::ry, Dof::rz};
+    root.root = true;
+    document_.bones.push_back(std::move(root));
+  }
 
-Skeleton parse_asf(std::string_view text, const std::string& path) {
-  Skeleton skeleton;
-  skeleton.path = path;
-  Bone root;
-  root.name = "root";
-  root.dofs = {Dof::tx, Dof::ty, Dof::tz, Dof::rx, Dof::ry, Dof::rz};
-  std::vector<AsfBone> raw;  // bonedata in file order
-  std::unordered_map<std::string, int> raw_index;
-  struct Link {
-    int parent, child, line;
-  };
-  std::vector<Link> links;
-
-  Section section = Section::none;
-  bool seen_bonedata = false, seen_hierarchy = false, seen_root = false;
-  bool in_bone = false, in_hierarchy = false, hierarchy_done = false;
-  double angle_scale = deg_to_rad;  // the :units angle, applied after reading
-  std::vector<std::string> documentation;
-  int last_line = 0;
-
-  auto lookup_bone = [&](const Line& line, std::string_view name) {
-    if (name == "root") return -1;
-    const auto it = raw_index.find(std::string(name));
-    if (it == raw_index.end()) line.fail("unknown bone " + quote(name) + " in :hierarchy");
-    return it->second;
-  };
-
-  for_each_line(text, path, [&](const Line& line) {
-    last_line = line.number();
+  void line(const Line& line) {
+    last_line_ = line.number();
     if (line.empty()) {
-      if (section == Section::documentation) documentation.emplace_back();
+      if (section_ == Section::documentation) documentation_.emplace_back();
       return;
     }
-    const std::string_view key = line[0];
-    if (key[0] == ':') {
-      if (in_bone) line.fail("section " + quote(key) + " inside a bone (missing 'end')");
-      if (section == Section::hierarchy && in_hierarchy)
-        line.fail("section " + quote(key) + " inside :hierarchy (missing 'end')");
-      if (key == ":version") {
-        line.expect_values(1);
-        skeleton.version = line[1];
-        section = Section::version;
-      } else if (key == ":name") {
-        line.expect_values(1);
-        skeleton.name = line[1];
-        section = Section::name;
-      } else if (key == ":units") {
-        line.expect_values(0);
-        section = Section::units;
-      } else if (key == ":documentation") {
-        section = Section::documentation;
-        const auto rest = line.text().substr(line.text().find(":documentation") + 14);
-        if (rest.find_first_not_of(" \t\r") != std::string_view::npos)
-          documentation.emplace_back(rest);
-      } else if (key == ":root") {
-        line.expect_values(0);
-        if (seen_root) line.fail("second :root section");
-        seen_root = true;
-        section = Section::root;
-      } else if (key == ":bonedata") {
-        line.expect_values(0);
-        if (seen_bonedata) line.fail("second :bonedata section");
-        seen_bonedata = true;
-        section = Section::bonedata;
-      } else if (key == ":hierarchy") {
-        line.expect_values(0);
-        if (seen_hierarchy) line.fail("second :hierarchy section");
-        if (!seen_bonedata) line.fail(":hierarchy before :bonedata");
-        seen_hierarchy = true;
-        section = Section::hierarchy;
-      } else if (key == ":skin") {
-        section = Section::skin;  // names skin files; nothing kinema draws
-      } else {
-        line.fail("unknown section " + quote(key));
-      }
-      return;
-    }
-
-    switch (section) {
+    if (line[0][0] == ':') return section(line);
+    switch (section_) {
       case Section::none:
       case Section::version:
       case Section::name:
-        line.fail(quote(key) + " outside any section");
+        line.fail(quote(line[0]) + " outside any section");
       case Section::skin:
-        return;
-      case Section::documentation: {
-        std::string_view t = line.text();
-        if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
-        documentation.emplace_back(t);
-        return;
-      }
+        return;  // names skin files; nothing kinema draws
+      case Section::documentation:
+        return documentation(line);
       case Section::units:
-        if (key == "mass") {
-          line.expect_values(1);
-          skeleton.mass_unit = line.number_at(1);
-        } else if (key == "length") {
-          line.expect_values(1);
-          skeleton.length_unit = line.number_at(1);
-        } else if (key == "angle") {
-          line.expect_values(1);
-          if (iequals(line[1], "deg")) {
-            angle_scale = deg_to_rad;
-          } else if (iequals(line[1], "rad")) {
-            angle_scale = 1.0;
-          } else {
-            line.fail("angle unit must be 'deg' or 'rad', not " + quote(line[1]));
-          }
-        } else {
-          line.fail("unknown keyword " + quote(key) + " in :units");
-        }
-        return;
+        return units(line);
       case Section::root:
-        if (key == "order") {
-          if (line.size() < 2) line.fail("too few values for 'order'");
-          if (line.size() > 7) line.fail("too many values for 'order': at most 6");
-          root.dofs.clear();
-          for (int i = 1; i < line.size(); ++i) {
-            Dof dof;
-            if (!parse_dof(line[i], dof) || dof == Dof::l)
-              line.fail("unknown root channel " + quote(line[i]));
-            if (std::find(root.dofs.begin(), root.dofs.end(), dof) != root.dofs.end())
-              line.fail("root channel " + quote(line[i]) + " given twice");
-            root.dofs.push_back(dof);
-          }
-        } else if (key == "axis") {
-          line.expect_values(1);
-          if (!parse_axis_order(line[1], root.axis_order))
-            line.fail(quote(line[1]) + " is not an axis order like XYZ");
-        } else if (key == "position") {
-          line.expect_values(3);
-          skeleton.root_position = line.bounded_vector_at(1);
-        } else if (key == "orientation") {
-          line.expect_values(3);
-          skeleton.root_orientation_rad = line.bounded_vector_at(1);  // scaled to radians below
-        } else {
-          line.fail("unknown keyword " + quote(key) + " in :root");
-        }
-        return;
-      case Section::bonedata: {
-        if (!in_bone) {
-          if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
-          line.expect_values(0);
-          in_bone = true;
-          if (int(raw.size()) + 1 >= max_bones)
-            line.fail("more than " + std::to_string(max_bones) + " bones");
-          raw.emplace_back();
-          raw.back().line = line.number();
-          return;
-        }
-        AsfBone& b = raw.back();
-        if (b.limits_pending > 0 && key != "end" &&
-            (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
-             iequals(key, "inf") || iequals(key, "-inf"))) {
-          // A continuation line of `limits`: one (min max) pair.
-          if (line.size() != 2) line.fail("a limits line holds one (min max) pair");
-          b.bone.limits.push_back(limit_pair(line, 0));
-          --b.limits_pending;
-          return;
-        }
-        if (b.limits_pending > 0)
-          line.fail("too few limits: " + std::to_string(b.limits_pending) +
-                    " (min max) pairs missing");
-        if (key == "end") {
-          line.expect_values(0);
-          if (!b.has_name) fail_at(path, b.line, "bone without a 'name'");
-          if (!b.has_direction)
-            fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
-          if (!b.has_length)
-            fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
-          if (b.bone.name == "root" || raw_index.count(b.bone.name))
-            fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
-          raw_index.emplace(b.bone.name, int(raw.size() - 1));
-          in_bone = false;
-        } else if (key == "id") {
-          line.expect_values(1);
-          b.bone.id = line.integer_at(1);
-        } else if (key == "name") {
-          line.expect_values(1);
-          b.bone.name = line[1];
-          b.has_name = true;
-        } else if (key == "direction") {
-          line.expect_values(3);
-          // Scaled before normalising, so that neither 1e-320 nor 1e308 loses the direction.
-          const Eigen::Vector3d d = line.vector_at(1);
-          const double scale = d.cwiseAbs().maxCoeff();
-          if (!(scale > 0)) line.fail("direction is zero");
-          b.bone.direction = (d / scale).normalized();
-          b.has_direction = true;
-        } else if (key == "length") {
-          line.expect_values(1);
-          b.bone.length = line.bounded_at(1);
-          if (b.bone.length < 0) line.fail("negative bone length");
-          b.has_length = true;
-        } else if (key == "axis") {
-          line.expect_values(4);
-          b.bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians below
-          if (!parse_axis_order(line[4], b.bone.axis_order))
-            line.fail(quote(line[4]) + " is not an axis order like XYZ");
-        } else if (key == "dof") {
-          if (line.size() < 2) line.fail("too few values for 'dof'");
-          if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
-          b.bone.dofs.clear();
-          for (int i = 1; i < line.size(); ++i) {
-            Dof dof;
-            if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
-            if (std::find(b.bone.dofs.begin(), b.bone.dofs.end(), dof) != b.bone.dofs.end())
-              line.fail("dof " + quote(line[i]) + " given twice");
-            b.bone.dofs.push_back(dof);
-          }
-        } else if (key == "limits") {
-          if (b.bone.dofs.empty()) line.fail("'limits' before 'dof'");
-          if (!b.bone.limits.empty()) line.fail("second 'limits'");
-          if (line.size() != 3) line.fail("a limits line holds one (min max) pair");
-          b.bone.limits.push_back(limit_pair(line, 1));
-          b.limits_pending = int(b.bone.dofs.size()) - 1;
-        } else if (key == "bodymass") {
-          line.expect_values(1);
-          b.bone.body_mass = line.number_at(1);
-        } else if (key == "cofmass") {
-          line.expect_values(1);
-          b.bone.center_of_mass = b.bone.direction * line.bounded_at(1);
-        } else {
-          line.fail("unknown keyword " + quote(key) + " in bone data");
-        }
-        return;
-      }
-      case Section::hierarchy: {
-        if (hierarchy_done) line.fail(quote(key) + " after the end of :hierarchy");
-        if (!in_hierarchy) {
-          if (key != "begin") line.fail("expected 'begin' in :hierarchy, found " + quote(key));
-          line.expect_values(0);
-          in_hierarchy = true;
-          return;
-        }
-        if (key == "end") {
-          line.expect_values(0);
-          in_hierarchy = false;
-          hierarchy_done = true;
-          return;
-        }
-        if (line.size() < 2) line.fail("hierarchy line " + quote(key) + " names no children");
-        const int parent = lookup_bone(line, key);
-        for (int i = 1; i < line.size(); ++i) {
-          const int child = lookup_bone(line, line[i]);
-          if (child < 0) line.fail("'root' cannot be a child");
-          if (child == parent) line.fail("bone " + quote(line[i]) + " is its own parent");
-          links.push_back({parent, child, line.number()});
-        }
-        return;
-      }
+        return root(line);
+      case Section::bonedata:
+        return bone_data(line);
+      case Section::hierarchy:
+        return hierarchy(line);
     }
-  });
+  }
 
-  if (in_bone) fail_at(path, raw.back().line, "bone without 'end'");
-  if (!seen_bonedata) fail_at(path, 0, "missing :bonedata section");
-  if (!seen_hierarchy) fail_at(path, 0, "missing :hierarchy section");
-  if (in_hierarchy) fail_at(path, last_line, ":hierarchy without 'end'");
+  SkeletonDocument finish() {
+    const std::string& path = document_.path;
+    if (in_bone_) fail_at(path, document_.bones.back().line, "bone without 'end'");
+    if (!seen_bonedata_) fail_at(path, 0, "missing :bonedata section");
+    if (!seen_hierarchy_) fail_at(path, 0, "missing :hierarchy section");
+    if (in_hierarchy_) fail_at(path, last_line_, ":hierarchy without 'end'");
+    document_.bones[0].bone.axis_angles_rad = document_.root_orientation;
+    for (std::size_t i = 0; i < documentation_.size(); ++i) {
+      if (i) document_.documentation += '\n';
+      document_.documentation += documentation_[i];
+    }
+    while (!document_.documentation.empty() &&
+           std::isspace(static_cast<unsigned char>(document_.documentation.back())))
+      document_.documentation.pop_back();
+    return std::move(document_);
+  }
 
-  // Angles to radians, axis rotations.
-  skeleton.angles_in_degrees = angle_scale != 1.0;
-  skeleton.root_orientation_rad *= angle_scale;
-  root.axis_angles_rad = skeleton.root_orientation_rad;
-  for (AsfBone& b : raw) {
-    b.bone.axis_angles_rad *= angle_scale;
-    for (std::size_t d = 0; d < b.bone.limits.size(); ++d)
-      if (is_rotation(b.bone.dofs[d])) {
-        b.bone.limits[d].min *= angle_scale;
-        b.bone.limits[d].max *= angle_scale;
+ private:
+  // A line starting with ':'.
+  void section(const Line& line) {
+    const std::string_view key = line[0];
+    if (in_bone_) line.fail("section " + quote(key) + " inside a bone (missing 'end')");
+    if (section_ == Section::hierarchy && in_hierarchy_)
+      line.fail("section " + quote(key) + " inside :hierarchy (missing 'end')");
+    if (key == ":version") {
+      line.expect_values(1);
+      document_.version = line[1];
+      section_ = Section::version;
+    } else if (key == ":name") {
+      line.expect_values(1);
+      document_.name = line[1];
+      section_ = Section::name;
+    } else if (key == ":units") {
+      line.expect_values(0);
+      section_ = Section::units;
+    } else if (key == ":documentation") {
+      section_ = Section::documentation;
+      const auto rest = line.text().substr(line.text().find(":documentation") + 14);
+      if (rest.find_first_not_of(" \t\r") != std::string_view::npos)
+        documentation_.emplace_back(rest);
+    } else if (key == ":root") {
+      line.expect_values(0);
+      if (seen_root_) line.fail("second :root section");
+      seen_root_ = true;
+      section_ = Section::root;
+    } else if (key == ":bonedata") {
+      line.expect_values(0);
+      if (seen_bonedata_) line.fail("second :bonedata section");
+      seen_bonedata_ = true;
+      section_ = Section::bonedata;
+    } else if (key == ":hierarchy") {
+      line.expect_values(0);
+      if (seen_hierarchy_) line.fail("second :hierarchy section");
+      if (!seen_bonedata_) line.fail(":hierarchy before :bonedata");
+      seen_hierarchy_ = true;
+      section_ = Section::hierarchy;
+    } else if (key == ":skin") {
+      section_ = Section::skin;
+    } else {
+      line.fail("unknown section " + quote(key));
+    }
+  }
+
+  void documentation(const Line& line) {
+    std::string_view t = line.text();
+    if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
+    documentation_.emplace_back(t);
+  }
+
+  void units(const Line& line) {
+    const std::string_view key = line[0];
+    if (key == "mass") {
+      line.expect_values(1);
+      document_.mass_unit = line.number_at(1);
+    } else if (key == "length") {
+      line.expect_values(1);
+      document_.length_unit = line.number_at(1);
+    } else if (key == "angle") {
+      line.expect_values(1);
+      if (iequals(line[1], "deg")) {
+        document_.angles_in_degrees = true;
+      } else if (iequals(line[1], "rad")) {
+        document_.angles_in_degrees = false;
+      } else {
+        line.fail("angle unit must be 'deg' or 'rad', not " + quote(line[1]));
       }
+    } else {
+      line.fail("unknown keyword " + quote(key) + " in :units");
+    }
   }
 
-  // Parents, then a depth-first order from the root (children in hierarchy order).
-  std::vector<int> parent_of(raw.size(), -2);  // -2: none yet, -1: root
-  std::vector<int> parent_line(raw.size(), 0);
-  std::vector<std::vector<int>> children(raw.size() + 1);  // [0] = root's, [i+1] = raw[i]'s
-  for (const Link& link : links) {
-    if (parent_of[link.child] != -2)
-      fail_at(path, link.line,
-              "bone " + quote(raw[link.child].bone.name) + " already has a parent (line " +
-                  std::to_string(parent_line[link.child]) + ")");
-    parent_of[link.child] = link.parent;
-    parent_line[link.child] = link.line;
-    children[link.parent + 1].push_back(link.child);
-  }
-  std::vector<int> order_to_raw;
-  std::vector<int> new_index(raw.size(), -1);
-  skeleton.bones.push_back(std::move(root));
-  std::vector<std::pair<int, int>> stack;  // (raw index, new parent index)
-  for (auto it = children[0].rbegin(); it != children[0].rend(); ++it) stack.push_back({*it, 0});
-  while (!stack.empty()) {
-    const auto [r, new_parent] = stack.back();
-    stack.pop_back();
-    new_index[r] = int(skeleton.bones.size());
-    Bone bone = std::move(raw[r].bone);
-    bone.parent = new_parent;
-    skeleton.bones.push_back(std::move(bone));
-    for (auto it = children[r + 1].rbegin(); it != children[r + 1].rend(); ++it)
-      stack.push_back({*it, new_index[r]});
-  }
-  for (std::size_t r = 0; r < raw.size(); ++r) {
-    if (new_index[r] >= 0) continue;
-    if (parent_of[r] == -2)
-      fail_at(path, raw[r].line,
-              "bone " + quote(raw[r].bone.name) + " has no parent in :hierarchy");
-    fail_at(path, parent_line[r],
-            "cycle in :hierarchy: bone " + quote(raw[r].bone.name) + " is not reachable from root");
+  void root(const Line& line) {
+    const std::string_view key = line[0];
+    Bone& root = document_.bones[0].bone;
+    if (key == "order") {
+      if (line.size() < 2) line.fail("too few values for 'order'");
+      if (line.size() > 7) line.fail("too many values for 'order': at most 6");
+      root.dofs.clear();
+      for (int i = 1; i < line.size(); ++i) {
+        Dof dof;
+        if (!parse_dof(line[i], dof) || dof == Dof::l)
+          line.fail("unknown root channel " + quote(line[i]));
+        if (std::find(root.dofs.begin(), root.dofs.end(), dof) != root.dofs.end())
+          line.fail("root channel " + quote(line[i]) + " given twice");
+        root.dofs.push_back(dof);
+      }
+    } else if (key == "axis") {
+      line.expect_values(1);
+      if (!parse_axis_order(line[1], root.axis_order))
+        line.fail(quote(line[1]) + " is not an axis order like XYZ");
+    } else if (key == "position") {
+      line.expect_values(3);
+      root.offset = line.bounded_vector_at(1);
+    } else if (key == "orientation") {
+      line.expect_values(3);
+      document_.root_orientation = line.bounded_vector_at(1);  // scaled to radians by the builder
+    } else {
+      line.fail("unknown keyword " + quote(key) + " in :root");
+    }
   }
 
-  int channel = 0;
-  for (Bone& bone : skeleton.bones) {
-    bone.axis =
-        euler_to_matrix(std::span<const double>(bone.axis_angles_rad.data(), 3), bone.axis_order);
-    bone.axis_inverse = bone.axis.transpose();
-    bone.channel_offset = channel;
-    channel += int(bone.dofs.size());
+  void bone_data(const Line& line) {
+    const std::string_view key = line[0];
+    if (!in_bone_) {
+      if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
+      line.expect_values(0);
+      in_bone_ = true;
+      if (int(document_.bones.size()) >= max_skeleton_bones)
+        line.fail("more than " + std::to_string(max_skeleton_bones) + " bones");
+      document_.bones.emplace_back();
+      document_.bones.back().line = line.number();
+      has_name_ = has_direction_ = has_length_ = false;
+      limits_pending_ = 0;
+      return;
+    }
+    DocumentBone& b = document_.bones.back();
+    if (limits_pending_ > 0 && key != "end" &&
+        (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
+         iequals(key, "inf") || iequals(key, "-inf"))) {
+      // A continuation line of `limits`: one (min max) pair.
+      if (line.size() != 2) line.fail("a limits line holds one (min max) pair");
+      b.bone.limits.push_back(limit_pair(line, 0));
+      --limits_pending_;
+      return;
+    }
+    if (limits_pending_ > 0)
+      line.fail("too few limits: " + std::to_string(limits_pending_) + " (min max) pairs missing");
+    if (key == "end") {
+      line.expect_values(0);
+      const std::string& path = document_.path;
+      if (!has_name_) fail_at(path, b.line, "bone without a 'name'");
+      if (!has_direction_)
+        fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
+      if (!has_length_) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
+      // Here rather than only in the builder: :hierarchy names bones, and must not find the
+      // wrong one of two.
+      if (b.bone.name == "root" || index_.count(b.bone.name))
+        fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
+      index_.emplace(b.bone.name, int(document_.bones.size() - 1));
+      in_bone_ = false;
+    } else if (key == "id") {
+      line.expect_values(1);
+      b.bone.id = line.integer_at(1);
+    } else if (key == "name") {
+      line.expect_values(1);
+      b.bone.name = line[1];
+      has_name_ = true;
+    } else if (key == "direction") {
+      line.expect_values(3);
+      // Scaled before normalising, so that neither 1e-320 nor 1e308 loses the direction.
+      const Eigen::Vector3d d = line.vector_at(1);
+      const double scale = d.cwiseAbs().maxCoeff();
+      if (!(scale > 0)) line.fail("direction is zero");
+      b.bone.direction = (d / scale).normalized();
+      has_direction_ = true;
+    } else if (key == "length") {
+      line.expect_values(1);
+      b.bone.length = line.bounded_at(1);
+      if (b.bone.length < 0) line.fail("negative bone length");
+      has_length_ = true;
+    } else if (key == "axis") {
+      line.expect_values(4);
+      b.bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians by the builder
+      if (!parse_axis_order(line[4], b.bone.axis_order))
+        line.fail(quote(line[4]) + " is not an axis order like XYZ");
+    } else if (key == "dof") {
+      if (line.size() < 2) line.fail("too few values for 'dof'");
+      if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
+      b.bone.dofs.clear();
+      for (int i = 1; i < line.size(); ++i) {
+        Dof dof;
+        if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
+        if (std::find(b.bone.dofs.begin(), b.bone.dofs.end(), dof) != b.bone.dofs.end())
+          line.fail("dof " + quote(line[i]) + " given twice");
+        b.bone.dofs.push_back(dof);
+      }
+    } else if (key == "limits") {
+      if (b.bone.dofs.empty()) line.fail("'limits' before 'dof'");
+      if (!b.bone.limits.empty()) line.fail("second 'limits'");
+      if (line.size() != 3) line.fail("a limits line holds one (min max) pair");
+      b.bone.limits.push_back(limit_pair(line, 1));
+      limits_pending_ = int(b.bone.dofs.size()) - 1;
+    } else if (key == "bodymass") {
+      line.expect_values(1);
+      b.bone.body_mass = line.number_at(1);
+    } else if (key == "cofmass") {
+      line.expect_values(1);
+      b.bone.center_of_mass = b.bone.direction * line.bounded_at(1);
+    } else {
+      line.fail("unknown keyword " + quote(key) + " in bone data");
+    }
   }
-  skeleton.channel_count = channel;
 
-  for (std::size_t i = 0; i < documentation.size(); ++i) {
-    if (i) skeleton.documentation += '\n';
-    skeleton.documentation += documentation[i];
+  // The document index of the bone `name` names (0 for the root).
+  int lookup_bone(const Line& line, std::string_view name) const {
+    if (name == "root") return 0;
+    const auto it = index_.find(std::string(name));
+    if (it == index_.end()) line.fail("unknown bone " + quote(name) + " in :hierarchy");
+    return it->second;
   }
-  while (!skeleton.documentation.empty() &&
-         std::isspace(static_cast<unsigned char>(skeleton.documentation.back())))
-    skeleton.documentation.pop_back();
-  return skeleton;
+
+  void hierarchy(const Line& line) {
+    const std::string_view key = line[0];
+    if (hierarchy_done_) line.fail(quote(key) + " after the end of :hierarchy");
+    if (!in_hierarchy_) {
+      if (key != "begin") line.fail("expected 'begin' in :hierarchy, found " + quote(key));
+      line.expect_values(0);
+      in_hierarchy_ = true;
+      return;
+    }
+    if (key == "end") {
+      line.expect_values(0);
+      in_hierarchy_ = false;
+      hierarchy_done_ = true;
+      return;
+    }
+    if (line.size() < 2) line.fail("hierarchy line " + quote(key) + " names no children");
+    const int parent = lookup_bone(line, key);
+    for (int i = 1; i < line.size(); ++i) {
+      const int child = lookup_bone(line, line[i]);
+      if (child == 0) line.fail("'root' cannot be a child");
+      if (child == parent) line.fail("bone " + quote(line[i]) + " is its own parent");
+      document_.links.push_back({parent, child, line.number()});
+    }
+  }
+
+  SkeletonDocument document_;
+  std::unordered_map<std::string, int> index_;  // bone name → document index
+  std::vector<std::string> documentation_;
+  Section section_ = Section::none;
+  bool seen_bonedata_ = false, seen_hierarchy_ = false, seen_root_ = false;
+  bool in_bone_ = false, in_hierarchy_ = false, hierarchy_done_ = false;
+  bool has_name_ = false, has_direction_ = false, has_length_ = false;  // of the open bone
+  int limits_pending_ = 0;  // limit pairs of the open bone still to come on following lines
+  int last_line_ = 0;
+};
+
+}  // namespace
+
+SkeletonDocument read_asf_document(std::string_view text, const std::string& path) {
+  AsfReader reader(path);
+  for_each_line(text, path, [&](const Line& line) { reader.line(line); });
+  return reader.finish();
+}
+
+Skeleton parse_asf(std::string_view text, const std::string& path) {
+  return build_skeleton(read_asf_document(text, path));
 }
 
 Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton) {

@@ -1,41 +1,55 @@
 #include "kinema/kinematics.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace kinema {
+
+namespace {
+
+// One message for every span of the wrong size (as ozz's LocalToModelJob::Validate()).
+void check_sizes(const Skeleton& skeleton, std::size_t frame_channels, std::size_t rotations,
+                 std::size_t starts, std::size_t tips) {
+  const std::size_t bones = skeleton.bones.size();
+  if (frame_channels == std::size_t(skeleton.channel_count) && rotations == bones &&
+      starts == bones && tips == bones)
+    return;
+  throw std::invalid_argument(
+      "forward_kinematics: the skeleton has " + std::to_string(skeleton.channel_count) +
+      " channels and " + std::to_string(bones) + " bones, but was given " +
+      std::to_string(frame_channels) + " channels and spans of " + std::to_string(rotations) +
+      " rotations, " + std::to_string(starts) + " starts and " + std::to_string(tips) + " tips");
+}
+
+}  // namespace
 
 void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
                         std::span<Eigen::Matrix3d> rotation, std::span<Eigen::Vector3d> start,
                         std::span<Eigen::Vector3d> tip) {
+  check_sizes(skeleton, frame.size(), rotation.size(), start.size(), tip.size());
   for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
     const Bone& bone = skeleton.bones[i];
+    const BoneChannels& kind = bone.channels;
     const double* channels = frame.data() + bone.channel_offset;
-    // Rotation channels in DOF order, the rest gathered by kind.
     double angles[3];
-    Axis axes[3];
-    int angle_count = 0;
+    for (int n = 0; n < kind.rotation_count; ++n) angles[n] = channels[kind.rotation[n]];
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-    double length = bone.length;
-    for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
-      const Dof dof = bone.dofs[d];
-      if (is_rotation(dof)) {
-        angles[angle_count] = channels[d];
-        axes[angle_count++] = dof_axis(dof);
-      } else if (is_translation(dof)) {
-        translation[int(dof_axis(dof))] = channels[d];
-      } else {
-        length += channels[d];
-      }
-    }
+    for (int a = 0; a < 3; ++a)
+      if (kind.translation[a] >= 0) translation[a] = channels[kind.translation[a]];
+    const double length = kind.length >= 0 ? bone.length + channels[kind.length] : bone.length;
     const Eigen::Matrix3d motion_rotation = euler_to_matrix(
-        std::span<const double>(angles, angle_count), std::span<const Axis>(axes, angle_count));
+        std::span<const double>(angles, std::size_t(kind.rotation_count)), kind.axes());
     if (bone.parent < 0) {
       rotation[i] = bone.axis * motion_rotation;
-      start[i] = skeleton.root_position + translation;
+      start[i] = bone.offset + translation;
       tip[i] = start[i];
       continue;
     }
     const Eigen::Matrix3d parent_frame = rotation[bone.parent] * bone.axis;
     rotation[i] = parent_frame * motion_rotation * bone.axis_inverse;
     start[i] = tip[bone.parent] + parent_frame * translation;
+    // Acclaim bones have no offset; skipping the product keeps their positions bit for bit.
+    if (bone.offset != Eigen::Vector3d::Zero()) start[i] += rotation[bone.parent] * bone.offset;
     tip[i] = start[i] + rotation[i] * (bone.direction * length);
   }
 }

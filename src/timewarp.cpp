@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "kinema/error.h"
-#include "kinema/text.h"
 #include "kinema/rotation.h"
+#include "kinema/text.h"
 
 namespace kinema {
 
@@ -191,46 +192,38 @@ WarpCurve fps_warp(const Motion& motion, double new_frames_per_second) {
 // ---------------------------------------------------------------------------------------------
 // Sampling
 
-namespace {
-
-// How each bone's channels are interpolated, worked out once per skeleton.
-struct SamplingPlan {
-  struct Slerped {
-    std::array<int, 3> channels;  // the bone's rotation channels, in DOF (application) order
-    std::array<Axis, 3> axes;
-  };
-  std::vector<Slerped> slerped;
-  std::vector<int> linear;  // every other channel
-};
-
-SamplingPlan make_plan(const Skeleton& skeleton) {
-  SamplingPlan plan;
+MotionSampler::MotionSampler(const Skeleton& skeleton) : channel_count_(skeleton.channel_count) {
   for (const Bone& bone : skeleton.bones) {
-    std::vector<int> rotation_channels;
-    std::vector<Axis> axes;
-    for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
-      if (!is_rotation(bone.dofs[d])) {
-        plan.linear.push_back(bone.channel_offset + int(d));
-        continue;
-      }
-      rotation_channels.push_back(bone.channel_offset + int(d));
-      axes.push_back(dof_axis(bone.dofs[d]));
-    }
+    const BoneChannels& kind = bone.channels;
+    for (std::size_t d = 0; d < bone.dofs.size(); ++d)
+      if (!is_rotation(bone.dofs[d])) linear_.push_back(bone.channel_offset + int(d));
+    const auto& axes = kind.rotation_axes;
     const bool tait_bryan =
-        axes.size() == 3 && axes[0] != axes[1] && axes[1] != axes[2] && axes[0] != axes[2];
+        kind.rotation_count == 3 && axes[0] != axes[1] && axes[1] != axes[2] && axes[0] != axes[2];
     if (tait_bryan) {
-      plan.slerped.push_back({{rotation_channels[0], rotation_channels[1], rotation_channels[2]},
-                              {axes[0], axes[1], axes[2]}});
+      Slerped s{};
+      for (int n = 0; n < 3; ++n) s.channels[n] = bone.channel_offset + kind.rotation[n];
+      s.axes = axes;
+      slerped_.push_back(s);
     } else {
       // One or two rotations (or a degenerate repeated axis): linear in the angles.
-      plan.linear.insert(plan.linear.end(), rotation_channels.begin(), rotation_channels.end());
+      for (int n = 0; n < kind.rotation_count; ++n)
+        linear_.push_back(bone.channel_offset + kind.rotation[n]);
     }
   }
-  return plan;
 }
 
-void sample_with_plan(const SamplingPlan& plan, const Motion& motion, double old_frame,
-                      std::span<const double> near, std::span<double> out) {
+void MotionSampler::sample(const Motion& motion, double old_frame, std::span<const double> near,
+                           std::span<double> out) const {
+  const std::size_t frame = std::size_t(channel_count_);
+  if (motion.channel_count != channel_count_ || out.size() != frame ||
+      (!near.empty() && near.size() != frame))
+    throw std::invalid_argument(
+        "sample_motion: the skeleton has " + std::to_string(channel_count_) +
+        " channels, but was given a motion of " + std::to_string(motion.channel_count) +
+        ", an output of " + std::to_string(out.size()) + " and a near frame of " +
+        std::to_string(near.size()));
+  if (motion.frame_count() == 0) throw std::invalid_argument("sample_motion: the motion is empty");
   const int last = motion.frame_count() - 1;
   const double t = std::clamp(snap_to_whole(old_frame), 0.0, double(std::max(last, 0)));
   const int below = int(std::floor(t));
@@ -243,8 +236,8 @@ void sample_with_plan(const SamplingPlan& plan, const Motion& motion, double old
   const std::span<const double> b = motion.frame(below + 1);
   const std::span<const double> reference = near.empty() ? a : near;
 
-  for (int c : plan.linear) out[c] = a[c] + u * (b[c] - a[c]);
-  for (const SamplingPlan::Slerped& bone : plan.slerped) {
+  for (int c : linear_) out[c] = a[c] + u * (b[c] - a[c]);
+  for (const Slerped& bone : slerped_) {
     std::array<double, 3> angles_a{}, angles_b{}, near_angles{};
     for (int n = 0; n < 3; ++n) {
       angles_a[n] = a[bone.channels[n]];
@@ -259,11 +252,9 @@ void sample_with_plan(const SamplingPlan& plan, const Motion& motion, double old
   }
 }
 
-}  // namespace
-
 void sample_motion(const Skeleton& skeleton, const Motion& motion, double old_frame,
                    std::span<const double> near, std::span<double> out) {
-  sample_with_plan(make_plan(skeleton), motion, old_frame, near, out);
+  MotionSampler(skeleton).sample(motion, old_frame, near, out);
 }
 
 Motion warp_motion(const Skeleton& skeleton, const Motion& motion, const WarpCurve& curve) {
@@ -274,11 +265,11 @@ Motion warp_motion(const Skeleton& skeleton, const Motion& motion, const WarpCur
   if (motion.frame_count() == 0) return warped;
   const int count = curve.new_frame_count();
   warped.channels.resize(std::size_t(count) * std::size_t(motion.channel_count));
-  const SamplingPlan plan = make_plan(skeleton);
+  const MotionSampler sampler(skeleton);
   for (int i = 0; i < count; ++i) {
     const std::span<const double> previous =
         i > 0 ? std::span<const double>(warped.frame(i - 1)) : std::span<const double>();
-    sample_with_plan(plan, motion, curve.old_frame_at(i), previous, warped.frame(i));
+    sampler.sample(motion, curve.old_frame_at(i), previous, warped.frame(i));
   }
   return warped;
 }

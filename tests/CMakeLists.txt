@@ -8,6 +8,7 @@ get_filename_component(KINEMA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
+  skeleton_builder_test.cpp
   file_test.cpp
   text_test.cpp
   kinematics_test.cpp

@@ -151,7 +151,7 @@ TEST(ReadAsf, RootPositionAndOrientation) {
   std::string text = with_line(small_asf, 13, "  position 1 2 3");
   text = with_line(text, 14, "  orientation 0 90 0");
   const Skeleton s = parse_asf(text, "test.asf");
-  EXPECT_TRUE(s.root_position.isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_TRUE(s.bones[0].offset.isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE(s.bones[0].axis.isApprox(axis_rotation(Axis::y, 90 * deg)));
 }
 

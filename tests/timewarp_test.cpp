@@ -400,7 +400,7 @@ std::vector<Eigen::Vector3d> expected_tips(const Skeleton& skeleton,
     }
     if (bone.parent < 0) {
       world[i] = bone.axis * local_rotation[i];
-      tip[i] = skeleton.root_position + translation;
+      tip[i] = bone.offset + translation;
       continue;
     }
     const Eigen::Matrix3d parent_frame = world[std::size_t(bone.parent)] * bone.axis;

@@ -14,10 +14,12 @@
 
 #include "kinema/motion.h"
 #include "kinema/skeleton.h"
+#include "kinema/skeleton_builder.h"
 
 namespace kinema {
 
-// `path` is used in messages only.
+// `path` is used in messages only. parse_asf is build_skeleton(read_asf_document(...)).
+SkeletonDocument read_asf_document(std::string_view text, const std::string& path);
 Skeleton parse_asf(std::string_view text, const std::string& path);
 Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton);
 

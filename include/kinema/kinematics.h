@@ -1,15 +1,17 @@
 // Forward kinematics: each bone's world rotation and its start and tip positions.
 //
-// For bone i with parent p, axis rotation C_i (from its `axis` line) and motion rotation
-// M_i (from its rotational channels, rotation.h's convention):
+// For bone i with parent p, axis rotation C_i (from its `axis` line; I for BVH), motion
+// rotation M_i (from its rotational channels, rotation.h's convention), offset o_i (a BVH
+// OFFSET; 0 for Acclaim bones) and translation channels t_i:
 //
 //     G_i     = G_p · C_i · M_i · C_i⁻¹
-//     start_i = tip_p
+//     start_i = tip_p + G_p · (o_i + C_i · t_i)
 //     tip_i   = start_i + G_i · direction_i · length_i      (length_i plus any `l` channel)
 //
-// and for the root: G_0 = O · M_0 with O its `orientation` (in its `axis` order) and
-// start_0 = tip_0 = position + (TX, TY, TZ). Translation channels on other bones move the
-// bone's start by G_p · C_i · t. Positions are in the file's own length units.
+// and for a root: G = C · M (C the ASF's `orientation` in its `axis` order) and
+// start = tip = o + t (the ASF's `position`, a BVH ROOT's OFFSET, plus TX TY TZ). A BVH
+// joint is a bone of length 0 whose start is the joint (so tip = start); an End Site is a
+// bone without channels. Positions are in the file's own length units.
 #pragma once
 
 #include <Eigen/Core>
@@ -41,6 +43,8 @@ struct Poses {
 };
 
 // One frame's channels → each bone's rotation, start and tip (spans of bones.size()).
+// std::invalid_argument when frame_channels is not skeleton.channel_count long or an output
+// span is not bones.size() long.
 void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame_channels,
                         std::span<Eigen::Matrix3d> rotation, std::span<Eigen::Vector3d> start,
                         std::span<Eigen::Vector3d> tip);

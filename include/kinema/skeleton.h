@@ -1,12 +1,17 @@
-// Skeleton: the bones of an Acclaim ASF file as a flat array in parent-before-child order.
+// Skeleton: the bones of an Acclaim ASF or a BVH file as a flat array in parent-before-child
+// order, built by build_skeleton() (skeleton_builder.h).
 //
-// Bone 0 is always the root. Every other bone's parent index is smaller than its own, so
+// Bone 0 is always a root. Every other bone's parent index is smaller than its own, so
 // forward kinematics is one forward loop (see kinematics.h). There are no child pointers.
+// An ASF skeleton has one root; a BVH file may have several ROOTs, each a bone with parent
+// -1 followed by its descendants (forward kinematics needs nothing above them, and a
+// synthetic bone above them would be drawn and written out as a joint the file never had).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,13 +33,35 @@ struct DofLimit {
   double max = 1e300;
 };
 
+// Which of a bone's channels do what, classified once when the skeleton is built, since
+// forward kinematics and sampling need it every frame. Numbers count from the bone's first
+// channel.
+struct BoneChannels {
+  // The rotation channels in the order they are applied, rotation.h's Acclaim convention
+  // (R = R_{axes[n-1]} ··· R_{axes[0]}): an ASF bone's in its DOF order, a BVH joint's in the
+  // reverse of its channel list.
+  std::array<int, 3> rotation{};
+  std::array<Axis, 3> rotation_axes{Axis::x, Axis::y, Axis::z};
+  int rotation_count = 0;
+  std::array<int, 3> translation{-1, -1, -1};  // along x, y, z; -1: none
+  int length = -1;                             // the `l` channel; -1: none
+
+  std::span<const int> rotations() const { return {rotation.data(), std::size_t(rotation_count)}; }
+  std::span<const Axis> axes() const { return {rotation_axes.data(), std::size_t(rotation_count)}; }
+};
+
 struct Bone {
   std::string name;
-  int parent = -1;  // index into Skeleton::bones; -1 only for the root
+  int parent = -1;  // index into Skeleton::bones; -1 for a root
   int id = 0;       // the ASF `id` (0 for the root)
 
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, in world axes at rest
   double length = 0.0;                                  // length units
+
+  // Where the bone starts relative to its parent's tip, in the parent's frame (kinematics.h).
+  // A BVH joint's OFFSET; zero for Acclaim bones except the root, whose offset is the
+  // ASF's `position` (a root's offset is its place in the world).
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
 
   // The `axis a b c ORDER` line: the bone's local frame relative to the world at rest.
   Eigen::Vector3d axis_angles_rad = Eigen::Vector3d::Zero();
@@ -45,6 +72,10 @@ struct Bone {
   // The DOFs in file order; this is also the order of the bone's channels in a Motion.
   std::vector<Dof> dofs;
   std::vector<DofLimit> limits;  // empty, or one per DOF
+  // How the rotation DOFs compose (rotation.h): false for Acclaim's order of application,
+  // true for BVH's channel list, each rotation about the axes the ones before it turned.
+  bool rotations_about_own_axes = false;
+  BoneChannels channels;  // from dofs and rotations_about_own_axes, by build_skeleton()
 
   double body_mass = 0.0;                           // `bodymass`, 0 when absent
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // `cofmass`
@@ -63,9 +94,9 @@ struct Skeleton {
   double length_unit = 1.0;
   bool angles_in_degrees = true;
 
-  // The root is bones[0]: its dofs are its `order` (e.g. TX TY TZ RX RY RZ), its
-  // axis_order/axis the `axis` line applied to `orientation`. Direction and length are 0.
-  Eigen::Vector3d root_position = Eigen::Vector3d::Zero();
+  // An ASF root is bones[0]: its dofs are its `order` (e.g. TX TY TZ RX RY RZ), its
+  // axis_order/axis the `axis` line applied to `orientation`, its offset the `position`.
+  // Direction and length are 0.
   Eigen::Vector3d root_orientation_rad = Eigen::Vector3d::Zero();
 
   std::vector<Bone> bones;
@@ -76,8 +107,10 @@ struct Skeleton {
 };
 
 // Which side of the body each bone is on, read from the names: a `Left`/`Right` prefix
-// (LeftArm), or a single leading `l`/`r` when the mirrored name is also a bone (CMU:
-// lfemur/rfemur; `lowerback` has no `rowerback`, so it stays on the centre line).
+// (LeftArm), an `l_`/`r_` prefix or `_l`/`_r` suffix (any case; thigh_l, and its End Site
+// thigh_l_end), or a single leading `l`/`r` when the mirrored name is also a bone (CMU:
+// lfemur/rfemur, LHipJoint/RHipJoint; `lowerback` has no `rowerback`, so it stays on the
+// centre line).
 enum class BodySide : std::uint8_t { centre, left, right };
 std::vector<BodySide> body_sides(const Skeleton& skeleton);
 

@@ -17,6 +17,7 @@
 // At a whole index the old frame is copied bit for bit.
 #pragma once
 
+#include <array>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -92,10 +93,33 @@ WarpCurve speed_warp(const Motion& motion, double speed);
 // Resampling to another rate at the same duration (--fps), from motion.frames_per_second.
 WarpCurve fps_warp(const Motion& motion, double new_frames_per_second);
 
-// One frame of `motion` at fractional index `old_frame` (clamped to the motion), written to
-// `out` (motion.channel_count values). `near` is the previous output frame (the Euler triples
-// closest to it are chosen) or empty, in which case the angles of the old frame just below
-// `old_frame` serve.
+// Samples motions of one skeleton between frames (as ozz's SamplingJob with its Context):
+// how each bone's channels are interpolated is worked out once, when the sampler is made,
+// and kept for every frame sampled. Refers to `skeleton`, which must outlive it.
+class MotionSampler {
+ public:
+  explicit MotionSampler(const Skeleton& skeleton);
+  MotionSampler(Skeleton&&) = delete;
+
+  // One frame of `motion` at fractional index `old_frame` (clamped to the motion), written
+  // to `out` (motion.channel_count values). `near` is the previous output frame (the Euler
+  // triples closest to it are chosen) or empty, in which case the angles of the old frame
+  // just below `old_frame` serve. std::invalid_argument when the motion's channels are not
+  // the skeleton's, or `out` (or a non-empty `near`) is not one frame long.
+  void sample(const Motion& motion, double old_frame, std::span<const double> near,
+              std::span<double> out) const;
+
+ private:
+  struct Slerped {
+    std::array<int, 3> channels;  // the bone's rotation channels, in application order
+    std::array<Axis, 3> axes;
+  };
+  int channel_count_;
+  std::vector<Slerped> slerped_;
+  std::vector<int> linear_;  // every other channel
+};
+
+// MotionSampler(skeleton).sample(...), for one frame.
 void sample_motion(const Skeleton& skeleton, const Motion& motion, double old_frame,
                    std::span<const double> near, std::span<double> out);
 
