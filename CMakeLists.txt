@@ -39,6 +39,10 @@ add_library(kinema_lib STATIC
   src/rotation.cpp
   src/acclaim_read.cpp
   src/acclaim_write.cpp
+  src/bvh_read.cpp
+  src/bvh_write.cpp
+  src/number_format.cpp
+  src/mocap.cpp
   src/kinematics.cpp
   src/timewarp.cpp
   src/shard.cpp
@@ -53,6 +57,7 @@ add_executable(kinema
   src/cli/info.cpp
   src/cli/positions.cpp
   src/cli/warp.cpp
+  src/cli/convert.cpp
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 

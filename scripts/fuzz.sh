@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf amc options)
+[ ${#targets[@]} -gt 0 ] || targets=(asf amc bvh options)
 
 "$root/scripts/bootstrap.sh"
 missing=()
@@ -39,6 +39,7 @@ for target in "${targets[@]}"; do
   case $target in
     asf) seeds+=("$root/data/sample.asf"); [ -d "$shared/cmu" ] && seeds+=("$shared/cmu/07-walk.asf" "$shared/cmu/09-run.asf") ;;
     amc) seeds+=("$root/data/sample.amc") ;;
+    bvh) [ -d "$shared/bvh" ] && seeds+=("$shared/bvh/mixed_orders.bvh" "$shared/bvh/rotation_first_root.bvh") ;;
   esac
   # libFuzzer takes seed directories, not files: copy loose files into the corpus.
   dirs=()

@@ -9,45 +9,9 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/number_format.h"
 
 namespace kinema {
-
-namespace {
-
-// The shortest text that reads back as the same double (std::to_chars' guarantee), so a
-// motion written in radians re-reads bit for bit; in degrees only the unit conversion rounds.
-void append_number(std::string& out, double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.append(buffer, result.ptr);
-}
-
-// Degrees for an angle of `radians`: the shortest decimal that the reader, which computes
-// value · (π/180) (acclaim_read.cpp), turns back into exactly `radians`, so that a motion read
-// from degrees and written again keeps its digits (7.11356, not 7.1135600000000005) and
-// re-reads bit for bit. When no decimal does, the shortest round trip of the degree value.
-void append_degrees(std::string& out, double radians) {
-  constexpr double deg_to_rad = std::numbers::pi / 180.0;
-  // The inverse of the reader's step (·180 then /π overflowed to inf above about 1e306).
-  const double degrees = radians / deg_to_rad;
-  if (!std::isfinite(degrees))
-    throw InputError("an angle of " + std::to_string(radians) +
-                     " radians is too large to write in degrees (write radians instead)");
-  char buffer[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, degrees,
-                                      std::chars_format::general, precision);
-    double back = 0;
-    std::from_chars(buffer, result.ptr, back);
-    if (back * deg_to_rad == radians) {
-      append_number(out, back);  // shortest form of that value: "90", not "9e+01"
-      return;
-    }
-  }
-  append_number(out, degrees);
-}
-
-}  // namespace
 
 std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees) {
   if (motion.channel_count != skeleton.channel_count)

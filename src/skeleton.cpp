@@ -26,6 +26,9 @@ std::vector<BodySide> body_sides(const Skeleton& skeleton) {
   auto starts_with = [](std::string_view s, std::string_view prefix) {
     return s.size() > prefix.size() && s.substr(0, prefix.size()) == prefix;
   };
+  auto ends_with = [](std::string_view s, std::string_view suffix) {
+    return s.size() > suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+  };
   std::vector<BodySide> sides;
   sides.reserve(skeleton.bones.size());
   for (const Bone& bone : skeleton.bones) {
@@ -34,6 +37,12 @@ std::vector<BodySide> body_sides(const Skeleton& skeleton) {
     if (starts_with(n, "Left") || starts_with(n, "left")) {
       side = BodySide::left;
     } else if (starts_with(n, "Right") || starts_with(n, "right")) {
+      side = BodySide::right;
+    } else if (starts_with(n, "l_") || starts_with(n, "L_") || ends_with(n, "_l") ||
+               ends_with(n, "_L") || ends_with(n, "_l_end") || ends_with(n, "_L_end")) {
+      side = BodySide::left;
+    } else if (starts_with(n, "r_") || starts_with(n, "R_") || ends_with(n, "_r") ||
+               ends_with(n, "_R") || ends_with(n, "_r_end") || ends_with(n, "_R_end")) {
       side = BodySide::right;
     } else if (n.size() > 1 && (n[0] == 'l' || n[0] == 'r' || n[0] == 'L' || n[0] == 'R')) {
       const bool left = std::tolower(static_cast<unsigned char>(n[0])) == 'l';

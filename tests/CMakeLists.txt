@@ -9,6 +9,7 @@ add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
   skeleton_builder_test.cpp
+  bvh_test.cpp
   file_test.cpp
   text_test.cpp
   kinematics_test.cpp
@@ -33,6 +34,7 @@ add_executable(kinema_render_tests
   test_support.cpp
   image_test.cpp
   render_test.cpp
+  bvh_render_test.cpp
   golden_test.cpp
   strip_test.cpp
   render_safety_test.cpp

@@ -29,8 +29,9 @@ std::vector<PositionRow> parse_positions_csv(const std::string& text) {
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  EXPECT_EQ(line, "frame,bone,x,y,z");
-  if (line != "frame,bone,x,y,z") return rows;
+  const bool known = line == "frame,bone,x,y,z" || line == "frame,joint,x,y,z";
+  EXPECT_TRUE(known) << "header " << line;
+  if (!known) return rows;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;

@@ -53,7 +53,7 @@ struct PositionRow {
 };
 
 // The rows of a positions CSV, in file order; LF or CRLF line ends. A test failure (and no
-// rows) when the header is not `frame,bone,x,y,z`.
+// rows) when the header is not `frame,bone,x,y,z` (or `frame,joint,x,y,z`, the BVH references').
 std::vector<PositionRow> parse_positions_csv(const std::string& text);
 
 // The whole file's bytes ("" when it cannot be read).

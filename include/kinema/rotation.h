@@ -9,6 +9,17 @@
 // So the CMU files' `axis ... XYZ` and `dof rx ry rz` both give R = Rz·Ry·Rx. The same rule
 // builds a bone's axis rotation C from its `axis` line, the root's orientation from its
 // `axis` line, and a bone's motion rotation M from its rotational DOFs in file order.
+//
+// BVH writes the same rotations the other way round. A joint's channel list "A1 A2 A3"
+// means each rotation is about the joint's own axes as the ones before it left them
+// (intrinsic):
+//
+//     R = R_A1(a1) · R_A2(a2) · R_A3(a3)
+//
+// which is the convention above with the axes reversed: "A3 A2 A1", applied A3 first. So a
+// BVH joint's rotations are kept as an Acclaim-order list (Bone::channels, classified once by
+// build_skeleton), and forward kinematics, the warp's slerp and matrix_to_euler have one code
+// path for both formats; the DOFs themselves stay in the file's order, the motion's columns.
 // Angles are radians everywhere inside the library; degrees exist only at the file boundary.
 #pragma once
 

@@ -5,18 +5,25 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "kinema/mocap.h"
+
 namespace kinema::cli {
 
 // What main() returns when a command finishes without an exception (kinema diff sets 1
 // when images differ). Input errors are exceptions and always give 2.
 inline int exit_status = 0;
 
-// The SKELETON and MOTION arguments every command over a clip takes, both required.
+// The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
+// an AMC motion, or one BVH file (read_clip in kinema/mocap.h tells them apart).
 inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                                std::string& motion_path,
-                               const char* motion_help = "Acclaim motion (.amc)") {
-  command.add_option("SKELETON", skeleton_path, "Acclaim skeleton (.asf)")->required();
-  command.add_option("MOTION", motion_path, motion_help)->required();
+                               const std::string& motion_help = "Acclaim motion (.amc)") {
+  command
+      .add_option("SKELETON", skeleton_path,
+                  "Acclaim skeleton (.asf), or a BVH file (.bvh, which holds the motion too; its "
+                  "frames are numbered from 0)")
+      ->required();
+  command.add_option("MOTION", motion_path, motion_help + "; none after a BVH file");
 }
 
 void add_info_command(CLI::App& app);
@@ -25,5 +32,12 @@ void add_render_command(CLI::App& app);
 void add_diff_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 void add_strip_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+
+// Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
+// ASF one (convert.cpp).
+void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion);
+// Whether an output path names a BVH file (.bvh).
+bool is_bvh_path(const std::string& path);
 
 }  // namespace kinema::cli

@@ -4,27 +4,28 @@
 #include <string>
 
 #include "commands.h"
-#include "validators.h"
-#include "kinema/acclaim.h"
 #include "kinema/kinematics.h"
+#include "kinema/mocap.h"
+#include "validators.h"
 
 namespace kinema::cli {
 
 void add_info_command(CLI::App& app) {
   struct Options {
     std::string skeleton_path, motion_path;
-    double fps = Motion::default_frames_per_second;
+    double fps = 0;  // 0: the motion's own
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("info", "Describe a skeleton and, optionally, a motion");
-  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
+  add_clip_arguments(*cmd, options->skeleton_path, options->motion_path,
+                     "Acclaim motion (.amc), optional");
   cmd->add_option("--fps-in", options->fps,
-                  "Frames per second of the motion (AMC files carry none; default 120, as CMU's)")
-      ->check(frame_rate())
-      ->capture_default_str();
+                  "Frames per second of the motion (AMC files carry none; default 120, as CMU's; "
+                  "a BVH file's Frame Time gives its own)")
+      ->check(frame_rate());
   cmd->callback([options] {
-    const Skeleton skeleton = read_asf(options->skeleton_path);
+    Clip clip = read_clip(options->skeleton_path, options->motion_path, false);
+    const Skeleton& skeleton = clip.skeleton;
     std::printf("skeleton %s\n", skeleton.path.c_str());
     if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());
     std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit, skeleton.length_unit,
@@ -40,11 +41,12 @@ void add_info_command(CLI::App& app) {
                   bone.parent < 0 ? "-" : skeleton.bones[bone.parent].name.c_str(), bone.length,
                   dofs.empty() ? "-" : dofs.c_str());
     }
-    if (options->motion_path.empty()) return;
-    Motion motion = read_amc(options->motion_path, skeleton);
-    motion.frames_per_second = options->fps;
+    if (clip.motion.frame_count() == 0) return;
+    Motion& motion = clip.motion;
+    if (options->fps > 0) motion.frames_per_second = options->fps;
     const Bounds box = bounds(forward_kinematics(skeleton, motion));
-    std::printf("\nmotion   %s\n", options->motion_path.c_str());
+    std::printf("\nmotion   %s\n",
+                (clip.bvh ? options->skeleton_path : options->motion_path).c_str());
     std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
                 motion.frame_number(motion.frame_count() - 1));
     std::printf("fps      %g\n", motion.frames_per_second);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   kinema::cli::add_diff_command(app);
   kinema::cli::add_warp_command(app);
   kinema::cli::add_strip_command(app);
+  kinema::cli::add_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "commands.h"
-#include "kinema/acclaim.h"
 #include "kinema/file.h"
 #include "kinema/kinematics.h"
+#include "kinema/mocap.h"
 
 namespace kinema::cli {
 
@@ -16,13 +16,17 @@ void add_positions_command(CLI::App& app) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "positions", "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z)");
+      "positions",
+      "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z); for a BVH "
+      "file every joint's, End Sites included (named after their joint with _end), frames "
+      "numbered from 0");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
   cmd->add_option("-o,--output", options->output_path,
                   "CSV file to write (default: standard output)");
   cmd->callback([options] {
-    const Skeleton skeleton = read_asf(options->skeleton_path);
-    const Motion motion = read_amc(options->motion_path, skeleton);
+    const Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    const Skeleton& skeleton = clip.skeleton;
+    const Motion& motion = clip.motion;
     const Poses poses = forward_kinematics(skeleton, motion);
 
     std::string csv = "frame,bone,x,y,z\n";

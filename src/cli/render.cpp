@@ -12,10 +12,10 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
+#include "kinema/mocap.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/sequence.h"
 #include "kinema/shard.h"
@@ -134,14 +134,17 @@ void add_render_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
   add_clip_arguments(*cmd, o->skeleton_path, o->motion_path);
-  cmd->add_option("-o,--output", o->output_pattern,
-                  "Output file pattern; %05d becomes the AMC frame number, the extension picks "
-                  "the format (.png, .jpg, .tif, .exr)")
+  cmd->add_option(
+         "-o,--output", o->output_pattern,
+         "Output file pattern; %05d becomes the frame number (AMC's, or from 0 for BVH), the "
+         "extension picks "
+         "the format (.png, .jpg, .tif, .exr)")
       ->capture_default_str();
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT, each 1 to 16384")
       ->capture_default_str();
   cmd->add_option("--frames", o->frames,
-                  "AMC frame numbers A:B[:STEP], inclusive, of the warped motion when warping "
+                  "Frame numbers A:B[:STEP] (AMC's, or from 0 for BVH), inclusive, of the warped "
+                  "motion when warping "
                   "(default: every frame)");
   cmd->add_option("--camera", o->camera,
                   "follow: tracks the root, smoothed; fixed: frames the whole motion once")
@@ -201,8 +204,9 @@ void add_render_command(CLI::App& app) {
     render::ClipOptions clip;
     parse_size("--size", o->size, clip.width, clip.height);
     clip.background = render::parse_color(o->background);
-    const Skeleton skeleton = read_asf(o->skeleton_path);
-    Motion motion = read_amc(o->motion_path, skeleton);
+    Clip input = read_clip(o->skeleton_path, o->motion_path);
+    const Skeleton& skeleton = input.skeleton;
+    Motion& motion = input.motion;
     apply_input_rate(motion, o->warp);
     // A warp renders the retimed motion directly; --frames then counts its frames.
     if (o->warp.requested())

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "commands.h"
-#include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
+#include "kinema/mocap.h"
 #include "size_option.h"
 #include "validators.h"
 #include "warp_options.h"
@@ -34,8 +34,10 @@ void add_strip_command(CLI::App& app) {
       "the same instants, and a plot of the warp curve");
   add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
-  warp->add_option("--after", o->after_path,
-                   "Compare with this motion (.amc) instead of a warp of MOTION");
+  warp->add_option(
+      "--after", o->after_path,
+      "Compare with this motion (.amc, or a .bvh with the same joints) instead of a warp "
+      "of the clip");
   warp->require_option(1);
   cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
@@ -64,14 +66,16 @@ void add_strip_command(CLI::App& app) {
     options.clip.camera.elevation_deg = o->elevation;
     check_writable_format(o->output_path);
 
-    const Skeleton skeleton = read_asf(o->skeleton_path);
-    Motion before = read_amc(o->motion_path, skeleton);
-    const std::string name = std::filesystem::path(o->motion_path).filename().string();
+    Clip clip = read_clip(o->skeleton_path, o->motion_path);
+    const Skeleton& skeleton = clip.skeleton;
+    Motion& before = clip.motion;
+    const std::string name =
+        std::filesystem::path(clip.bvh ? o->skeleton_path : o->motion_path).filename().string();
     Motion after;
     std::optional<WarpCurve> curve;
     if (!o->after_path.empty()) {
       apply_input_rate(before, o->warp);
-      after = read_amc(o->after_path, skeleton);
+      after = read_other_motion(clip, o->after_path);
       after.frames_per_second = before.frames_per_second;
       options.before_name = name;
       options.after_name = std::filesystem::path(o->after_path).filename().string();

@@ -4,6 +4,8 @@
 
 #include "commands.h"
 #include "kinema/acclaim.h"
+#include "kinema/error.h"
+#include "kinema/mocap.h"
 #include "kinema/timewarp.h"
 #include "warp_options.h"
 
@@ -22,17 +24,24 @@ void add_warp_command(CLI::App& app) {
       "as a new AMC file");
   add_clip_arguments(*command, options->skeleton_path, options->motion_path);
   command
-      ->add_option("-o,--output", options->output_path, "Where to write the warped motion (.amc)")
+      ->add_option("-o,--output", options->output_path,
+                   "Where to write the warped motion (.amc; .bvh for a BVH clip, or to convert)")
       ->required();
   add_warp_options(*command, options->warp, /*required=*/true);
   command->add_flag("--radians", options->radians,
                     "Write angles in radians (:RADIANS) instead of degrees (:DEGREES)");
 
   command->callback([options] {
-    const Skeleton skeleton = read_asf(options->skeleton_path);
-    Motion motion = read_amc(options->motion_path, skeleton);
-    const WarpCurve curve = make_warp_curve(motion, options->warp);
-    const Motion warped = warp_motion(skeleton, motion, curve);
+    Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    const Skeleton& skeleton = clip.skeleton;
+    const WarpCurve curve = make_warp_curve(clip.motion, options->warp);
+    const Motion warped = warp_motion(skeleton, clip.motion, curve);
+    // A BVH clip is written as BVH; an ASF one as AMC, or as BVH when the output says .bvh.
+    if (clip.bvh || is_bvh_path(options->output_path)) {
+      if (!is_bvh_path(options->output_path))
+        throw InputError(options->output_path + ": a warped BVH is written as BVH; name it .bvh");
+      return write_clip_as_bvh(options->output_path, clip, warped);
+    }
     write_amc(options->output_path, warped, skeleton, !options->radians);
   });
 }

@@ -35,7 +35,8 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
       command.add_option_group("Time warp", "How to retime the motion (one of these)");
   options.map_option = group->add_option(
       "--map", options.map,
-      "Keyframe retiming OLD:NEW[,OLD:NEW...] in AMC frame numbers: old frame OLD lands on new "
+      "Keyframe retiming OLD:NEW[,OLD:NEW...] in frame numbers (AMC's, or from 0 for BVH): "
+      "old frame OLD lands on new "
       "frame NEW, linear in between; the first frame stays, and after the last pin the motion "
       "plays on at its own speed. Pins must increase in both columns");
   options.speed_option =
@@ -58,7 +59,7 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
           .add_option(
               "--fps-in", options.fps_in,
               "Frames per second of the input motion (AMC files carry none; default 120, as CMU's; "
-              "at most 10000)")
+              "a BVH file's Frame Time gives its own; at most 10000)")
           ->check(frame_rate());
   return group;
 }

@@ -55,7 +55,8 @@ ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOpt
       motion_(&motion),
       options_(options),
       sides_(body_sides(skeleton)),
-      joints_(joint_at_tip(skeleton)) {}
+      joints_(joint_at_tip(skeleton)),
+      linked_(offset_parents(skeleton)) {}
 
 ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
                            const ClipOptions& options) {
@@ -151,7 +152,7 @@ std::size_t ClipView::summary_bytes() const {
 }
 
 Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
-  return make_figure(pose.start, pose.tip, sides_, joints_, style, bone_radius_);
+  return make_figure(pose.start, pose.tip, sides_, joints_, linked_, style, bone_radius_);
 }
 
 Figure ClipView::figure(int frame_index, const FigureStyle& style) const {

@@ -15,6 +15,15 @@ std::vector<bool> joint_at_tip(const Skeleton& skeleton) {
   return joints;
 }
 
+std::vector<int> offset_parents(const Skeleton& skeleton) {
+  std::vector<int> parents(skeleton.bones.size(), -1);
+  for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
+    const Bone& bone = skeleton.bones[i];
+    if (bone.parent >= 0 && bone.offset != Eigen::Vector3d::Zero()) parents[i] = bone.parent;
+  }
+  return parents;
+}
+
 namespace {
 Color side_color(BodySide side, const FigureStyle& style) {
   switch (side) {
@@ -37,7 +46,7 @@ Color lighter(const Color& c) {
 
 Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips,
                    std::span<const BodySide> sides, const std::vector<bool>& joints,
-                   const FigureStyle& style, double bone_radius) {
+                   std::span<const int> linked, const FigureStyle& style, double bone_radius) {
   Figure figure;
   figure.opacity = style.opacity;
   figure.capsules.reserve(2 * tips.size());
@@ -45,6 +54,11 @@ Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eige
   const float joint_radius = float(bone_radius * style.joint_radius_scale);
   for (std::size_t i = 0; i < tips.size(); ++i) {
     const Color color = side_color(sides[i], style);
+    if (linked[i] >= 0) {
+      const Eigen::Vector3d& from = tips[std::size_t(linked[i])];
+      if ((starts[i] - from).norm() > 1e-9)
+        figure.capsules.push_back({from.cast<float>(), starts[i].cast<float>(), radius, color});
+    }
     if ((tips[i] - starts[i]).norm() > 1e-9) {
       figure.capsules.push_back({starts[i].cast<float>(), tips[i].cast<float>(), radius, color});
     }

@@ -82,6 +82,7 @@ class ClipView {
   ClipOptions options_;
   std::vector<BodySide> sides_;
   std::vector<bool> joints_;
+  std::vector<int> linked_;
   Eigen::Vector3d up_{0, 1, 0};
   double figure_height_ = 1.0;
   double bone_radius_ = 0.02;

@@ -29,10 +29,17 @@ double default_bone_radius(double figure_height);
 // (End effectors, like the toes and the head, end in the capsule's rounded cap.)
 std::vector<bool> joint_at_tip(const Skeleton& skeleton);
 
+// For each bone, the parent whose tip a segment joins to the bone's start, or -1: the bones
+// with an offset (kinematics.h). A BVH joint is a point, its bone the segment from its parent
+// to it (one per child, and one to each End Site), so that a BVH figure is drawn as an ASF
+// one is. Acclaim bones start at their parent's tip and have none.
+std::vector<int> offset_parents(const Skeleton& skeleton);
+
 // Capsules for one frame: `starts`/`tips` from forward kinematics (one per bone),
-// `sides` from body_sides(), `joints` from joint_at_tip().
+// `sides` from body_sides(), `joints` from joint_at_tip(), `linked` from offset_parents().
+// A segment to a bone's start takes that bone's side.
 Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips,
                    std::span<const BodySide> sides, const std::vector<bool>& joints,
-                   const FigureStyle& style, double bone_radius);
+                   std::span<const int> linked, const FigureStyle& style, double bone_radius);
 
 }  // namespace kinema::render

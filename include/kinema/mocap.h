@@ -1,0 +1,33 @@
+// A clip, a skeleton with its motion, from the files a user names: an ASF skeleton and an
+// AMC motion, or one BVH file holding both. Every command over a clip reads it here.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "kinema/motion.h"
+#include "kinema/skeleton.h"
+
+namespace kinema {
+
+struct Clip {
+  Skeleton skeleton;
+  Motion motion;     // no frames when read_clip was told the motion may be absent and it was
+  bool bvh = false;  // read from BVH: frames counted from 0, the rate from the file
+};
+
+// Whether a file is BVH: its name ends in .bvh (any case), or its text starts (after a byte
+// order mark and white space) with HIERARCHY.
+bool is_bvh(const std::string& path, std::string_view text);
+
+// `first_path` alone: a BVH file. Both: an ASF skeleton and an AMC motion. An ASF alone is
+// an error unless `motion_required` is false (then the motion has no frames); a BVH with a
+// second file is one. InputError "path: ..." otherwise, and from the readers.
+Clip read_clip(const std::string& first_path, const std::string& second_path,
+               bool motion_required = true);
+
+// Another motion for `clip`'s skeleton (strip's --after): an AMC for an ASF skeleton, a BVH
+// with the same joints and channels for a BVH one.
+Motion read_other_motion(const Clip& clip, const std::string& path);
+
+}  // namespace kinema

@@ -1,0 +1,40 @@
+// kinema convert: a clip to BVH (ASF/AMC to BVH, or a BVH normalised).
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "kinema/bvh.h"
+#include "kinema/error.h"
+#include "kinema/mocap.h"
+
+namespace kinema::cli {
+
+void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion) {
+  if (clip.bvh) return write_bvh(path, clip.skeleton, motion);
+  const Clip converted = bvh_from_acclaim(clip.skeleton, motion);
+  write_bvh(path, converted.skeleton, converted.motion);
+}
+
+bool is_bvh_path(const std::string& path) { return is_bvh(path, ""); }
+
+void add_convert_command(CLI::App& app) {
+  struct Options {
+    std::string skeleton_path, motion_path, output_path;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "convert",
+      "Write a clip as BVH: an ASF/AMC with its bone axes folded into the joints' offsets and "
+      "rotations (every joint where kinema's forward kinematics puts the bone's start), or a "
+      "BVH normalised");
+  add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
+  cmd->add_option("-o,--output", options->output_path, "The BVH file to write (.bvh)")->required();
+  cmd->callback([options] {
+    if (!is_bvh_path(options->output_path))
+      throw InputError(options->output_path + ": convert writes BVH; name the output .bvh");
+    const Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    write_clip_as_bvh(options->output_path, clip, clip.motion);
+  });
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,52 @@
+#include "kinema/mocap.h"
+
+#include "kinema/acclaim.h"
+#include "kinema/bvh.h"
+#include "kinema/error.h"
+#include "kinema/file.h"
+
+namespace kinema {
+
+Clip read_clip(const std::string& first_path, const std::string& second_path,
+               bool motion_required) {
+  const std::string text = read_file(first_path);
+  if (is_bvh(first_path, text)) {
+    if (!second_path.empty())
+      fail_at(first_path, 0,
+              "a BVH file holds its own motion: give it alone, without " + second_path);
+    Clip clip = parse_bvh(text, first_path);
+    clip.bvh = true;
+    return clip;
+  }
+  Clip clip;
+  clip.skeleton = parse_asf(text, first_path);
+  clip.motion.channel_count = clip.skeleton.channel_count;
+  if (second_path.empty()) {
+    if (motion_required)
+      fail_at(first_path, 0,
+              "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
+    return clip;
+  }
+  clip.motion = read_amc(second_path, clip.skeleton);
+  return clip;
+}
+
+Motion read_other_motion(const Clip& clip, const std::string& path) {
+  const std::string text = read_file(path);
+  if (!clip.bvh) {
+    if (is_bvh(path, text))
+      fail_at(path, 0, "a BVH motion cannot go with the ASF skeleton " + clip.skeleton.path);
+    return parse_amc(text, path, clip.skeleton);
+  }
+  if (!is_bvh(path, text)) fail_at(path, 0, "not a BVH file, to go with " + clip.skeleton.path);
+  Clip other = parse_bvh(text, path);
+  const auto& a = clip.skeleton.bones;
+  const auto& b = other.skeleton.bones;
+  bool same = a.size() == b.size();
+  for (std::size_t i = 0; same && i < a.size(); ++i)
+    same = a[i].name == b[i].name && a[i].parent == b[i].parent && a[i].dofs == b[i].dofs;
+  if (!same) fail_at(path, 0, "its joints or channels differ from those of " + clip.skeleton.path);
+  return std::move(other.motion);
+}
+
+}  // namespace kinema
