@@ -96,7 +96,10 @@ std::string scaled_walk(double scale) {
       for (std::size_t i = 0; i < v.size(); ++i)
         if (!rows || i < 3) v[i] *= scale;
       out += rows ? "" : "OFFSET ";
-      for (std::size_t i = 0; i < v.size(); ++i) out += (i ? " " : "") + std::to_string(v[i]);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) out += ' ';
+        out += std::to_string(v[i]);
+      }
       out += "\n";
       continue;
     }
