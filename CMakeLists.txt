@@ -37,9 +37,14 @@ add_library(kinema_lib STATIC
   src/color.cpp
   src/file.cpp
   src/skeleton.cpp
+  src/skeleton_builder.cpp
   src/rotation.cpp
   src/acclaim_read.cpp
   src/acclaim_write.cpp
+  src/bvh_read.cpp
+  src/bvh_write.cpp
+  src/number_format.cpp
+  src/mocap.cpp
   src/kinematics.cpp
   src/timewarp.cpp
   src/shard.cpp
@@ -54,6 +59,7 @@ add_executable(kinema
   src/cli/info.cpp
   src/cli/positions.cpp
   src/cli/warp.cpp
+  src/cli/convert.cpp
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 
