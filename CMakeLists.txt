@@ -32,12 +32,19 @@ find_package(PkgConfig REQUIRED)
 # The library: everything but the command line.
 add_library(kinema_lib STATIC
   src/error.cpp
+  src/cpu.cpp
   src/text.cpp
+  src/color.cpp
   src/file.cpp
   src/skeleton.cpp
+  src/skeleton_builder.cpp
   src/rotation.cpp
   src/acclaim_read.cpp
   src/acclaim_write.cpp
+  src/bvh_read.cpp
+  src/bvh_write.cpp
+  src/number_format.cpp
+  src/mocap.cpp
   src/kinematics.cpp
   src/timewarp.cpp
   src/shard.cpp
@@ -57,22 +64,54 @@ add_executable(kinema
   src/cli/info.cpp
   src/cli/positions.cpp
   src/cli/warp.cpp
+  src/cli/convert.cpp
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
 
 # PNG encoding: a small PNG writer over libdeflate, with no OpenGL and no
 # OpenImageIO, chosen by measurement (include/kinema/png.h, bench/RESULTS.md).
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# PNG decoding for comparisons: libspng (png.h, decode_png; bench/RESULTS.md, "Comparing
+# directories").
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 add_library(kinema_png STATIC src/png.cpp)
 target_include_directories(kinema_png PUBLIC include)
-target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE)
+target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE PkgConfig::SPNG)
 
-# The renderer: OpenGL 3.3 core through OSMesa (software, no display), images
-# through OpenImageIO, shaders/ embedded into the binary so it runs from any directory.
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# The renderer: OpenGL 3.3 core through EGL (surfaceless) or OSMesa, both llvmpipe in
+# software with no display (include/kinema/render/gl_backend.h); images through
+# OpenImageIO; shaders/ embedded into the binary so it runs from any directory.
+# Each backend: AUTO (if pkg-config finds it), ON (required) or OFF; at least one.
+set(KINEMA_WITH_EGL AUTO CACHE STRING "The EGL backend (libegl-dev): AUTO, ON or OFF")
+set(KINEMA_WITH_OSMESA AUTO CACHE STRING "The OSMesa backend (libosmesa6-dev): AUTO, ON or OFF")
+set_property(CACHE KINEMA_WITH_EGL PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE KINEMA_WITH_OSMESA PROPERTY STRINGS AUTO ON OFF)
+set(KINEMA_GL_BACKENDS "")
+foreach(backend IN ITEMS EGL OSMESA)
+  string(TOLOWER "${backend}" module)
+  if(KINEMA_WITH_${backend} STREQUAL "ON")
+    pkg_check_modules(${backend} REQUIRED IMPORTED_TARGET ${module})
+  elseif(KINEMA_WITH_${backend} STREQUAL "AUTO")
+    pkg_check_modules(${backend} IMPORTED_TARGET ${module})
+  elseif(NOT KINEMA_WITH_${backend} STREQUAL "OFF")
+    message(FATAL_ERROR "KINEMA_WITH_${backend} must be AUTO, ON or OFF, not ${KINEMA_WITH_${backend}}")
+  endif()
+  if(NOT KINEMA_WITH_${backend} STREQUAL "OFF" AND ${backend}_FOUND)
+    list(APPEND KINEMA_GL_BACKENDS ${module})
+  endif()
+endforeach()
+if(NOT KINEMA_GL_BACKENDS)
+  message(FATAL_ERROR "No OpenGL backend: install libegl-dev (EGL) or libosmesa6-dev (OSMesa), "
+                      "or do not turn both off")
+endif()
+message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which only exists with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Images without OpenGL: reading, writing, comparing single images and whole directories,
+# and the comparison reports (JUnit, HTML), for `kinema diff`.
+add_library(kinema_image STATIC src/image.cpp src/compare.cpp src/compare_report.cpp)
+target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png PkgConfig::OIIO)
 file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
 set(KINEMA_SHADER_CPP "${PROJECT_BINARY_DIR}/generated/shader_sources.cpp")
 add_custom_command(
@@ -83,7 +122,6 @@ add_custom_command(
   COMMENT "Embedding shaders/*.glsl"
   VERBATIM)
 add_library(kinema_render STATIC
-  src/image.cpp
   src/render/gl.cpp
   src/render/context.cpp
   src/render/shader.cpp
@@ -98,11 +136,24 @@ add_library(kinema_render STATIC
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib kinema_png PkgConfig::OIIO
-                      PRIVATE PkgConfig::OSMESA)
+target_link_libraries(kinema_render PUBLIC kinema_lib kinema_image kinema_png PkgConfig::OIIO)
+foreach(module IN LISTS KINEMA_GL_BACKENDS)
+  string(TOUPPER "${module}" backend)
+  target_sources(kinema_render PRIVATE src/render/context_${module}.cpp)
+  target_link_libraries(kinema_render PRIVATE PkgConfig::${backend})
+  target_compile_definitions(kinema_render PRIVATE KINEMA_WITH_${backend})
+endforeach()
 target_sources(kinema PRIVATE src/cli/render.cpp src/cli/render_job.cpp src/cli/batch.cpp
                               src/cli/diff.cpp src/cli/strip.cpp)
 target_link_libraries(kinema PRIVATE kinema_render)
+
+# Video and animated GIF output through FFmpeg's libraries (include/kinema/render/video.h),
+# a library of its own so that the rest of kinema does not depend on FFmpeg.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
+                  libavformat libavcodec libavfilter libswscale libavutil)
+add_library(kinema_video STATIC src/render/video.cpp)
+target_link_libraries(kinema_video PUBLIC kinema_render PRIVATE PkgConfig::FFMPEG)
+target_link_libraries(kinema PRIVATE kinema_video)
 
 enable_testing()
 if(KINEMA_BUILD_TESTS)

@@ -7,11 +7,18 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
+  libegl-dev libegl-mesa0  # the EGL backend: glvnd's libEGL and Mesa's surfaceless llvmpipe
   libdeflate-dev
   libcsv-dev  # kinema batch reads its CSV manifests with libcsv
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
-  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate
+  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate; kinema diff
+  # decodes PNGs with libspng (png.h, decode_png)
   time  # scripts/bench.sh measures peak memory with /usr/bin/time
+  # tests/compare_test.cpp: JUnit reports against tests/junit/junit.xsd and read by a JUnit
+  # consumer; the HTML report in a real browser (headless)
+  libxml2-utils python3-junitparser chromium
+  # Video output (src/render/video.cpp); ffmpeg's ffprobe checks it in tests/video_test.cpp
+  libavformat-dev libavcodec-dev libavfilter-dev libswscale-dev libavutil-dev ffmpeg
 )
 
 missing=()

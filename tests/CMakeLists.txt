@@ -8,6 +8,8 @@ get_filename_component(KINEMA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
+  skeleton_builder_test.cpp
+  bvh_test.cpp
   file_test.cpp
   text_test.cpp
   kinematics_test.cpp
@@ -34,16 +36,21 @@ add_executable(kinema_render_tests
   test_support.cpp
   image_test.cpp
   render_test.cpp
+  bvh_render_test.cpp
   golden_test.cpp
   strip_test.cpp
   render_safety_test.cpp
   png_test.cpp
   smoothing_test.cpp
   sequence_test.cpp
+  transparency_test.cpp
+  compare_test.cpp
+  gl_backend_test.cpp
+  video_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
-target_link_libraries(kinema_render_tests PRIVATE kinema_render PkgConfig::LIBPNG
+target_link_libraries(kinema_render_tests PRIVATE kinema_render kinema_video PkgConfig::LIBPNG
                       GTest::gtest_main)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
 target_compile_definitions(kinema_render_tests PRIVATE
@@ -53,7 +60,17 @@ target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/golden"
   KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output")
 add_dependencies(kinema_render_tests kinema)
-gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
+# Those draw with auto: the first of KINEMA_GL_BACKENDS (egl when built). The tests that
+# draw in-process run again on every other backend built, KINEMA_GL naming it
+# (tests/render_support.h): e.g. `ctest -R '^osmesa\.'`.
+set(KINEMA_OTHER_GL_BACKENDS ${KINEMA_GL_BACKENDS})
+list(POP_FRONT KINEMA_OTHER_GL_BACKENDS)
+foreach(backend IN LISTS KINEMA_OTHER_GL_BACKENDS)
+  gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "${backend}."
+    TEST_FILTER "Renderer.*:ClipView.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
+    PROPERTIES ENVIRONMENT KINEMA_GL=${backend} LABELS render)
+endforeach()
 
 # A real Slurm cluster on this machine (scripts/slurm-test.sh: a job array renders the sample
 # in shards). It installs slurm-wlm and munge and starts daemons, which a new user running

@@ -18,11 +18,13 @@
 #include <vector>
 
 #include "commands.h"
+#include "gl_option.h"
 #include "interrupt.h"
 #include "kinema/csv.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/render/sequence.h"
+#include "kinema/render/video.h"
 #include "kinema/text.h"
 #include "render_job.h"
 
@@ -148,6 +150,10 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
       BatchJob batch_job{int(record.line), make_render_job(job, choice)};
+      if (render::video_format_for_path(batch_job.job.output_pattern)) {
+        throw InputError("output " + quote(batch_job.job.output_pattern) +
+                         ": a video is made by kinema render; batch writes frames");
+      }
       // The format and alpha checks on the first frame's name, before any job runs (the
       // %d field is checked when the motion says how many frames there are).
       check_output_pattern(batch_job.job.output_pattern, 1, 1, batch_job.job.clip.transparent);
@@ -169,6 +175,7 @@ void add_batch_command(CLI::App& app) {
     int threads = render::usable_cpu_count();  // as render's, for the same reasons
     bool quiet = false;
     std::string shard, shard_count;
+    std::string gl = "auto";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -184,6 +191,7 @@ void add_batch_command(CLI::App& app) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+  add_gl_option(*cmd, o->gl);
   cmd->add_option("--shard", o->shard,
                   "Run only shard I of N (from 0) of the jobs: job k (from 0, in manifest order) "
                   "goes to shard k mod N; 'auto' takes I and N from a Slurm job array "
@@ -232,6 +240,7 @@ void add_batch_command(CLI::App& app) {
     for (int j = 0; j < job_count; ++j) {
       const BatchJob& job = *mine[std::size_t(j)];
       JobRun run;
+      run.gl = to_gl_backend(o->gl);
       run.threads = o->threads;
       run.started = [&](int frames_to_render) { job_frames = frames_to_render; };
       if (progress) {

@@ -1,30 +1,72 @@
-// kinema info: what a skeleton (and optionally a motion) holds.
+// kinema info: what a skeleton (and optionally a motion) holds; with --gl, which OpenGL
+// backend renders and what it is.
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "commands.h"
-#include "validators.h"
-#include "kinema/acclaim.h"
+#include "gl_option.h"
+#include "kinema/error.h"
 #include "kinema/kinematics.h"
+#include "kinema/mocap.h"
+#include "kinema/render/renderer.h"
+#include "validators.h"
 
 namespace kinema::cli {
+namespace {
+
+// Makes a renderer of `backend` (so the backend is proven to work, shaders and all) and
+// says what it is: enough to tell a golden image's failure on another machine from a
+// regression.
+void print_gl(const std::string& backend) {
+  const render::Renderer renderer(to_gl_backend(backend));
+  const render::GlInfo& gl = renderer.gl_info();
+  std::string built;
+  for (render::GlBackend b : render::built_gl_backends()) {
+    built += (built.empty() ? "" : " ") + std::string(render::gl_backend_name(b));
+  }
+  std::printf("gl       %s (%s)\n", std::string(render::gl_backend_name(gl.backend)).c_str(),
+              gl.platform.c_str());
+  std::printf("renderer %s\n", gl.renderer.c_str());
+  std::printf("version  %s\n", gl.version.c_str());
+  std::printf("mesa     %s\n", gl.mesa_version.empty() ? "-" : gl.mesa_version.c_str());
+  std::printf("built    %s\n", built.c_str());
+}
+
+}  // namespace
 
 void add_info_command(CLI::App& app) {
   struct Options {
     std::string skeleton_path, motion_path;
-    double fps = Motion::default_frames_per_second;
+    double fps = 0;  // 0: the motion's own
+    std::string gl;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("info", "Describe a skeleton and, optionally, a motion");
-  cmd->add_option("SKELETON", options->skeleton_path, "Acclaim skeleton (.asf)")->required();
-  cmd->add_option("MOTION", options->motion_path, "Acclaim motion (.amc)");
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Describe a skeleton and, optionally, a motion; or the OpenGL backend (--gl)");
+  add_clip_arguments(*cmd, options->skeleton_path, options->motion_path,
+                     "Acclaim motion (.amc), optional");
+  cmd->get_option("SKELETON")->required(false);  // not with --gl alone
   cmd->add_option("--fps-in", options->fps,
-                  "Frames per second of the motion (AMC files carry none; default 120, as CMU's)")
-      ->check(frame_rate())
-      ->capture_default_str();
+                  "Frames per second of the motion (AMC files carry none; default 120, as CMU's; "
+                  "a BVH file's Frame Time gives its own)")
+      ->check(frame_rate());
+  // A flag with an optional value (--gl, --gl=egl), so that `info --gl walk.asf` does not
+  // take the skeleton for a backend.
+  cmd->add_flag("--gl{auto}", options->gl,
+                "Print the OpenGL backend that renders (--gl=BACKEND: that one), its "
+                "GL_RENDERER, GL_VERSION and Mesa version")
+      ->check(gl_backend_name());
   cmd->callback([options] {
-    const Skeleton skeleton = read_asf(options->skeleton_path);
+    if (!options->gl.empty()) {
+      print_gl(options->gl);
+      if (options->skeleton_path.empty()) return;
+      std::printf("\n");
+    } else if (options->skeleton_path.empty()) {
+      throw InputError("info: give a SKELETON (.asf) or a BVH file, or --gl");
+    }
+    Clip clip = read_clip(options->skeleton_path, options->motion_path, false);
+    const Skeleton& skeleton = clip.skeleton;
     std::printf("skeleton %s\n", skeleton.path.c_str());
     if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());
     std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit, skeleton.length_unit,
@@ -40,11 +82,12 @@ void add_info_command(CLI::App& app) {
                   bone.parent < 0 ? "-" : skeleton.bones[bone.parent].name.c_str(), bone.length,
                   dofs.empty() ? "-" : dofs.c_str());
     }
-    if (options->motion_path.empty()) return;
-    Motion motion = read_amc(options->motion_path, skeleton);
-    motion.frames_per_second = options->fps;
+    if (clip.motion.frame_count() == 0) return;
+    Motion& motion = clip.motion;
+    if (options->fps > 0) motion.frames_per_second = options->fps;
     const Bounds box = bounds(forward_kinematics(skeleton, motion));
-    std::printf("\nmotion   %s\n", options->motion_path.c_str());
+    std::printf("\nmotion   %s\n",
+                (clip.bvh ? options->skeleton_path : options->motion_path).c_str());
     std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
                 motion.frame_number(motion.frame_count() - 1));
     std::printf("fps      %g\n", motion.frames_per_second);

@@ -5,7 +5,6 @@
 #include <system_error>
 #include <vector>
 
-#include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
@@ -48,9 +47,7 @@ FrameSpec parse_frame_spec(const std::string& text) {
   return spec;
 }
 
-struct FrameRange {
-  long long first = 0, last = 0, step = 1;  // AMC frame numbers, inclusive
-};
+}  // namespace
 
 FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion) {
   const int first = motion.first_frame, last = motion.frame_number(motion.frame_count() - 1);
@@ -63,20 +60,20 @@ FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion) {
   return range;
 }
 
-}  // namespace
-
 void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool with_output) {
   if (with_output) {
     cmd.add_option("-o,--output", o.output_pattern,
-                   "Output file pattern; %05d becomes the AMC frame number, the extension picks "
-                   "the format (.png, .jpg, .tif, .exr)")
+                   "Output file pattern; %05d becomes the frame number (AMC's, or from 0 for "
+                   "BVH), the extension picks the format (.png, .jpg, .tif, .exr). A name "
+                   "ending in .mp4, .mkv (H.264), .webm (VP9) or .gif writes one video file "
+                   "instead (no %d field; kinema render only)")
         ->capture_default_str();
   }
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT, each 1 to 16384")
       ->capture_default_str();
   cmd.add_option("--frames", o.frames,
-                 "AMC frame numbers A:B[:STEP], inclusive, of the warped motion when warping "
-                 "(default: every frame)");
+                 "Frame numbers A:B[:STEP] (AMC's, or from 0 for BVH), inclusive, of the warped "
+                 "motion when warping (default: every frame)");
   cmd.add_option("--camera", o.camera,
                  "follow: tracks the root, smoothed; fixed: frames the whole motion once")
       ->check(CLI::IsMember({"follow", "fixed"}))
@@ -103,7 +100,10 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
       ->check(CLI::IsMember({"x", "y", "z"}));
   add_warp_options(cmd, warp, /*required=*/false);
   cmd.add_flag("--label", o.label, "Burn the frame number and time into a corner");
-  cmd.add_flag("--transparent", o.transparent, "Transparent background (RGBA output)");
+  cmd.add_flag("--transparent", o.transparent,
+               "Transparent background (RGBA). Composited over the --background colour, a\n"
+               "frame gives back the opaque render exactly (PNG, TIFF: straight alpha;\n"
+               "EXR: premultiplied linear), so choose the colour you will put it over");
   cmd.add_flag("--no-ground", o.no_ground, "Leave out the ground grid and the shadow");
   cmd.add_option("--png-level", o.png_level,
                  "PNG compression: 0 stores (fastest, largest), 1 is fast (the default), 9 the "
@@ -189,15 +189,20 @@ Shard resolve_shard(const std::string& text, const std::string& count_text) {
   }
 }
 
+Clip read_job_clip(const RenderJob& job) {
+  Clip clip = read_clip(job.skeleton_path, job.motion_path);
+  apply_input_rate(clip.motion, job.warp);
+  if (job.warp.requested())
+    clip.motion = warp_motion(clip.skeleton, clip.motion, make_warp_curve(clip.motion, job.warp));
+  return clip;
+}
+
 JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer>& renderer,
                           const JobRun& run) {
   // Every check that can fail comes before the first file is written.
-  const Skeleton skeleton = read_asf(job.skeleton_path);
-  Motion motion = read_amc(job.motion_path, skeleton);
-  apply_input_rate(motion, job.warp);
-  // A warp renders the retimed motion directly; --frames then counts its frames.
-  if (job.warp.requested())
-    motion = warp_motion(skeleton, motion, make_warp_curve(motion, job.warp));
+  const Clip input = read_job_clip(job);
+  const Skeleton& skeleton = input.skeleton;
+  const Motion& motion = input.motion;
   const FrameRange range = resolve_frames(job.frames, motion);
   const int total = int((range.last - range.first) / range.step + 1);  // within the motion
   check_output_pattern(job.output_pattern, int(range.first), total, job.clip.transparent);
@@ -225,7 +230,7 @@ JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer
   const std::string first_path = format_frame_path(job.output_pattern, int(range.first));
   ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
   const render::ClipView view = render::ClipView::analyse(skeleton, motion, job.clip);
-  if (!renderer) renderer = std::make_unique<render::Renderer>();
+  if (!renderer) renderer = std::make_unique<render::Renderer>(run.gl);
 
   render::SequenceOptions sequence;
   sequence.output_pattern = job.output_pattern;

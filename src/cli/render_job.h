@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "kinema/mocap.h"
 #include "kinema/png.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
@@ -60,6 +61,16 @@ struct RenderJob {
 // InputError naming the option (e.g. "--size 'abc': expected WIDTHxHEIGHT, e.g. 640x480").
 RenderJob make_render_job(const RenderOptions& options, const WarpChoice& warp);
 
+// The job's clip as it is rendered: read (ASF/AMC or BVH), at its input rate, warped when
+// asked (--frames then counts the warped motion's frames).
+Clip read_job_clip(const RenderJob& job);
+
+struct FrameRange {
+  long long first = 0, last = 0, step = 1;  // frame numbers, inclusive
+};
+// --frames against the motion: InputError when outside it.
+FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion);
+
 // The checks on the output pattern, given the frame number of the first file and how many
 // files it names: a %d field for more than one, a format kinema writes, alpha with
 // --transparent. InputError otherwise.
@@ -71,6 +82,7 @@ void check_output_pattern(const std::string& pattern, int first_frame_number, in
 Shard resolve_shard(const std::string& text, const std::string& count_text);
 
 struct JobRun {
+  render::GlBackend gl = render::GlBackend::automatic;  // for the renderer made on first use
   Shard shard;      // of the job's frames
   int threads = 1;  // encoder and writer threads
   // Called once the frames to render are known (before the first is rendered).

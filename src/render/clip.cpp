@@ -55,7 +55,8 @@ ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOpt
       motion_(&motion),
       options_(options),
       sides_(body_sides(skeleton)),
-      joints_(joint_at_tip(skeleton)) {}
+      joints_(joint_at_tip(skeleton)),
+      linked_(offset_parents(skeleton)) {}
 
 ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
                            const ClipOptions& options) {
@@ -151,7 +152,7 @@ std::size_t ClipView::summary_bytes() const {
 }
 
 Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
-  return make_figure(pose.start, pose.tip, sides_, joints_, style, bone_radius_);
+  return make_figure(pose.start, pose.tip, sides_, joints_, linked_, style, bone_radius_);
 }
 
 Figure ClipView::figure(int frame_index, const FigureStyle& style) const {
@@ -186,8 +187,14 @@ Scene ClipView::scene(int frame_index) const {
 
 std::string ClipView::label(int frame_index) const {
   char text[64];
-  std::snprintf(text, sizeof text, "frame %d   %.3f s", frame_number(frame_index),
-                frame_index / motion_->frames_per_second);
+  const double seconds = frame_index / motion_->frames_per_second;
+  // Resampled (a video): the source's frame shown nearest this instant. fps_warp keeps the
+  // first frame's number and the duration, so the instant is the same in both.
+  const double source_rate = options_.label_frames_per_second;
+  const int number = source_rate > 0
+                         ? motion_->first_frame + int(std::lround(seconds * source_rate))
+                         : frame_number(frame_index);
+  std::snprintf(text, sizeof text, "frame %d   %.3f s", number, seconds);
   return text;
 }
 
@@ -201,9 +208,7 @@ void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels,
                   OIIO::ImageBuf& out) {
   to_image_buf(pixels, clip.options().transparent ? 4 : 3, out);
   if (clip.options().label) {
-    // On a transparent background the text is dark, as for a light page.
-    const double behind = clip.options().transparent ? 1.0 : luminance(clip.options().background);
-    draw_label(out, clip.label(frame_index), behind);
+    draw_label(out, clip.label(frame_index), luminance(clip.options().background));
   }
 }
 

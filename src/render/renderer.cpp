@@ -181,7 +181,8 @@ double inverse_smoothstep(double y) { return 0.5 - std::sin(std::asin(1.0 - 2.0 
 }  // namespace
 
 struct Renderer::Impl {
-  GlContext context;
+  // First: everything below needs it current.
+  std::unique_ptr<GlContext> context;
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
   ShaderProgram shadow_program{"shadow.vert.glsl", "shadow.frag.glsl"};
@@ -222,9 +223,9 @@ struct Renderer::Impl {
     GLsizei first, count;
   };
   std::vector<Range> ghosts;
-  std::vector<std::uint8_t> unpremultiplied;  // see unpremultiply()
+  std::vector<std::uint8_t> coverage;  // a transparent frame's second drawing
 
-  Impl() {
+  explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
     gl::Enable(GL_FRAMEBUFFER_SRGB);
     find_uniforms();
     GLuint buffers[5];
@@ -272,6 +273,12 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
+    // Another renderer's context may be current on this thread: these names are ours.
+    try {
+      context->make_current();
+    } catch (const std::runtime_error&) {
+      return;  // the context is gone or lost: so are its objects
+    }
     const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
                               map_casters.id};
     gl::DeleteBuffers(5, buffers);
@@ -586,11 +593,28 @@ struct Renderer::Impl {
       throw InputError("image size " + std::to_string(scene.width) + "x" +
                        std::to_string(scene.height) + " is outside 1x1 .. 16384x16384");
     }
-    context.make_current();
+    context->make_current();
     if (scene.ground) prepare_shadows(scene);
+    out.width = scene.width;
+    out.height = scene.height;
+    out.background = {scene.background.r, scene.background.g, scene.background.b};
+    // Top row first: drawn upside down.
+    draw(scene, false);
+    framebuffers.read(out.rgba);
+    if (!scene.transparent) return;
+    // A transparent frame is the opaque one with the coverage of a second drawing on a
+    // clear background as its alpha: the colours then composite back to the opaque render
+    // exactly, which colours blended without the background cannot (the figure's
+    // highlights saturate over it: 5 levels off at edges; color.h).
+    draw(scene, true);
+    framebuffers.read(coverage);
+    straighten_alpha(out.rgba, coverage, out.background);
+  }
+
+  void draw(const Scene& scene, bool clear) {
     framebuffers.begin(scene.width, scene.height);
     const Eigen::Vector3f background = linear(scene.background);
-    if (scene.transparent) {
+    if (clear) {
       gl::ClearColor(0, 0, 0, 0);
     } else {
       gl::ClearColor(background.x(), background.y(), background.z(), 1);
@@ -629,41 +653,10 @@ struct Renderer::Impl {
     gl::Disable(GL_BLEND);
     gl::DepthMask(GL_TRUE);
     gl::check("rendering");
-
-    out.width = scene.width;
-    out.height = scene.height;
-    framebuffers.read(out.rgba);  // top row first: drawn upside down
-    if (scene.transparent) unpremultiply(out);
-  }
-
-  // The framebuffer holds premultiplied linear colour, sRGB-encoded. Image files want
-  // straight alpha: decode, divide, encode. Through a table of every (alpha, stored value)
-  // pair, made on first use: the ground's faint floor tone leaves most of a frame partly
-  // transparent, and three pow() per pixel took longer than drawing it.
-  void unpremultiply(Pixels& pixels) {
-    if (unpremultiplied.empty()) {
-      unpremultiplied.resize(256 * 256);
-      for (int alpha = 1; alpha < 256; ++alpha) {
-        for (int stored = 0; stored < 256; ++stored) {
-          const double value = srgb_to_linear(stored / 255.0) * 255.0 / alpha;
-          unpremultiplied[std::size_t(alpha) * 256 + stored] =
-              std::uint8_t(std::lround(linear_to_srgb(value) * 255.0));
-        }
-      }
-    }
-    std::uint8_t* p = pixels.rgba.data();
-    for (std::size_t i = 0; i < pixels.rgba.size(); i += 4) {
-      const int alpha = p[i + 3];
-      if (alpha == 0 || alpha == 255) continue;
-      const std::uint8_t* row = unpremultiplied.data() + std::size_t(alpha) * 256;
-      p[i] = row[p[i]];
-      p[i + 1] = row[p[i + 1]];
-      p[i + 2] = row[p[i + 2]];
-    }
   }
 };
 
-Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::Renderer(GlBackend backend) : impl_(std::make_unique<Impl>(backend)) {}
 Renderer::~Renderer() = default;
 
 void Renderer::render(const Scene& scene, Pixels& out) { impl_->render(scene, out); }
@@ -674,7 +667,8 @@ Pixels Renderer::render(const Scene& scene) {
   return out;
 }
 
-std::string Renderer::gl_renderer() const { return impl_->context.renderer_name(); }
+std::string Renderer::gl_renderer() const { return impl_->context->info().renderer; }
+const GlInfo& Renderer::gl_info() const { return impl_->context->info(); }
 int Renderer::samples() const { return 1; }
 
 }  // namespace kinema::render
