@@ -10,6 +10,25 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh" Release
 (cd "${KINEMA_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j"$(nproc)")
 
+# On CI, the builds other machines get (issue 9): EGL only, as where Mesa 25.1 removed
+# OSMesa, and OSMesa only. Each builds the program and the renderer's tests and runs those
+# (ctest -L render: every render, golden and backend test); neither links the other library.
+if [ -n "${CI:-}" ]; then
+  for variant in egl:OSMESA:libOSMesa osmesa:EGL:libEGL; do
+    IFS=: read -r name without library <<<"$variant"
+    build=$root/build-$name
+    echo "test: the renderer's tests built with $name only (-DKINEMA_WITH_$without=OFF)"
+    cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DKINEMA_BUILD_BENCH=OFF \
+      -DKINEMA_WITH_"$without"=OFF >/dev/null
+    cmake --build "$build" -j"$(nproc)" --target kinema kinema_render_tests
+    if ldd "$build/kinema" | grep -q "$library"; then
+      echo "test: $build/kinema links $library, built without it" >&2
+      exit 1
+    fi
+    (cd "$build" && ctest --output-on-failure -j"$(nproc)" -L render)
+  done
+fi
+
 sanitize=${KINEMA_SANITIZE:-}
 [ -z "$sanitize" ] && [ -n "${CI:-}" ] && sanitize=address,undefined
 if [ -n "$sanitize" ]; then
