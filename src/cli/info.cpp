@@ -7,7 +7,6 @@
 #include "commands.h"
 #include "gl_option.h"
 #include "kinema/acclaim.h"
-#include "kinema/error.h"
 #include "kinema/kinematics.h"
 #include "kinema/render/renderer.h"
 #include "validators.h"
@@ -63,7 +62,7 @@ void add_info_command(CLI::App& app) {
       if (options->skeleton_path.empty()) return;
       std::printf("\n");
     } else if (options->skeleton_path.empty()) {
-      throw InputError("info: give a SKELETON (.asf), or --gl");
+      throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
     }
     const Skeleton skeleton = read_asf(options->skeleton_path);
     std::printf("skeleton %s\n", skeleton.path.c_str());
