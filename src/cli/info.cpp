@@ -6,7 +6,6 @@
 
 #include "commands.h"
 #include "gl_option.h"
-#include "kinema/error.h"
 #include "kinema/kinematics.h"
 #include "kinema/mocap.h"
 #include "kinema/render/renderer.h"
@@ -63,7 +62,7 @@ void add_info_command(CLI::App& app) {
       if (options->skeleton_path.empty()) return;
       std::printf("\n");
     } else if (options->skeleton_path.empty()) {
-      throw InputError("info: give a SKELETON (.asf) or a BVH file, or --gl");
+      throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
     }
     Clip clip = read_clip(options->skeleton_path, options->motion_path, false);
     const Skeleton& skeleton = clip.skeleton;
