@@ -1,13 +1,14 @@
 // The ASF/AMC reader on small inline files: what it accepts, and every error it names.
+#include "kinema/acclaim.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <numbers>
 
-#include "test_support.h"
-#include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "test_support.h"
 
 namespace kinema {
 namespace {
@@ -17,54 +18,54 @@ constexpr double deg = std::numbers::pi / 180.0;
 // A small skeleton touching every ASF feature kinema reads. Line numbers matter to the
 // error tests below, so edit with care.
 const char* const small_asf =
-    "# a comment line\n"                       // 1
-    ":version 1.10\n"                          // 2
-    ":name tiny\n"                             // 3
-    ":units\n"                                 // 4
-    "  mass 1.0\n"                             // 5
-    "  length 0.45\n"                          // 6
-    "  angle deg\n"                            // 7
-    ":documentation\n"                         // 8
+    "# a comment line\n"                         // 1
+    ":version 1.10\n"                            // 2
+    ":name tiny\n"                               // 3
+    ":units\n"                                   // 4
+    "  mass 1.0\n"                               // 5
+    "  length 0.45\n"                            // 6
+    "  angle deg\n"                              // 7
+    ":documentation\n"                           // 8
     "  free text, with : colons and # hashes\n"  // 9
-    ":root\n"                                  // 10
-    "  order TX TY TZ RX RY RZ\n"              // 11
-    "  axis XYZ\n"                             // 12
-    "  position 0 0 0\n"                       // 13
-    "  orientation 0 0 0\n"                    // 14
-    ":bonedata\n"                              // 15
-    "  begin\n"                                // 16
-    "    id 1\n"                               // 17
-    "    name lupper\n"                        // 18
-    "    direction 2 0 0\n"                    // 19
-    "    length 3\n"                           // 20
-    "    axis 0 0 90 XYZ\n"                    // 21
-    "    dof rz ry rx\n"                       // 22
-    "    limits (-180 180)\n"                  // 23
-    "           (-90, 90)\n"                   // 24
-    "           (-45 45)\n"                    // 25
-    "    bodymass 2.5\n"                       // 26
-    "    cofmass 1.5\n"                        // 27
-    "  end\n"                                  // 28
-    "  begin\n"                                // 29
-    "    id 2\n"                               // 30
-    "    name llower\n"                        // 31
-    "    direction 0 -1 0\n"                   // 32
-    "    length 2\n"                           // 33
-    "    axis 0 0 0 ZYX\n"                     // 34
-    "    dof rx l\n"                           // 35
-    "  end\n"                                  // 36
-    "  begin\n"                                // 37
-    "    id 3\n"                               // 38
-    "    name spine\n"                         // 39
-    "    direction 0 1 0\n"                    // 40
-    "    length 4\n"                           // 41
-    "    axis 0 0 0 XYZ\n"                     // 42
-    "  end\n"                                  // 43
-    ":hierarchy\n"                             // 44
-    "  begin\n"                                // 45
-    "    root lupper spine\n"                  // 46
-    "    lupper llower\n"                      // 47
-    "  end\n";                                 // 48
+    ":root\n"                                    // 10
+    "  order TX TY TZ RX RY RZ\n"                // 11
+    "  axis XYZ\n"                               // 12
+    "  position 0 0 0\n"                         // 13
+    "  orientation 0 0 0\n"                      // 14
+    ":bonedata\n"                                // 15
+    "  begin\n"                                  // 16
+    "    id 1\n"                                 // 17
+    "    name lupper\n"                          // 18
+    "    direction 2 0 0\n"                      // 19
+    "    length 3\n"                             // 20
+    "    axis 0 0 90 XYZ\n"                      // 21
+    "    dof rz ry rx\n"                         // 22
+    "    limits (-180 180)\n"                    // 23
+    "           (-90, 90)\n"                     // 24
+    "           (-45 45)\n"                      // 25
+    "    bodymass 2.5\n"                         // 26
+    "    cofmass 1.5\n"                          // 27
+    "  end\n"                                    // 28
+    "  begin\n"                                  // 29
+    "    id 2\n"                                 // 30
+    "    name llower\n"                          // 31
+    "    direction 0 -1 0\n"                     // 32
+    "    length 2\n"                             // 33
+    "    axis 0 0 0 ZYX\n"                       // 34
+    "    dof rx l\n"                             // 35
+    "  end\n"                                    // 36
+    "  begin\n"                                  // 37
+    "    id 3\n"                                 // 38
+    "    name spine\n"                           // 39
+    "    direction 0 1 0\n"                      // 40
+    "    length 4\n"                             // 41
+    "    axis 0 0 0 XYZ\n"                       // 42
+    "  end\n"                                    // 43
+    ":hierarchy\n"                               // 44
+    "  begin\n"                                  // 45
+    "    root lupper spine\n"                    // 46
+    "    lupper llower\n"                        // 47
+    "  end\n";                                   // 48
 
 // Replaces line `number` (from 1) of `text` with `replacement` (may hold several lines
 // or be empty, which deletes the line).
@@ -186,19 +187,24 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"unknown section", 8, ":doku", "test.asf:8: unknown section ':doku'"},
         AsfCase{"unknown keyword in bone", 26, "    bodymas 2.5",
                 "test.asf:26: unknown keyword 'bodymas'"},
-        AsfCase{"unknown keyword in units", 5, "  weight 1", "test.asf:5: unknown keyword 'weight'"},
+        AsfCase{"unknown keyword in units", 5, "  weight 1",
+                "test.asf:5: unknown keyword 'weight'"},
         AsfCase{"unknown keyword in root", 12, "  axes XYZ", "test.asf:12: unknown keyword 'axes'"},
-        AsfCase{"too few values", 19, "    direction 1 0", "test.asf:19: too few values for 'direction'"},
-        AsfCase{"too many values", 20, "    length 3 4", "test.asf:20: too many values for 'length'"},
+        AsfCase{"too few values", 19, "    direction 1 0",
+                "test.asf:19: too few values for 'direction'"},
+        AsfCase{"too many values", 20, "    length 3 4",
+                "test.asf:20: too many values for 'length'"},
         AsfCase{"not a number", 20, "    length three", "test.asf:20: 'three' is not a number"},
         AsfCase{"not finite", 19, "    direction 1 nan 0", "test.asf:19: 'nan' is not a number"},
         AsfCase{"infinite", 33, "    length inf", "test.asf:33: 'inf' is not a finite number"},
         AsfCase{"zero direction", 32, "    direction 0 0 0", "test.asf:32: direction is zero"},
-        AsfCase{"bad axis order", 21, "    axis 0 0 90 XXZ", "test.asf:21: 'XXZ' is not an axis order"},
+        AsfCase{"bad axis order", 21, "    axis 0 0 90 XXZ",
+                "test.asf:21: 'XXZ' is not an axis order"},
         AsfCase{"bad dof", 35, "    dof rx rw", "test.asf:35: unknown dof 'rw'"},
         AsfCase{"repeated dof", 35, "    dof rx rx", "test.asf:35: dof 'rx' given twice"},
         AsfCase{"too few limits", 25, "", "test.asf:25: too few limits"},
-        AsfCase{"limits reversed", 24, "           (90 -90)", "test.asf:24: limits (min max) with min above max"},
+        AsfCase{"limits reversed", 24, "           (90 -90)",
+                "test.asf:24: limits (min max) with min above max"},
         AsfCase{"limits pair", 24, "           (-90 90 3)", "test.asf:24: a limits line holds one"},
         AsfCase{"hierarchy unknown bone", 47, "    lupper lower",
                 "test.asf:47: unknown bone 'lower' in :hierarchy"},
@@ -211,12 +217,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "test.asf:48: bone 'lupper' already has a parent"},
         AsfCase{"cycle without root", 46, "    root spine\n    llower lupper",
                 "test.asf:47: cycle in :hierarchy: bone 'lupper' is not reachable from root"},
-        AsfCase{"duplicate names", 39, "    name lupper", "test.asf:37: duplicate bone name 'lupper'"},
+        AsfCase{"duplicate names", 39, "    name lupper",
+                "test.asf:37: duplicate bone name 'lupper'"},
         AsfCase{"bone named root", 39, "    name root", "test.asf:37: duplicate bone name 'root'"},
         AsfCase{"bone without name", 39, "", "test.asf:37: bone without a 'name'"},
         AsfCase{"missing end", 43, ":hierarchy\n  begin",
                 "test.asf:43: section ':hierarchy' inside a bone"},
-        AsfCase{"text outside a section", 2, "version 1.10", "test.asf:2: 'version' outside any section"}),
+        AsfCase{"text outside a section", 2, "version 1.10",
+                "test.asf:2: 'version' outside any section"}),
     case_name);
 
 // A skeleton whose root has `children` bones, all named on one :hierarchy line: the reader
@@ -275,16 +283,16 @@ TEST(ReadAsf, MissingSections) {
 // --- AMC -------------------------------------------------------------------------------
 
 const char* const small_amc =
-    "# generated\n"                    // 1
-    ":FULLY-SPECIFIED\n"               // 2
-    ":DEGREES\n"                       // 3
-    "7\n"                              // 4
-    "root 1 2 3 10 20 30\n"            // 5
-    "lupper 90 0 -45\n"                // 6
-    "llower 5 0.5\n"                   // 7
-    "8\n"                              // 8
-    "llower 6 0.25\n"                  // 9
-    "root 4 5 6 0 0 0\n";              // 10 (lupper missing: stays zero)
+    "# generated\n"          // 1
+    ":FULLY-SPECIFIED\n"     // 2
+    ":DEGREES\n"             // 3
+    "7\n"                    // 4
+    "root 1 2 3 10 20 30\n"  // 5
+    "lupper 90 0 -45\n"      // 6
+    "llower 5 0.5\n"         // 7
+    "8\n"                    // 8
+    "llower 6 0.25\n"        // 9
+    "root 4 5 6 0 0 0\n";    // 10 (lupper missing: stays zero)
 
 std::string amc_error(const std::string& amc) {
   const Skeleton s = parse_asf(small_asf, "test.asf");
@@ -336,19 +344,25 @@ TEST_P(AmcErrors, NamesTheLine) {
 INSTANTIATE_TEST_SUITE_P(
     Reader, AmcErrors,
     testing::Values(
-        AmcCase{"bone not in skeleton", 6, "lhand 1 2 3", "test.amc:6: bone 'lhand' is not in the skeleton"},
-        AmcCase{"too few values", 6, "lupper 90 0", "test.amc:6: too few values for bone 'lupper': expected 3, found 2"},
-        AmcCase{"too many values", 7, "llower 5 0.5 1", "test.amc:7: too many values for bone 'llower'"},
+        AmcCase{"bone not in skeleton", 6, "lhand 1 2 3",
+                "test.amc:6: bone 'lhand' is not in the skeleton"},
+        AmcCase{"too few values", 6, "lupper 90 0",
+                "test.amc:6: too few values for bone 'lupper': expected 3, found 2"},
+        AmcCase{"too many values", 7, "llower 5 0.5 1",
+                "test.amc:7: too many values for bone 'llower'"},
         AmcCase{"not a number", 5, "root 1 2 x 0 0 0", "test.amc:5: 'x' is not a number"},
         AmcCase{"nan", 5, "root 1 2 nan 0 0 0", "test.amc:5: 'nan' is not a number"},
         AmcCase{"infinite", 5, "root 1 2 -inf 0 0 0", "test.amc:5: '-inf' is not a finite number"},
         AmcCase{"frame gap", 8, "9", "test.amc:8: frame 9 follows frame 7"},
         AmcCase{"frame repeat", 8, "7", "test.amc:8: frame 7 follows frame 7"},
-        AmcCase{"bone twice", 9, "root 1 1 1 0 0 0", "test.amc:10: bone 'root' appears twice in frame 8"},
+        AmcCase{"bone twice", 9, "root 1 1 1 0 0 0",
+                "test.amc:10: bone 'root' appears twice in frame 8"},
         AmcCase{"unknown keyword", 2, ":PARTIALLY-SPECIFIED", "test.amc:2: unknown keyword"},
-        AmcCase{"two angle units", 2, ":RADIANS", "test.amc:3: second angle unit (the first is on line 2)"},
+        AmcCase{"two angle units", 2, ":RADIANS",
+                "test.amc:3: second angle unit (the first is on line 2)"},
         AmcCase{"data before frame", 4, "", "test.amc:4: bone data before the first frame number"},
-        AmcCase{"keyword after frames", 8, ":RADIANS", "test.amc:8: keyword ':RADIANS' after the first frame"}),
+        AmcCase{"keyword after frames", 8, ":RADIANS",
+                "test.amc:8: keyword ':RADIANS' after the first frame"}),
     case_name);
 
 TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {
@@ -363,10 +377,12 @@ TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {
 
 TEST(ReadAmc, HugeValuesAreErrors) {
   // A figure 1e13 units from the origin cannot be framed; it used to render blank frames.
-  EXPECT_EQ(amc_error("1\nroot 1e13 0 0 0 0 0\n"),
-            "test.amc:2: '1e13' is out of range: lengths and angles are at most 1e12 either side of 0");
-  EXPECT_EQ(asf_error(with_line(small_asf, 20, "    length 1e300")),
-            "test.asf:20: '1e300' is out of range: lengths and angles are at most 1e12 either side of 0");
+  EXPECT_EQ(
+      amc_error("1\nroot 1e13 0 0 0 0 0\n"),
+      "test.amc:2: '1e13' is out of range: lengths and angles are at most 1e12 either side of 0");
+  EXPECT_EQ(
+      asf_error(with_line(small_asf, 20, "    length 1e300")),
+      "test.asf:20: '1e300' is out of range: lengths and angles are at most 1e12 either side of 0");
 }
 
 TEST(ReadAmc, NoFrames) {

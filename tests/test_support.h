@@ -17,12 +17,12 @@ std::string shared_path(const std::string& relative);
 
 // Skips the test when ../shared is absent — or fails it when the environment variable CI
 // is set, so that CI cannot silently pass without the real data.
-#define KINEMA_REQUIRE_SHARED()                                                       \
-  do {                                                                                \
-    if (::kinema::test::shared_path("").empty()) {                                    \
-      if (std::getenv("CI")) FAIL() << "../shared is missing and CI is set";          \
-      GTEST_SKIP() << "../shared is absent: skipping the tests on real CMU clips";   \
-    }                                                                                 \
+#define KINEMA_REQUIRE_SHARED()                                                    \
+  do {                                                                             \
+    if (::kinema::test::shared_path("").empty()) {                                 \
+      if (std::getenv("CI")) FAIL() << "../shared is missing and CI is set";       \
+      GTEST_SKIP() << "../shared is absent: skipping the tests on real CMU clips"; \
+    }                                                                              \
   } while (0)
 
 // Time limits in tests are for an optimised build; a sanitizer build (KINEMA_SANITIZE) runs

@@ -11,10 +11,10 @@
 #include <numbers>
 #include <random>
 
+#include "independent_rotation.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/kinematics.h"
-#include "independent_rotation.h"
 #include "test_support.h"
 
 namespace kinema {

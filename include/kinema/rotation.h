@@ -44,7 +44,8 @@ Eigen::Quaterniond euler_to_quaternion(std::span<const double> angles_rad,
 // The inverse of euler_to_matrix for three distinct axes (a Tait–Bryan order). Of all the
 // equivalent triples (the two solution families, each angle shifted by multiples of 2π) it
 // returns the one closest to `near_rad`, so that a sequence of outputs stays continuous.
-std::array<double, 3> matrix_to_euler(const Eigen::Matrix3d& rotation, std::span<const Axis, 3> axes,
+std::array<double, 3> matrix_to_euler(const Eigen::Matrix3d& rotation,
+                                      std::span<const Axis, 3> axes,
                                       const std::array<double, 3>& near_rad);
 
 // Spherical linear interpolation on the shorter arc (flips b when a·b < 0).

@@ -77,7 +77,7 @@ struct Bone {
   bool rotations_about_own_axes = false;
   BoneChannels channels;  // from dofs and rotations_about_own_axes, by build_skeleton()
 
-  double body_mass = 0.0;                           // `bodymass`, 0 when absent
+  double body_mass = 0.0;                                    // `bodymass`, 0 when absent
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // `cofmass`
 
   int channel_offset = 0;  // first channel of this bone in a Motion frame

@@ -83,8 +83,8 @@ Shard resolve_shard(const std::string& text, const std::string& count_text);
 
 struct JobRun {
   render::GlBackend gl = render::GlBackend::automatic;  // for the renderer made on first use
-  Shard shard;      // of the job's frames
-  int threads = 1;  // encoder and writer threads
+  Shard shard;                                          // of the job's frames
+  int threads = 1;                                      // encoder and writer threads
   // Called once the frames to render are known (before the first is rendered).
   std::function<void(int frames_to_render)> started;
   std::function<void(const render::SequenceProgress&)> progress;  // see SequenceOptions
