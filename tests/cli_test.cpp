@@ -43,9 +43,10 @@ TEST(Cli, InfoDescribesSampleSkeletonAndMotion) {
 
 TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
   const std::string dir = test::make_temp_dir();
-  test::write_text(dir + "/bad.amc", ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1 2 3\n");
-  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + dir + "/bad.amc' -o '" + dir +
-                                  "/out.csv'");
+  test::write_text(dir + "/bad.amc",
+                   ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1 2 3\n");
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + dir + "/bad.amc' -o '" +
+                                  dir + "/out.csv'");
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err.rfind("kinema: " + dir + "/bad.amc:5: bone 'nosuchbone'", 0), 0u) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
@@ -109,8 +110,9 @@ void expect_cli_matches_reference(const std::string& asf, const std::string& amc
   for (std::size_t i = 0; i < actual.size(); ++i) {
     ASSERT_EQ(actual[i].frame, expected[i].frame) << "row " << i;
     ASSERT_EQ(actual[i].bone, expected[i].bone) << "row " << i;
-    worst = std::max({worst, std::abs(actual[i].x - expected[i].x),
-                      std::abs(actual[i].y - expected[i].y), std::abs(actual[i].z - expected[i].z)});
+    worst =
+        std::max({worst, std::abs(actual[i].x - expected[i].x),
+                  std::abs(actual[i].y - expected[i].y), std::abs(actual[i].z - expected[i].z)});
   }
   EXPECT_LT(worst, 1e-4);
 }

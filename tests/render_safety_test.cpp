@@ -150,7 +150,8 @@ TEST_F(RenderSafety, SignalsStopCleanlyAtRandomMoments) {
     // frames and mid-write whatever the machine's load.
     double delay_s = std::uniform_real_distribution<double>(0.0, 0.4)(random);
     if (run >= 2) {
-      for (int waited_ms = 0; waited_ms < 60000 && !fs::exists(out + "/f_00001.png"); waited_ms += 5)
+      for (int waited_ms = 0; waited_ms < 60000 && !fs::exists(out + "/f_00001.png");
+           waited_ms += 5)
         ::usleep(5000);
     }
     ::usleep(useconds_t(delay_s * 1e6));
