@@ -36,6 +36,7 @@ add_library(kinema_lib STATIC
   src/text.cpp
   src/color.cpp
   src/file.cpp
+  src/frame_path.cpp
   src/skeleton.cpp
   src/skeleton_builder.cpp
   src/rotation.cpp
@@ -132,7 +133,7 @@ add_library(kinema_render STATIC
   src/render/figure.cpp
   src/render/clip.cpp
   src/render/sequence.cpp
-  src/strip.cpp
+  src/render/strip.cpp
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)

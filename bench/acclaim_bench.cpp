@@ -23,8 +23,8 @@ void BM_ParseAmcWalk(benchmark::State& state) {
   const std::string text = kinema::read_file(walk_amc);
   const auto lines = std::count(text.begin(), text.end(), '\n');
   for (auto _ : state) benchmark::DoNotOptimize(kinema::parse_amc(text, walk_amc, skeleton));
-  state.counters["lines/s"] = benchmark::Counter(double(lines) * state.iterations(),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["lines/s"] =
+      benchmark::Counter(double(lines) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ParseAmcWalk)->Unit(benchmark::kMillisecond);
 

@@ -78,11 +78,33 @@ Poses forward_kinematics(const Skeleton& skeleton, const Motion& motion) {
   return poses;
 }
 
-Bounds bounds(const Poses& poses) {
+namespace {
+Bounds box_around(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips) {
   Bounds box;
-  for (const Eigen::Vector3d& p : poses.tip) box.extend(p);
-  for (const Eigen::Vector3d& p : poses.start) box.extend(p);
+  for (const Eigen::Vector3d& p : tips) box.extend(p);
+  for (const Eigen::Vector3d& p : starts) box.extend(p);
   return box;
+}
+}  // namespace
+
+Bounds bounds(const Poses& poses) { return box_around(poses.start, poses.tip); }
+
+Bounds rest_bounds(const Skeleton& skeleton) {
+  const std::vector<double> rest(std::size_t(skeleton.channel_count), 0.0);
+  Pose pose;
+  forward_kinematics(skeleton, rest, pose);
+  return box_around(pose.start, pose.tip);
+}
+
+Axis detect_up_axis(const Skeleton& skeleton) {
+  const Bounds box = rest_bounds(skeleton);
+  const Eigen::Vector3d extent = box.max - box.min;
+  return extent.z() > 2.0 * extent.y() ? Axis::z : Axis::y;
+}
+
+double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up) {
+  const Bounds rest = rest_bounds(skeleton);
+  return up.dot(rest.max - rest.min);
 }
 
 }  // namespace kinema

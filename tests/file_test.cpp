@@ -167,5 +167,18 @@ TEST(EnsureWritableDirectory, CreatesAndProbesWithoutFollowingLinks) {
   fs::remove_all(dir);
 }
 
+TEST(FramePath, FieldsAndEscapes) {
+  EXPECT_EQ(format_frame_path("out/walk_%05d.png", 7), "out/walk_00007.png");
+  EXPECT_EQ(format_frame_path("f%d.png", 123), "f123.png");
+  EXPECT_EQ(format_frame_path("f%4d.png", 12), "f  12.png");
+  EXPECT_EQ(format_frame_path("100%%_%03d.png", 5), "100%_005.png");
+  EXPECT_EQ(format_frame_path("still.png", 5), "still.png");
+  EXPECT_TRUE(has_frame_field("a_%05d.png"));
+  EXPECT_FALSE(has_frame_field("a_%%05d.png"));
+  EXPECT_THROW(format_frame_path("a_%s.png", 1), InputError);
+  EXPECT_THROW(format_frame_path("a_%d_%d.png", 1), InputError);
+  EXPECT_THROW(format_frame_path("a_%.png", 1), InputError);
+}
+
 }  // namespace
 }  // namespace kinema

@@ -277,7 +277,7 @@ TEST(Llvmpipe, SseWidthOnOneThreadPassesTheGoldenThresholds) {
 
 // The whole measurement behind docs/regression-testing.md, "How much llvmpipe moves between
 // machines" (some minutes; run by hand):
-//   build/tests/kinema_render_tests --gtest_also_run_disabled_tests \
+//   build/tests/kinema_render_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='Llvmpipe.DISABLED_*'
 TEST(Llvmpipe, DISABLED_VarianceOverVectorWidthsAndThreadCounts) {
   const std::string dir = test::make_temp_dir();

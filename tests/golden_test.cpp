@@ -22,7 +22,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
-#include "kinema/strip.h"
+#include "kinema/render/strip.h"
 #include "kinema/timewarp.h"
 #include "render_support.h"
 #include "test_support.h"

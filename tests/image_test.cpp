@@ -1,5 +1,4 @@
 // kinema/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
-#include "kinema/file.h"
 #include "kinema/image.h"
 
 #include <OpenImageIO/imagebufalgo.h>
@@ -9,6 +8,7 @@
 #include <fstream>
 
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -81,19 +81,6 @@ TEST(Compare, DifferenceImageMarksFailingPixels) {
   diff.getpixel(5, 5, p, 3);  // under the threshold: grey ghost plus a faint difference
   EXPECT_LT(p[0], 0.3f);
   EXPECT_GT(p[0], 0.1f);
-}
-
-TEST(FramePath, FieldsAndEscapes) {
-  EXPECT_EQ(format_frame_path("out/walk_%05d.png", 7), "out/walk_00007.png");
-  EXPECT_EQ(format_frame_path("f%d.png", 123), "f123.png");
-  EXPECT_EQ(format_frame_path("f%4d.png", 12), "f  12.png");
-  EXPECT_EQ(format_frame_path("100%%_%03d.png", 5), "100%_005.png");
-  EXPECT_EQ(format_frame_path("still.png", 5), "still.png");
-  EXPECT_TRUE(has_frame_field("a_%05d.png"));
-  EXPECT_FALSE(has_frame_field("a_%%05d.png"));
-  EXPECT_THROW(format_frame_path("a_%s.png", 1), InputError);
-  EXPECT_THROW(format_frame_path("a_%d_%d.png", 1), InputError);
-  EXPECT_THROW(format_frame_path("a_%.png", 1), InputError);
 }
 
 TEST(WriteImage, AtomicCreatesDirectoryAndLeavesNoTemporaries) {

@@ -1,12 +1,13 @@
 // Forward kinematics on skeletons small enough to check by hand, and on real CMU clips
 // against positions computed by an independent ASF/AMC implementation.
+#include "kinema/kinematics.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
 #include <numbers>
 
 #include "kinema/acclaim.h"
-#include "kinema/kinematics.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -18,12 +19,14 @@ constexpr double deg = std::numbers::pi / 180.0;
 std::string arm_asf(const std::string& upper_axis, const std::string& upper_dof,
                     const std::string& root_extra = "") {
   return ":version 1.10\n:units\n  angle deg\n:root\n  order TX TY TZ RX RY RZ\n  axis XYZ\n"
-         "  position 0 0 0\n  orientation 0 0 0\n" + root_extra +
+         "  position 0 0 0\n  orientation 0 0 0\n" +
+         root_extra +
          ":bonedata\n"
          "  begin\n    id 1\n    name upper\n    direction 1 0 0\n    length 2\n    axis " +
          upper_axis + "\n    dof " + upper_dof +
          "\n  end\n"
-         "  begin\n    id 2\n    name lower\n    direction 1 0 0\n    length 1\n    axis 0 0 0 XYZ\n"
+         "  begin\n    id 2\n    name lower\n    direction 1 0 0\n    length 1\n    axis 0 0 0 "
+         "XYZ\n"
          "    dof rz\n  end\n"
          ":hierarchy\n  begin\n    root upper\n    upper lower\n  end\n";
 }
@@ -43,8 +46,8 @@ Result solve(const Skeleton& s, std::vector<double> channels) {
 }
 
 void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected) {
-  EXPECT_LT((actual - expected).norm(), 1e-12) << "actual " << actual.transpose() << ", expected "
-                                               << expected.transpose();
+  EXPECT_LT((actual - expected).norm(), 1e-12)
+      << "actual " << actual.transpose() << ", expected " << expected.transpose();
 }
 
 TEST(Kinematics, TwoBoneArmAboutZ) {
@@ -105,8 +108,10 @@ TEST(Kinematics, LengthChannelStretchesTheBone) {
 
 TEST(Kinematics, WholeMotionAndBounds) {
   const Skeleton s = parse_asf(arm_asf("0 0 0 XYZ", "rz"), "arm.asf");
-  const Motion m = parse_amc("1\nroot 0 0 0 0 0 0\nupper 0\nlower 0\n2\nroot 0 1 0 0 0 0\nupper 90\n"
-                             "lower 0\n", "arm.amc", s);
+  const Motion m = parse_amc(
+      "1\nroot 0 0 0 0 0 0\nupper 0\nlower 0\n2\nroot 0 1 0 0 0 0\nupper 90\n"
+      "lower 0\n",
+      "arm.amc", s);
   const Poses p = forward_kinematics(s, m);
   ASSERT_EQ(p.frame_count(), 2);
   expect_near(p.tips(0)[2], {3, 0, 0});

@@ -4,13 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include "independent_rotation.h"
-
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include "independent_rotation.h"
 
 namespace kinema {
 namespace {
@@ -37,7 +37,6 @@ std::string order_name(const Order& order) {
   for (Axis a : order) s += "xyz"[int(a)];
   return s;
 }
-
 
 TEST(Rotation, EulerToMatrixFollowsTheDocumentedConvention) {
   const std::array<double, 3> angles{0.3, -1.1, 2.4};

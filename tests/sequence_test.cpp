@@ -14,6 +14,7 @@
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/image.h"
 #include "render_support.h"
 #include "test_support.h"

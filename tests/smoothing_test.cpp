@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include "test_support.h"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
+
+#include "test_support.h"
 
 namespace kinema::render {
 namespace {

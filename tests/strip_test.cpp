@@ -1,6 +1,6 @@
 // Comparison strips: which instants and frames the columns show, the layout, and the
 // command line. The pictures themselves are in the golden suite.
-#include "kinema/strip.h"
+#include "kinema/render/strip.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include "render_support.h"
 #include "test_support.h"
 
-namespace kinema {
+namespace kinema::render {
 namespace {
 
 using test::sample_amc;
@@ -149,4 +149,4 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
 }
 
 }  // namespace
-}  // namespace kinema
+}  // namespace kinema::render

@@ -23,6 +23,7 @@
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/clip.h"
 #include "kinema/timewarp.h"

@@ -142,12 +142,12 @@ TEST(AmcWriter, EveryValueTheReaderTakesIsWrittenAndReadBack) {
   for (const char* unit : {":DEGREES", ":RADIANS"}) {
     const bool in_degrees = unit[1] == 'D';
     for (const char* value : {in_degrees ? "1e12" : "1.745e10", in_degrees ? "-1e12" : "-1.745e10",
-                              in_degrees ? "999999999999.9999" : "17453292519.9",
-                              "4.9e-324", "-0", "1e-300", "123456789.123456789"}) {
+                              in_degrees ? "999999999999.9999" : "17453292519.9", "4.9e-324", "-0",
+                              "1e-300", "123456789.123456789"}) {
       const std::string amc = std::string(":FULLY-SPECIFIED\n") + unit + "\n1\nroot " + value +
-                              " " + value + " " + value + " " + value + " " + value + " " +
-                              value + "\nupper " + value + " " + value + " " + value +
-                              "\nlower " + value + "\n";
+                              " " + value + " " + value + " " + value + " " + value + " " + value +
+                              "\nupper " + value + " " + value + " " + value + "\nlower " + value +
+                              "\n";
       SCOPED_TRACE(std::string(unit) + " " + value);
       const Motion motion = parse_amc(amc, "in.amc", skeleton);
       for (bool degrees : {true, false}) {
@@ -161,9 +161,9 @@ TEST(AmcWriter, EveryValueTheReaderTakesIsWrittenAndReadBack) {
     }
   }
   // Beyond what the reader takes: a clear error, not a file it would then refuse.
-  EXPECT_THROW(parse_amc(":FULLY-SPECIFIED\n:RADIANS\n1\nroot 0 0 0 1e300 0 0\n", "in.amc",
-                         skeleton),
-               InputError);
+  EXPECT_THROW(
+      parse_amc(":FULLY-SPECIFIED\n:RADIANS\n1\nroot 0 0 0 1e300 0 0\n", "in.amc", skeleton),
+      InputError);
 }
 
 TEST(AmcWriter, DegreesKeepTheInputsDigits) {

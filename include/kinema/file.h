@@ -77,4 +77,11 @@ void ensure_writable_directory(const std::string& directory);
 // this process completed (renamed into place), exactly: none can complete afterwards.
 long long abandon_temporary_files() noexcept;
 
+// The file name for one frame: `pattern` with its one printf-style integer field (%d,
+// %5d, %05d) replaced by `frame_number`; "%%" is a literal percent sign. Throws InputError
+// for any other % field or more than one.
+std::string format_frame_path(std::string_view pattern, int frame_number);
+// Whether `pattern` has a frame-number field (so that many frames get many names).
+bool has_frame_field(std::string_view pattern);
+
 }  // namespace kinema

@@ -117,14 +117,3 @@ OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO:
 std::string format_comparison(const CompareResult& result, const CompareThresholds& thresholds);
 
 }  // namespace kinema
-
-namespace kinema {
-
-// The file name for one frame: `pattern` with its one printf-style integer field (%d,
-// %5d, %05d) replaced by `frame_number`; "%%" is a literal percent sign. Throws InputError
-// for any other % field or more than one.
-std::string format_frame_path(std::string_view pattern, int frame_number);
-// Whether `pattern` has a frame-number field (so that many frames get many names).
-bool has_frame_field(std::string_view pattern);
-
-}  // namespace kinema

@@ -76,4 +76,14 @@ struct Bounds {
 };
 Bounds bounds(const Poses& poses);
 
+// The box around the skeleton standing in its rest pose (every channel zero).
+Bounds rest_bounds(const Skeleton& skeleton);
+
+// The up axis of a skeleton's data: Y (Acclaim and CMU convention) unless the rest pose
+// plainly stands along Z.
+Axis detect_up_axis(const Skeleton& skeleton);
+
+// The height along `up` of the skeleton standing in its rest pose (every channel zero).
+double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up);
+
 }  // namespace kinema

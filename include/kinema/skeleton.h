@@ -106,12 +106,8 @@ struct Skeleton {
   int find_bone(std::string_view name) const;
 };
 
-// Which side of the body each bone is on, read from the names: a `Left`/`Right` prefix
-// (LeftArm), an `l_`/`r_` prefix or `_l`/`_r` suffix (any case; thigh_l, and its End Site
-// thigh_l_end), or a single leading `l`/`r` when the mirrored name is also a bone (CMU:
-// lfemur/rfemur, LHipJoint/RHipJoint; `lowerback` has no `rowerback`, so it stays on the
-// centre line).
-enum class BodySide : std::uint8_t { centre, left, right };
-std::vector<BodySide> body_sides(const Skeleton& skeleton);
+// The skeleton's joints: the root and every bone tip that another bone starts from.
+// (End effectors, like the toes and the head, end in the capsule's rounded cap.)
+std::vector<bool> joint_at_tip(const Skeleton& skeleton);
 
 }  // namespace kinema

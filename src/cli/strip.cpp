@@ -1,5 +1,5 @@
 // kinema strip: a before/after picture of a time warp (or of two motions).
-#include "kinema/strip.h"
+#include "kinema/render/strip.h"
 
 #include <filesystem>
 #include <memory>
@@ -60,7 +60,7 @@ void add_strip_command(CLI::App& app) {
   add_gl_option(*cmd, o->gl);
 
   cmd->callback([o] {
-    StripOptions options;
+    render::StripOptions options;
     parse_size("--cell", o->cell, options.cell_width, options.cell_height);
     options.columns = o->columns;
     options.overlay = o->overlay;
@@ -94,7 +94,7 @@ void add_strip_command(CLI::App& app) {
     ensure_writable_directory(std::filesystem::path(o->output_path).parent_path().string());
     render::Renderer renderer(to_gl_backend(o->gl));
     const OIIO::ImageBuf strip =
-        render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
+        render::render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
     write_image_atomic(o->output_path, strip);
   });
 }

@@ -15,19 +15,6 @@ namespace {
 // (analyse() says why).
 constexpr double max_distance_in_heights = 1e4;
 
-// The rest pose: every channel zero.
-Bounds rest_bounds(const Skeleton& skeleton) {
-  const std::size_t n = skeleton.bones.size();
-  std::vector<double> channels(std::size_t(skeleton.channel_count), 0.0);
-  std::vector<Eigen::Matrix3d> rotation(n);
-  std::vector<Eigen::Vector3d> start(n), tip(n);
-  forward_kinematics(skeleton, channels, rotation, start, tip);
-  Bounds box;
-  for (const auto& p : tip) box.extend(p);
-  for (const auto& p : start) box.extend(p);
-  return box;
-}
-
 // 1, 2 or 5 times a power of ten, the largest not above `limit`.
 double nice_step(double limit) {
   const double power = std::pow(10.0, std::floor(std::log10(limit)));
@@ -38,17 +25,6 @@ double nice_step(double limit) {
 }
 
 }  // namespace
-
-Axis detect_up_axis(const Skeleton& skeleton) {
-  const Bounds box = rest_bounds(skeleton);
-  const Eigen::Vector3d extent = box.max - box.min;
-  return extent.z() > 2.0 * extent.y() ? Axis::z : Axis::y;
-}
-
-double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up) {
-  const Bounds rest = rest_bounds(skeleton);
-  return up.dot(rest.max - rest.min);
-}
 
 ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options)
     : skeleton_(&skeleton),

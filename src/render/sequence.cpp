@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "kinema/file.h"
 #include "kinema/image.h"
 
 namespace kinema::render {

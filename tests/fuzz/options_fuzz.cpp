@@ -10,6 +10,7 @@
 
 #include "../../src/cli/size_option.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/render/scene.h"
 #include "kinema/shard.h"
@@ -42,7 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 3: {
         std::uint64_t bytes = 0;
-        if (kinema::parse_byte_size(text, bytes) && (bytes == 0 || bytes > (std::uint64_t(1) << 62)))
+        if (kinema::parse_byte_size(text, bytes) &&
+            (bytes == 0 || bytes > (std::uint64_t(1) << 62)))
           std::abort();
         break;
       }

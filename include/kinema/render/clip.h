@@ -29,19 +29,12 @@ struct ClipOptions {
   bool transparent = false;
   bool ground = true;
   bool label = false;      // frame number and time in the lower-left corner
-  std::optional<Axis> up;  // default: detect_up_axis()
+  std::optional<Axis> up;  // default: detect_up_axis() (kinematics.h)
   // The rate of the motion whose frame numbers the label shows, when the clip was resampled
   // from it with fps_warp (a video at --fps-out): the label then shows that motion's frame
   // nearest the instant, not the clip's own index. 0: the clip's own frames.
   double label_frames_per_second = 0.0;
 };
-
-// The up axis of a skeleton's data: Y (Acclaim and CMU convention) unless the rest pose
-// plainly stands along Z.
-Axis detect_up_axis(const Skeleton& skeleton);
-
-// The height along `up` of the skeleton standing in its rest pose (every channel zero).
-double rest_height(const Skeleton& skeleton, const Eigen::Vector3d& up);
 
 class ClipView {
  public:

@@ -1,4 +1,4 @@
-#include "kinema/strip.h"
+#include "kinema/render/strip.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -10,11 +10,8 @@
 #include "kinema/error.h"
 #include "kinema/image.h"
 
-namespace kinema {
+namespace kinema::render {
 namespace {
-
-using render::Color;
-using render::Polyline2D;
 
 constexpr int gap_px = 4;  // between cells, rows and the plot
 
@@ -29,12 +26,12 @@ Motion both_motions(const Motion& before, const Motion& after) {
 // The azimuth that puts the camera at the side of the travel from the first root position
 // to the last, so that the figure moves left to right; none when it hardly travels.
 std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& motion,
-                                       const render::ClipOptions& clip) {
+                                       const ClipOptions& clip) {
   const int n = motion.frame_count();
   if (n < 2) return std::nullopt;
   const Eigen::Vector3d up =
-      Eigen::Vector3d::Unit(int(clip.up ? *clip.up : render::detect_up_axis(skeleton)));
-  const double figure_height = render::rest_height(skeleton, up);
+      Eigen::Vector3d::Unit(int(clip.up ? *clip.up : detect_up_axis(skeleton)));
+  const double figure_height = rest_height(skeleton, up);
   if (!(figure_height > 1e-9)) return std::nullopt;
   Pose first, last;
   forward_kinematics(skeleton, motion.frame(0), first);
@@ -103,7 +100,7 @@ struct PlotFrame {
 };
 
 // The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text).
-OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, const Motion& after,
+OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motion& after,
                            const WarpCurve& curve, const std::vector<double>& instants, int width,
                            int height, int font, const Color& background, const Color& ink) {
   const Color faint = mix(background, ink, 0.18f);
@@ -116,7 +113,7 @@ OIIO::ImageBuf render_plot(render::Renderer& renderer, const Motion& before, con
   PlotFrame f{font * 5,          font * 2,      width - font * 5 - font * 14,
               height - font * 5, double(first), std::max({last_old, last_new, double(first + 1)})};
 
-  render::Scene scene;
+  Scene scene;
   scene.width = width;
   scene.height = height;
   scene.background = background;
@@ -211,14 +208,14 @@ std::vector<double> strip_instants(const Motion& before, const Motion& after, in
   return instants;
 }
 
-OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton,
-                            const Motion& before, const Motion& after, const WarpCurve* curve,
+OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+                            const Motion& after, const WarpCurve* curve,
                             const StripOptions& options) {
   if (options.columns < 1 || options.columns > 64) throw InputError("--columns must be 1 to 64");
-  render::ClipOptions clip = options.clip;
+  ClipOptions clip = options.clip;
   clip.width = options.cell_width;
   clip.height = options.cell_height;
-  clip.camera.mode = render::CameraMode::fixed;
+  clip.camera.mode = CameraMode::fixed;
   clip.label = false;
   clip.transparent = false;
   if (!clip.camera.azimuth_deg) clip.camera.azimuth_deg = side_azimuth_deg(skeleton, before, clip);
@@ -227,13 +224,13 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   // frame a of `after` its frame after_start + a. Every cell takes frame 0's camera: the
   // fixed camera's target at later frames is not quite frame 0's (camera_path).
   const Motion both = both_motions(before, after);
-  const render::ClipView view = render::ClipView::analyse(skeleton, both, clip);
-  const render::Scene frame_scene = view.scene(0);
+  const ClipView view = ClipView::analyse(skeleton, both, clip);
+  const Scene frame_scene = view.scene(0);
   const int after_start = before.frame_count();
 
   const std::vector<double> instants = strip_instants(before, after, options.columns);
   const Color background = clip.background;
-  const bool dark = render::luminance(background) < 0.45;
+  const bool dark = luminance(background) < 0.45;
   const Color ink = dark ? Color{0.93f, 0.93f, 0.93f} : Color{0.12f, 0.12f, 0.13f};
   const Color page = mix(background, ink, 0.08f);
   const int font = std::clamp(options.cell_height / 15, 12, 28);
@@ -251,7 +248,7 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   const int width = margin + std::max({grid_width, plot_width, title_width}) + gap_px;
   const int height =
       title_height + rows * (options.cell_height + gap_px) + (curve ? plot_height + gap_px : 0);
-  if (width > render::Renderer::max_size || height > render::Renderer::max_size)
+  if (width > Renderer::max_size || height > Renderer::max_size)
     throw InputError("the strip would be " + std::to_string(width) + "x" + std::to_string(height) +
                      " pixels, over 16384: use fewer --columns or a smaller --cell");
 
@@ -260,13 +257,13 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   OIIO::ImageBufAlgo::fill(strip, page_rgb);
   if (title_height) text(strip, margin, font * 3 / 2, options.title, font, ink);
 
-  render::FigureStyle ghost_style = clip.figure;
+  FigureStyle ghost_style = clip.figure;
   ghost_style.left = ghost_style.right = ghost_style.centre = mix(clip.figure.centre, ink, 0.25f);
   ghost_style.opacity = options.ghost_opacity;
 
-  const auto paste = [&](const render::Scene& scene, const std::string& label, int x, int y) {
+  const auto paste = [&](const Scene& scene, const std::string& label, int x, int y) {
     OIIO::ImageBuf cell = to_image_buf(renderer.render(scene), 3);
-    draw_label(cell, label, render::luminance(background));
+    draw_label(cell, label, luminance(background));
     OIIO::ImageBufAlgo::paste(strip, x, y, 0, 0, cell);
   };
   const auto row_label = [&](int row, const std::string& name, const std::string& detail) {
@@ -285,7 +282,7 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
     const double t = instants[std::size_t(c)];
     const int x = margin + c * (options.cell_width + gap_px);
     const int b = frame_index_at(before, t), a = frame_index_at(after, t);
-    render::Scene after_scene = view.scene(after_start + a);
+    Scene after_scene = view.scene(after_start + a);
     after_scene.camera = frame_scene.camera;
     after_scene.ground = frame_scene.ground;
     if (options.overlay) {
@@ -293,7 +290,7 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
       paste(after_scene, cell_label(after, t), x, title_height);
       continue;
     }
-    render::Scene before_scene = view.scene(b);
+    Scene before_scene = view.scene(b);
     before_scene.camera = frame_scene.camera;
     before_scene.ground = frame_scene.ground;
     paste(before_scene, cell_label(before, t), x, title_height);
@@ -314,4 +311,4 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
   return strip;
 }
 
-}  // namespace kinema
+}  // namespace kinema::render

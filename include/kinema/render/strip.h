@@ -18,7 +18,7 @@
 #include "kinema/skeleton.h"
 #include "kinema/timewarp.h"
 
-namespace kinema {
+namespace kinema::render {
 
 struct StripOptions {
   int columns = 6;
@@ -30,7 +30,7 @@ struct StripOptions {
   std::string title;  // a line over the rows; empty for none
   // Style, background, camera angles. The camera mode is always fixed; with no azimuth
   // given the camera looks at the side of the original's travel, so it runs left to right.
-  render::ClipOptions clip;
+  ClipOptions clip;
   float ghost_opacity = 0.3f;
 };
 
@@ -47,4 +47,4 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
                             const Motion& before, const Motion& after, const WarpCurve* curve,
                             const StripOptions& options);
 
-}  // namespace kinema
+}  // namespace kinema::render
