@@ -52,18 +52,14 @@ void expect_same_files(const Files& actual, const Files& expected, const std::st
   }
 }
 
-const char* const scheduler_variables[] = {"SLURM_ARRAY_TASK_ID",   "SLURM_ARRAY_TASK_COUNT",
-                                           "SLURM_ARRAY_TASK_MIN",  "SLURM_ARRAY_TASK_MAX",
-                                           "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX"};
-
 class BatchCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const char* name : scheduler_variables) unsetenv(name);
+    test::unset_scheduler_variables();
     dir_ = test::make_temp_dir();
   }
   void TearDown() override {
-    for (const char* name : scheduler_variables) unsetenv(name);
+    test::unset_scheduler_variables();
     fs::remove_all(dir_);
   }
   // Writes `text` as dir_/NAME and runs `kinema batch` on it from dir_.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "image_support.h"
 #include "kinema/acclaim.h"
 #include "kinema/compare_report.h"
 #include "kinema/error.h"
@@ -22,17 +23,8 @@ namespace kinema {
 namespace {
 namespace fs = std::filesystem;
 
-OIIO::ImageBuf flat(int width, int height, float value, int channels = 3) {
-  OIIO::ImageBuf image(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8));
-  const float values[4] = {value, value, value, 1.0f};
-  OIIO::ImageBufAlgo::fill(image, {values, channels});
-  return image;
-}
-
-void set(OIIO::ImageBuf& image, int x, int y, float value) {
-  const float rgb[3] = {value, value, value};
-  image.setpixel(x, y, rgb, 3);
-}
+using test::flat;
+using test::set;
 
 std::string shell_quote(const std::string& text) { return "'" + text + "'"; }
 

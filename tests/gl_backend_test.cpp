@@ -24,10 +24,7 @@ namespace kinema::render {
 namespace {
 namespace fs = std::filesystem;
 
-Renderer& renderer() {
-  static Renderer instance(test::gl_backend());
-  return instance;
-}
+using test::renderer;
 
 bool built(GlBackend backend) { return gl_backend_built(backend); }
 

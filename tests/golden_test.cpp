@@ -38,10 +38,7 @@ bool updating() {
   return update && std::string(update) == "1";
 }
 
-Renderer& renderer() {
-  static Renderer instance(test::gl_backend());
-  return instance;
-}
+using test::renderer;
 
 // What drew golden/ (`kinema info --gl` on Debian 12). A failure drawn by anything else
 // may be that difference rather than a regression.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "image_support.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "test_support.h"
@@ -15,17 +16,8 @@ namespace kinema {
 namespace {
 namespace fs = std::filesystem;
 
-OIIO::ImageBuf flat(int width, int height, float value, int channels = 3) {
-  OIIO::ImageBuf image(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8));
-  const float values[4] = {value, value, value, 1.0f};
-  OIIO::ImageBufAlgo::fill(image, {values, channels});
-  return image;
-}
-
-void set(OIIO::ImageBuf& image, int x, int y, float value) {
-  const float rgb[3] = {value, value, value};
-  image.setpixel(x, y, rgb, 3);
-}
+using test::flat;
+using test::set;
 
 TEST(Compare, IdenticalImagesPassWithNoError) {
   const auto a = flat(10, 10, 0.5f), b = flat(10, 10, 0.5f);

@@ -1,11 +1,12 @@
-// Shared by the renderer's tests: which OpenGL backend they draw with, and the thresholds
-// of the golden comparison.
+// Shared by the renderer's tests: which OpenGL backend they draw with, the one renderer
+// they draw with, and the thresholds of the golden comparison.
 #pragma once
 
 #include <cstdlib>
 
 #include "kinema/image.h"
 #include "kinema/render/gl_backend.h"
+#include "kinema/render/renderer.h"
 
 namespace kinema::test {
 
@@ -14,6 +15,12 @@ namespace kinema::test {
 inline render::GlBackend gl_backend() {
   const char* name = std::getenv("KINEMA_GL");
   return render::parse_gl_backend(name ? name : "auto").value_or(render::GlBackend::automatic);
+}
+
+// One renderer, on gl_backend(), for the whole test program, as the CLI has one.
+inline render::Renderer& renderer() {
+  static render::Renderer instance(gl_backend());
+  return instance;
 }
 
 // A channel fails when it is off by more than 0.02 (5 of 255); the image fails when more

@@ -28,11 +28,7 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// One context for the whole test program, as in the CLI.
-Renderer& renderer() {
-  static Renderer instance(test::gl_backend());
-  return instance;
-}
+using test::renderer;
 
 const std::uint8_t* pixel(const Pixels& p, int x, int y) {
   return p.rgba.data() + (std::size_t(y) * p.width + x) * 4;

@@ -26,11 +26,7 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// One context for the whole test program, as in the CLI.
-Renderer& renderer() {
-  static Renderer instance(test::gl_backend());
-  return instance;
-}
+using test::renderer;
 
 // Every file under `dir`, by path relative to it, with its bytes.
 std::map<std::string, std::string> files_under(const std::string& dir) {

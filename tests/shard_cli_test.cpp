@@ -47,20 +47,14 @@ std::set<std::string> frame_names(int first, int last) {
   return names;
 }
 
-const char* const scheduler_variables[] = {"SLURM_ARRAY_TASK_ID",   "SLURM_ARRAY_TASK_COUNT",
-                                           "SLURM_ARRAY_TASK_MIN",  "SLURM_ARRAY_TASK_MAX",
-                                           "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX"};
-
 class ShardCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    // The kinema child processes inherit these; a test run inside a job array must not
-    // pass its own task ID on.
-    for (const char* name : scheduler_variables) unsetenv(name);
+    test::unset_scheduler_variables();
     dir_ = test::make_temp_dir();
   }
   void TearDown() override {
-    for (const char* name : scheduler_variables) unsetenv(name);
+    test::unset_scheduler_variables();
     fs::remove_all(dir_);
   }
   // kinema render on the sample at a small size, in dir_.

@@ -71,4 +71,10 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory)
   return result;
 }
 
+void unset_scheduler_variables() {
+  for (const char* name : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
+                           "SLURM_ARRAY_TASK_MAX", "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX"})
+    unsetenv(name);
+}
+
 }  // namespace kinema::test

@@ -45,6 +45,11 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory 
 // A fresh empty directory under the system's temporary directory.
 std::string make_temp_dir();
 
+// Unsets the job scheduler's variables that `--shard auto` reads (Slurm job arrays,
+// Kubernetes Indexed Jobs): the kinema processes a test starts inherit the environment, and
+// a test run inside a job array must not pass its own task ID on.
+void unset_scheduler_variables();
+
 // One row of a `frame,bone,x,y,z` positions CSV (kinema positions, shared/mocap/reference).
 struct PositionRow {
   int frame = 0;
