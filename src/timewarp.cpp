@@ -1,12 +1,12 @@
 #include "kinema/timewarp.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "kinema/error.h"
+#include "kinema/number_format.h"
 #include "kinema/rotation.h"
 #include "kinema/text.h"
 
@@ -24,9 +24,9 @@ double snap_to_whole(double frame) {
 }
 
 std::string format_number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  std::string text;
+  append_number(text, value);
+  return text;
 }
 
 std::string format_pin(double old_frame, double new_frame) {
