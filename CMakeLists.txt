@@ -7,7 +7,18 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wpedantic)
+# scripts/test.sh turns this on under CI, so that a warning fails the build there and
+# nowhere else (a newer compiler's new warnings must not stop a user's build).
+option(KINEMA_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# GCC 12 reports impossible overlaps (exabytes at negative offsets) in libstdc++'s own
+# std::string concatenation, GCC bug 105329; the warning is wrong there and nowhere useful.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(KINEMA_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
 
 option(KINEMA_BUILD_TESTS "Build the tests (GoogleTest)" ON)
 option(KINEMA_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)

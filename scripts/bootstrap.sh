@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  clang-format-14  # scripts/test.sh refuses code that .clang-format would change
   libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libegl-dev libegl-mesa0  # the EGL backend: glvnd's libEGL and Mesa's surfaceless llvmpipe

@@ -7,6 +7,19 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/bootstrap.sh"
+
+# Code that clang-format (the repository's .clang-format) would change fails first.
+mapfile -t sources < <(cd "$root" && find src include tests bench -name '*.cpp' -o -name '*.h')
+if ! (cd "$root" && clang-format-14 --dry-run -Werror "${sources[@]}"); then
+  echo "test: the files above are not formatted; run: clang-format-14 -i FILE..." >&2
+  exit 1
+fi
+
+# On CI every warning is an error in the release builds (not in the sanitizer build, where
+# GCC's instrumentation is known to give false warnings).
+if [ -n "${CI:-}" ]; then
+  export KINEMA_CMAKE_FLAGS="${KINEMA_CMAKE_FLAGS:-} -DKINEMA_WARNINGS_AS_ERRORS=ON"
+fi
 "$root/scripts/build.sh" Release
 (cd "${KINEMA_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j"$(nproc)")
 
@@ -18,8 +31,9 @@ if [ -n "${CI:-}" ]; then
     IFS=: read -r name without library <<<"$variant"
     build=$root/build-$name
     echo "test: the renderer's tests built with $name only (-DKINEMA_WITH_$without=OFF)"
+    # shellcheck disable=SC2086
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DKINEMA_BUILD_BENCH=OFF \
-      -DKINEMA_WITH_"$without"=OFF >/dev/null
+      -DKINEMA_WITH_"$without"=OFF ${KINEMA_CMAKE_FLAGS:-} >/dev/null
     cmake --build "$build" -j"$(nproc)" --target kinema kinema_render_tests
     if ldd "$build/kinema" | grep -q "$library"; then
       echo "test: $build/kinema links $library, built without it" >&2
@@ -40,12 +54,7 @@ if [ -n "$sanitize" ]; then
   # Mesa's libOSMesa leaks a few hundred bytes per context inside itself; that one leak,
   # and nothing else, is suppressed (tests/sanitizer/lsan.supp says which).
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0"
-  # Leak checking is off for now: with the EGL backend (the default since it was added)
-  # every process that renders reports 112 bytes in 2 allocations from a module that is
-  # unloaded at exit (glvnd's dlclose of Mesa's EGL driver), so the report has no names to
-  # suppress by. Address and undefined-behaviour checks stay on. To restore: keep the driver
-  # loaded (dlopen with RTLD_NODELETE) so that the leak can be suppressed by module name.
-  export ASAN_OPTIONS="abort_on_error=1:detect_leaks=0"
+  export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   (cd "$build" && ctest --output-on-failure -j"$(nproc)")
 fi

@@ -11,6 +11,8 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 // clang-format on
+#include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -59,10 +61,31 @@ Function egl_function(const char* name) {
 std::mutex displays_mutex;
 std::map<EGLDisplay, int> display_users;  // under displays_mutex
 
+// Keeps Mesa's DRI driver (swrast_dri.so, loaded by eglInitialize) in memory until the
+// process ends, instead of unloading it at the last eglTerminate. Mesa 22.3 leaves 112 bytes
+// in 2 allocations behind when it unloads the driver; once the module is gone they are
+// leaks from an unnamed module, which LeakSanitizer reports and no suppression can name.
+// Resident, they stay reachable from the driver's globals. It also spares a batch run that
+// ends its last context and opens another the driver's reload.
+void keep_dri_driver_loaded() {
+  std::vector<std::string> drivers;  // dlopen is not called while dl_iterate_phdr holds its lock
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* found) {
+        const std::string_view name = info->dlpi_name ? info->dlpi_name : "";
+        if (name.ends_with("_dri.so"))
+          static_cast<std::vector<std::string>*>(found)->emplace_back(name);
+        return 0;
+      },
+      &drivers);
+  for (const std::string& driver : drivers)
+    dlopen(driver.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+}
+
 void initialize(EGLDisplay display) {
   const std::lock_guard<std::mutex> lock(displays_mutex);
   EGLint major = 0, minor = 0;
   if (!eglInitialize(display, &major, &minor)) throw egl_error("eglInitialize failed");
+  if (display_users.empty()) keep_dri_driver_loaded();
   ++display_users[display];
 }
 
