@@ -34,6 +34,7 @@ add_library(kinema_lib STATIC
   src/error.cpp
   src/cpu.cpp
   src/text.cpp
+  src/file_kind.cpp
   src/color.cpp
   src/file.cpp
   src/skeleton.cpp
@@ -61,6 +62,7 @@ target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen PRIVATE "${LIBCSV_LIBRARY}
 add_executable(kinema
   src/cli/main.cpp
   src/cli/interrupt.cpp
+  src/cli/clip_loading.cpp
   src/cli/info.cpp
   src/cli/positions.cpp
   src/cli/warp.cpp

@@ -2,14 +2,17 @@
 // lines and each line into tokens (views into the text: no per-token allocation), and
 // checks every line against what the current section allows.
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <unordered_map>
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/file_kind.h"
 #include "kinema/skeleton_builder.h"
 #include "kinema/text.h"
 
@@ -25,13 +28,6 @@ constexpr int max_frame_number = 1'000'000'000;
 bool is_separator(char c) {
   return c == ' ' || c == '\t' || c == ',' || c == '(' || c == ')' || c == '\r' || c == '\f' ||
          c == '\v';
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
 }
 
 // Lengths, positions and angles beyond this are not measurements: a figure 1e12 units from
@@ -165,7 +161,7 @@ bool parse_axis_order(std::string_view token, std::array<Axis, 3>& order) {
 bool parse_dof(std::string_view token, Dof& dof) {
   static constexpr std::string_view names[] = {"rx", "ry", "rz", "tx", "ty", "tz", "l"};
   for (int i = 0; i < 7; ++i)
-    if (iequals(token, names[i])) {
+    if (equal_ignoring_case(token, names[i])) {
       dof = Dof(i);
       return true;
     }
@@ -250,8 +246,9 @@ class AsfReader {
       document_.version = line[1];
       section_ = Section::version;
     } else if (key == ":name") {
-      line.expect_values(1);
-      document_.name = line[1];
+      // Some exporters leave the name empty.
+      if (line.size() > 2) line.expect_values(1);
+      document_.name = line.size() > 1 ? line[1] : std::string_view();
       section_ = Section::name;
     } else if (key == ":units") {
       line.expect_values(0);
@@ -300,9 +297,9 @@ class AsfReader {
       document_.length_unit = line.number_at(1);
     } else if (key == "angle") {
       line.expect_values(1);
-      if (iequals(line[1], "deg")) {
+      if (equal_ignoring_case(line[1], "deg")) {
         document_.angles_in_degrees = true;
-      } else if (iequals(line[1], "rad")) {
+      } else if (equal_ignoring_case(line[1], "rad")) {
         document_.angles_in_degrees = false;
       } else {
         line.fail("angle unit must be 'deg' or 'rad', not " + quote(line[1]));
@@ -359,7 +356,7 @@ class AsfReader {
     DocumentBone& b = document_.bones.back();
     if (limits_pending_ > 0 && key != "end" &&
         (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
-         iequals(key, "inf") || iequals(key, "-inf"))) {
+         equal_ignoring_case(key, "inf") || equal_ignoring_case(key, "-inf"))) {
       // A continuation line of `limits`: one (min max) pair.
       if (line.size() != 2) line.fail("a limits line holds one (min max) pair");
       b.bone.limits.push_back(limit_pair(line, 0));
@@ -391,10 +388,12 @@ class AsfReader {
     } else if (key == "direction") {
       line.expect_values(3);
       // Scaled before normalising, so that neither 1e-320 nor 1e308 loses the direction.
+      // `direction 0 0 0` is a dummy bone of zero length (some exporters write them to
+      // group others): its tip is its start, so it passes its parent's transform on.
       const Eigen::Vector3d d = line.vector_at(1);
       const double scale = d.cwiseAbs().maxCoeff();
-      if (!(scale > 0)) line.fail("direction is zero");
-      b.bone.direction = (d / scale).normalized();
+      b.bone.direction =
+          scale > 0 ? Eigen::Vector3d(d / scale).normalized() : Eigen::Vector3d::Zero();
       has_direction_ = true;
     } else if (key == "length") {
       line.expect_values(1);
@@ -481,6 +480,7 @@ class AsfReader {
 }  // namespace
 
 SkeletonDocument read_asf_document(std::string_view text, const std::string& path) {
+  check_file_kind(text, path, FileKind::asf);
   AsfReader reader(path);
   for_each_line(text, path, [&](const Line& line) { reader.line(line); });
   return reader.finish();
@@ -490,7 +490,119 @@ Skeleton parse_asf(std::string_view text, const std::string& path) {
   return build_skeleton(read_asf_document(text, path));
 }
 
-Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton) {
+namespace {
+
+// A value the skeleton has no channel for (a bone without DOFs, or a rotation that
+// :FORCE-ALL-JOINTS-BE-3DOF adds to a skeleton read without it) is accepted when it is zero
+// to within this, in the file's unit: what a conversion to Euler angles and back leaves, far
+// below anything a picture shows.
+constexpr double max_unused_value = 1e-6;
+
+constexpr std::string_view force_3dof_keyword = ":FORCE-ALL-JOINTS-BE-3DOF";
+
+// How many values a bone's line holds in the file, and where they go: the first `channels`
+// into the bone's channels in DOF order, the rest (rotations the skeleton lacks) must be zero.
+// A bone without DOFs may be given any number of values up to 7, all zero.
+struct BoneLayout {
+  int values = 0;
+  int channels = 0;
+  bool any_count = false;
+};
+
+std::vector<BoneLayout> bone_layouts(const Skeleton& skeleton, bool force_3dof) {
+  std::vector<BoneLayout> layouts;
+  layouts.reserve(skeleton.bones.size());
+  for (const Bone& bone : skeleton.bones) {
+    const int dofs = int(bone.dofs.size());
+    BoneLayout l;
+    if (dofs == 0) {
+      l.any_count = true;
+    } else if (skeleton.all_joints_3dof) {
+      l.channels = l.values = force_3dof ? dofs : dofs - bone.forced_rotations;
+    } else {
+      l.channels = dofs;
+      l.values = dofs + (force_3dof ? 3 - bone.channels.rotation_count : 0);
+    }
+    layouts.push_back(l);
+  }
+  return layouts;
+}
+
+// The DOF a bone's `value`th value in a :FORCE-ALL-JOINTS-BE-3DOF file stands for when it is
+// past the bone's own: the rotations it lacks, in the order x, y, z (mocapPlayer's
+// Skeleton::enableAllRotationalDOFs appends them so).
+std::string_view missing_rotation_name(const Bone& bone, int value) {
+  int k = value - int(bone.dofs.size());
+  for (Dof dof : {Dof::rx, Dof::ry, Dof::rz}) {
+    if (std::find(bone.dofs.begin(), bone.dofs.end(), dof) != bone.dofs.end()) continue;
+    if (k-- == 0) return dof_name(dof);
+  }
+  return "?";
+}
+
+// "5-9, 12, 300": frame numbers from (first, last) frame index ranges, at most `shown` of them.
+std::string frame_ranges_text(const std::vector<std::pair<int, int>>& ranges, int first_frame) {
+  constexpr std::size_t shown = 8;
+  std::string text;
+  for (std::size_t i = 0; i < ranges.size() && i < shown; ++i) {
+    if (i) text += ", ";
+    text += std::to_string(first_frame + ranges[i].first);
+    if (ranges[i].second > ranges[i].first)
+      text += "-" + std::to_string(first_frame + ranges[i].second);
+  }
+  if (ranges.size() > shown) text += " and " + std::to_string(ranges.size() - shown) + " more";
+  return text;
+}
+
+}  // namespace
+
+bool amc_forces_all_joints_3dof(std::string_view text) {
+  bool found = false;
+  bool in_header = true;
+  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+  while (in_header && start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    // Only the header's keyword lines: a frame line ends the search.
+    std::string_view line = text.substr(start, std::min<std::size_t>(end - start, 4096));
+    start = end + 1;
+    const std::size_t first = line.find_first_not_of(" \t\r,()");
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (line[first] != ':') {
+      in_header = false;
+      continue;
+    }
+    const std::size_t last = line.find_first_of(" \t\r#", first);
+    found |= equal_ignoring_case(line.substr(first, last - first), force_3dof_keyword);
+  }
+  return found;
+}
+
+Skeleton force_all_joints_3dof(Skeleton skeleton) {
+  if (skeleton.all_joints_3dof) return skeleton;
+  skeleton.all_joints_3dof = true;
+  int channel = 0;
+  for (Bone& bone : skeleton.bones) {
+    // mocapPlayer leaves a bone without DOFs as it is (enableAllRotationalDOFs).
+    if (!bone.dofs.empty()) {
+      for (Dof dof : {Dof::rx, Dof::ry, Dof::rz}) {
+        if (std::find(bone.dofs.begin(), bone.dofs.end(), dof) != bone.dofs.end()) continue;
+        bone.dofs.push_back(dof);
+        if (!bone.limits.empty()) bone.limits.push_back({});
+        ++bone.forced_rotations;
+      }
+    }
+    bone.channel_offset = channel;
+    bone.channels = classify_channels(bone);
+    channel += int(bone.dofs.size());
+  }
+  skeleton.channel_count = channel;
+  return skeleton;
+}
+
+Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
+                 const AmcReadOptions& options, std::vector<std::string>* warnings) {
+  check_file_kind(text, path, FileKind::amc);
   Motion motion;
   motion.channel_count = skeleton.channel_count;
   std::unordered_map<std::string_view, int> bone_index;
@@ -501,23 +613,47 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
   for (const Bone& bone : skeleton.bones)
     for (std::size_t d = 0; d < bone.dofs.size(); ++d)
       is_angle[bone.channel_offset + d] = is_rotation(bone.dofs[d]);
+  std::vector<BoneLayout> layouts = bone_layouts(skeleton, false);
 
   double angle_scale = skeleton.angles_in_degrees ? deg_to_rad : 1.0;
   int angle_keyword_line = 0;  // where :DEGREES or :RADIANS was, if anywhere
   bool in_frames = false;
   int frame_number = 0;
+  std::vector<int> frame_lines;                               // each frame number's line
   std::vector<int> seen_in_frame(skeleton.bones.size(), -1);  // last frame index a bone appeared
+  // Per bone, the frames (index ranges) it is missing from, gathered as each frame closes.
+  std::vector<std::vector<std::pair<int, int>>> missing(skeleton.bones.size());
+  const auto close_frame = [&] {
+    const int index = int(frame_lines.size()) - 1;
+    for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
+      if (skeleton.bones[b].dofs.empty() || seen_in_frame[b] == index) continue;
+      auto& ranges = missing[b];
+      if (!ranges.empty() && ranges.back().second == index - 1)
+        ranges.back().second = index;
+      else
+        ranges.push_back({index, index});
+    }
+  };
   motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
 
-  for_each_line(text, path, [&](const Line& line) {
+  // The last line with anything on it: with options.lenient, a file cut there loses the line.
+  std::size_t content_end = text.find_last_not_of(" \t\r\n");
+  const int last_content_line =
+      content_end == std::string_view::npos
+          ? 0
+          : int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
+
+  const auto read_line = [&](const Line& line) {
     if (line.empty()) return;
     const std::string_view key = line[0];
     if (key[0] == ':') {
       if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");
       line.expect_values(0);
-      const bool degrees = iequals(key, ":DEGREES");
-      if (iequals(key, ":FULLY-SPECIFIED")) {
-      } else if (degrees || iequals(key, ":RADIANS")) {
+      const bool degrees = equal_ignoring_case(key, ":DEGREES");
+      if (equal_ignoring_case(key, ":FULLY-SPECIFIED")) {
+      } else if (equal_ignoring_case(key, force_3dof_keyword)) {
+        layouts = bone_layouts(skeleton, true);
+      } else if (degrees || equal_ignoring_case(key, ":RADIANS")) {
         if (angle_keyword_line)
           line.fail("second angle unit (the first is on line " +
                     std::to_string(angle_keyword_line) + ")");
@@ -538,13 +674,15 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       if (in_frames && number != frame_number + 1)
         line.fail("frame " + std::to_string(number) + " follows frame " +
                   std::to_string(frame_number) + " (frame numbers must increase by one)");
-      if (!in_frames) motion.first_frame = number;
-      in_frames = true;
-      frame_number = number;
       if (motion.channels.size() + skeleton.channel_count > max_motion_values)
         line.fail("the motion is too long: more than " +
                   std::to_string(max_motion_values / std::max(skeleton.channel_count, 1)) +
                   " frames of " + std::to_string(skeleton.channel_count) + " channels");
+      if (in_frames) close_frame();
+      if (!in_frames) motion.first_frame = number;
+      in_frames = true;
+      frame_number = number;
+      frame_lines.push_back(line.number());
       motion.channels.resize(motion.channels.size() + skeleton.channel_count, 0.0);
       return;
     }
@@ -555,39 +693,125 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
     }
     if (!in_frames) line.fail("bone data before the first frame number");
     const Bone& bone = skeleton.bones[it->second];
+    const BoneLayout& layout = layouts[std::size_t(it->second)];
     const int values = line.size() - 1;
-    if (values != int(bone.dofs.size()))
-      line.fail(std::string(values < int(bone.dofs.size()) ? "too few" : "too many") +
-                " values for bone " + quote(bone.name) + ": expected " +
-                std::to_string(bone.dofs.size()) + ", found " + std::to_string(values));
+    if (layout.any_count && values > 7)
+      line.fail("too many values for bone " + quote(bone.name) +
+                ", which has no DOFs: expected at most 7 zeros, found " + std::to_string(values));
+    if (!layout.any_count && values != layout.values)
+      line.fail(std::string(values < layout.values ? "too few" : "too many") + " values for bone " +
+                quote(bone.name) + ": expected " + std::to_string(layout.values) + ", found " +
+                std::to_string(values));
     const int frame_index = frame_number - motion.first_frame;
     if (seen_in_frame[it->second] == frame_index)
       line.fail("bone " + quote(bone.name) + " appears twice in frame " +
                 std::to_string(frame_number));
-    seen_in_frame[it->second] = frame_index;
-    double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
-                  bone.channel_offset;
-    for (int v = 0; v < values; ++v) {
+    // Read whole before anything is stored, so that a line given up (lenient) leaves no trace.
+    std::array<double, 8> read{};
+    for (int v = 0; v < layout.channels; ++v) {
       if (!is_angle[bone.channel_offset + v]) {
-        out[v] = line.bounded_at(v + 1);
+        read[std::size_t(v)] = line.bounded_at(v + 1);
         continue;
       }
       // Bounded in degrees whatever the file's unit, so that the writer can give it back
       // in either unit.
-      out[v] = line.number_at(v + 1) * angle_scale;
-      if (std::abs(out[v]) > max_magnitude * deg_to_rad)
+      read[std::size_t(v)] = line.number_at(v + 1) * angle_scale;
+      if (std::abs(read[std::size_t(v)]) > max_magnitude * deg_to_rad)
         line.fail(quote(line[v + 1]) +
                   " is out of range: angles are at most 1e12 degrees either side of 0");
     }
+    for (int v = layout.channels; v < values; ++v) {
+      if (std::abs(line.number_at(v + 1)) <= max_unused_value) continue;
+      if (bone.dofs.empty())
+        line.fail("bone " + quote(bone.name) + " has no DOFs in " + skeleton.path +
+                  ", but is given " + quote(line[v + 1]) + " (only zeros are accepted)");
+      line.fail("bone " + quote(bone.name) + " has no " +
+                std::string(missing_rotation_name(bone, v)) + " in " + skeleton.path + ", but " +
+                std::string(force_3dof_keyword) + " gives it " + quote(line[v + 1]) +
+                " (read the skeleton through force_all_joints_3dof to keep it)");
+    }
+    seen_in_frame[it->second] = frame_index;
+    double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
+                  bone.channel_offset;
+    std::copy(read.begin(), read.begin() + layout.channels, out);
+  };
+  for_each_line(text, path, [&](const Line& line) {
+    if (!options.lenient || line.number() != last_content_line) return read_line(line);
+    try {
+      read_line(line);
+    } catch (const InputError& e) {
+      if (!warnings) return;
+      std::string why = e.what();
+      const std::string prefix = path + ":" + std::to_string(line.number()) + ": ";
+      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+      warnings->push_back(prefix + "the last line, cut short, is left out (" + why + ")");
+    }
   });
   if (!in_frames) fail_at(path, 0, "no frames in motion");
+  close_frame();
+
+  // A bone absent from every frame rests (some exporters never list the bones they do not
+  // animate); one missing from some frames only is damaged data.
+  const int frames = motion.frame_count();
+  int worst_bone = -1;                   // the bone missing from the earliest frame
+  std::vector<std::vector<int>> groups;  // damaged bones with the same missing frames
+  std::map<std::vector<std::pair<int, int>>, std::size_t> group_of;  // their index in groups
+  for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
+    auto& ranges = missing[b];
+    if (ranges.empty() || (ranges.size() == 1 && ranges[0] == std::pair{0, frames - 1})) continue;
+    if (worst_bone < 0 || ranges[0].first < missing[std::size_t(worst_bone)][0].first)
+      worst_bone = int(b);
+    if (!options.lenient) continue;
+    // Held at its previous values (its first, in the frames before it appears), not zero.
+    const Bone& bone = skeleton.bones[b];
+    const auto channels = std::size_t(bone.dofs.size());
+    for (const auto& [first, last] : ranges) {
+      const int from = first > 0 ? first - 1 : last + 1;
+      const double* source = motion.frame(from).data() + bone.channel_offset;
+      for (int f = first; f <= last; ++f)
+        std::copy(source, source + channels, motion.frame(f).data() + bone.channel_offset);
+    }
+    const auto [group, added] = group_of.emplace(ranges, groups.size());
+    if (added) groups.emplace_back();
+    groups[group->second].push_back(int(b));
+  }
+  // One warning for each set of frames (a file cut in its last frame leaves many bones out
+  // of that frame), naming at most three bones.
+  for (const std::vector<int>& group : warnings ? groups : std::vector<std::vector<int>>{}) {
+    const auto& ranges = missing[std::size_t(group[0])];
+    std::string names;
+    for (std::size_t i = 0; i < group.size() && i < 3; ++i) {
+      if (i) names += i + 1 == group.size() ? " and " : ", ";
+      names += quote(skeleton.bones[std::size_t(group[i])].name);
+    }
+    if (group.size() > 3) names += " and " + std::to_string(group.size() - 3) + " more";
+    const bool one = group.size() == 1;
+    warnings->push_back(path + ": " + (one ? "bone " : "bones ") + names + (one ? " is" : " are") +
+                        " missing from frame" +
+                        (ranges.size() > 1 || ranges[0].second > ranges[0].first ? "s " : " ") +
+                        frame_ranges_text(ranges, motion.first_frame) + ": held at " +
+                        (one ? "its" : "their") + " previous values");
+  }
+  if (worst_bone >= 0 && !options.lenient) {
+    const int index = missing[std::size_t(worst_bone)][0].first;
+    const std::string bone = quote(skeleton.bones[std::size_t(worst_bone)].name);
+    const int line = frame_lines[std::size_t(index)];
+    if (index == frames - 1)
+      fail_at(path, line,
+              "the last frame, " + std::to_string(motion.frame_number(index)) +
+                  ", is cut short: bone " + bone + " is missing");
+    fail_at(path, line,
+            "bone " + bone + " is missing from frame " +
+                std::to_string(motion.frame_number(index)) + ", though other frames give it");
+  }
   return motion;
 }
 
 Skeleton read_asf(const std::string& path) { return parse_asf(read_file(path), path); }
 
-Motion read_amc(const std::string& path, const Skeleton& skeleton) {
-  return parse_amc(read_file(path), path, skeleton);
+Motion read_amc(const std::string& path, const Skeleton& skeleton, const AmcReadOptions& options,
+                std::vector<std::string>* warnings) {
+  return parse_amc(read_file(path), path, skeleton, options, warnings);
 }
 
 }  // namespace kinema

@@ -21,6 +21,8 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
   std::string out;
   out.reserve(std::size_t(motion.frame_count()) * skeleton.bones.size() * 40 + 128);
   out += "# written by kinema\n:FULLY-SPECIFIED\n";
+  // A skeleton widened for mocapPlayer's files is written the same way, readable with its ASF.
+  if (skeleton.all_joints_3dof) out += ":FORCE-ALL-JOINTS-BE-3DOF\n";
   out += degrees ? ":DEGREES\n" : ":RADIANS\n";
   for (int f = 0; f < motion.frame_count(); ++f) {
     const std::span<const double> frame = motion.frame(f);

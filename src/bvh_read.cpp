@@ -8,6 +8,7 @@
 #include "kinema/bvh.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/file_kind.h"
 #include "kinema/skeleton_builder.h"
 #include "kinema/text.h"
 
@@ -22,13 +23,6 @@ constexpr double max_magnitude = 1e12;
 constexpr std::size_t max_motion_values = std::size_t(1) << 27;
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
-}
 
 // The text's lines without their line ends, after any UTF-8 byte order mark.
 std::vector<std::string_view> split_lines(std::string_view text) {
@@ -62,7 +56,7 @@ bool parse_channel(std::string_view token, Dof& dof) {
   static constexpr std::string_view names[] = {"Xrotation", "Yrotation", "Zrotation",
                                                "Xposition", "Yposition", "Zposition"};
   for (int i = 0; i < 6; ++i)
-    if (iequals(token, names[i])) {
+    if (equal_ignoring_case(token, names[i])) {
       dof = Dof(i);
       return true;
     }
@@ -128,7 +122,7 @@ class BvhReader {
   };
 
   void hierarchy() {
-    if (!next_line() || !iequals(next_token(), "HIERARCHY"))
+    if (!next_line() || !equal_ignoring_case(next_token(), "HIERARCHY"))
       fail(lines_.empty() ? 0 : line_number(), "a BVH file starts with HIERARCHY");
     std::vector<Open> open;
     while (true) {
@@ -243,7 +237,7 @@ class BvhReader {
     if (!next_line()) fail(line_number(), "missing 'Frames:' after MOTION");
     const int frames_line = line_number();
     long long frames = 0;
-    if (tokens_.size() != 2 || !iequals(tokens_[0], "Frames:"))
+    if (tokens_.size() != 2 || !equal_ignoring_case(tokens_[0], "Frames:"))
       fail(frames_line, "expected 'Frames: N' after MOTION");
     if (!parse_number(tokens_[1], frames) || frames < 0)
       fail(frames_line, quote(tokens_[1]) + " is not a frame count");
@@ -255,7 +249,8 @@ class BvhReader {
                             " frames of " + std::to_string(skeleton.channel_count) + " channels");
 
     if (!next_line()) fail(line_number(), "missing 'Frame Time:' after 'Frames:'");
-    if (tokens_.size() != 3 || !iequals(tokens_[0], "Frame") || !iequals(tokens_[1], "Time:"))
+    if (tokens_.size() != 3 || !equal_ignoring_case(tokens_[0], "Frame") ||
+        !equal_ignoring_case(tokens_[1], "Time:"))
       fail(line_number(), "expected 'Frame Time: SECONDS' after 'Frames:'");
     double frame_time = 0;
     if (!parse_number(tokens_[2], frame_time) || !std::isfinite(frame_time) || !(frame_time > 1e-6))
@@ -313,18 +308,17 @@ class BvhReader {
 }  // namespace
 
 Clip parse_bvh(std::string_view text, const std::string& path) {
+  check_file_kind(text, path, FileKind::bvh);
   return BvhReader(text, path).read();
 }
 
 Clip read_bvh(const std::string& path) { return parse_bvh(read_file(path), path); }
 
 bool is_bvh(const std::string& path, std::string_view text) {
-  if (path.size() >= 4 && iequals(std::string_view(path).substr(path.size() - 4), ".bvh"))
+  if (path.size() >= 4 &&
+      equal_ignoring_case(std::string_view(path).substr(path.size() - 4), ".bvh"))
     return true;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  std::size_t i = 0;
-  while (i < text.size() && (is_space(text[i]) || text[i] == '\n')) ++i;
-  return iequals(text.substr(i, 9), "HIERARCHY");
+  return sniff_file_kind(text) == FileKind::bvh;
 }
 
 }  // namespace kinema

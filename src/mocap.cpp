@@ -7,8 +7,8 @@
 
 namespace kinema {
 
-Clip read_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required) {
+Clip read_clip(const std::string& first_path, const std::string& second_path, bool motion_required,
+               const AmcReadOptions& options) {
   const std::string text = read_file(first_path);
   if (is_bvh(first_path, text)) {
     if (!second_path.empty())
@@ -27,16 +27,20 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
               "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
     return clip;
   }
-  clip.motion = read_amc(second_path, clip.skeleton);
+  const std::string motion_text = read_file(second_path);
+  if (amc_forces_all_joints_3dof(motion_text))
+    clip.skeleton = force_all_joints_3dof(std::move(clip.skeleton));
+  clip.motion = parse_amc(motion_text, second_path, clip.skeleton, options, &clip.warnings);
   return clip;
 }
 
-Motion read_other_motion(const Clip& clip, const std::string& path) {
+Motion read_other_motion(const Clip& clip, const std::string& path, const AmcReadOptions& options,
+                         std::vector<std::string>* warnings) {
   const std::string text = read_file(path);
   if (!clip.bvh) {
     if (is_bvh(path, text))
       fail_at(path, 0, "a BVH motion cannot go with the ASF skeleton " + clip.skeleton.path);
-    return parse_amc(text, path, clip.skeleton);
+    return parse_amc(text, path, clip.skeleton, options, warnings);
   }
   if (!is_bvh(path, text)) fail_at(path, 0, "not a BVH file, to go with " + clip.skeleton.path);
   Clip other = parse_bvh(text, path);

@@ -97,6 +97,16 @@ BoneChannels classify_channels(const Bone& bone) {
       c.length = int(d);
     }
   }
+  if (bone.forced_rotations > 0) {
+    // mocapPlayer turns every bone by Rz·Ry·Rx (displaySkeleton.cpp), so the DOFs it adds
+    // do not follow the bone's own in the order of application.
+    for (int i = 1; i < c.rotation_count; ++i)
+      for (int j = i;
+           j > 0 && c.rotation_axes[std::size_t(j)] < c.rotation_axes[std::size_t(j - 1)]; --j) {
+        std::swap(c.rotation_axes[std::size_t(j)], c.rotation_axes[std::size_t(j - 1)]);
+        std::swap(c.rotation[std::size_t(j)], c.rotation[std::size_t(j - 1)]);
+      }
+  }
   if (bone.rotations_about_own_axes) {
     // rotation.h: a BVH list A1 A2 A3 is R = R_A1·R_A2·R_A3, the Acclaim order A3 A2 A1.
     std::reverse(c.rotation.begin(), c.rotation.begin() + c.rotation_count);

@@ -1,5 +1,7 @@
 #include "kinema/text.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 
@@ -94,6 +96,13 @@ bool parse_byte_size(std::string_view text, std::uint64_t& bytes) {
   if (count <= 0 || count > (1LL << 62 >> shift)) return false;
   bytes = std::uint64_t(count) << shift;
   return true;
+}
+
+bool equal_ignoring_case(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
 }
 
 std::string escape_for_terminal(std::string_view text) {

@@ -8,12 +8,14 @@ get_filename_component(KINEMA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 add_executable(kinema_tests
   test_support.cpp
   acclaim_test.cpp
+  acclaim_dialects_test.cpp
   skeleton_builder_test.cpp
   bvh_test.cpp
   file_test.cpp
   text_test.cpp
   kinematics_test.cpp
   cli_test.cpp
+  dialects_cli_test.cpp
   rotation_test.cpp
   timewarp_test.cpp
   warp_cli_test.cpp

@@ -197,7 +197,6 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"not a number", 20, "    length three", "test.asf:20: 'three' is not a number"},
         AsfCase{"not finite", 19, "    direction 1 nan 0", "test.asf:19: 'nan' is not a number"},
         AsfCase{"infinite", 33, "    length inf", "test.asf:33: 'inf' is not a finite number"},
-        AsfCase{"zero direction", 32, "    direction 0 0 0", "test.asf:32: direction is zero"},
         AsfCase{"bad axis order", 21, "    axis 0 0 90 XXZ",
                 "test.asf:21: 'XXZ' is not an axis order"},
         AsfCase{"bad dof", 35, "    dof rx rw", "test.asf:35: unknown dof 'rw'"},
@@ -292,7 +291,8 @@ const char* const small_amc =
     "llower 5 0.5\n"         // 7
     "8\n"                    // 8
     "llower 6 0.25\n"        // 9
-    "root 4 5 6 0 0 0\n";    // 10 (lupper missing: stays zero)
+    "root 4 5 6 0 0 0\n"     // 10
+    "lupper 1 2 3\n";        // 11
 
 std::string amc_error(const std::string& amc) {
   const Skeleton s = parse_asf(small_asf, "test.asf");
@@ -320,7 +320,7 @@ TEST(ReadAmc, ReadsFramesInAnyBoneOrder) {
   EXPECT_DOUBLE_EQ(f0[9], 5 * deg);    // llower rx
   EXPECT_DOUBLE_EQ(f0[10], 0.5);       // llower l: a length, not scaled
   EXPECT_DOUBLE_EQ(f1[0], 4);
-  EXPECT_DOUBLE_EQ(f1[6], 0);  // missing bone keeps zero
+  EXPECT_DOUBLE_EQ(f1[6], 1 * deg);
   EXPECT_DOUBLE_EQ(f1[10], 0.25);
 }
 
@@ -367,7 +367,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ReadAmc, NegativeFrameNumbersAndTheirRange) {
   const Skeleton s = parse_asf(small_asf, "test.asf");
-  const Motion m = parse_amc("-1\nlupper 1 2 3\n0\n1\n", "test.amc", s);
+  const Motion m = parse_amc("-1\nlupper 1 2 3\n0\nlupper 1 2 3\n1\nlupper 1 2 3\n", "test.amc", s);
   EXPECT_EQ(m.first_frame, -1);
   EXPECT_EQ(m.frame_count(), 3);
   EXPECT_EQ(amc_error("2000000000\n"),

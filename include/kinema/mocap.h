@@ -4,7 +4,9 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "kinema/acclaim.h"
 #include "kinema/motion.h"
 #include "kinema/skeleton.h"
 
@@ -14,20 +16,24 @@ struct Clip {
   Skeleton skeleton;
   Motion motion;     // no frames when read_clip was told the motion may be absent and it was
   bool bvh = false;  // read from BVH: frames counted from 0, the rate from the file
+  std::vector<std::string> warnings;  // from reading leniently ("path:line: ..."), to print
 };
 
 // Whether a file is BVH: its name ends in .bvh (any case), or its text starts (after a byte
-// order mark and white space) with HIERARCHY.
+// order mark, white space and comments) with HIERARCHY (sniff_file_kind, file_kind.h).
 bool is_bvh(const std::string& path, std::string_view text);
 
 // `first_path` alone: a BVH file. Both: an ASF skeleton and an AMC motion. An ASF alone is
 // an error unless `motion_required` is false (then the motion has no frames); a BVH with a
-// second file is one. InputError "path: ..." otherwise, and from the readers.
+// second file is one. InputError "path: ..." otherwise, and from the readers. An AMC with
+// :FORCE-ALL-JOINTS-BE-3DOF gets its skeleton widened for it (force_all_joints_3dof).
 Clip read_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required = true);
+               bool motion_required = true, const AmcReadOptions& options = {});
 
 // Another motion for `clip`'s skeleton (strip's --after): an AMC for an ASF skeleton, a BVH
-// with the same joints and channels for a BVH one.
-Motion read_other_motion(const Clip& clip, const std::string& path);
+// with the same joints and channels for a BVH one. Warnings are appended to `warnings`.
+Motion read_other_motion(const Clip& clip, const std::string& path,
+                         const AmcReadOptions& options = {},
+                         std::vector<std::string>* warnings = nullptr);
 
 }  // namespace kinema

@@ -76,6 +76,10 @@ struct Bone {
   // true for BVH's channel list, each rotation about the axes the ones before it turned.
   bool rotations_about_own_axes = false;
   BoneChannels channels;  // from dofs and rotations_about_own_axes, by build_skeleton()
+  // Rotation DOFs that force_all_joints_3dof() (acclaim.h) appended to `dofs` for an AMC
+  // written with :FORCE-ALL-JOINTS-BE-3DOF; the bone's rotations then apply x, y, z
+  // (R = Rz·Ry·Rx, as mocapPlayer applies them), whatever their order in `dofs`.
+  int forced_rotations = 0;
 
   double body_mass = 0.0;                                    // `bodymass`, 0 when absent
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // `cofmass`
@@ -98,6 +102,9 @@ struct Skeleton {
   // axis_order/axis the `axis` line applied to `orientation`, its offset the `position`.
   // Direction and length are 0.
   Eigen::Vector3d root_orientation_rad = Eigen::Vector3d::Zero();
+
+  // Widened by force_all_joints_3dof() (acclaim.h): every bone with DOFs has rx, ry and rz.
+  bool all_joints_3dof = false;
 
   std::vector<Bone> bones;
   int channel_count = 0;  // channels in one Motion frame, summed over all bones

@@ -20,6 +20,9 @@ bool parse_number(std::string_view text, double& value);
 // GiB, TiB; "2G" is 2^31). False on anything else, zero, or a size beyond 2^62.
 bool parse_byte_size(std::string_view text, std::uint64_t& bytes);
 
+// Whether `a` and `b` are the same but for the case of ASCII letters (file keywords).
+bool equal_ignoring_case(std::string_view a, std::string_view b);
+
 // `text` made safe to print on one terminal line: control bytes (ESC, BEL, newlines...)
 // and bytes that are not UTF-8 become \xNN escapes, a backslash becomes two.
 std::string escape_for_terminal(std::string_view text);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "kinema/mocap.h"
 
@@ -13,8 +14,21 @@ namespace kinema::cli {
 // when images differ). Input errors are exceptions and always give 2.
 inline int exit_status = 0;
 
+// How every command reads its motions: --lenient (add_lenient_flag) sets it. One process
+// runs one command, so the flag has one owner (clip_loading.cpp).
+inline AmcReadOptions motion_reading;
+void add_lenient_flag(CLI::App& command);
+
+// read_clip and read_other_motion with motion_reading, their warnings printed on stderr
+// (escaped). The commands read their clips through these.
+Clip load_clip(const std::string& first_path, const std::string& second_path,
+               bool motion_required = true);
+Motion load_other_motion(const Clip& clip, const std::string& path);
+void print_warnings(const std::vector<std::string>& warnings);
+
 // The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
-// an AMC motion, or one BVH file (read_clip in kinema/mocap.h tells them apart).
+// an AMC motion, or one BVH file (read_clip in kinema/mocap.h tells them apart); and
+// --lenient.
 inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                                std::string& motion_path,
                                const std::string& motion_help = "Acclaim motion (.amc)") {
@@ -24,6 +38,7 @@ inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                   "frames are numbered from 0)")
       ->required();
   command.add_option("MOTION", motion_path, motion_help + "; none after a BVH file");
+  add_lenient_flag(command);
 }
 
 void add_info_command(CLI::App& app);

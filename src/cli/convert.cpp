@@ -32,7 +32,7 @@ void add_convert_command(CLI::App& app) {
   cmd->callback([options] {
     if (!is_bvh_path(options->output_path))
       throw InputError(options->output_path + ": convert writes BVH; name the output .bvh");
-    const Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    const Clip clip = load_clip(options->skeleton_path, options->motion_path);
     write_clip_as_bvh(options->output_path, clip, clip.motion);
   });
 }

@@ -2,6 +2,7 @@
 // backend renders and what it is.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -9,6 +10,7 @@
 #include "kinema/kinematics.h"
 #include "kinema/mocap.h"
 #include "kinema/render/renderer.h"
+#include "kinema/text.h"
 #include "validators.h"
 
 namespace kinema::cli {
@@ -57,17 +59,29 @@ void add_info_command(CLI::App& app) {
                 "GL_RENDERER, GL_VERSION and Mesa version")
       ->check(gl_backend_name());
   cmd->callback([options] {
+    if (options->gl.empty() && options->skeleton_path.empty())
+      throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
+    // Both files read, and every figure worked out, before the first line is printed: a
+    // failure prints nothing on stdout.
+    std::optional<Clip> read;
+    std::optional<Bounds> box;
+    if (!options->skeleton_path.empty()) {
+      read = load_clip(options->skeleton_path, options->motion_path, false);
+      if (options->fps > 0) read->motion.frames_per_second = options->fps;
+      if (read->motion.frame_count() > 0)
+        box = bounds(forward_kinematics(read->skeleton, read->motion));
+    }
     if (!options->gl.empty()) {
       print_gl(options->gl);
-      if (options->skeleton_path.empty()) return;
+      if (!read) return;
       std::printf("\n");
-    } else if (options->skeleton_path.empty()) {
-      throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
     }
-    Clip clip = read_clip(options->skeleton_path, options->motion_path, false);
+    const Clip& clip = *read;
     const Skeleton& skeleton = clip.skeleton;
-    std::printf("skeleton %s\n", skeleton.path.c_str());
-    if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());
+    // Names come from the file: escaped, as in error messages.
+    const auto text = [](std::string_view s) { return escape_for_terminal(s); };
+    std::printf("skeleton %s\n", text(skeleton.path).c_str());
+    if (!skeleton.name.empty()) std::printf("name     %s\n", text(skeleton.name).c_str());
     std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit, skeleton.length_unit,
                 skeleton.angles_in_degrees ? "deg" : "rad");
     std::printf("bones    %zu (%d channels per frame)\n", skeleton.bones.size(),
@@ -77,22 +91,20 @@ void add_info_command(CLI::App& app) {
       const Bone& bone = skeleton.bones[i];
       std::string dofs;
       for (Dof dof : bone.dofs) dofs += std::string(dofs.empty() ? "" : " ") + dof_name(dof);
-      std::printf("  %-3zu %-14s %-14s %7.4g  %s\n", i, bone.name.c_str(),
-                  bone.parent < 0 ? "-" : skeleton.bones[bone.parent].name.c_str(), bone.length,
-                  dofs.empty() ? "-" : dofs.c_str());
+      std::printf("  %-3zu %-14s %-14s %7.4g  %s\n", i, text(bone.name).c_str(),
+                  bone.parent < 0 ? "-" : text(skeleton.bones[bone.parent].name).c_str(),
+                  bone.length, dofs.empty() ? "-" : dofs.c_str());
     }
-    if (clip.motion.frame_count() == 0) return;
-    Motion& motion = clip.motion;
-    if (options->fps > 0) motion.frames_per_second = options->fps;
-    const Bounds box = bounds(forward_kinematics(skeleton, motion));
+    if (!box) return;
+    const Motion& motion = clip.motion;
     std::printf("\nmotion   %s\n",
-                (clip.bvh ? options->skeleton_path : options->motion_path).c_str());
+                text(clip.bvh ? options->skeleton_path : options->motion_path).c_str());
     std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
                 motion.frame_number(motion.frame_count() - 1));
     std::printf("fps      %g\n", motion.frames_per_second);
     std::printf("duration %.3f s\n", motion.duration_seconds());
-    std::printf("bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)\n", box.min.x(),
-                box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z());
+    std::printf("bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)\n", box->min.x(),
+                box->min.y(), box->min.z(), box->max.x(), box->max.y(), box->max.z());
   });
 }
 

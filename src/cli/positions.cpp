@@ -24,7 +24,7 @@ void add_positions_command(CLI::App& app) {
   cmd->add_option("-o,--output", options->output_path,
                   "CSV file to write (default: standard output)");
   cmd->callback([options] {
-    const Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    const Clip clip = load_clip(options->skeleton_path, options->motion_path);
     const Skeleton& skeleton = clip.skeleton;
     const Motion& motion = clip.motion;
     const Poses poses = forward_kinematics(skeleton, motion);

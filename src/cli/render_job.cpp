@@ -5,6 +5,7 @@
 #include <system_error>
 #include <vector>
 
+#include "commands.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
@@ -190,7 +191,7 @@ Shard resolve_shard(const std::string& text, const std::string& count_text) {
 }
 
 Clip read_job_clip(const RenderJob& job) {
-  Clip clip = read_clip(job.skeleton_path, job.motion_path);
+  Clip clip = load_clip(job.skeleton_path, job.motion_path);
   apply_input_rate(clip.motion, job.warp);
   if (job.warp.requested())
     clip.motion = warp_motion(clip.skeleton, clip.motion, make_warp_curve(clip.motion, job.warp));

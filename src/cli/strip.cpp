@@ -69,7 +69,7 @@ void add_strip_command(CLI::App& app) {
     options.clip.camera.elevation_deg = o->elevation;
     check_writable_format(o->output_path);
 
-    Clip clip = read_clip(o->skeleton_path, o->motion_path);
+    Clip clip = load_clip(o->skeleton_path, o->motion_path);
     const Skeleton& skeleton = clip.skeleton;
     Motion& before = clip.motion;
     const std::string name =
@@ -78,7 +78,7 @@ void add_strip_command(CLI::App& app) {
     std::optional<WarpCurve> curve;
     if (!o->after_path.empty()) {
       apply_input_rate(before, o->warp);
-      after = read_other_motion(clip, o->after_path);
+      after = load_other_motion(clip, o->after_path);
       after.frames_per_second = before.frames_per_second;
       options.before_name = name;
       options.after_name = std::filesystem::path(o->after_path).filename().string();

@@ -32,7 +32,7 @@ void add_warp_command(CLI::App& app) {
                     "Write angles in radians (:RADIANS) instead of degrees (:DEGREES)");
 
   command->callback([options] {
-    Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    Clip clip = load_clip(options->skeleton_path, options->motion_path);
     const Skeleton& skeleton = clip.skeleton;
     const WarpCurve curve = make_warp_curve(clip.motion, options->warp);
     const Motion warped = warp_motion(skeleton, clip.motion, curve);

@@ -1,6 +1,7 @@
 #include "kinema/render/figure.h"
 
 #include <algorithm>
+#include <array>
 
 namespace kinema::render {
 
@@ -11,6 +12,15 @@ std::vector<bool> joint_at_tip(const Skeleton& skeleton) {
   if (!joints.empty()) joints[0] = true;  // the root: its tip is its position
   for (const Bone& bone : skeleton.bones) {
     if (bone.parent >= 0) joints[std::size_t(bone.parent)] = true;
+  }
+  // A bone that can never leave its parent's tip (a dummy of zero length: no offset, no
+  // translation or length channel) has no joint of its own: its parent's is drawn there.
+  for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
+    const Bone& bone = skeleton.bones[i];
+    const BoneChannels& c = bone.channels;
+    if (bone.parent >= 0 && (bone.length == 0 || bone.direction.isZero()) && bone.offset.isZero() &&
+        c.length < 0 && c.translation == std::array<int, 3>{-1, -1, -1})
+      joints[i] = false;
   }
   return joints;
 }

@@ -25,7 +25,8 @@ struct FigureStyle {
 // The bone radius when none is given: in proportion to the figure's height.
 double default_bone_radius(double figure_height);
 
-// The skeleton's joints: the root and every bone tip that another bone starts from.
+// The skeleton's joints: the root and every bone tip that another bone starts from, but for
+// zero-length dummy bones that never leave their parent's tip (its joint is drawn there).
 // (End effectors, like the toes and the head, end in the capsule's rounded cap.)
 std::vector<bool> joint_at_tip(const Skeleton& skeleton);
 

@@ -1,0 +1,33 @@
+#include <cstdio>
+
+#include "commands.h"
+#include "kinema/text.h"
+
+namespace kinema::cli {
+
+void add_lenient_flag(CLI::App& command) {
+  command.add_flag("--lenient", motion_reading.lenient,
+                   "Read damaged AMC data (a bone missing from some frames, a last line cut "
+                   "short) with a warning, each missing bone held at its previous values");
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "kinema: warning: %s\n", escape_for_terminal(w).c_str());
+}
+
+Clip load_clip(const std::string& first_path, const std::string& second_path,
+               bool motion_required) {
+  Clip clip = read_clip(first_path, second_path, motion_required, motion_reading);
+  print_warnings(clip.warnings);
+  return clip;
+}
+
+Motion load_other_motion(const Clip& clip, const std::string& path) {
+  std::vector<std::string> warnings;
+  Motion motion = read_other_motion(clip, path, motion_reading, &warnings);
+  print_warnings(warnings);
+  return motion;
+}
+
+}  // namespace kinema::cli
