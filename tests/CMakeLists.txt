@@ -39,6 +39,7 @@ add_executable(kinema_render_tests
   image_test.cpp
   render_test.cpp
   bvh_render_test.cpp
+  dialect_render_test.cpp
   golden_test.cpp
   strip_test.cpp
   render_safety_test.cpp

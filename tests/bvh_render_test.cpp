@@ -9,10 +9,14 @@
 #include "kinema/render/clip.h"
 #include "kinema/render/figure.h"
 #include "kinema/render/renderer.h"
+#include "render_support.h"
 #include "test_support.h"
 
 namespace kinema::render {
 namespace {
+
+using test::Box;
+using test::coloured_box;
 
 const char* const leg_bvh =
     "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
@@ -58,25 +62,6 @@ TEST(BvhFigure, SidesFromTheUsualNames) {
   using enum BodySide;
   EXPECT_EQ(body_sides(s), (std::vector<BodySide>{centre, left, right, left, right, left, right,
                                                   left, right, centre, left}));
-}
-
-// The figure's bounding box in a rendered frame: pixels that are neither background nor floor.
-struct Box {
-  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-  int count = 0;
-};
-Box coloured_box(const Pixels& p) {
-  Box box;
-  for (int y = 0; y < p.height; ++y)
-    for (int x = 0; x < p.width; ++x) {
-      const std::uint8_t* px = p.rgba.data() + 4 * (std::size_t(y) * p.width + x);
-      const int spread = std::max({px[0], px[1], px[2]}) - std::min({px[0], px[1], px[2]});
-      if (spread < 60) continue;  // grey: background, floor, grid, shadow, centre line
-      ++box.count;
-      box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
-      box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
-    }
-  return box;
 }
 
 // The CMU walk's OFFSETs and root positions times `scale` (inches to metres, say).

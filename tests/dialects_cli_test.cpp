@@ -147,6 +147,11 @@ TEST(DialectsCli, InfoPrintsNothingUntilBothFilesAreRead) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find("bad.amc:4: bone 'nosuchbone'"), std::string::npos) << r.err;
+  // With --gl too: the backend's lines used to come out before the motion failed.
+  const auto gl =
+      test::run_kinema("info --gl " + quoted(test::sample_asf) + " " + quoted(dir + "/bad.amc"));
+  EXPECT_EQ(gl.status, 2);
+  EXPECT_EQ(gl.out, "");
   std::filesystem::remove_all(dir);
 }
 

@@ -2,6 +2,8 @@
 // of the golden comparison.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 
 #include "kinema/image.h"
@@ -25,6 +27,25 @@ inline CompareThresholds golden_thresholds() {
   t.fail = 0.02;
   t.fail_percent = 0.05;
   return t;
+}
+
+// The figure's bounding box in a rendered frame: pixels that are neither background nor floor.
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int count = 0;
+};
+inline Box coloured_box(const Pixels& p) {
+  Box box;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x) {
+      const std::uint8_t* px = p.rgba.data() + 4 * (std::size_t(y) * p.width + x);
+      const int spread = std::max({px[0], px[1], px[2]}) - std::min({px[0], px[1], px[2]});
+      if (spread < 60) continue;  // grey: background, floor, grid, shadow, centre line
+      ++box.count;
+      box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
+      box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
+    }
+  return box;
 }
 
 }  // namespace kinema::test
