@@ -2,10 +2,12 @@
 // frame it accepts, and the writer: whatever the reader accepts, the writer writes in
 // radians and in degrees, and the reader takes back (radians bit for bit). Anything else
 // (a crash, another exception, a non-finite position, a file kinema cannot re-read) aborts.
+// Read strictly and leniently, and a :FORCE-ALL-JOINTS-BE-3DOF file with the skeleton widened.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -18,16 +20,15 @@ const kinema::Skeleton& skeleton() {
   static const kinema::Skeleton s = kinema::read_asf(KINEMA_SOURCE_DIR "/data/sample.asf");
   return s;
 }
-}  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const kinema::Skeleton& s = skeleton();
+// Reads `text` with `s` (strictly or leniently), then checks what was accepted.
+void check(std::string_view text, const kinema::Skeleton& s, bool lenient) {
   kinema::Motion motion;
+  std::vector<std::string> warnings;
   try {
-    motion = kinema::parse_amc(text, "fuzz.amc", s);
+    motion = kinema::parse_amc(text, "fuzz.amc", s, {.lenient = lenient}, &warnings);
   } catch (const kinema::InputError&) {
-    return 0;
+    return;
   }
   const std::size_t bones = s.bones.size();
   std::vector<Eigen::Matrix3d> rotation(bones);
@@ -51,5 +52,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const kinema::InputError&) {
     std::abort();  // kinema wrote a file it refuses
   }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  // As read_clip reads it: a :FORCE-ALL-JOINTS-BE-3DOF file with the skeleton widened.
+  static const kinema::Skeleton widened = kinema::force_all_joints_3dof(skeleton());
+  const kinema::Skeleton& s = kinema::amc_forces_all_joints_3dof(text) ? widened : skeleton();
+  check(text, s, false);
+  check(text, s, true);
   return 0;
 }
