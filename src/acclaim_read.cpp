@@ -637,7 +637,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
   motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
 
   // The last line with anything on it: with options.lenient, a file cut there loses the line.
-  std::size_t content_end = text.find_last_not_of(" \t\r\n");
+  const std::size_t content_end = text.find_last_not_of(" \t\r\n");
   const int last_content_line =
       content_end == std::string_view::npos
           ? 0

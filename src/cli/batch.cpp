@@ -185,7 +185,7 @@ void add_batch_command(CLI::App& app) {
       "paths from the manifest's directory. The options below are every job's defaults");
   cmd->add_option("MANIFEST", o->manifest_path, "The jobs (.csv)")->required();
   add_render_options(*cmd, o->defaults, o->warp, /*with_output=*/false);
-  add_lenient_flag(*cmd);  // for every job: the flag reads motions, it renders nothing
+  add_lenient_flag(*cmd);  // how every job's motion is read; not a manifest column
   cmd->add_option("--threads", o->threads,
                   "Threads that encode and write frames while the next ones render (default: "
                   "the CPUs this process may use)")
