@@ -49,7 +49,7 @@ void compare_pair(const std::string& expected_path, const std::string& actual_pa
   expected = decode_image(expected_path, expected_bytes, &storage.expected);
   actual = decode_image(actual_path, actual_bytes, &storage.actual);
   const OIIO::ImageSpec &e = expected->spec(), &a = actual->spec();
-  if (e.width != a.width || e.height != a.height || e.nchannels != a.nchannels) {
+  if (compared_channels(e, a) == 0) {
     pair.status = PairStatus::failed;
     pair.problem = "expected " + size_text(e) + ", got " + size_text(a);
     return;

@@ -265,12 +265,31 @@ bool compare_8bit(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
 
 }  // namespace
 
+int compared_channels(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b) {
+  if (a.width != b.width || a.height != b.height) return 0;
+  if (a.nchannels == b.nchannels) return a.nchannels;
+  const int colour = std::min(a.nchannels, b.nchannels);
+  const int wider = std::max(a.nchannels, b.nchannels);
+  return (colour == 3 || colour == 1) && wider == colour + 1 ? colour : 0;
+}
+
 CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                              const CompareThresholds& thresholds, const std::string& what,
                              int threads) {
   const OIIO::ImageSpec& sa = a.spec();
   const OIIO::ImageSpec& sb = b.spec();
-  if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels) {
+  const int channels = compared_channels(sa, sb);
+  if (channels > 0 && channels != std::max(sa.nchannels, sb.nchannels)) {
+    // The colour channels of the one with alpha, against the other whole.
+    const bool a_has_alpha = sa.nchannels > channels;
+    const OIIO::ImageBuf colour =
+        OIIO::ImageBufAlgo::channels(a_has_alpha ? a : b, channels, {}, {}, {}, false, threads);
+    CompareResult result = a_has_alpha ? compare_images(colour, b, thresholds, what, threads)
+                                       : compare_images(a, colour, thresholds, what, threads);
+    result.alpha_ignored = true;
+    return result;
+  }
+  if (channels == 0) {
     char message[256];
     std::snprintf(message, sizeof message,
                   "%s differ in size: %dx%d with %d channels against %dx%d with %d channels",
@@ -382,19 +401,22 @@ OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO:
 std::string format_comparison(const CompareResult& r, const CompareThresholds& t) {
   static const char* channel_names[] = {"R", "G", "B", "A"};
   char text[512];
-  std::snprintf(text, sizeof text,
-                "  Mean error = %.6g\n"
-                "  RMS error = %.6g\n"
-                "  Peak SNR = %.6g\n"
-                "  Max error = %.6g @ (%d, %d, %s)\n"
-                "  %lld pixels (%.3g%%) over %g\n"
-                "%s\n",
-                r.mean_error, r.rms_error, r.peak_snr_db, r.max_error, r.max_x, r.max_y,
-                r.max_channel >= 0 && r.max_channel < 4 ? channel_names[r.max_channel] : "?",
-                r.pixels_over, r.percent_over(), t.fail,
-                !r.passed  ? "FAIL"
-                : r.warned ? "WARNING"
-                           : "PASS");
+  std::snprintf(
+      text, sizeof text,
+      "  Mean error = %.6g\n"
+      "  RMS error = %.6g\n"
+      "  Peak SNR = %.6g\n"
+      "  Max error = %.6g @ (%d, %d, %s)\n"
+      "  %lld pixels (%.3g%%) over %g\n"
+      "%s"
+      "%s\n",
+      r.mean_error, r.rms_error, r.peak_snr_db, r.max_error, r.max_x, r.max_y,
+      r.max_channel >= 0 && r.max_channel < 4 ? channel_names[r.max_channel] : "?", r.pixels_over,
+      r.percent_over(), t.fail,
+      r.alpha_ignored ? "  Colour channels only: one image has alpha, the other none\n" : "",
+      !r.passed  ? "FAIL"
+      : r.warned ? "WARNING"
+                 : "PASS");
   return text;
 }
 

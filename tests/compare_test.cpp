@@ -171,6 +171,50 @@ TEST(CompareImages, TheEightBitLoopGivesOpenImageIOsFigures) {
   }
 }
 
+// An opaque picture saved as RGB and as RGBA is the same picture: the colour channels are
+// compared (it was "differ in size" before), and a colour difference still fails.
+TEST(CompareImages, RgbAgainstRgbaComparesTheColourChannels) {
+  const OIIO::ImageBuf rgb = flat(16, 12, 0.5f, 3);
+  const OIIO::ImageBuf rgba = flat(16, 12, 0.5f, 4);
+  for (const auto& [a, b] : {std::pair{&rgb, &rgba}, std::pair{&rgba, &rgb}}) {
+    const CompareResult same = compare_images(*a, *b, CompareThresholds{});
+    EXPECT_TRUE(same.passed);
+    EXPECT_TRUE(same.alpha_ignored);
+    EXPECT_EQ(same.max_error, 0.0);
+    EXPECT_NE(format_comparison(same, {}).find("Colour channels only"), std::string::npos);
+  }
+  OIIO::ImageBuf changed = flat(16, 12, 0.5f, 4);
+  set(changed, 3, 4, 0.9f);
+  const CompareResult differ = compare_images(rgb, changed, CompareThresholds{});
+  EXPECT_FALSE(differ.passed);
+  EXPECT_EQ(differ.pixels_over, 1);
+  EXPECT_EQ(differ.max_x, 3);
+  EXPECT_FALSE(compare_images(rgb, rgb, CompareThresholds{}).alpha_ignored);
+  // Anything else is still a mismatch: grey against RGB, other sizes.
+  EXPECT_THROW(compare_images(flat(16, 12, 0.5f, 1), rgb, CompareThresholds{}), InputError);
+  EXPECT_THROW(compare_images(flat(16, 13, 0.5f, 4), rgb, CompareThresholds{}), InputError);
+  EXPECT_EQ(compared_channels(flat(4, 4, 0, 1).spec(), flat(4, 4, 0, 2).spec()), 1);
+}
+
+TEST_F(Directories, CliComparesRgbWithRgbaAndRefusesThresholdsOutsideZeroToOne) {
+  write_image_atomic(root_ + "/rgb.png", flat(16, 12, 0.5f, 3));
+  write_image_atomic(root_ + "/rgba.png", flat(16, 12, 0.5f, 4));
+  const auto same = test::run_kinema("diff rgb.png rgba.png", root_);
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_NE(same.out.find("PASS"), std::string::npos) << same.out;
+  for (const char* bad : {"--fail 2", "--warn -0.1", "--hardfail 1.5", "--hardwarn nan"}) {
+    const auto r = test::run_kinema(std::string("diff rgb.png rgba.png ") + bad, root_);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_TRUE(r.err.find("expected a number from 0 to 1") != std::string::npos ||
+                r.err.find("expected a finite number") != std::string::npos)
+        << bad << ": " << r.err;
+  }
+  EXPECT_EQ(test::run_kinema("diff rgb.png rgba.png --fail 1 --warn 0", root_).status, 0);
+  const auto help = test::run_kinema("diff --help");
+  EXPECT_NE(help.out.find("0 pass (a warning too), 1 fail, 2 bad input"), std::string::npos);
+  EXPECT_NE(help.out.find("idiff differs: 0 pass, 1 warning, 2 fail"), std::string::npos);
+}
+
 TEST(CompareImages, HighlightedDifferenceShowsOneLevel) {
   auto a = flat(8, 8, 0.5f), b = flat(8, 8, 0.5f);
   const float one_level[3] = {128.0f / 255, 127.0f / 255, 127.0f / 255};

@@ -89,12 +89,21 @@ struct CompareResult {
   double percent_over() const { return pixel_count ? 100.0 * pixels_over / pixel_count : 0.0; }
   bool passed = true;
   bool warned = false;  // passed, but over the warn thresholds (never set when failed)
+  // One image has an alpha channel and the other none (RGB against RGBA): the colour
+  // channels were compared, and the alpha left out.
+  bool alpha_ignored = false;
 };
+
+// How many channels of two images of this size are compared: all when they have as many;
+// the colour channels when one has one channel more, an alpha (RGB and RGBA, grey and grey
+// with alpha), as an opaque picture saved with and without alpha is the same picture; 0
+// when they cannot be compared (other sizes or channels).
+int compared_channels(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b);
 
 // Compares with OIIO::ImageBufAlgo::compare, on `threads` threads (0: OpenImageIO's pool,
 // all cores; 1 when the caller runs many comparisons on threads of its own). The images may
 // hold any pixel type (values compare as 0..1). Throws InputError when the images differ in
-// size or channel count (`what` names them in the message).
+// size, or in channels beyond an alpha (compared_channels; `what` names them in the message).
 CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                              const CompareThresholds& thresholds,
                              const std::string& what = "images", int threads = 0);

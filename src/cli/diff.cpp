@@ -15,6 +15,7 @@
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/text.h"
+#include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
@@ -119,35 +120,40 @@ void add_diff_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "diff",
-      "Compare two images, or two directories of images by relative path (as OpenImageIO's "
-      "idiff): exit 0 pass, 1 fail, 2 bad input");
+      "Compare two images, or two directories of images by relative path, with idiff's "
+      "thresholds. An RGB image against an RGBA one compares the colour channels. Exit status: "
+      "0 pass (a warning too), 1 fail, 2 bad input. idiff differs: 0 pass, 1 warning, 2 fail, "
+      "3 and more bad input (3: sizes differ, 4: a file cannot be read)");
+  // Channel values compare as 0..1, so a threshold outside that is a typing error (--fail 2
+  // for 2 levels of 255 would pass everything).
+  const CLI::Validator threshold = number_in(0.0, 1.0);
   cmd->add_option("A", o->a_path, "Expected image, or directory of expected images")->required();
   cmd->add_option("B", o->b_path, "Actual image, or directory of actual images")->required();
   cmd->add_option("--fail", o->thresholds.fail,
                   "A channel value fails when it differs by more than this (0..1)")
-      ->check(non_negative_number())
+      ->check(threshold)
       ->capture_default_str();
   cmd->add_option("--failpercent", o->thresholds.fail_percent,
                   "FAIL when more than this percent of the pixels fail")
       ->check(number_in(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--hardfail", o->thresholds.hard_fail,
-                  "FAIL when a failing value differs by more than this, even within --failpercent "
-                  "(default: no limit)")
-      ->check(non_negative_number());
+                  "FAIL when a failing value differs by more than this (0..1), even within "
+                  "--failpercent (default: no limit)")
+      ->check(threshold);
   cmd->add_option("--warn", o->thresholds.warn,
                   "A channel value warns when it differs by more than this (0..1); a warning "
                   "still passes")
-      ->check(non_negative_number())
+      ->check(threshold)
       ->capture_default_str();
   cmd->add_option("--warnpercent", o->thresholds.warn_percent,
                   "WARN when more than this percent of the pixels warn")
       ->check(number_in(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--hardwarn", o->thresholds.hard_warn,
-                  "WARN when a warning value differs by more than this, even within "
+                  "WARN when a warning value differs by more than this (0..1), even within "
                   "--warnpercent (default: no limit)")
-      ->check(non_negative_number());
+      ->check(threshold);
   cmd->add_option("-o,--output", o->output_path,
                   "Two images: write a difference image: B as a grey ghost, differences "
                   "amplified 4x, values over --fail in magenta");
@@ -179,7 +185,7 @@ void add_diff_command(CLI::App& app) {
     }
     if (a_dir) {
       if (!o->output_path.empty())
-        throw InputError("-o/--output writes one difference image: use --html for directories");
+        throw UsageError("-o/--output writes one difference image: use --html for directories");
       diff_directories(*o);
       return;
     }
@@ -187,7 +193,7 @@ void add_diff_command(CLI::App& app) {
                                       {!o->html_dir.empty(), "--html"},
                                       {o->update, "--update"},
                                       {o->allow_new, "--allow-new"}}) {
-      if (given) throw InputError(std::string(flag) + " is for comparing two directories");
+      if (given) throw UsageError(std::string(flag) + " is for comparing two directories");
     }
     diff_files(*o);
   });
