@@ -9,17 +9,22 @@ namespace kinema {
 
 Clip read_clip(const std::string& first_path, const std::string& second_path,
                bool motion_required) {
+  // Standard input ("-") is named "<stdin>" in messages, and can be read only once.
+  if (first_path == "-" && second_path == "-")
+    fail_at("<stdin>", 0,
+            "standard input can be read once: give a file for the skeleton or the motion");
+  const std::string first_name = display_path(first_path);
   const std::string text = read_file(first_path);
   if (is_bvh(first_path, text)) {
     if (!second_path.empty())
-      fail_at(first_path, 0,
+      fail_at(first_name, 0,
               "a BVH file holds its own motion: give it alone, without " + second_path);
-    Clip clip = parse_bvh(text, first_path);
+    Clip clip = parse_bvh(text, first_name);
     clip.bvh = true;
     return clip;
   }
   Clip clip;
-  clip.skeleton = parse_asf(text, first_path);
+  clip.skeleton = parse_asf(text, first_name);
   clip.motion.channel_count = clip.skeleton.channel_count;
   if (second_path.empty()) {
     if (motion_required)
@@ -27,25 +32,26 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
               "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
     return clip;
   }
-  clip.motion = read_amc(second_path, clip.skeleton);
+  clip.motion = parse_amc(read_file(second_path), display_path(second_path), clip.skeleton);
   return clip;
 }
 
 Motion read_other_motion(const Clip& clip, const std::string& path) {
   const std::string text = read_file(path);
+  const std::string name = display_path(path);
   if (!clip.bvh) {
     if (is_bvh(path, text))
-      fail_at(path, 0, "a BVH motion cannot go with the ASF skeleton " + clip.skeleton.path);
-    return parse_amc(text, path, clip.skeleton);
+      fail_at(name, 0, "a BVH motion cannot go with the ASF skeleton " + clip.skeleton.path);
+    return parse_amc(text, name, clip.skeleton);
   }
-  if (!is_bvh(path, text)) fail_at(path, 0, "not a BVH file, to go with " + clip.skeleton.path);
-  Clip other = parse_bvh(text, path);
+  if (!is_bvh(path, text)) fail_at(name, 0, "not a BVH file, to go with " + clip.skeleton.path);
+  Clip other = parse_bvh(text, name);
   const auto& a = clip.skeleton.bones;
   const auto& b = other.skeleton.bones;
   bool same = a.size() == b.size();
   for (std::size_t i = 0; same && i < a.size(); ++i)
     same = a[i].name == b[i].name && a[i].parent == b[i].parent && a[i].dofs == b[i].dofs;
-  if (!same) fail_at(path, 0, "its joints or channels differ from those of " + clip.skeleton.path);
+  if (!same) fail_at(name, 0, "its joints or channels differ from those of " + clip.skeleton.path);
   return std::move(other.motion);
 }
 

@@ -21,9 +21,10 @@ inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
   command
       .add_option("SKELETON", skeleton_path,
                   "Acclaim skeleton (.asf), or a BVH file (.bvh, which holds the motion too; its "
-                  "frames are numbered from 0)")
+                  "frames are numbered from 0); '-' reads it from standard input")
       ->required();
-  command.add_option("MOTION", motion_path, motion_help + "; none after a BVH file");
+  command.add_option("MOTION", motion_path,
+                     motion_help + "; none after a BVH file; '-' reads it from standard input");
 }
 
 void add_info_command(CLI::App& app);

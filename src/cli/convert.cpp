@@ -28,9 +28,12 @@ void add_convert_command(CLI::App& app) {
       "rotations (every joint where kinema's forward kinematics puts the bone's start), or a "
       "BVH normalised");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
-  cmd->add_option("-o,--output", options->output_path, "The BVH file to write (.bvh)")->required();
+  cmd->add_option("-o,--output", options->output_path,
+                  "The BVH file to write (.bvh), or '-' for standard output (written whole once "
+                  "made: nothing on an error)")
+      ->required();
   cmd->callback([options] {
-    if (!is_bvh_path(options->output_path))
+    if (options->output_path != "-" && !is_bvh_path(options->output_path))
       throw InputError(options->output_path + ": convert writes BVH; name the output .bvh");
     const Clip clip = read_clip(options->skeleton_path, options->motion_path);
     write_clip_as_bvh(options->output_path, clip, clip.motion);

@@ -22,7 +22,8 @@ void add_positions_command(CLI::App& app) {
       "numbered from 0");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
   cmd->add_option("-o,--output", options->output_path,
-                  "CSV file to write (default: standard output)");
+                  "CSV file to write, or '-' (the default) for standard output; the whole CSV "
+                  "is made before any of it is written, so an error writes none");
   cmd->callback([options] {
     const Clip clip = read_clip(options->skeleton_path, options->motion_path);
     const Skeleton& skeleton = clip.skeleton;
@@ -42,11 +43,7 @@ void add_positions_command(CLI::App& app) {
         csv.append(row, std::size_t(n));
       }
     }
-    if (options->output_path.empty()) {
-      std::fwrite(csv.data(), 1, csv.size(), stdout);
-      return;
-    }
-    write_file_atomic(options->output_path, csv);
+    write_file_atomic(options->output_path.empty() ? "-" : options->output_path, csv);
   });
 }
 

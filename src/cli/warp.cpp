@@ -25,7 +25,9 @@ void add_warp_command(CLI::App& app) {
   add_clip_arguments(*command, options->skeleton_path, options->motion_path);
   command
       ->add_option("-o,--output", options->output_path,
-                   "Where to write the warped motion (.amc; .bvh for a BVH clip, or to convert)")
+                   "Where to write the warped motion (.amc; .bvh for a BVH clip, or to convert); "
+                   "'-' writes it to standard output in the clip's own format, whole once it "
+                   "is made (nothing on an error)")
       ->required();
   add_warp_options(*command, options->warp, /*required=*/true);
   command->add_flag("--radians", options->radians,
@@ -37,8 +39,9 @@ void add_warp_command(CLI::App& app) {
     const WarpCurve curve = make_warp_curve(clip.motion, options->warp);
     const Motion warped = warp_motion(skeleton, clip.motion, curve);
     // A BVH clip is written as BVH; an ASF one as AMC, or as BVH when the output says .bvh.
-    if (clip.bvh || is_bvh_path(options->output_path)) {
-      if (!is_bvh_path(options->output_path))
+    const bool to_stdout = options->output_path == "-";
+    if (clip.bvh || (!to_stdout && is_bvh_path(options->output_path))) {
+      if (!to_stdout && !is_bvh_path(options->output_path))
         throw InputError(options->output_path + ": a warped BVH is written as BVH; name it .bvh");
       return write_clip_as_bvh(options->output_path, clip, warped);
     }
