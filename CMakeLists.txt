@@ -48,6 +48,7 @@ add_library(kinema_lib STATIC
   src/kinematics.cpp
   src/timewarp.cpp
   src/shard.cpp
+  src/frame_list.cpp
   src/csv.cpp
 )
 target_include_directories(kinema_lib PUBLIC include)
@@ -60,6 +61,7 @@ target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen PRIVATE "${LIBCSV_LIBRARY}
 # The command-line tool: one file per command, thin over the library.
 add_executable(kinema
   src/cli/main.cpp
+  src/cli/usage.cpp
   src/cli/interrupt.cpp
   src/cli/info.cpp
   src/cli/positions.cpp
@@ -67,6 +69,8 @@ add_executable(kinema
   src/cli/convert.cpp
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
+# `kinema --version`: the project's version, one place (project() above).
+target_compile_definitions(kinema PRIVATE KINEMA_VERSION="${PROJECT_VERSION}")
 
 # PNG encoding: a small PNG writer over libdeflate, with no OpenGL and no
 # OpenImageIO, chosen by measurement (include/kinema/png.h, bench/RESULTS.md).

@@ -153,12 +153,12 @@ void write_to_existing(const std::string& path, int fd, std::string_view bytes) 
 void set_max_input_bytes(std::uint64_t bytes) { input_limit = bytes; }
 std::uint64_t max_input_bytes() { return input_limit; }
 
+std::string display_path(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
 std::string read_file(const std::string& path) {
   const std::uint64_t limit = input_limit;
   const auto too_large = [&] {
-    fail_at(path, 0,
-            "larger than the input limit of " + std::to_string(limit) +
-                " bytes (--max-input-size raises it)");
+    fail_at(path, 0, "larger than the input limit of " + std::to_string(limit) + " bytes");
   };
   FileDescriptor file;
   if (path == "-") {

@@ -214,7 +214,7 @@ std::vector<double> strip_instants(const Motion& before, const Motion& after, in
 OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton,
                             const Motion& before, const Motion& after, const WarpCurve* curve,
                             const StripOptions& options) {
-  if (options.columns < 1 || options.columns > 64) throw InputError("--columns must be 1 to 64");
+  if (options.columns < 1 || options.columns > 64) throw InputError("columns must be 1 to 64");
   render::ClipOptions clip = options.clip;
   clip.width = options.cell_width;
   clip.height = options.cell_height;
@@ -253,7 +253,8 @@ OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton
       title_height + rows * (options.cell_height + gap_px) + (curve ? plot_height + gap_px : 0);
   if (width > render::Renderer::max_size || height > render::Renderer::max_size)
     throw InputError("the strip would be " + std::to_string(width) + "x" + std::to_string(height) +
-                     " pixels, over 16384: use fewer --columns or a smaller --cell");
+                     " pixels, over " + std::to_string(render::Renderer::max_size) +
+                     ": fewer columns or smaller cells would fit");
 
   OIIO::ImageBuf strip(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
   const float page_rgb[] = {page.r, page.g, page.b};

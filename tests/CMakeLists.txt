@@ -18,12 +18,15 @@ add_executable(kinema_tests
   timewarp_test.cpp
   warp_cli_test.cpp
   shard_test.cpp
+  frame_list_test.cpp
+  frames_cli_test.cpp
   shard_cli_test.cpp
   csv_test.cpp
   batch_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE
+  KINEMA_VERSION="${PROJECT_VERSION}"
   KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
   KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KINEMA_BINARY="$<TARGET_FILE:kinema>")

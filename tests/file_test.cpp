@@ -56,8 +56,9 @@ TEST(ReadFile, SizeLimit) {
   set_max_input_bytes(1000);
   EXPECT_EQ(read_file(dir + "/a").size(), 1000u);
   set_max_input_bytes(default_max_input_bytes);
-  EXPECT_EQ(message,
-            dir + "/a: larger than the input limit of 999 bytes (--max-input-size raises it)");
+  // The library's words name no option; the command line adds --max-input-size
+  // (cli_test.cpp).
+  EXPECT_EQ(message, dir + "/a: larger than the input limit of 999 bytes");
   fs::remove_all(dir);
 }
 

@@ -522,7 +522,10 @@ TEST_F(RenderCli, BadRequestsFailWithOneLineAndWriteNothing) {
     const auto r = render_in(dir_, a.find("--size") == std::string::npos ? a + " --size 64x48" : a);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("kinema: ", 0), 0u) << args << ": " << r.err;
+    // "kinema: " for what is wrong in a file or with the output, "kinema render: " for an
+    // option's value (cli/usage.h).
+    EXPECT_TRUE(r.err.rfind("kinema: ", 0) == 0 || r.err.rfind("kinema render: ", 0) == 0)
+        << args << ": " << r.err;
     EXPECT_EQ(files_in(dir_), (std::set<std::string>{"blocker"})) << args;
   }
 }

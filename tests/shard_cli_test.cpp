@@ -252,7 +252,7 @@ TEST_F(ShardCli, BadShardsFailWithOneLineAndWriteNothing) {
     const auto r = render(std::string(args) + " --frames 10:30 -o 'out/f_%05d.png'");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("kinema: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("kinema render: --shard", 0), 0u) << args << ": " << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir_ + "/out")) << args;
   }

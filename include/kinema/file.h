@@ -22,6 +22,9 @@ std::uint64_t max_input_bytes();
 // without blocking on it. InputError "path: what is wrong" otherwise.
 std::string read_file(const std::string& path);
 
+// How a path read by read_file is named in messages: "<stdin>" for "-", else the path.
+std::string display_path(const std::string& path);
+
 // Replaces `path` with `bytes`, whole or not at all. The bytes go to a new temporary file
 // in the same directory, created exclusively under an unpredictable name (never through a
 // symlink), with mode 0666 & ~umask; every write, the fsync and the close are checked, and

@@ -27,6 +27,7 @@
 #include "kinema/render/video.h"
 #include "kinema/text.h"
 #include "render_job.h"
+#include "usage.h"
 
 namespace kinema::cli {
 namespace {
@@ -136,7 +137,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
       std::reverse(arguments.begin(), arguments.end());  // CLI11 takes them last first
       app.parse(arguments);
     } catch (const CLI::ParseError& e) {
-      fail_at(path, record.line, e.what());
+      fail_at(path, record.line, usage_message(app, e));
     }
     // The line's warp, when it names one, replaces the command line's.
     WarpChoice choice = warp;
@@ -172,10 +173,7 @@ void add_batch_command(CLI::App& app) {
     std::string manifest_path;
     RenderOptions defaults;
     WarpOptions warp;
-    int threads = render::usable_cpu_count();  // as render's, for the same reasons
-    bool quiet = false;
-    std::string shard, shard_count;
-    std::string gl = "auto";
+    RunOptions run;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -185,28 +183,14 @@ void add_batch_command(CLI::App& app) {
       "paths from the manifest's directory. The options below are every job's defaults");
   cmd->add_option("MANIFEST", o->manifest_path, "The jobs (.csv)")->required();
   add_render_options(*cmd, o->defaults, o->warp, /*with_output=*/false);
-  cmd->add_option("--threads", o->threads,
-                  "Threads that encode and write frames while the next ones render (default: "
-                  "the CPUs this process may use)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
-  add_gl_option(*cmd, o->gl);
-  cmd->add_option("--shard", o->shard,
+  add_run_options(*cmd, o->run,
                   "Run only shard I of N (from 0) of the jobs: job k (from 0, in manifest order) "
-                  "goes to shard k mod N; 'auto' takes I and N from a Slurm job array "
-                  "(SLURM_ARRAY_TASK_ID) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, "
-                  "with --shard-count)")
-      ->type_name("I/N|auto");
-  cmd->add_option("--shard-count", o->shard_count,
-                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
-                  "completions)")
-      ->type_name("N");
+                  "goes to shard k mod N");
 
   cmd->callback([o] {
     // The whole manifest is checked before the first job runs: a typing error on line 900
     // fails now, not after hours of rendering.
-    const Shard shard = resolve_shard(o->shard, o->shard_count);
+    const Shard shard = resolve_shard(o->run.shard, o->run.shard_count);
     const std::vector<BatchJob> all =
         read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
     // Jobs in turn rather than in blocks (frames go in blocks, shard.h): neighbouring lines
@@ -220,7 +204,7 @@ void add_batch_command(CLI::App& app) {
     jobs_total = job_count;
 
     const std::string manifest = escape_for_terminal(o->manifest_path);
-    const bool progress = !o->quiet && ::isatty(STDERR_FILENO);
+    const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
     const auto started = std::chrono::steady_clock::now();
     auto last_report = started;
     const auto seconds_since = [](auto t) {
@@ -240,8 +224,8 @@ void add_batch_command(CLI::App& app) {
     for (int j = 0; j < job_count; ++j) {
       const BatchJob& job = *mine[std::size_t(j)];
       JobRun run;
-      run.gl = to_gl_backend(o->gl);
-      run.threads = o->threads;
+      run.gl = to_gl_backend(o->run.gl);
+      run.threads = o->run.threads;
       run.started = [&](int frames_to_render) { job_frames = frames_to_render; };
       if (progress) {
         run.progress = [&](const render::SequenceProgress& now) {
@@ -259,7 +243,7 @@ void add_batch_command(CLI::App& app) {
         frames_before += summary.frames_written;
         bytes += summary.bytes_written;
         skipped += summary.skipped;
-        if (!o->quiet) {
+        if (!o->run.quiet) {
           clear_progress();
           const std::string part =
               job.job.skip_existing
@@ -275,17 +259,17 @@ void add_batch_command(CLI::App& app) {
         // Anything one job's input or output can do to it; the next job starts afresh.
         clear_progress();
         std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest.c_str(), job.line,
-                     escape_for_terminal(e.what()).c_str());
+                     escape_for_terminal(with_option_hint(e.what())).c_str());
         ++failed;
       }
       ++jobs_finished;
     }
     clear_progress();
-    if (!o->quiet) {
+    if (!o->run.quiet) {
       const double elapsed = seconds_since(started);
       std::string part;
       if (failed) part += ", " + std::to_string(failed) + " failed";
-      if (!o->shard.empty())
+      if (!o->run.shard.empty())
         part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
       if (skipped) part += ", skipped " + std::to_string(skipped) + " frames that existed";
       std::fprintf(stderr,

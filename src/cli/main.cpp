@@ -8,12 +8,22 @@
 #include "interrupt.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/render/gl_backend.h"
 #include "kinema/text.h"
+#include "usage.h"
 
 int main(int argc, char** argv) {
   kinema::cli::handle_interruptions();
-  CLI::App app{"kinema: Acclaim ASF/AMC motion capture to images, without a display"};
+  // Named here: CLI11 would take argv[0], the build path, for the usage lines.
+  CLI::App app{"kinema: Acclaim ASF/AMC and BVH motion capture to images, without a display",
+               "kinema"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] {
+    std::string backends;
+    for (kinema::render::GlBackend b : kinema::render::built_gl_backends())
+      backends += (backends.empty() ? "" : ", ") + std::string(kinema::render::gl_backend_name(b));
+    return "kinema " KINEMA_VERSION " (OpenGL backends: " + backends + ")";
+  });
   app.failure_message(CLI::FailureMessage::simple);
   // Accepted before or after the command's name.
   app.fallthrough();
@@ -27,6 +37,7 @@ int main(int argc, char** argv) {
                                      " is not a size such as 4096, 500M or 4G");
         kinema::set_max_input_bytes(bytes);
       });
+  kinema::cli::add_help_command(app);
   kinema::cli::add_info_command(app);
   kinema::cli::add_positions_command(app);
   kinema::cli::add_render_command(app);
@@ -41,15 +52,20 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line and a hint; status 2 for every usage error.
-    std::fprintf(stderr, "kinema: %s (see 'kinema --help' or 'kinema COMMAND --help')\n",
-                 kinema::escape_for_terminal(e.what()).c_str());
+    kinema::cli::print_usage_error(app, kinema::cli::usage_message(app, e));
+    return 2;
+  } catch (const kinema::cli::UsageError& e) {
+    kinema::cli::print_usage_error(app, e.what());
     return 2;
   } catch (const kinema::InputError& e) {
     // Escaped here as well as where tokens are quoted: paths and option values reach the
     // message unquoted too.
-    std::fprintf(stderr, "kinema: %s\n", kinema::escape_for_terminal(e.what()).c_str());
+    std::fprintf(stderr, "kinema: %s\n",
+                 kinema::escape_for_terminal(kinema::cli::with_option_hint(e.what())).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinema: internal error: %s\n",

@@ -19,6 +19,7 @@
 #include "kinema/text.h"
 #include "kinema/timewarp.h"
 #include "render_job.h"
+#include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
@@ -28,14 +29,7 @@ namespace {
 struct Options {
   RenderOptions job;
   WarpOptions warp;
-  // One encoder per core, beside llvmpipe's one rasteriser thread per core: on the CMU
-  // walk at 640x480 (2 cores, shared and loaded) 2 encoders ran 1.22x today's single
-  // writer thread (median of 5 interleaved runs), 1 encoder 1.07x; with LP_NUM_THREADS=1
-  // 1.19x and 1.06x, with 0 1.07x and 1.01x (bench/RESULTS.md).
-  int threads = render::usable_cpu_count();
-  bool quiet = false;
-  std::string shard, shard_count;
-  std::string gl = "auto";
+  RunOptions run;
   // Video output (.mp4, .mkv, .webm, .gif).
   double fps_out = 30.0;
   int crf = -1;
@@ -75,18 +69,21 @@ std::function<void(const render::SequenceProgress&)> progress_line(int total) {
   };
 }
 
-// -o NAME.mp4 (.mkv, .webm, .gif): the motion (warped already, when asked) from --frames A:B,
-// resampled to --fps-out, rendered into one video file.
+// -o NAME.mp4 (.mkv, .webm, .gif): the motion (warped already, when asked) from --frames A:B
+// (consecutive `frames`), resampled to --fps-out, rendered into one video file.
 void render_to_video(const Options& o, const RenderJob& job, render::VideoFormat format,
-                     const Skeleton& skeleton, const Motion& motion, const FrameRange& range) {
+                     const Skeleton& skeleton, const Motion& motion,
+                     const std::vector<int>& frames) {
   render::ClipOptions clip = job.clip;
   const auto refuse = [&](const std::string& what) {
-    throw InputError(what + " does not go with video output (" + quote(job.output_pattern) + ")");
+    throw UsageError(what + " does not go with video output (" + quote(job.output_pattern) + ")");
   };
-  if (!o.shard.empty() || !o.shard_count.empty()) refuse("--shard (a video is one file)");
+  if (!o.run.shard.empty() || !o.run.shard_count.empty()) refuse("--shard (a video is one file)");
   if (job.skip_existing) refuse("--skip-existing");
   if (*o.png_level_option) refuse("--png-level");
-  if (range.step != 1) refuse("--frames with a STEP (--fps-out sets the video's rate)");
+  if (!is_contiguous(frames))
+    refuse("--frames with a STEP or gaps (a video has every frame; --fps-out sets its rate)");
+  if (job.frames.number_by_index) refuse("--number index (a video is one file)");
   if (has_frame_field(job.output_pattern))
     throw InputError("output " + quote(job.output_pattern) +
                      ": a video is one file, so its name has no %d field");
@@ -96,12 +93,12 @@ void render_to_video(const Options& o, const RenderJob& job, render::VideoFormat
   video.frames_per_second = o.fps_out;
   video.crf = o.crf;
   video.preset = o.preset;
-  video.threads = o.threads;
+  video.threads = o.run.threads;
   if (*o.preset_option &&
       !(format == render::VideoFormat::mp4 || format == render::VideoFormat::mkv))
-    throw InputError("--preset is x264's, for .mp4 and .mkv");
+    throw UsageError("--preset is x264's, for .mp4 and .mkv");
   if (*o.crf_option && format == render::VideoFormat::gif)
-    throw InputError("--crf does not apply to a GIF");
+    throw UsageError("--crf does not apply to a GIF");
   try {
     render::check_video_options(video, clip.width, clip.height, clip.transparent);
   } catch (const InputError& e) {
@@ -117,19 +114,19 @@ void render_to_video(const Options& o, const RenderJob& job, render::VideoFormat
   // The video's frames are the motion's instants 0, 1/fps-out, 2/fps-out, ...: resampled as
   // --fps resamples (slerp), so that the video lasts as long as the motion. The labels still
   // count the motion's own frames.
-  Motion shown = trim_motion(motion, range.first, range.last);
+  Motion shown = trim_motion(motion, frames.front(), frames.back());
   if (shown.frames_per_second != o.fps_out) {
     clip.label_frames_per_second = shown.frames_per_second;
     shown = warp_motion(skeleton, shown, fps_warp(shown, o.fps_out));
   }
   ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
   const render::ClipView view = render::ClipView::analyse(skeleton, shown, clip);
-  render::Renderer renderer(to_gl_backend(o.gl));
-  const bool progress = !o.quiet && ::isatty(STDERR_FILENO);
+  render::Renderer renderer(to_gl_backend(o.run.gl));
+  const bool progress = !o.run.quiet && ::isatty(STDERR_FILENO);
   if (progress) video.progress = progress_line(view.frame_count());
   const render::SequenceSummary summary = render::render_video(view, renderer, video);
   if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
-  if (!o.quiet) {
+  if (!o.run.quiet) {
     std::fprintf(stderr,
                  "kinema: wrote %s (%s, %dx%d, %d frames at %g frames/s, %.3f s) in %.1f s, %.1f "
                  "frames/s, %.1f KB\n",
@@ -149,23 +146,9 @@ void add_render_command(CLI::App& app) {
       "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
   add_clip_arguments(*cmd, o->job.skeleton_path, o->job.motion_path);
   add_render_options(*cmd, o->job, o->warp, /*with_output=*/true);
-  cmd->add_option("--threads", o->threads,
-                  "Threads that encode and write frames while the next ones render (default: "
-                  "the CPUs this process may use)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
-  add_gl_option(*cmd, o->gl);
-  cmd->add_option("--shard", o->shard,
-                  "Render only shard I of N (from 0) of the frames: a contiguous block, the same "
-                  "pixels as in a single run; 'auto' takes I and N from a Slurm job array "
-                  "(SLURM_ARRAY_TASK_ID) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, "
-                  "with --shard-count)")
-      ->type_name("I/N|auto");
-  cmd->add_option("--shard-count", o->shard_count,
-                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
-                  "completions)")
-      ->type_name("N");
+  add_run_options(*cmd, o->run,
+                  "Render only shard I of N (from 0) of the frames: a contiguous block of the "
+                  "--frames list, the same pixels as in a single run");
   o->png_level_option = cmd->get_option("--png-level");
   CLI::Option_group* video = cmd->add_option_group(
       "Video",
@@ -205,16 +188,16 @@ void add_render_command(CLI::App& app) {
       return;
     }
     if (*o->fps_out_option || *o->crf_option || *o->preset_option) {
-      throw InputError(
+      throw UsageError(
           "--fps-out, --crf and --preset are for video output (-o NAME.mp4, .mkv, .webm, .gif); "
           "frames are resampled with --fps");
     }
     JobRun run;
-    run.gl = to_gl_backend(o->gl);
-    run.shard = resolve_shard(o->shard, o->shard_count);
-    run.threads = o->threads;
+    run.gl = to_gl_backend(o->run.gl);
+    run.shard = resolve_shard(o->run.shard, o->run.shard_count);
+    run.threads = o->run.threads;
 
-    const bool progress = !o->quiet && ::isatty(STDERR_FILENO);
+    const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
     const auto seconds_since = [](auto t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
@@ -242,10 +225,10 @@ void add_render_command(CLI::App& app) {
     const int done = summary.frames_written;
     const long long bytes = summary.bytes_written;
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
-    if (!o->quiet) {
+    if (!o->run.quiet) {
       const double elapsed = summary.seconds;
       std::string part;
-      if (!o->shard.empty()) {
+      if (!o->run.shard.empty()) {
         part +=
             ", shard " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count);
       }

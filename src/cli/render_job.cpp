@@ -5,59 +5,33 @@
 #include <system_error>
 #include <vector>
 
+#include "gl_option.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/text.h"
 #include "kinema/timewarp.h"
 #include "size_option.h"
+#include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
 namespace {
 
-InputError bad_frames(const std::string& text, const std::string& why) {
-  return InputError("--frames " + quote(text) + ": " + why);
-}
-
-// "A:B", "A:B:STEP", "A" (one frame), "A:" or ":B" (to the end, from the start).
-FrameSpec parse_frame_spec(const std::string& text) {
-  FrameSpec spec;
-  spec.text = text;
-  // Wider than the frame numbers, so that a number beyond them is outside the motion.
-  const auto number = [&](const std::string& part) -> std::optional<long long> {
-    if (part.empty()) return std::nullopt;
-    long long value = 0;
-    if (!parse_number(part, value))
-      throw bad_frames(text, "expected A:B or A:B:STEP with frame numbers");
-    return value;
-  };
-  if (text.empty()) return spec;
-  const std::size_t colon = text.find(':');
-  if (colon == std::string::npos) {
-    spec.first = spec.last = number(text);
-  } else {
-    const std::size_t second = text.find(':', colon + 1);
-    spec.first = number(text.substr(0, colon));
-    spec.last = number(text.substr(
-        colon + 1, second == std::string::npos ? std::string::npos : second - colon - 1));
-    if (second != std::string::npos) spec.step = number(text.substr(second + 1)).value_or(1);
-  }
-  if (spec.step < 1) throw bad_frames(text, "the step must be at least 1");
-  return spec;
+// The library's words about a frame list, with the option that fixes it.
+UsageError bad_frames(const InputError& e) {
+  return UsageError(std::string("--frames: ") + e.what());
 }
 
 }  // namespace
 
-FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion) {
-  const int first = motion.first_frame, last = motion.frame_number(motion.frame_count() - 1);
-  const FrameRange range{spec.first.value_or(first), spec.last.value_or(last), spec.step};
-  if (range.first > range.last) throw bad_frames(spec.text, "the first frame is after the last");
-  if (range.first < first || range.last > last) {
-    throw bad_frames(spec.text, "outside the motion, which has frames " + std::to_string(first) +
-                                    " to " + std::to_string(last));
+std::vector<int> resolve_frames(const FrameSpec& spec, const Motion& motion) {
+  try {
+    return resolve_frame_list(spec.list, motion.first_frame,
+                              motion.frame_number(motion.frame_count() - 1));
+  } catch (const InputError& e) {
+    throw bad_frames(e);
   }
-  return range;
 }
 
 void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool with_output) {
@@ -72,8 +46,19 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT, each 1 to 16384")
       ->capture_default_str();
   cmd.add_option("--frames", o.frames,
-                 "Frame numbers A:B[:STEP] (AMC's, or from 0 for BVH), inclusive, of the warped "
-                 "motion when warping (default: every frame)");
+                 "Frames to render (AMC's numbers, or from 0 for BVH; of the warped motion when "
+                 "warping), in this order: comma-separated N, A-B (inclusive) or A:B[:STEP] with "
+                 "either end left out for the motion's, e.g. 1,50,100-200 or 1:300:10 (default: "
+                 "every frame)");
+  cmd.add_option("--number", o.number,
+                 "What the output's %d field counts: frame (the frame number, as --frames "
+                 "names it) or index (the frame's place in the --frames list, from "
+                 "--start-number: a gapless sequence, as ffmpeg's image2 reader expects)")
+      ->check(CLI::IsMember({"frame", "index"}))
+      ->capture_default_str();
+  cmd.add_option("--start-number", o.start_number,
+                 "With --number index: the number of the first file (default 0)")
+      ->check(CLI::Range(0, 1000000000));
   cmd.add_option("--camera", o.camera,
                  "follow: tracks the root, smoothed; fixed: frames the whole motion once")
       ->check(CLI::IsMember({"follow", "fixed"}))
@@ -115,6 +100,25 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                "a re-run resumes");
 }
 
+void add_run_options(CLI::App& cmd, RunOptions& o, const std::string& shard_help) {
+  cmd.add_option("--threads", o.threads,
+                 "Threads that encode and write frames while the next ones render (default: "
+                 "the CPUs this process may use)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd.add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
+  add_gl_option(cmd, o.gl);
+  cmd.add_option("--shard", o.shard,
+                 shard_help +
+                     "; 'auto' takes I and N from a Slurm job array (SLURM_ARRAY_TASK_ID) or a "
+                     "Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with --shard-count)")
+      ->type_name("I/N|auto");
+  cmd.add_option("--shard-count", o.shard_count,
+                 "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
+                 "completions)")
+      ->type_name("N");
+}
+
 RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
   RenderJob job;
   job.skeleton_path = o.skeleton_path;
@@ -133,7 +137,15 @@ RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
   clip.label = o.label;
   clip.transparent = o.transparent;
   clip.ground = !o.no_ground;
-  job.frames = parse_frame_spec(o.frames);
+  try {
+    job.frames.list = parse_frame_list(o.frames);
+  } catch (const InputError& e) {
+    throw bad_frames(e);
+  }
+  job.frames.number_by_index = o.number == "index";
+  if (o.start_number && !job.frames.number_by_index)
+    throw UsageError("--start-number goes with --number index");
+  job.frames.start_number = o.start_number.value_or(0);
   job.warp = warp;
   // The pins' form needs no motion: a typing error fails before any clip is read.
   if (warp.kind == WarpChoice::Kind::map) parse_warp_pins(warp.map);
@@ -160,32 +172,32 @@ void check_output_pattern(const std::string& pattern, int first_frame_number, in
 
 Shard resolve_shard(const std::string& text, const std::string& count_text) {
   if (!count_text.empty() && text != "auto") {
-    throw InputError("--shard-count goes with --shard auto (--shard I/N names its own count)");
+    throw UsageError("--shard-count goes with --shard auto (--shard I/N names its own count)");
   }
   if (text.empty()) return {};
   if (text != "auto") {
     try {
       return parse_shard(text);
     } catch (const InputError& e) {
-      throw InputError(std::string("--shard: ") + e.what());
+      throw UsageError(std::string("--shard: ") + e.what());
     }
   }
   std::optional<int> count;
   try {
     if (!count_text.empty()) count = parse_shard_count(count_text);
   } catch (const InputError& e) {
-    throw InputError(std::string("--shard-count: ") + e.what());
+    throw UsageError(std::string("--shard-count: ") + e.what());
   }
   if (!count && process_environment("JOB_COMPLETION_INDEX") &&
       !process_environment("SLURM_ARRAY_TASK_ID")) {
-    throw InputError(
+    throw UsageError(
         "--shard auto: JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job): give the Job's "
         "completions as --shard-count N");
   }
   try {
     return shard_from_environment(process_environment, count);
   } catch (const InputError& e) {
-    throw InputError(std::string("--shard auto: ") + e.what());
+    throw UsageError(std::string("--shard auto: ") + e.what());
   }
 }
 
@@ -203,18 +215,20 @@ JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer
   const Clip input = read_job_clip(job);
   const Skeleton& skeleton = input.skeleton;
   const Motion& motion = input.motion;
-  const FrameRange range = resolve_frames(job.frames, motion);
-  const int total = int((range.last - range.first) / range.step + 1);  // within the motion
-  check_output_pattern(job.output_pattern, int(range.first), total, job.clip.transparent);
+  const std::vector<int> frames = resolve_frames(job.frames, motion);
+  const int total = int(frames.size());  // at most the motion's frames
+  if (total == 0) throw InputError("the motion has no frames to render");
+  check_output_pattern(job.output_pattern, file_number(job.frames, frames, 0), total,
+                       job.clip.transparent);
 
   // This process's frames: its shard's block of the run, less the files already there
   // with --skip-existing. The view below still sees the whole motion (framing, floor and
   // camera path come from all of it), so every shard's files match a single run's.
   const ShardBlock block = shard_block(run.shard, total);
-  std::vector<int> frame_indices;
+  std::vector<int> frame_indices, file_numbers;
   JobSummary summary;
-  for (int k = block.begin; k < block.end; ++k) {  // counted: a large step cannot overflow
-    const int number = int(range.first + k * range.step);
+  for (int k = block.begin; k < block.end; ++k) {
+    const int number = file_number(job.frames, frames, std::size_t(k));
     // Only a regular file is a frame kinema wrote (a symlink there would be replaced); what
     // cannot be looked at counts as missing, and rendering it then reports the problem.
     std::error_code unreadable;
@@ -222,18 +236,21 @@ JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer
                                  format_frame_path(job.output_pattern, number), unreadable))) {
       ++summary.skipped;
     } else {
-      frame_indices.push_back(number - motion.first_frame);
+      frame_indices.push_back(frames[std::size_t(k)] - motion.first_frame);
+      file_numbers.push_back(number);
     }
   }
   summary.frames_to_render = int(frame_indices.size());
 
-  const std::string first_path = format_frame_path(job.output_pattern, int(range.first));
+  const std::string first_path =
+      format_frame_path(job.output_pattern, file_number(job.frames, frames, 0));
   ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
   const render::ClipView view = render::ClipView::analyse(skeleton, motion, job.clip);
   if (!renderer) renderer = std::make_unique<render::Renderer>(run.gl);
 
   render::SequenceOptions sequence;
   sequence.output_pattern = job.output_pattern;
+  sequence.file_numbers = file_numbers;
   sequence.png_level = job.png_level;
   sequence.threads = run.threads;
   sequence.progress = run.progress;

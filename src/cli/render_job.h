@@ -8,7 +8,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "kinema/frame_list.h"
 #include "kinema/mocap.h"
 #include "kinema/png.h"
 #include "kinema/render/clip.h"
@@ -34,6 +36,8 @@ struct RenderOptions {
   std::string up;
   bool label = false, transparent = false, no_ground = false, skip_existing = false;
   int png_level = default_png_level;
+  std::string number = "frame";     // --number: what the %d field counts
+  std::optional<int> start_number;  // --start-number, with --number index
 };
 
 // Adds the options of one render to `command` (-o,--output only `with_output`; not the
@@ -41,11 +45,29 @@ struct RenderOptions {
 void add_render_options(CLI::App& command, RenderOptions& options, WarpOptions& warp,
                         bool with_output);
 
-// --frames as written: A:B, A:B:STEP, A, A:, :B; the ends default to the motion's.
+// The options of a whole run rather than of one job, which `kinema render` and `kinema
+// batch` both take: --threads, -q/--quiet, --gl, --shard, --shard-count. What a shard holds
+// differs (render splits frames into blocks, batch deals out jobs in turn), so each command
+// says it in `shard_help`.
+struct RunOptions {
+  // One encoder per core, beside llvmpipe's one rasteriser thread per core: on the CMU
+  // walk at 640x480 (2 cores, shared and loaded) 2 encoders ran 1.22x today's single
+  // writer thread (median of 5 interleaved runs), 1 encoder 1.07x; with LP_NUM_THREADS=1
+  // 1.19x and 1.06x, with 0 1.07x and 1.01x (bench/RESULTS.md).
+  int threads = render::usable_cpu_count();
+  bool quiet = false;
+  std::string shard, shard_count;
+  std::string gl = "auto";
+};
+void add_run_options(CLI::App& command, RunOptions& options, const std::string& shard_help);
+
+// --frames as written (kinema/frame_list.h), and --number, --start-number.
 struct FrameSpec {
-  std::string text;
-  std::optional<long long> first, last;  // AMC frame numbers, inclusive
-  long long step = 1;
+  FrameList list;
+  // --number index: files numbered start_number, start_number + 1, ... in the list's order
+  // (what ffmpeg's image2 reader expects), instead of by frame number.
+  bool number_by_index = false;
+  int start_number = 0;
 };
 
 // A render with every option checked that can be checked without reading a file.
@@ -65,11 +87,14 @@ RenderJob make_render_job(const RenderOptions& options, const WarpChoice& warp);
 // asked (--frames then counts the warped motion's frames).
 Clip read_job_clip(const RenderJob& job);
 
-struct FrameRange {
-  long long first = 0, last = 0, step = 1;  // frame numbers, inclusive
-};
-// --frames against the motion: InputError when outside it.
-FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion);
+// The frame numbers --frames names of `motion`, in order. UsageError naming --frames when
+// the list reaches outside the motion or names a frame twice.
+std::vector<int> resolve_frames(const FrameSpec& spec, const Motion& motion);
+// The number in the file name of the frame at `position` of the resolved list.
+inline int file_number(const FrameSpec& spec, const std::vector<int>& frames,
+                       std::size_t position) {
+  return spec.number_by_index ? spec.start_number + int(position) : frames[position];
+}
 
 // The checks on the output pattern, given the frame number of the first file and how many
 // files it names: a %d field for more than one, a format kinema writes, alpha with

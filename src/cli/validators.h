@@ -22,10 +22,11 @@ inline CLI::Validator number_in(double lo = -HUGE_VAL, double hi = HUGE_VAL) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         double value = 0;
-        if (!detail::parse_finite(text, value)) return quote(text) + " is not a finite number";
+        if (!detail::parse_finite(text, value))
+          return "expected a finite number, got " + quote(text);
         if (value < lo || value > hi) {
           std::ostringstream range;
-          range << "must be from " << lo << " to " << hi << ", not " << text;
+          range << "expected a number from " << lo << " to " << hi << ", got " << quote(text);
           return range.str();
         }
         return "";
@@ -38,8 +39,9 @@ inline CLI::Validator positive_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         double value = 0;
-        if (!detail::parse_finite(text, value)) return quote(text) + " is not a finite number";
-        if (!(value > 0)) return "must be a positive number, not " + text;
+        if (!detail::parse_finite(text, value))
+          return "expected a finite number, got " + quote(text);
+        if (!(value > 0)) return "expected a number above 0, got " + quote(text);
         return "";
       },
       "POSITIVE");

@@ -10,6 +10,7 @@
 #include "kinema/error.h"
 #include "kinema/motion.h"
 #include "kinema/timewarp.h"
+#include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
@@ -99,7 +100,7 @@ inline WarpChoice warp_choice(const WarpOptions& options) {
 inline void apply_input_rate(Motion& motion, const WarpChoice& choice) {
   if (!choice.fps_in) return;
   if (!(*choice.fps_in > 0) || !std::isfinite(*choice.fps_in))
-    throw InputError("--fps-in must be a positive number");
+    throw UsageError("--fps-in must be a positive number");
   motion.frames_per_second = *choice.fps_in;
 }
 inline void apply_input_rate(Motion& motion, const WarpOptions& options) {

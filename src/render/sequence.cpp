@@ -88,7 +88,9 @@ class Pipeline {
       try {
         finish_frame(view_, slot->frame_index, slot->pixels, slot->image);
         bytes = write_image_atomic(
-            format_frame_path(options_.output_pattern, view_.frame_number(slot->frame_index)),
+            format_frame_path(options_.output_pattern, options_.file_numbers.empty()
+                                                           ? view_.frame_number(slot->frame_index)
+                                                           : options_.file_numbers[slot->position]),
             slot->image, options_.png_level);
       } catch (...) {
         failure = std::current_exception();
@@ -154,6 +156,8 @@ SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
                                 std::span<const int> frame_indices,
                                 const SequenceOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("render_sequence: threads must be >= 1");
+  if (!options.file_numbers.empty() && options.file_numbers.size() != frame_indices.size())
+    throw std::invalid_argument("render_sequence: one file number per frame index, or none");
   const auto started = std::chrono::steady_clock::now();
   Pipeline pipeline(view, options);
   std::vector<std::jthread> workers;

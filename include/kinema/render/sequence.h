@@ -26,6 +26,9 @@ struct SequenceProgress {
 struct SequenceOptions {
   // The file for each frame: the AMC frame number through format_frame_path.
   std::string output_pattern;
+  // When not empty, the number in each frame's file name instead, one per frame_indices
+  // entry (`kinema render --number index`).
+  std::span<const int> file_numbers;
   int png_level = default_png_level;
   int threads = 1;  // encoder and writer threads, 1 or more
   // Called on the calling thread, whenever frames have been written since the last call,
