@@ -79,9 +79,9 @@ std::vector<int> resolve_frame_list(const FrameList& list, int first_frame, int 
   for (const FramePiece& piece : list.pieces) {
     const long long first = piece.first.value_or(first_frame);
     const long long last = piece.last.value_or(last_frame);
-    // (Backwards pieces were refused when parsed; "A:" and ":B" past the motion's ends are
-    // outside it.)
-    if (first < first_frame || last > last_frame) {
+    // Backwards pieces were refused when parsed: first > last here is "A:" or ":B" past the
+    // motion's far end.
+    if (first > last || first < first_frame || last > last_frame) {
       throw InputError((first == last ? "frame " + piece.text : quote(piece.text)) +
                        " is outside the motion, which has frames " + std::to_string(first_frame) +
                        " to " + std::to_string(last_frame));
