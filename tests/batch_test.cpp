@@ -313,6 +313,47 @@ TEST_F(BatchCli, SkipExistingResumesFrameByFrame) {
   EXPECT_NE(again.err.find(" 0 frames in"), std::string::npos) << again.err;
 }
 
+// An output ending in .mp4, .mkv, .webm or .gif makes one video, as kinema render does, with
+// the video options as columns; --skip-existing leaves out a video whose file exists.
+TEST_F(BatchCli, VideoOutputsWriteTheVideosOfRender) {
+  const std::string manifest = "skeleton,motion,output,size,frames,fps-out,crf\n" + sample_asf +
+                               "," + sample_amc + ",b/walk.mp4,64x48,1:80,,30\n" + sample_asf +
+                               "," + sample_amc + ",b/walk.gif,48x36,1:80,20,\n" + sample_asf +
+                               "," + sample_amc + ",b/f_%05d.png,32x24,5:6,,\n";
+  const auto r = batch("jobs.csv", manifest);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:2: wrote 20 frames (64x48) to b/walk.mp4"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:3: wrote 14 frames (48x36) to b/walk.gif"), std::string::npos)
+      << r.err;
+  ASSERT_EQ(render("--size 64x48 --frames 1:80 --crf 30 -o r/walk.mp4").status, 0);
+  ASSERT_EQ(render("--size 48x36 --frames 1:80 --fps-out 20 -o r/walk.gif").status, 0);
+  ASSERT_EQ(render("--size 32x24 --frames 5:6 -o 'r/f_%05d.png'").status, 0);
+  const Files single = files_with_bytes(dir_ + "/r");
+  ASSERT_EQ(single.size(), 4u);
+  expect_same_files(files_with_bytes(dir_ + "/b"), single, "batch against render");
+
+  const auto old = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  fs::last_write_time(dir_ + "/b/walk.mp4", old);
+  fs::remove(dir_ + "/b/walk.gif");
+  const auto again = batch("jobs.csv", manifest, "--skip-existing");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.err.find("jobs.csv:2: wrote 0 frames"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("jobs.csv:3: wrote 14 frames"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(dir_ + "/b/walk.mp4"), old);
+  expect_same_files(files_with_bytes(dir_ + "/b"), single, "resumed");
+
+  // What a video cannot hold fails the manifest at its line, before any job runs.
+  fs::remove_all(dir_ + "/b");
+  const auto odd = batch("odd.csv", "skeleton,motion,output,size\n" + sample_asf + "," +
+                                        sample_amc + ",b/a.gif,40x30\n" + sample_asf + "," +
+                                        sample_amc + ",b/odd.mp4,41x30\n");
+  EXPECT_EQ(odd.status, 2);
+  EXPECT_NE(odd.err.find("odd.csv:3: "), std::string::npos) << odd.err;
+  EXPECT_NE(odd.err.find("needs an even width and height"), std::string::npos) << odd.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/b"));
+}
+
 TEST_F(BatchCli, AnInterruptStopsTheWholeBatchCleanly) {
   const std::string row = sample_asf + "," + sample_amc + ",";
   test::write_text(dir_ + "/jobs.csv", "skeleton,motion,output,frames\n" + row +

@@ -34,8 +34,10 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// The sample: 396 frames at 120 frames/s, 3.3 s; at 30 frames/s, fps_warp makes 99 frames.
+// The sample: 396 frames at 120 frames/s, 3.3 s; at 30 frames/s, fps_warp makes 99 frames,
+// at 15 (a GIF's default) 50.
 constexpr int sample_frames_at_30 = 99;
+constexpr int sample_frames_at_15 = 50;
 
 // Standard output of a shell command, and its exit status.
 std::pair<std::string, int> run(const std::string& command) {
@@ -220,8 +222,8 @@ TEST_F(Video, GifDecodesInOpenImageIoAndPillowWithItsFramesAndDelays) {
 // over the previous frame correctly, and is left to the frame count and delays above).
 TEST_F(Video, GifFramesLookLikeThePngs) {
   const std::string path = dir_ + "/walk.gif";
-  ASSERT_EQ(render(path, "--size 320x240").status, 0);
-  ASSERT_EQ(render(dir_ + "/png/p_%05d.png", "--size 320x240 --fps 30").status, 0);
+  ASSERT_EQ(render(path, "--size 320x240").status, 0);  // 15 frames/s, a GIF's default
+  ASSERT_EQ(render(dir_ + "/png/p_%05d.png", "--size 320x240 --fps 15").status, 0);
   const auto [out, status] =
       run("/usr/bin/python3 -c \"import sys; from PIL import Image; im = Image.open(sys.argv[1])\n"
           "for i in range(im.n_frames):\n im.seek(i); "
@@ -231,7 +233,9 @@ TEST_F(Video, GifFramesLookLikeThePngs) {
   ASSERT_EQ(status, 0) << out;
   const CompareThresholds loose{1.0, 100.0, 1.0};
   double worst_db = 1e9, best_shifted_db = 0;
-  for (int frame = 1; frame <= sample_frames_at_30; frame += 7) {
+  ASSERT_TRUE(fs::exists(format_frame_path(dir_ + "/g_%05d.png", sample_frames_at_15)));
+  ASSERT_FALSE(fs::exists(format_frame_path(dir_ + "/g_%05d.png", sample_frames_at_15 + 1)));
+  for (int frame = 1; frame <= sample_frames_at_15; frame += 4) {
     const OIIO::ImageBuf gif = read_image(format_frame_path(dir_ + "/g_%05d.png", frame));
     const OIIO::ImageBuf png = read_image(format_frame_path(dir_ + "/png/p_%05d.png", frame));
     worst_db = std::min(worst_db, compare_images(gif, png, loose).peak_snr_db);
@@ -241,11 +245,31 @@ TEST_F(Video, GifFramesLookLikeThePngs) {
       best_shifted_db = std::max(best_shifted_db, compare_images(gif, before, loose).peak_snr_db);
     }
   }
-  // 256 colours and no dithering: about 32 dB at 320x240. (Pillow's first frame, a palette
+  // 128 colours and no dithering: about 32 dB at 320x240. (Pillow's first frame, a palette
   // image with a transparent entry, converts to RGBA, hence the two steps above.)
   EXPECT_GE(worst_db, 30.0);
   EXPECT_LT(best_shifted_db, 30.0);
   RecordProperty("worst_psnr_db", std::to_string(worst_db));
+}
+
+// Issue 8: a 640x480, 4-second walk as a GIF is under 2 MB with the default settings. With
+// the following camera the floor's grid moves under the figure and changes some 16% of the
+// pixels in every frame; at 30 frames/s and 256 colours this GIF was 4.2 MB.
+TEST_F(Video, FourSecondWalkGifIsUnderTwoMegabytes) {
+  KINEMA_REQUIRE_SHARED();
+  const std::string path = dir_ + "/walk.gif";
+  const test::RunResult result =
+      test::run_kinema("render '" + test::shared_path("mocap/cmu/07-walk.asf") + "' '" +
+                       test::shared_path("mocap/cmu/07_05-walk.amc") + "' -q --frames 1:480 -o '" +
+                       path + "'");  // 480 frames at 120/s: 4 s
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto bytes = fs::file_size(path);
+  EXPECT_LT(bytes, 2'000'000u);
+  RecordProperty("gif_bytes", std::to_string(bytes));
+  auto values = probe(path);
+  EXPECT_EQ(values["width"], "640");
+  EXPECT_EQ(values["height"], "480");
+  EXPECT_EQ(values["nb_read_frames"], "60");  // 15 frames/s
 }
 
 TEST_F(Video, OddSizesAreRefusedForYuvAndTakenForGif) {

@@ -24,7 +24,6 @@
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/render/sequence.h"
-#include "kinema/render/video.h"
 #include "kinema/text.h"
 #include "render_job.h"
 
@@ -150,13 +149,11 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
       BatchJob batch_job{int(record.line), make_render_job(job, choice)};
-      if (render::video_format_for_path(batch_job.job.output_pattern)) {
-        throw InputError("output " + quote(batch_job.job.output_pattern) +
-                         ": a video is made by kinema render; batch writes frames");
-      }
       // The format and alpha checks on the first frame's name, before any job runs (the
-      // %d field is checked when the motion says how many frames there are).
-      check_output_pattern(batch_job.job.output_pattern, 1, 1, batch_job.job.clip.transparent);
+      // %d field is checked when the motion says how many frames there are). A video's
+      // options were checked by make_render_job.
+      if (!batch_job.job.video)
+        check_output_pattern(batch_job.job.output_pattern, 1, 1, batch_job.job.clip.transparent);
       jobs.push_back(std::move(batch_job));
     } catch (const InputError& e) {
       fail_at(path, record.line, e.what());

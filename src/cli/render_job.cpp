@@ -47,6 +47,96 @@ FrameSpec parse_frame_spec(const std::string& text) {
   return spec;
 }
 
+// The frames of `motion` from number `first` to `last`, inclusive.
+Motion trim_motion(const Motion& motion, long long first, long long last) {
+  Motion trimmed = motion;
+  const std::size_t begin = std::size_t(first - motion.first_frame) * motion.channel_count;
+  const std::size_t end = std::size_t(last - motion.first_frame + 1) * motion.channel_count;
+  trimmed.channels.assign(motion.channels.begin() + std::ptrdiff_t(begin),
+                          motion.channels.begin() + std::ptrdiff_t(end));
+  trimmed.first_frame = int(first);
+  return trimmed;
+}
+
+// The video options of a job whose output names a video; InputError naming the option for
+// what does not fit.
+render::VideoOptions make_video_options(const RenderOptions& o, const RenderJob& job,
+                                        render::VideoFormat format) {
+  const auto refuse = [&](const std::string& what) {
+    throw InputError(what + " does not go with video output (" + quote(job.output_pattern) + ")");
+  };
+  if (o.png_level) refuse("--png-level");
+  if (job.frames.step != 1) refuse("--frames with a STEP (--fps-out sets the video's rate)");
+  if (has_frame_field(job.output_pattern))
+    throw InputError("output " + quote(job.output_pattern) +
+                     ": a video is one file, so its name has no %d field");
+  const bool h264 = format == render::VideoFormat::mp4 || format == render::VideoFormat::mkv;
+  if (!o.preset.empty() && !h264) throw InputError("--preset is x264's, for .mp4 and .mkv");
+  if (o.crf && format == render::VideoFormat::gif)
+    throw InputError("--crf does not apply to a GIF");
+  render::VideoOptions video;
+  video.path = format_frame_path(job.output_pattern, 0);  // "%%" is "%"
+  video.format = format;
+  video.frames_per_second = o.fps_out.value_or(render::default_frames_per_second(format));
+  video.crf = o.crf.value_or(-1);
+  video.preset = o.preset;
+  const render::ClipOptions& clip = job.clip;
+  try {
+    render::check_video_options(video, clip.width, clip.height, clip.transparent);
+  } catch (const InputError& e) {
+    // The library's words, with the option that fixes it.
+    const std::string what = e.what();
+    if (clip.transparent) throw InputError(what + " (--transparent)");
+    if (what.find("even width") != std::string::npos) throw InputError(what + " (--size)");
+    if (what.find("frames per second") != std::string::npos)
+      throw InputError(what + " (--fps-out)");
+    throw;
+  }
+  return video;
+}
+
+// -o NAME.mp4 (.mkv, .webm, .gif): the motion (warped already, when asked) from --frames A:B,
+// resampled to the video's rate, rendered into one file.
+JobSummary run_video_job(const RenderJob& job, std::unique_ptr<render::Renderer>& renderer,
+                         const JobRun& run) {
+  render::VideoOptions video = *job.video;
+  if (run.shard.count > 1)
+    throw InputError("--shard does not go with video output (a video is one file; " +
+                     quote(video.path) + ")");
+  const Clip input = read_job_clip(job);
+  const FrameRange range = resolve_frames(job.frames, input.motion);
+  JobSummary summary;
+  std::error_code unreadable;
+  if (job.skip_existing &&
+      std::filesystem::is_regular_file(std::filesystem::symlink_status(video.path, unreadable))) {
+    summary.skipped = 1;  // written whole or not at all (an AtomicFile): nothing to resume
+    if (run.started) run.started(0);
+    return summary;
+  }
+
+  // The video's frames are the motion's instants 0, 1/fps-out, 2/fps-out, ...: resampled as
+  // --fps resamples (slerp), so that the video lasts as long as the motion. The labels still
+  // count the motion's own frames.
+  render::ClipOptions clip = job.clip;
+  Motion shown = trim_motion(input.motion, range.first, range.last);
+  if (shown.frames_per_second != video.frames_per_second) {
+    clip.label_frames_per_second = shown.frames_per_second;
+    shown = warp_motion(input.skeleton, shown, fps_warp(shown, video.frames_per_second));
+  }
+  ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
+  const render::ClipView view = render::ClipView::analyse(input.skeleton, shown, clip);
+  if (!renderer) renderer = std::make_unique<render::Renderer>(run.gl);
+  video.threads = run.threads;
+  video.progress = run.progress;
+  summary.frames_to_render = view.frame_count();
+  if (run.started) run.started(summary.frames_to_render);
+  const render::SequenceSummary done = render::render_video(view, *renderer, video);
+  summary.frames_written = done.frames_written;
+  summary.bytes_written = done.bytes_written;
+  summary.seconds = done.seconds;
+  return summary;
+}
+
 }  // namespace
 
 FrameRange resolve_frames(const FrameSpec& spec, const Motion& motion) {
@@ -66,7 +156,7 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                    "Output file pattern; %05d becomes the frame number (AMC's, or from 0 for "
                    "BVH), the extension picks the format (.png, .jpg, .tif, .exr). A name "
                    "ending in .mp4, .mkv (H.264), .webm (VP9) or .gif writes one video file "
-                   "instead (no %d field; kinema render only)")
+                   "instead (no %d field)")
         ->capture_default_str();
   }
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT, each 1 to 16384")
@@ -106,13 +196,45 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                "EXR: premultiplied linear), so choose the colour you will put it over");
   cmd.add_flag("--no-ground", o.no_ground, "Leave out the ground grid and the shadow");
   cmd.add_option("--png-level", o.png_level,
-                 "PNG compression: 0 stores (fastest, largest), 1 is fast (the default), 9 the "
-                 "smallest files")
-      ->check(CLI::Range(min_png_level, max_png_level))
-      ->capture_default_str();
+                 "PNG compression: 0 stores (fastest, largest), " +
+                     std::to_string(default_png_level) +
+                     " is fast (the default), 9 the smallest files")
+      ->check(CLI::Range(min_png_level, max_png_level));
   cmd.add_flag("--skip-existing", o.skip_existing,
                "Leave out frames whose file exists (files are renamed into place whole), so "
-               "a re-run resumes");
+               "a re-run resumes (a video: leave it out if its file exists)");
+  const auto rate_text = [](render::VideoFormat format) {
+    return std::to_string(int(render::default_frames_per_second(format)));
+  };
+  // Video output. Here rather than in render's own options, so that a manifest line may
+  // set them too.
+  CLI::Option_group* video = cmd.add_option_group(
+      "Video",
+      "For -o NAME.mp4, .mkv, .webm or .gif. The motion is resampled to --fps-out "
+      "with the interpolation of --fps (slerp), so the video lasts as long as the "
+      "motion (to one frame); labels show the motion's own frame numbers and time. "
+      "MP4, MKV and WebM are yuv420p, which needs an even width and height: other "
+      "sizes are refused (a GIF takes any). No --transparent");
+  video
+      ->add_option("--fps-out", o.fps_out,
+                   "Frames per second of the video, 1 to 240 (default " +
+                       rate_text(render::VideoFormat::mp4) + ", a GIF " +
+                       rate_text(render::VideoFormat::gif) +
+                       " and at most 50: its delays are in hundredths of a second)")
+      ->check(number_in(1.0, 240.0));
+  video
+      ->add_option("--crf", o.crf,
+                   "Quality, lower is better and larger: H.264 0..51 (default " +
+                       std::to_string(render::default_h264_crf) +
+                       ", close to the PNGs), VP9 0..63 (default " +
+                       std::to_string(render::default_vp9_crf) + ")")
+      ->check(CLI::Range(0, 63));
+  video->add_option("--preset", o.preset,
+                    std::string("x264's speed preset for MP4 and MKV, ultrafast ... veryslow "
+                                "(default ") +
+                        render::default_h264_preset +
+                        ": faster than writing PNG frames, files about 7% larger than "
+                        "medium's)");
 }
 
 RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
@@ -137,8 +259,15 @@ RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
   job.warp = warp;
   // The pins' form needs no motion: a typing error fails before any clip is read.
   if (warp.kind == WarpChoice::Kind::map) parse_warp_pins(warp.map);
-  job.png_level = o.png_level;
+  job.png_level = o.png_level.value_or(default_png_level);
   job.skip_existing = o.skip_existing;
+  if (const auto format = render::video_format_for_path(job.output_pattern)) {
+    job.video = make_video_options(o, job, *format);
+  } else if (o.fps_out || o.crf || !o.preset.empty()) {
+    throw InputError(
+        "--fps-out, --crf and --preset are for video output (-o NAME.mp4, .mkv, .webm, .gif); "
+        "frames are resampled with --fps");
+  }
   return job;
 }
 
@@ -199,6 +328,7 @@ Clip read_job_clip(const RenderJob& job) {
 
 JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer>& renderer,
                           const JobRun& run) {
+  if (job.video) return run_video_job(job, renderer, run);
   // Every check that can fail comes before the first file is written.
   const Clip input = read_job_clip(job);
   const Skeleton& skeleton = input.skeleton;

@@ -1,4 +1,5 @@
-// One render job: a clip to one image per frame. `kinema render` runs one from its command
+// One render job: a clip to one image per frame, or to one video file when the output's
+// extension names one (.mp4, .mkv, .webm, .gif). `kinema render` runs one from its command
 // line, `kinema batch` one per manifest line; both parse the options through
 // add_render_options and run the job through run_render_job, so the two cannot drift apart.
 #pragma once
@@ -14,6 +15,7 @@
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
 #include "kinema/render/sequence.h"
+#include "kinema/render/video.h"
 #include "kinema/shard.h"
 #include "warp_options.h"
 
@@ -33,7 +35,12 @@ struct RenderOptions {
   std::string background = "#f3f2ee";
   std::string up;
   bool label = false, transparent = false, no_ground = false, skip_existing = false;
-  int png_level = default_png_level;
+  std::optional<int> png_level;  // default_png_level; frames only
+  // Video output only: the video's frame rate (default_frames_per_second), quality, x264
+  // preset.
+  std::optional<double> fps_out;
+  std::optional<int> crf;
+  std::string preset;
 };
 
 // Adds the options of one render to `command` (-o,--output only `with_output`; not the
@@ -55,10 +62,16 @@ struct RenderJob {
   FrameSpec frames;
   WarpChoice warp;
   int png_level = default_png_level;
+  // With --skip-existing, a video whose file exists is not made again.
   bool skip_existing = false;
+  // The video the output names, with its frame rate, quality and preset; the path is
+  // output_pattern ("%%" read as "%"). None: frames.
+  std::optional<render::VideoOptions> video;
 };
 
-// InputError naming the option (e.g. "--size 'abc': expected WIDTHxHEIGHT, e.g. 640x480").
+// InputError naming the option (e.g. "--size 'abc': expected WIDTHxHEIGHT, e.g. 640x480"),
+// also for options that do not go with the output (--png-level with a video, --fps-out with
+// frames, an odd size for H.264).
 RenderJob make_render_job(const RenderOptions& options, const WarpChoice& warp);
 
 // The job's clip as it is rendered: read (ASF/AMC or BVH), at its input rate, warped when
@@ -92,14 +105,16 @@ struct JobRun {
 
 struct JobSummary {
   int frames_to_render = 0;  // this shard's frames, less those skipped
-  int skipped = 0;           // with --skip-existing: frames whose file was there
+  int skipped = 0;           // with --skip-existing: frames whose file was there (a video: 1)
   int frames_written = 0;
   long long bytes_written = 0;
   double seconds = 0.0;  // rendering and writing, not reading and analysing the clip
 };
 
 // Reads the clip, checks what needs the motion (--frames, the output pattern), works out
-// the view and renders the shard's frames with render_sequence. `renderer` is made on first
+// the view and renders the shard's frames with render_sequence; or, for a video, the motion
+// from --frames resampled to its frame rate with render_video (a video is one file, so
+// run.shard must be the whole run). `renderer` is made on first
 // use and kept, so that a caller running many jobs pays for one OpenGL context. InputError
 // on bad input or a failed write; nothing is written before every check has passed.
 JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer>& renderer,

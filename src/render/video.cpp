@@ -358,7 +358,8 @@ class PaletteMaker {
     if (!graph_) throw std::bad_alloc();
     source_ = add_filter(graph_.get(), "buffer", "in",
                          source_arguments(width, height, AV_PIX_FMT_RGB24, time_base));
-    AVFilterContext* palette = add_filter(graph_.get(), "palettegen", "palettegen", "");
+    AVFilterContext* palette = add_filter(graph_.get(), "palettegen", "palettegen",
+                                          "max_colors=" + std::to_string(gif_palette_colours));
     sink_ = add_filter(graph_.get(), "buffersink", "out", "");
     link(source_, palette);
     link(palette, sink_);
@@ -671,6 +672,10 @@ std::optional<VideoFormat> video_format_for_path(std::string_view path) {
   if (extension == "webm") return VideoFormat::webm;
   if (extension == "gif") return VideoFormat::gif;
   return std::nullopt;
+}
+
+double default_frames_per_second(VideoFormat format) {
+  return format == VideoFormat::gif ? 15.0 : 30.0;
 }
 
 const char* video_format_name(VideoFormat format) {

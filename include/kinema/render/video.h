@@ -51,6 +51,17 @@ inline constexpr int default_vp9_crf = 32;
 // 4.3 s, 450 KB; medium 5.2 s, 433 KB. veryfast is 7% larger than medium for three quarters
 // of the CPU, and keeps MP4 output at least as fast as PNG frames (bench/RESULTS.md).
 inline constexpr const char* default_h264_preset = "veryfast";
+// The frame rate a video gets unless told: 30 frames/s for MP4, MKV and WebM; 15 for a GIF,
+// whose every frame pays for each pixel that changed. A following camera moves the floor's
+// grid under the figure, so some 16% of the pixels change from frame to frame whatever the
+// encoder does: the CMU walk at 640x480, 4 s, is 4.2 MB at 30 frames/s, 2.9 MB at 20 and
+// 2.3 MB at 15 with 256 colours (bench/RESULTS.md). 15 frames/s is what GIFs on the web
+// commonly use; a walk still reads as smooth motion.
+double default_frames_per_second(VideoFormat format);
+// The colours of a GIF's palette. 128 shade kinema's capsules and the grid without visible
+// bands (64 band the orange and blue limbs), and the 4-second walk above at 15 frames/s
+// takes 1.9 MB against 2.3 MB with 256.
+inline constexpr int gif_palette_colours = 128;
 // The highest GIF frame rate: GIF counts delays in hundredths of a second, and browsers
 // show a delay under 2/100 s as 1/10 s, so faster GIFs would play slower.
 inline constexpr double max_gif_frames_per_second = 50.0;
@@ -60,7 +71,7 @@ struct VideoOptions {
   VideoFormat format = VideoFormat::mp4;
   // The clip's frame rate: frame i is shown at i / frames_per_second. Resample the motion
   // to this rate first (fps_warp), so that the video lasts as long as the motion.
-  double frames_per_second = 30.0;
+  double frames_per_second = default_frames_per_second(VideoFormat::mp4);
   int crf = -1;        // -1: the codec's default above; H.264 0..51, VP9 0..63
   std::string preset;  // x264 preset (ultrafast ... veryslow); empty: default_h264_preset
   int threads = 1;     // conversion workers, and the codec's own threads; 1 or more
