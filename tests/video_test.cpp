@@ -125,6 +125,23 @@ TEST_F(Video, WebmIsVp9) {
   EXPECT_NEAR(std::stod(values["duration"]), 3.3, 0.002);
 }
 
+// The same video made twice is the same bytes, so that a batch split into shards writes
+// exactly the files of one run (Matroska and WebM drew random segment and track IDs
+// before). x264's frame threads change its choices, so H.264 is the same bytes for the same
+// --threads; VP9 and GIF for any.
+TEST_F(Video, TheSameVideoTwiceIsTheSameBytes) {
+  for (const char* extension : {"mp4", "mkv", "webm", "gif"}) {
+    SCOPED_TRACE(extension);
+    const bool h264 = extension == std::string("mp4") || extension == std::string("mkv");
+    const std::string a = dir_ + "/a." + extension, b = dir_ + "/b." + extension;
+    ASSERT_EQ(render(a, "--size 64x48 --frames 1:120 --threads 2").status, 0);
+    ASSERT_EQ(render(b, std::string("--size 64x48 --frames 1:120 --threads ") + (h264 ? "2" : "1"))
+                  .status,
+              0);
+    EXPECT_TRUE(test::read_text(a) == test::read_text(b));
+  }
+}
+
 // The PSNR of each decoded frame against the PNG of the same instant, and against the PNG
 // one frame later (which a video off by a frame would match instead).
 TEST_F(Video, DecodedFramesMatchThePngsOfTheSameInstants) {

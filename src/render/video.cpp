@@ -107,7 +107,9 @@ class Output {
       throw std::bad_alloc();
     }
     context_->pb = io_;
-    context_->flags |= AVFMT_FLAG_CUSTOM_IO;
+    // Bit-exact: no random IDs (Matroska and WebM draw a segment and track UID otherwise),
+    // so that the same video made twice, or by another shard, is the same bytes.
+    context_->flags |= AVFMT_FLAG_CUSTOM_IO | AVFMT_FLAG_BITEXACT;
     // MP4's faststart moves the index to the front when the trailer is written, reading the
     // file back through a second context that it opens by this name: the temporary file.
     context_->url = av_strdup(file_.temporary_path().c_str());

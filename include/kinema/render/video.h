@@ -74,7 +74,10 @@ struct VideoOptions {
   double frames_per_second = default_frames_per_second(VideoFormat::mp4);
   int crf = -1;        // -1: the codec's default above; H.264 0..51, VP9 0..63
   std::string preset;  // x264 preset (ultrafast ... veryslow); empty: default_h264_preset
-  int threads = 1;     // conversion workers, and the codec's own threads; 1 or more
+  // Conversion workers, and the codec's own threads; 1 or more. The file's bytes are the
+  // same for the same clip and options, whatever the machine; x264's frame threads change
+  // its choices, so an H.264 file is the same bytes for the same `threads` only.
+  int threads = 1;
   // Called on the calling thread whenever frames have been encoded since the last call,
   // and once at the end. frames_written counts frames handed to the encoder, bytes_written
   // the bytes written to the file so far.
