@@ -2,7 +2,8 @@
 # A real Slurm cluster on this one machine: renders the sample as a job array of 3 shards
 # with `kinema render --shard auto`, checks that together they wrote exactly the files of
 # one single run, byte for byte, then re-submits the array with --skip-existing and checks
-# that nothing was rendered again.
+# that nothing was rendered again. Then the same for a manifest of jobs (frames and videos)
+# with `kinema batch MANIFEST.csv --shard auto`.
 #
 # Usage: scripts/slurm-test.sh [--if-enabled] [PATH/TO/kinema]
 #   PATH/TO/kinema  the binary to test (default: build/kinema, built with scripts/build.sh
@@ -220,17 +221,17 @@ exec '$kinema' render '$asf' '$amc' --size 96x72 --frames 1:396:9 \\
 EOF
 chmod 755 "$tmp/render-shard.sh"
 
-submit() {  # submit NAME [kinema options...]: a 3-task array; waits for all of it
-  local name=$1
-  shift
+submit() {  # submit NAME SCRIPT [kinema options...]: a 3-task array; waits for all of it
+  local name=$1 script=$2
+  shift 2
   local started=$SECONDS
   timeout 300 sbatch --wait --quiet --array=0-2 --job-name="kinema-$name" --ntasks=1 \
     --cpus-per-task=1 --chdir="$tmp" --output="$tmp/log/$name-%a.log" \
-    "$tmp/render-shard.sh" "$@" || die "the $name job array failed (sbatch --wait)"
+    "$script" "$@" || die "the $name job array failed (sbatch --wait)"
   say "$name: 3 array tasks done in $((SECONDS - started)) s"
 }
 
-submit shards
+submit shards "$tmp/render-shard.sh"
 diff -r "$tmp/out/single" "$tmp/out/sharded" >&2 ||
   die "the shards together did not write exactly the files of one run"
 say "the 3 shards wrote exactly the single run's $expected files, byte for byte"
@@ -242,7 +243,7 @@ done
 # Re-submitted with --skip-existing: nothing is rendered again, no file is touched.
 stamps() { find "$tmp/out/sharded" -type f -printf '%P %i %T@\n' | sort; }
 before=$(stamps)
-submit resume --skip-existing
+submit resume "$tmp/render-shard.sh" --skip-existing
 [ "$(stamps)" = "$before" ] || die "--skip-existing rewrote files"
 skipped=0
 for task in 0 1 2; do
@@ -253,4 +254,50 @@ for task in 0 1 2; do
 done
 [ "$skipped" -eq "$expected" ] || die "the re-submitted array skipped $skipped frames, not $expected"
 say "the re-submitted array with --skip-existing skipped all $skipped frames and touched none"
+
+# --- kinema batch over a manifest, as a job array -----------------------------------------
+# Five jobs, frames and videos, outputs relative to the manifest's directory: job k goes to
+# shard k mod 3, so the shards get 2, 2 and 1 jobs. The same manifest in two directories:
+# one single run, one job array.
+for run in single sharded; do
+  mkdir -p "$tmp/batch/$run"
+  cat >"$tmp/batch/$run/jobs.csv" <<EOF
+skeleton,motion,output,size,frames,camera,fps-out
+$asf,$amc,a/f_%05d.png,96x72,1:396:33,,
+$asf,$amc,walk.mp4,96x72,1:200,,
+$asf,$amc,b/f_%05d.png,64x48,100:140:8,fixed,
+$asf,$amc,walk.gif,80x60,1:200,,10
+$asf,$amc,walk.webm,64x48,150:300,fixed,
+EOF
+done
+"$kinema" batch -q "$tmp/batch/single/jobs.csv" || die "the single batch run failed"
+batch_files=$(find "$tmp/batch/single" -type f | wc -l)
+[ "$batch_files" -eq 22 ] || die "the single batch run wrote $batch_files files, not 22"
+
+cat >"$tmp/batch-shard.sh" <<EOF
+#!/bin/sh
+echo "task \$SLURM_ARRAY_TASK_ID of \$SLURM_ARRAY_TASK_COUNT on \$(hostname -s)"
+exec '$kinema' batch '$tmp/batch/sharded/jobs.csv' --shard auto "\$@"
+EOF
+chmod 755 "$tmp/batch-shard.sh"
+
+submit batch "$tmp/batch-shard.sh"
+diff -r "$tmp/batch/single" "$tmp/batch/sharded" >&2 ||
+  die "the batch shards together did not write exactly the files of one batch run"
+for task in 0 1 2; do
+  jobs=$((task < 2 ? 2 : 1))
+  grep -q "batch: $jobs of $jobs jobs\? done, .*shard $task/3" "$tmp/log/batch-$task.log" ||
+    die "array task $task did not run its $jobs jobs of shard $task/3: $(cat "$tmp/log/batch-$task.log")"
+done
+say "the 3 batch shards wrote exactly the single batch run's $batch_files files, byte for byte"
+
+stamps() { find "$tmp/batch/sharded" -type f -printf '%P %i %T@\n' | sort; }
+before=$(stamps)
+submit batch-resume "$tmp/batch-shard.sh" --skip-existing
+[ "$(stamps)" = "$before" ] || die "batch --skip-existing rewrote files"
+for task in 0 1 2; do
+  log=$tmp/log/batch-resume-$task.log
+  grep -q "done, 0 frames in" "$log" || die "array task $task rendered again: $(cat "$log")"
+done
+say "the re-submitted batch array with --skip-existing rendered nothing and touched no file"
 say "PASSED"
