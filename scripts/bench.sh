@@ -4,10 +4,12 @@
 # and the encode floor (the same frames encoded from memory alone, same level, same number
 # of threads) with the ratio end-to-end / floor. Each is the median of RUNS runs (default 3;
 # machines here are shared and noisy). Record what it prints in bench/RESULTS.md.
-# Usage: scripts/bench.sh [RUNS]
+# Usage: scripts/bench.sh [RUNS] [all|video]   (video: only the video table, which needs no
+# Google Benchmark programs)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 runs=${1:-3}
+tables=${2:-all}
 "$root/scripts/bootstrap.sh"
 "$root/scripts/build.sh" Release >/dev/null
 build=${KINEMA_BUILD_DIR:-$root/build}
@@ -21,8 +23,9 @@ trap 'rm -rf "$work"' EXIT
 
 median() { sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
 
-printf '%-9s %8s %10s %9s %11s %7s\n' size frames/s "peak MB" KB/frame "floor f/s" ratio
+[ "$tables" = video ] || printf '%-9s %8s %10s %9s %11s %7s\n' size frames/s "peak MB" KB/frame "floor f/s" ratio
 for size in 640x480 1280x720; do
+  [ "$tables" != video ] || break
   : >"$work/fps"; : >"$work/rss"; : >"$work/floor"
   for _ in $(seq "$runs"); do
     rm -rf "$work/frames"
@@ -41,11 +44,11 @@ for size in 640x480 1280x720; do
   printf '%-9s %8.1f %10.0f %9s %11.1f %7.2f\n' "$size" "$fps" "$rss" "$kb" "$floor" \
     "$(awk -v a="$floor" -v b="$fps" 'BEGIN {print a / b}')"
 done
-echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
+[ "$tables" = video ] || echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
 
 # Video against frames (issue 8): the same 517 frames at 640x480 as PNGs and as one MP4
 # (--fps-out 120, the motion's own rate, so nothing is resampled), then the default MP4
-# (30 frames/s: 130 frames) and GIF. Runs interleaved, so that a change in the machine's load
+# (30 frames/s: 130 frames) and GIF (its default 15 frames/s: 65 frames). Runs interleaved, so that a change in the machine's load
 # touches all alike.
 echo
 printf '%-22s %8s %9s %10s\n' output frames frames/s "KB total"
@@ -55,7 +58,7 @@ for _ in $(seq "$runs"); do
   /usr/bin/time -f '%e' -o "$work/time" "$build/kinema" render "$asf" "$amc" -q \
     -o "$work/vframes/f_%05d.png"
   echo "$(cat "$work/time")" >>"$work/v_png"
-  for kind in mp4:120 mp4_30:30 gif:30; do
+  for kind in mp4:120 mp4_30:30 gif:15; do
     name=${kind%%:*}; rate=${kind##*:}
     extension=${name%%_*}
     /usr/bin/time -f '%e' -o "$work/time" "$build/kinema" render "$asf" "$amc" -q \
@@ -73,5 +76,9 @@ row() {  # label, frames, seconds file, bytes
 row "PNG frames" "$work/v_png" 517 "$png_bytes"
 row "MP4, --fps-out 120" "$work/v_mp4" 517 "$(cat "$work/size_mp4")"
 row "MP4, 30 frames/s" "$work/v_mp4_30" 130 "$(cat "$work/size_mp4_30")"
-row "GIF, 30 frames/s" "$work/v_gif" 130 "$(cat "$work/size_gif")"
+row "GIF, 15 frames/s" "$work/v_gif" 65 "$(cat "$work/size_gif")"
 echo "(640x480, medians of $runs interleaved runs, the whole process)"
+# Issue 8's requirement: MP4 at least as fast as PNG frames of the same motion and size.
+awk -v p="$(median <"$work/v_png")" -v m="$(median <"$work/v_mp4")" \
+  'BEGIN {printf "MP4 / PNG frames: %.2fx the frames/s (at least 1 is the target)\n", p / m}'
+uptime
