@@ -107,7 +107,9 @@ class Output {
       throw std::bad_alloc();
     }
     context_->pb = io_;
-    context_->flags |= AVFMT_FLAG_CUSTOM_IO;
+    // Bit-exact: no random IDs (Matroska and WebM draw a segment and track UID otherwise),
+    // so that the same video made twice, or by another shard, is the same bytes.
+    context_->flags |= AVFMT_FLAG_CUSTOM_IO | AVFMT_FLAG_BITEXACT;
     // MP4's faststart moves the index to the front when the trailer is written, reading the
     // file back through a second context that it opens by this name: the temporary file.
     context_->url = av_strdup(file_.temporary_path().c_str());
@@ -358,7 +360,8 @@ class PaletteMaker {
     if (!graph_) throw std::bad_alloc();
     source_ = add_filter(graph_.get(), "buffer", "in",
                          source_arguments(width, height, AV_PIX_FMT_RGB24, time_base));
-    AVFilterContext* palette = add_filter(graph_.get(), "palettegen", "palettegen", "");
+    AVFilterContext* palette = add_filter(graph_.get(), "palettegen", "palettegen",
+                                          "max_colors=" + std::to_string(gif_palette_colours));
     sink_ = add_filter(graph_.get(), "buffersink", "out", "");
     link(source_, palette);
     link(palette, sink_);
@@ -671,6 +674,10 @@ std::optional<VideoFormat> video_format_for_path(std::string_view path) {
   if (extension == "webm") return VideoFormat::webm;
   if (extension == "gif") return VideoFormat::gif;
   return std::nullopt;
+}
+
+double default_frames_per_second(VideoFormat format) {
+  return format == VideoFormat::gif ? 15.0 : 30.0;
 }
 
 const char* video_format_name(VideoFormat format) {
