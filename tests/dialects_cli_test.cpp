@@ -114,7 +114,7 @@ TEST(DialectsCli, LenientWarnsNamingTheFramesAndHoldsTheBone) {
   const Damaged cut = damaged_sample(dir, true);
   const std::string args = quoted(test::sample_asf) + " " + quoted(cut.path);
   // Every command that reads a motion takes --lenient.
-  for (const std::string command :
+  for (const std::string& command :
        {"info " + args, "warp " + args + " --speed 2 -o " + quoted(dir + "/w.amc"),
         "convert " + args + " -o " + quoted(dir + "/c.bvh"),
         "positions " + args + " -o " + quoted(dir + "/p.csv")}) {
