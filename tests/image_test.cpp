@@ -57,7 +57,9 @@ TEST(Compare, FailPercentAndHardFailMeanWhatIdiffMeans) {
 
 TEST(Compare, DifferentSizesOrChannelsAreInputErrors) {
   EXPECT_THROW(compare_images(flat(10, 10, 0), flat(10, 11, 0), {}), InputError);
-  EXPECT_THROW(compare_images(flat(10, 10, 0), flat(10, 10, 0, 4), {}), InputError);
+  EXPECT_THROW(compare_images(flat(10, 10, 0), flat(10, 10, 0, 1), {}), InputError);
+  // RGB against RGBA compares the colour channels, as idiff does (compared_channels).
+  EXPECT_TRUE(compare_images(flat(10, 10, 0), flat(10, 10, 0, 4), {}).passed);
 }
 
 TEST(Compare, DifferenceImageMarksFailingPixels) {
