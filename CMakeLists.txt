@@ -41,6 +41,7 @@ add_library(kinema_lib STATIC
   src/rotation.cpp
   src/acclaim_read.cpp
   src/acclaim_write.cpp
+  src/amc_frame_rate.cpp
   src/bvh_read.cpp
   src/bvh_write.cpp
   src/number_format.cpp

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "amc_frame_rate.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
@@ -510,7 +511,11 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
   motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
 
   for_each_line(text, path, [&](const Line& line) {
-    if (line.empty()) return;
+    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
+      if (const auto rate = read_frame_rate_comment(line.text(), path, line.number()))
+        motion.frames_per_second = *rate;
+      return;
+    }
     const std::string_view key = line[0];
     if (key[0] == ':') {
       if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "amc_frame_rate.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
@@ -13,14 +14,17 @@
 
 namespace kinema {
 
-std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees) {
+std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees,
+                       Digits digits) {
   if (motion.channel_count != skeleton.channel_count)
     throw InputError("format_amc: the motion has " + std::to_string(motion.channel_count) +
                      " channels per frame but the skeleton " +
                      std::to_string(skeleton.channel_count));
   std::string out;
   out.reserve(std::size_t(motion.frame_count()) * skeleton.bones.size() * 40 + 128);
-  out += "# written by kinema\n:FULLY-SPECIFIED\n";
+  out += "# written by kinema\n";
+  out += frame_rate_comment(motion.frames_per_second);  // AMC has no field for it
+  out += ":FULLY-SPECIFIED\n";
   out += degrees ? ":DEGREES\n" : ":RADIANS\n";
   for (int f = 0; f < motion.frame_count(); ++f) {
     const std::span<const double> frame = motion.frame(f);
@@ -34,9 +38,9 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
         const double value = frame[std::size_t(bone.channel_offset) + d];
         out += ' ';
         if (degrees && is_rotation(bone.dofs[d]))
-          append_degrees(out, value);
+          append_degrees(out, value, digits);
         else
-          append_number(out, value);
+          append_number(out, value, digits);
       }
       out += '\n';
     }
@@ -45,8 +49,8 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
 }
 
 void write_amc(const std::string& path, const Motion& motion, const Skeleton& skeleton,
-               bool degrees) {
-  write_file_atomic(path, format_amc(motion, skeleton, degrees));
+               bool degrees, Digits digits) {
+  write_file_atomic(path, format_amc(motion, skeleton, degrees, digits));
 }
 
 }  // namespace kinema

@@ -47,7 +47,7 @@ void append_offset(std::string& out, const Eigen::Vector3d& offset, int depth) {
 
 }  // namespace
 
-std::string format_bvh(const Skeleton& skeleton, const Motion& motion) {
+std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits digits) {
   check_shape(skeleton, motion);
   const std::size_t n = skeleton.bones.size();
   std::vector<int> child_count(n, 0);
@@ -101,9 +101,9 @@ std::string format_bvh(const Skeleton& skeleton, const Motion& motion) {
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (c) out += ' ';
       if (is_angle[c]) {
-        append_degrees(out, row[c]);
+        append_degrees(out, row[c], digits);
       } else {
-        append_number(out, row[c]);
+        append_number(out, row[c], digits);
       }
     }
     out += '\n';
@@ -111,8 +111,9 @@ std::string format_bvh(const Skeleton& skeleton, const Motion& motion) {
   return out;
 }
 
-void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion) {
-  write_file_atomic(path, format_bvh(skeleton, motion));
+void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               Digits digits) {
+  write_file_atomic(path, format_bvh(skeleton, motion, digits));
 }
 
 Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {

@@ -4,34 +4,26 @@
 #include "kinema/bvh.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/number_format.h"
 
 namespace kinema {
+namespace {
 
-Clip read_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required) {
-  const std::string text = read_file(first_path);
-  if (is_bvh(first_path, text)) {
-    if (!second_path.empty())
-      fail_at(first_path, 0,
-              "a BVH file holds its own motion: give it alone, without " + second_path);
-    Clip clip = parse_bvh(text, first_path);
-    clip.bvh = true;
-    return clip;
+// The given rate over the file's (which the readers set, or left at the default).
+void override_rate(Motion& motion, std::optional<double> frames_per_second) {
+  if (!frames_per_second) return;
+  if (!Motion::valid_frames_per_second(*frames_per_second)) {
+    std::string message = "frames per second must be from ";
+    append_number(message, Motion::min_frames_per_second);
+    message += " to ";
+    append_number(message, Motion::max_frames_per_second);
+    throw InputError(message);
   }
-  Clip clip;
-  clip.skeleton = parse_asf(text, first_path);
-  clip.motion.channel_count = clip.skeleton.channel_count;
-  if (second_path.empty()) {
-    if (motion_required)
-      fail_at(first_path, 0,
-              "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
-    return clip;
-  }
-  clip.motion = read_amc(second_path, clip.skeleton);
-  return clip;
+  motion.frames_per_second = *frames_per_second;
 }
 
-Motion read_other_motion(const Clip& clip, const std::string& path) {
+// The motion at `path` for `clip`'s skeleton, at the rate its file gives.
+Motion read_motion_for(const Clip& clip, const std::string& path) {
   const std::string text = read_file(path);
   if (!clip.bvh) {
     if (is_bvh(path, text))
@@ -47,6 +39,40 @@ Motion read_other_motion(const Clip& clip, const std::string& path) {
     same = a[i].name == b[i].name && a[i].parent == b[i].parent && a[i].dofs == b[i].dofs;
   if (!same) fail_at(path, 0, "its joints or channels differ from those of " + clip.skeleton.path);
   return std::move(other.motion);
+}
+
+}  // namespace
+
+Clip read_clip(const std::string& first_path, const std::string& second_path,
+               const ReadOptions& options) {
+  const std::string text = read_file(first_path);
+  Clip clip;
+  if (is_bvh(first_path, text)) {
+    if (!second_path.empty())
+      fail_at(first_path, 0,
+              "a BVH file holds its own motion: give it alone, without " + second_path);
+    clip = parse_bvh(text, first_path);
+    clip.bvh = true;
+  } else {
+    clip.skeleton = parse_asf(text, first_path);
+    clip.motion.channel_count = clip.skeleton.channel_count;
+    if (second_path.empty()) {
+      if (options.motion_required)
+        fail_at(first_path, 0,
+                "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
+    } else {
+      clip.motion = read_amc(second_path, clip.skeleton);
+    }
+  }
+  override_rate(clip.motion, options.frames_per_second);
+  return clip;
+}
+
+Motion read_other_motion(const Clip& clip, const std::string& path,
+                         std::optional<double> frames_per_second) {
+  Motion motion = read_motion_for(clip, path);
+  override_rate(motion, frames_per_second);
+  return motion;
 }
 
 }  // namespace kinema

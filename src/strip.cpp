@@ -68,9 +68,8 @@ void text(OIIO::ImageBuf& image, int x, int y, const std::string& s, int size, c
 std::string cell_label(const Motion& motion, double seconds) {
   const int index = frame_index_at(motion, seconds);
   char s[64];
-  std::snprintf(
-      s, sizeof s, "%.2f s  frame %d%s", seconds, motion.frame_number(index),
-      seconds > (motion.frame_count() - 1) / motion.frames_per_second + 1e-9 ? " (end)" : "");
+  std::snprintf(s, sizeof s, "%.2f s  frame %d%s", seconds, motion.frame_number(index),
+                seconds > motion.duration_seconds() + 1e-9 ? " (end)" : "");
   return s;
 }
 
@@ -203,8 +202,7 @@ int frame_index_at(const Motion& motion, double seconds) {
 }
 
 std::vector<double> strip_instants(const Motion& before, const Motion& after, int columns) {
-  const double end = std::max((before.frame_count() - 1) / before.frames_per_second,
-                              (after.frame_count() - 1) / after.frames_per_second);
+  const double end = std::max(before.duration_seconds(), after.duration_seconds());
   std::vector<double> instants;
   for (int c = 0; c < columns; ++c)
     instants.push_back(columns == 1 ? 0.0 : end * c / (columns - 1));

@@ -332,6 +332,30 @@ TEST(ReadAmc, RadiansAndNoHeader) {
   EXPECT_DOUBLE_EQ(plain.frame(0)[6], deg);
 }
 
+// AMC carries no rate; kinema records one in a comment that other readers skip.
+TEST(ReadAmc, FrameRateFromKinemasComment) {
+  const Skeleton s = parse_asf(small_asf, "test.asf");
+  EXPECT_EQ(
+      parse_amc("# kinema: frames-per-second 30\n1\nlupper 1 2 3\n", "t.amc", s).frames_per_second,
+      30.0);
+  EXPECT_EQ(parse_amc("\t# kinema: frames-per-second 29.97 \r\n1\n", "t.amc", s).frames_per_second,
+            29.97);
+  // Other comments are comments, whatever they say.
+  for (const char* other : {"# frames-per-second 30", "# kinema: frames-per-seconds 30",
+                            "#kinema: frames-per-second 30", "# written by kinema"}) {
+    SCOPED_TRACE(other);
+    EXPECT_EQ(parse_amc(std::string(other) + "\n1\n", "t.amc", s).frames_per_second, 120.0);
+  }
+  // kinema's comment with a value that is no rate is an error, on its line.
+  for (const char* bad : {"abc", "0", "-30", "1e6", "nan", "", "30 fps"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_EQ(
+        amc_error(std::string(":FULLY-SPECIFIED\n# kinema: frames-per-second ") + bad + "\n1\n")
+            .rfind("test.amc:2: the frame rate", 0),
+        0u);
+  }
+}
+
 using AmcCase = ErrorCase;
 class AmcErrors : public testing::TestWithParam<ErrorCase> {};
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "kinema/kinematics.h"
+#include "kinema/mocap.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -38,6 +40,8 @@ TEST(Cli, InfoDescribesSampleSkeletonAndMotion) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("lfemur"), std::string::npos);
   EXPECT_NE(r.out.find("fps      120"), std::string::npos);
+  // From the first frame to the last (Motion::duration_seconds): 395 / 120, not 396 / 120.
+  EXPECT_NE(r.out.find("duration 3.292 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("bounds"), std::string::npos);
 }
 
@@ -92,6 +96,25 @@ TEST(Cli, PositionsCsvShape) {
   EXPECT_EQ(header, "frame,bone,x,y,z");
   EXPECT_EQ(first.rfind("1,root,", 0), 0u) << first;
   std::filesystem::remove_all(dir);
+}
+
+// Every coordinate, root rows and bone rows alike, reads back as the double forward
+// kinematics computed (before: %.9g, 9 significant digits, so 1e-6 was lost beyond 1000
+// length units, and the root's rows looked shorter than the bones').
+TEST(Cli, PositionsAreWrittenExactly) {
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Clip clip = read_clip(sample_asf, sample_amc);
+  const Poses poses = forward_kinematics(clip.skeleton, clip.motion);
+  const auto rows = test::parse_positions_csv(r.out);
+  const std::size_t bones = clip.skeleton.bones.size();
+  ASSERT_EQ(rows.size(), std::size_t(poses.frame_count()) * bones);
+  int inexact = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Eigen::Vector3d& tip = poses.tips(int(i / bones))[i % bones];
+    inexact += rows[i].x != tip.x() || rows[i].y != tip.y() || rows[i].z != tip.z();
+  }
+  EXPECT_EQ(inexact, 0) << "of " << rows.size() << " rows";
 }
 
 // `kinema positions` against the independent implementation, every frame and bone.

@@ -126,6 +126,33 @@ TEST(StripCli, AfterAnotherMotion) {
   std::filesystem::remove_all(dir);
 }
 
+// The --after motion plays at its own rate: what its file records (the comment kinema's
+// warp wrote), or --fps-after. Before, it took the first motion's rate (120).
+TEST(StripCli, AfterMotionAtItsOwnRate) {
+  const std::string dir = test::make_temp_dir();
+  ASSERT_EQ(test::run_kinema("warp '" + sample_asf + "' '" + sample_amc + "' --fps 30 -o '" + dir +
+                             "/w30.amc'")
+                .status,
+            0);
+  const auto strip = [&](const std::string& name, const std::string& rate) {
+    const auto r = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc + "' --after '" +
+                                    dir + "/w30.amc' " + rate + " --columns 3 --cell 80x60 -o '" +
+                                    dir + "/" + name + "'");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return test::read_text(dir + "/" + name);
+  };
+  const std::string own = strip("own.png", "");
+  EXPECT_FALSE(own.empty());
+  EXPECT_EQ(own, strip("at30.png", "--fps-after 30"));
+  EXPECT_NE(own, strip("at120.png", "--fps-after 120"));  // 99 frames at 120: ends early
+  const auto alone = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                                      "' --speed 2 --fps-after 30 -o '" + dir + "/x.png'");
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("--fps-after"), std::string::npos) << alone.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
   const std::string dir = test::make_temp_dir();
   const std::string out = " -o '" + dir + "/s.png'";

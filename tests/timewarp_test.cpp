@@ -124,6 +124,19 @@ Motion zero_motion(int channels, int frames) {
   return motion;
 }
 
+// The one definition of a duration (motion.h): from the first frame to the last.
+TEST(Motion, DurationIsFromFirstToLastFrame) {
+  EXPECT_EQ(zero_motion(1, 0).duration_seconds(), 0.0);
+  EXPECT_EQ(zero_motion(1, 1).duration_seconds(), 0.0);
+  EXPECT_DOUBLE_EQ(zero_motion(1, 121).duration_seconds(), 1.0);  // 120 fps
+  Motion at_30 = zero_motion(1, 91);
+  at_30.frames_per_second = 30;
+  EXPECT_DOUBLE_EQ(at_30.duration_seconds(), 3.0);
+  // --speed 2 halves it exactly when the halved last frame is whole.
+  EXPECT_DOUBLE_EQ(
+      zero_motion(1, speed_warp(zero_motion(1, 241), 2).new_frame_count()).duration_seconds(), 1.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Curves
 
@@ -142,9 +155,12 @@ TEST(WarpCurve, FrameCountsForMapSpeedAndFps) {
   EXPECT_EQ(fps_warp(clip, 120).new_frame_count(), 400);
   EXPECT_DOUBLE_EQ(fps_warp(clip, 30).new_frames_per_second(), 30);
   EXPECT_DOUBLE_EQ(speed_warp(clip, 2).new_frames_per_second(), 120);
-  // fps resampling keeps the duration (to within one new frame).
-  const WarpCurve to_24 = fps_warp(clip, 24);
-  EXPECT_NEAR(to_24.new_frame_count() / 24.0, clip.duration_seconds(), 1 / 24.0);
+  // fps resampling keeps the duration (first to last frame): the last new frame lands on
+  // or less than one new frame before the old last frame's instant.
+  Motion to_24 = zero_motion(1, fps_warp(clip, 24).new_frame_count());
+  to_24.frames_per_second = 24;
+  EXPECT_LE(to_24.duration_seconds(), clip.duration_seconds());
+  EXPECT_GT(to_24.duration_seconds(), clip.duration_seconds() - 1 / 24.0);
   // The source rate counts: the same clip taken as 60 fps, resampled to 30, halves.
   Motion at_60 = clip;
   at_60.frames_per_second = 60;

@@ -34,7 +34,8 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// The sample: 396 frames at 120 frames/s, 3.3 s; at 30 frames/s, fps_warp makes 99 frames.
+// The sample: 396 frames at 120 frames/s, lasting 395 / 120 = 3.292 s from first to last
+// frame (Motion::duration_seconds); at 30 frames/s, fps_warp makes 99 frames.
 constexpr int sample_frames_at_30 = 99;
 
 // Standard output of a shell command, and its exit status.
@@ -96,12 +97,13 @@ TEST_F(Video, Mp4IsH264Yuv420pAtTheFrameRateAndLastsAsLongAsTheMotion) {
   EXPECT_EQ(values["avg_frame_rate"], "30/1");
   EXPECT_EQ(values["color_space"], "bt709");
   EXPECT_EQ(values["nb_read_frames"], std::to_string(sample_frames_at_30));
-  // The motion lasts 396 / 120 = 3.3 s; the video 99 / 30 = 3.3 s, to MP4's millisecond.
+  // The video's last frame is shown at 98 / 30 = 3.267 s, within one frame of the motion's
+  // last (3.292 s), and the file lasts one frame more, 99 / 30 = 3.3 s, to MP4's millisecond.
   EXPECT_NEAR(std::stod(values["duration"]), 3.3, 0.002);
   EXPECT_EQ(entries(dir_), std::vector<std::string>{"walk.mp4"});  // no temporary left
 
-  // Another rate: 25 frames/s makes floor(395 * 25 / 120) + 1 = 83 frames, 3.32 s, which is
-  // within one frame (0.04 s) of the motion's 3.3 s.
+  // Another rate: 25 frames/s makes floor(395 * 25 / 120) + 1 = 83 frames, a file of 3.32 s,
+  // within one frame (0.04 s) of the 396 frames' 3.3 s.
   const std::string mkv = dir_ + "/walk.mkv";
   ASSERT_EQ(render(mkv, "--size 160x120 --fps-out 25").status, 0);
   values = probe(mkv);

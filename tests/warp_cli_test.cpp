@@ -1,6 +1,7 @@
 // `kinema warp` end to end, and the AMC writer it uses (format_amc / write_amc).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -8,6 +9,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/kinematics.h"
+#include "kinema/number_format.h"
 #include "kinema/timewarp.h"
 #include "test_support.h"
 
@@ -99,7 +101,7 @@ TEST(AmcWriter, WritesHeaderFramesAndBonesInSkeletonOrder) {
                      0, 0,   0,  0, 0,      0,   0,      0,   -pi, 0};
   const std::string text = format_amc(motion, skeleton);
   EXPECT_EQ(text,
-            "# written by kinema\n:FULLY-SPECIFIED\n:DEGREES\n"
+            "# written by kinema\n# kinema: frames-per-second 120\n:FULLY-SPECIFIED\n:DEGREES\n"
             "7\nroot 1 2.5 -3 0 90 -180\nupper 45 5.729577951308232 11.459155902616464\n"
             "lower 0\n"
             "8\nroot 0 0 0 0 0 0\nupper 0 0 -180\nlower 0\n")
@@ -142,12 +144,12 @@ TEST(AmcWriter, EveryValueTheReaderTakesIsWrittenAndReadBack) {
   for (const char* unit : {":DEGREES", ":RADIANS"}) {
     const bool in_degrees = unit[1] == 'D';
     for (const char* value : {in_degrees ? "1e12" : "1.745e10", in_degrees ? "-1e12" : "-1.745e10",
-                              in_degrees ? "999999999999.9999" : "17453292519.9",
-                              "4.9e-324", "-0", "1e-300", "123456789.123456789"}) {
+                              in_degrees ? "999999999999.9999" : "17453292519.9", "4.9e-324", "-0",
+                              "1e-300", "123456789.123456789"}) {
       const std::string amc = std::string(":FULLY-SPECIFIED\n") + unit + "\n1\nroot " + value +
-                              " " + value + " " + value + " " + value + " " + value + " " +
-                              value + "\nupper " + value + " " + value + " " + value +
-                              "\nlower " + value + "\n";
+                              " " + value + " " + value + " " + value + " " + value + " " + value +
+                              "\nupper " + value + " " + value + " " + value + "\nlower " + value +
+                              "\n";
       SCOPED_TRACE(std::string(unit) + " " + value);
       const Motion motion = parse_amc(amc, "in.amc", skeleton);
       for (bool degrees : {true, false}) {
@@ -161,9 +163,9 @@ TEST(AmcWriter, EveryValueTheReaderTakesIsWrittenAndReadBack) {
     }
   }
   // Beyond what the reader takes: a clear error, not a file it would then refuse.
-  EXPECT_THROW(parse_amc(":FULLY-SPECIFIED\n:RADIANS\n1\nroot 0 0 0 1e300 0 0\n", "in.amc",
-                         skeleton),
-               InputError);
+  EXPECT_THROW(
+      parse_amc(":FULLY-SPECIFIED\n:RADIANS\n1\nroot 0 0 0 1e300 0 0\n", "in.amc", skeleton),
+      InputError);
 }
 
 TEST(AmcWriter, DegreesKeepTheInputsDigits) {
@@ -178,6 +180,75 @@ TEST(AmcWriter, DegreesKeepTheInputsDigits) {
             std::string::npos)
       << text;
   EXPECT_EQ(parse_amc(text, "out.amc", skeleton).channels, motion.channels);
+}
+
+// Digits::computed drops a computation's rounding, and only that (number_format.h).
+TEST(NumberFormat, ComputedDigitsDropRoundingNoise) {
+  const auto number = [](double value, Digits digits) {
+    std::string out;
+    append_number(out, value, digits);
+    return out;
+  };
+  const auto degrees = [](double radians, Digits digits) {
+    std::string out;
+    append_degrees(out, radians, digits);
+    return out;
+  };
+  const double lerped = std::nextafter(23.50285, 100.0);  // one ulp off, as lerp leaves it
+  EXPECT_EQ(number(lerped, Digits::exact), "23.502850000000002");
+  EXPECT_EQ(number(lerped, Digits::computed), "23.50285");
+  EXPECT_EQ(number(0.1 + 0.2, Digits::computed), "0.3");
+  EXPECT_EQ(number(std::nextafter(std::nextafter(0.5, 1.0), 1.0), Digits::computed), "0.5");
+  // Three ulps off is more than rounding: kept.
+  double three = 0.5;
+  for (int i = 0; i < 3; ++i) three = std::nextafter(three, 1.0);
+  EXPECT_EQ(number(three, Digits::computed), number(three, Digits::exact));
+  // Values with no short decimal near them keep their digits.
+  for (double value : {pi, 1.0 / 3.0, -2.0 / 7.0, 1e-300, 123456.789012345})
+    EXPECT_EQ(std::stod(number(value, Digits::computed)), value) << value;
+  // An angle a slerp left 2.8e-16 rad off (the sample walk): the decimal it was.
+  const double slerped = 0.2496165 * pi / 180 + 2.8e-16;
+  EXPECT_EQ(degrees(slerped, Digits::exact), "0.24961649999998378");
+  EXPECT_EQ(degrees(slerped, Digits::computed), "0.2496165");
+  EXPECT_EQ(degrees(7.11356 * (pi / 180), Digits::computed), "7.11356");
+}
+
+// `warp` writes no noise digits: on the sample at --speed 1.5 every value has at most 12
+// significant digits (lerped ones 7, slerped angles the rest); before, thousands had 16 or
+// 17: 0.5000000000000002, 1.4263795000000004, 2.8100529999992 (for 2.810053 degrees).
+TEST(WarpCommand, WritesNoNoiseDigits) {
+  const std::string dir = test::make_temp_dir();
+  const std::string out = dir + "/out.amc";
+  ASSERT_EQ(test::run_kinema("warp " + quoted(test::sample_asf) + " " + quoted(test::sample_amc) +
+                             " --speed 1.5 -o " + quoted(out))
+                .status,
+            0);
+  const std::string text = test::read_text(out);
+  int noisy = 0;
+  std::string example;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t end = std::min(text.find_first_of(" \n", i), text.size());
+    const std::string token = text.substr(i, end - i);
+    i = end + 1;
+    if (token.find_first_not_of("-.0123456789") != std::string::npos) continue;  // not a number
+    std::string digits;
+    for (char c : token)
+      if (c >= '0' && c <= '9' && !(digits.empty() && c == '0')) digits += c;
+    if (digits.size() > 13) {
+      ++noisy;
+      example = token;
+    }
+  }
+  EXPECT_EQ(noisy, 0) << "e.g. " << example;
+  // And what is written is the warped motion, to within the rounding dropped.
+  const Skeleton skeleton = read_asf(test::sample_asf);
+  const Motion motion = read_amc(test::sample_amc, skeleton);
+  const Motion written = read_amc(out, skeleton);
+  const Motion warped = warp_motion(skeleton, motion, speed_warp(motion, 1.5));
+  ASSERT_EQ(written.channels.size(), warped.channels.size());
+  for (std::size_t c = 0; c < warped.channels.size(); ++c)
+    ASSERT_NEAR(written.channels[c], warped.channels[c], 1e-12) << c;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(AmcWriter, ReplacesAtomicallyAndReportsUnwritablePaths) {
@@ -221,6 +292,44 @@ TEST(WarpCommand, FrameCountsOfTheWrittenMotion) {
     EXPECT_EQ(warped.frame_count(), c.frames);
     EXPECT_EQ(warped.first_frame, 1);
   }
+  std::filesystem::remove_all(files.dir);
+}
+
+// `warp --fps 30` records the rate in the AMC it writes (a comment), so that info and
+// render take that file at 30 frames per second; --fps-in still overrides it.
+TEST(WarpCommand, WrittenRateIsReadBackByInfoAndRender) {
+  const ArmFiles files = arm_files(400);  // at 120 frames/s: 399 / 120 = 3.325 s
+  const std::string out = files.dir + "/at30.amc";
+  const std::string clip = quoted(files.asf) + " " + quoted(out);
+  ASSERT_EQ(test::run_kinema("warp " + quoted(files.asf) + " " + quoted(files.amc) +
+                             " --fps 30 -o " + quoted(out))
+                .status,
+            0);
+  EXPECT_NE(test::read_text(out).find("\n# kinema: frames-per-second 30\n"), std::string::npos);
+  const test::RunResult info = test::run_kinema("info " + clip);
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("frames   100 (1 to 100)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("fps      30\n"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("duration 3.300 s"), std::string::npos) << info.out;
+  EXPECT_NE(test::run_kinema("info " + clip + " --fps-in 60").out.find("fps      60\n"),
+            std::string::npos);
+  // render --fps 15 of the 30 fps file: floor(99 · 15 / 30) + 1 = 50 frames (13 if it were
+  // taken at 120); with --fps-in 60, floor(99 · 15 / 60) + 1 = 25.
+  for (const auto& [options, frames] :
+       {std::pair<std::string, int>{"--fps 15", 50}, {"--fps-in 60 --fps 15", 25}}) {
+    SCOPED_TRACE(options);
+    const std::string dir = files.dir + "/r" + std::to_string(frames);
+    const test::RunResult render =
+        test::run_kinema("render " + clip + " " + options + " --size 16x12 --no-ground -q -o " +
+                         quoted(dir + "/f_%03d.png"));
+    ASSERT_EQ(render.status, 0) << render.err;
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), frames);
+  }
+  // Written again (a speed warp keeps the rate), the rate stays recorded.
+  ASSERT_EQ(
+      test::run_kinema("warp " + clip + " --speed 2 -o " + quoted(files.dir + "/fast.amc")).status,
+      0);
+  EXPECT_EQ(read_amc(files.dir + "/fast.amc", files.skeleton).frames_per_second, 30.0);
   std::filesystem::remove_all(files.dir);
 }
 

@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "kinema/mocap.h"
+#include "kinema/number_format.h"
 
 namespace kinema {
 
@@ -37,8 +38,11 @@ Clip read_bvh(const std::string& path);
 // is then `<parent>_end` on reading back). Numbers are the shortest that read back as the
 // same value (angles in degrees: number_format.h). std::invalid_argument for a skeleton of
 // another shape; InputError from writing.
-std::string format_bvh(const Skeleton& skeleton, const Motion& motion);
-void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion);
+// `digits`: Digits::computed for a warp's output.
+std::string format_bvh(const Skeleton& skeleton, const Motion& motion,
+                       Digits digits = Digits::exact);
+void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               Digits digits = Digits::exact);
 
 // An Acclaim clip as a BVH-shaped one whose joints land where the Acclaim bones start
 // (kinematics.h): each bone i becomes a joint at start_i whose rotation relative to its parent

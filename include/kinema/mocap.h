@@ -2,6 +2,7 @@
 // AMC motion, or one BVH file holding both. Every command over a clip reads it here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -20,14 +21,27 @@ struct Clip {
 // order mark and white space) with HIERARCHY.
 bool is_bvh(const std::string& path, std::string_view text);
 
+// How a clip is read. The frame rate is decided here, once: `frames_per_second` when
+// given (--fps-in), else what the file records (a BVH's Frame Time, the comment of an AMC
+// kinema wrote, acclaim.h), else Motion::default_frames_per_second. Everything after reads
+// Motion::frames_per_second.
+struct ReadOptions {
+  bool motion_required = true;  // false: an ASF alone gives a motion with no frames
+  std::optional<double> frames_per_second;
+};
+
 // `first_path` alone: a BVH file. Both: an ASF skeleton and an AMC motion. An ASF alone is
-// an error unless `motion_required` is false (then the motion has no frames); a BVH with a
-// second file is one. InputError "path: ..." otherwise, and from the readers.
+// an error unless the motion is not required (then the motion has no frames); a BVH with a
+// second file is one. InputError "path: ..." otherwise, from the readers, and for a
+// frames_per_second outside Motion's bounds.
 Clip read_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required = true);
+               const ReadOptions& options = {});
 
 // Another motion for `clip`'s skeleton (strip's --after): an AMC for an ASF skeleton, a BVH
-// with the same joints and channels for a BVH one.
-Motion read_other_motion(const Clip& clip, const std::string& path);
+// with the same joints and channels for a BVH one. Its rate is decided as read_clip decides
+// the clip's, from its own file: `frames_per_second` (--fps-after), else what it records,
+// else the default.
+Motion read_other_motion(const Clip& clip, const std::string& path,
+                         std::optional<double> frames_per_second = {});
 
 }  // namespace kinema

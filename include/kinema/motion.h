@@ -1,4 +1,8 @@
 // Motion: the frames of an Acclaim AMC file as one contiguous frames × channels array.
+//
+// The motion owns its frame rate. It is set once, when the clip is read (mocap.h: an
+// override such as --fps-in, else what the file records, else the default), and read
+// everywhere after: warps, rendering, labels, strips and writers take it from here.
 #pragma once
 
 #include <span>
@@ -9,6 +13,13 @@ namespace kinema {
 struct Motion {
   // AMC files carry no rate; the CMU database is captured at 120 frames per second.
   static constexpr double default_frames_per_second = 120.0;
+  // Rates outside this are typing errors (high-speed capture reaches a few thousand), and
+  // the upper bound bounds the work a resampling implies (--fps-in 1e6 took 12 s a frame).
+  static constexpr double min_frames_per_second = 0.001;
+  static constexpr double max_frames_per_second = 10000.0;
+  static bool valid_frames_per_second(double rate) {  // false for NaN
+    return rate >= min_frames_per_second && rate <= max_frames_per_second;
+  }
 
   int first_frame = 1;  // the AMC number of frame 0; numbers increase by one
   double frames_per_second = default_frames_per_second;
@@ -20,7 +31,14 @@ struct Motion {
 
   int frame_count() const { return channel_count ? int(channels.size() / channel_count) : 0; }
   int frame_number(int frame_index) const { return first_frame + frame_index; }
-  double duration_seconds() const { return frame_count() / frames_per_second; }
+  // How long the motion lasts: the time from its first frame to its last, (frames − 1) / fps;
+  // 0 for a single frame. The one definition of a duration (info, strip, labels): it is what
+  // a warp keeps (fps_warp lands the last frame on the same instant, --speed 2 halves it),
+  // and the time of the last frame's label and of a video's last frame. A video file of N
+  // frames lasts one frame longer, N / fps, because its last frame is shown for 1 / fps too.
+  double duration_seconds() const {
+    return frame_count() > 1 ? (frame_count() - 1) / frames_per_second : 0.0;
+  }
 
   std::span<double> frame(int frame_index) {
     return {channels.data() + std::size_t(frame_index) * channel_count, std::size_t(channel_count)};

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "kinema/mocap.h"
+#include "kinema/number_format.h"
 
 namespace kinema::cli {
 
@@ -36,8 +37,9 @@ void add_strip_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 
 // Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
-// ASF one (convert.cpp).
-void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion);
+// ASF one (convert.cpp). `digits`: Digits::computed for a warp's output (number_format.h).
+void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion,
+                       Digits digits = Digits::exact);
 // Whether an output path names a BVH file (.bvh).
 bool is_bvh_path(const std::string& path);
 

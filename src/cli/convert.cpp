@@ -9,10 +9,11 @@
 
 namespace kinema::cli {
 
-void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion) {
-  if (clip.bvh) return write_bvh(path, clip.skeleton, motion);
+void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion,
+                       Digits digits) {
+  if (clip.bvh) return write_bvh(path, clip.skeleton, motion, digits);
   const Clip converted = bvh_from_acclaim(clip.skeleton, motion);
-  write_bvh(path, converted.skeleton, converted.motion);
+  write_bvh(path, converted.skeleton, converted.motion, digits);
 }
 
 bool is_bvh_path(const std::string& path) { return is_bvh(path, ""); }

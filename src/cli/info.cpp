@@ -64,7 +64,10 @@ void add_info_command(CLI::App& app) {
     } else if (options->skeleton_path.empty()) {
       throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
     }
-    Clip clip = read_clip(options->skeleton_path, options->motion_path, false);
+    ReadOptions read;
+    read.motion_required = false;
+    if (options->fps > 0) read.frames_per_second = options->fps;
+    const Clip clip = read_clip(options->skeleton_path, options->motion_path, read);
     const Skeleton& skeleton = clip.skeleton;
     std::printf("skeleton %s\n", skeleton.path.c_str());
     if (!skeleton.name.empty()) std::printf("name     %s\n", skeleton.name.c_str());
@@ -82,8 +85,7 @@ void add_info_command(CLI::App& app) {
                   dofs.empty() ? "-" : dofs.c_str());
     }
     if (clip.motion.frame_count() == 0) return;
-    Motion& motion = clip.motion;
-    if (options->fps > 0) motion.frames_per_second = options->fps;
+    const Motion& motion = clip.motion;
     const Bounds box = bounds(forward_kinematics(skeleton, motion));
     std::printf("\nmotion   %s\n",
                 (clip.bvh ? options->skeleton_path : options->motion_path).c_str());

@@ -7,6 +7,7 @@
 #include "kinema/file.h"
 #include "kinema/kinematics.h"
 #include "kinema/mocap.h"
+#include "kinema/number_format.h"
 
 namespace kinema::cli {
 
@@ -29,17 +30,22 @@ void add_positions_command(CLI::App& app) {
     const Motion& motion = clip.motion;
     const Poses poses = forward_kinematics(skeleton, motion);
 
+    // Every coordinate in the shortest form that reads back as the same double
+    // (number_format.h): nothing is lost at any magnitude, and every row follows one rule.
+    // %.9g, before, dropped below 1e-6 beyond 1000 length units from the origin.
     std::string csv = "frame,bone,x,y,z\n";
-    csv.reserve(std::size_t(poses.frame_count()) * skeleton.bones.size() * 48);
-    char row[256];
+    csv.reserve(std::size_t(poses.frame_count()) * skeleton.bones.size() * 64);
     for (int f = 0; f < poses.frame_count(); ++f) {
       const auto tips = poses.tips(f);
+      const std::string frame = std::to_string(motion.frame_number(f)) + ",";
       for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
-        // %.9g: well past the 6 significant digits promised, still short.
-        const int n =
-            std::snprintf(row, sizeof row, "%d,%s,%.9g,%.9g,%.9g\n", motion.frame_number(f),
-                          skeleton.bones[b].name.c_str(), tips[b].x(), tips[b].y(), tips[b].z());
-        csv.append(row, std::size_t(n));
+        csv += frame;
+        csv += skeleton.bones[b].name;
+        for (int axis = 0; axis < 3; ++axis) {
+          csv += ',';
+          append_number(csv, tips[b][axis]);
+        }
+        csv += '\n';
       }
     }
     if (options->output_path.empty()) {

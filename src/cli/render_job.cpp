@@ -190,8 +190,7 @@ Shard resolve_shard(const std::string& text, const std::string& count_text) {
 }
 
 Clip read_job_clip(const RenderJob& job) {
-  Clip clip = read_clip(job.skeleton_path, job.motion_path);
-  apply_input_rate(clip.motion, job.warp);
+  Clip clip = read_clip(job.skeleton_path, job.motion_path, read_options(job.warp));
   if (job.warp.requested())
     clip.motion = warp_motion(clip.skeleton, clip.motion, make_warp_curve(clip.motion, job.warp));
   return clip;

@@ -28,6 +28,7 @@ void add_strip_command(CLI::App& app) {
     int columns = 6;
     bool overlay = false;
     std::string gl = "auto";
+    std::optional<double> fps_after;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -41,6 +42,10 @@ void add_strip_command(CLI::App& app) {
       "Compare with this motion (.amc, or a .bvh with the same joints) instead of a warp "
       "of the clip");
   warp->require_option(1);
+  cmd->add_option("--fps-after", o->fps_after,
+                  "Frames per second of the --after motion (default: what its file records, "
+                  "else 120, as for the first motion; --fps-in is the first motion's alone)")
+      ->check(frame_rate());
   cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
       ->check(CLI::Range(1, 64))
@@ -69,17 +74,17 @@ void add_strip_command(CLI::App& app) {
     options.clip.camera.elevation_deg = o->elevation;
     check_writable_format(o->output_path);
 
-    Clip clip = read_clip(o->skeleton_path, o->motion_path);
+    if (o->fps_after && o->after_path.empty())
+      throw InputError("--fps-after is the rate of the --after motion; it goes with --after");
+    const Clip clip = read_clip(o->skeleton_path, o->motion_path, read_options(o->warp));
     const Skeleton& skeleton = clip.skeleton;
-    Motion& before = clip.motion;
+    const Motion& before = clip.motion;
     const std::string name =
         std::filesystem::path(clip.bvh ? o->skeleton_path : o->motion_path).filename().string();
     Motion after;
     std::optional<WarpCurve> curve;
     if (!o->after_path.empty()) {
-      apply_input_rate(before, o->warp);
-      after = read_other_motion(clip, o->after_path);
-      after.frames_per_second = before.frames_per_second;
+      after = read_other_motion(clip, o->after_path, o->fps_after);
       options.before_name = name;
       options.after_name = std::filesystem::path(o->after_path).filename().string();
       options.title = options.before_name + " against " + options.after_name;

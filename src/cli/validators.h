@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "kinema/motion.h"
 #include "kinema/text.h"
 
 namespace kinema::cli {
@@ -48,9 +49,9 @@ inline CLI::Validator positive_number() {
 // A finite number of zero or more.
 inline CLI::Validator non_negative_number() { return number_in(0.0); }
 
-// Frames per second: far beyond any capture rate (high-speed capture reaches a few
-// thousand) is a typing error, and bounds the work a resampling implies.
-inline constexpr double max_frame_rate = 10000.0;
-inline CLI::Validator frame_rate() { return number_in(0.001, max_frame_rate); }
+// Frames per second, within the bounds a Motion accepts (motion.h says why).
+inline CLI::Validator frame_rate() {
+  return number_in(Motion::min_frames_per_second, Motion::max_frames_per_second);
+}
 
 }  // namespace kinema::cli

@@ -32,7 +32,8 @@ void add_warp_command(CLI::App& app) {
                     "Write angles in radians (:RADIANS) instead of degrees (:DEGREES)");
 
   command->callback([options] {
-    Clip clip = read_clip(options->skeleton_path, options->motion_path);
+    const Clip clip =
+        read_clip(options->skeleton_path, options->motion_path, read_options(options->warp));
     const Skeleton& skeleton = clip.skeleton;
     const WarpCurve curve = make_warp_curve(clip.motion, options->warp);
     const Motion warped = warp_motion(skeleton, clip.motion, curve);
@@ -40,9 +41,10 @@ void add_warp_command(CLI::App& app) {
     if (clip.bvh || is_bvh_path(options->output_path)) {
       if (!is_bvh_path(options->output_path))
         throw InputError(options->output_path + ": a warped BVH is written as BVH; name it .bvh");
-      return write_clip_as_bvh(options->output_path, clip, warped);
+      return write_clip_as_bvh(options->output_path, clip, warped, Digits::computed);
     }
-    write_amc(options->output_path, warped, skeleton, !options->radians);
+    // Computed digits: a sampled value's rounding is not data (number_format.h).
+    write_amc(options->output_path, warped, skeleton, !options->radians, Digits::computed);
   });
 }
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "kinema/error.h"
+#include "kinema/mocap.h"
 #include "kinema/motion.h"
 #include "kinema/timewarp.h"
 #include "validators.h"
@@ -95,26 +95,24 @@ inline WarpChoice warp_choice(const WarpOptions& options) {
   return choice;
 }
 
-// Applies --fps-in, when given, to `motion`. InputError on a bad value.
-inline void apply_input_rate(Motion& motion, const WarpChoice& choice) {
-  if (!choice.fps_in) return;
-  if (!(*choice.fps_in > 0) || !std::isfinite(*choice.fps_in))
-    throw InputError("--fps-in must be a positive number");
-  motion.frames_per_second = *choice.fps_in;
+// The clip's frame rate is --fps-in's when given: read_clip sets it once (mocap.h).
+inline ReadOptions read_options(const WarpChoice& choice) {
+  ReadOptions options;
+  options.frames_per_second = choice.fps_in;
+  return options;
 }
-inline void apply_input_rate(Motion& motion, const WarpOptions& options) {
-  apply_input_rate(motion, warp_choice(options));
+inline ReadOptions read_options(const WarpOptions& options) {
+  return read_options(warp_choice(options));
 }
 
-// Applies --fps-in to `motion`, then builds the requested curve. InputError on bad values.
+// The requested curve over `motion`, at the rate it was read with. InputError on bad values.
 // Call only when the choice is requested().
-inline WarpCurve make_warp_curve(Motion& motion, const WarpChoice& choice) {
-  apply_input_rate(motion, choice);
+inline WarpCurve make_warp_curve(const Motion& motion, const WarpChoice& choice) {
   if (choice.kind == WarpChoice::Kind::map) return map_warp(motion, parse_warp_pins(choice.map));
   if (choice.kind == WarpChoice::Kind::speed) return speed_warp(motion, choice.speed);
   return fps_warp(motion, choice.fps);
 }
-inline WarpCurve make_warp_curve(Motion& motion, const WarpOptions& options) {
+inline WarpCurve make_warp_curve(const Motion& motion, const WarpOptions& options) {
   return make_warp_curve(motion, warp_choice(options));
 }
 
