@@ -39,6 +39,8 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
         out += ' ';
         if (degrees && is_rotation(bone.dofs[d]))
           append_degrees(out, value, digits);
+        else if (is_rotation(bone.dofs[d]))  // radians: no short decimal to come back to,
+          append_number(out, value);         // so exact, and an identity warp is bit for bit
         else
           append_number(out, value, digits);
       }
