@@ -9,6 +9,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "amc_frame_rate.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
@@ -644,7 +645,11 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
           : int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
 
   const auto read_line = [&](const Line& line) {
-    if (line.empty()) return;
+    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
+      if (const auto rate = read_frame_rate_comment(line.text(), path, line.number()))
+        motion.frames_per_second = *rate;
+      return;
+    }
     const std::string_view key = line[0];
     if (key[0] == ':') {
       if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");

@@ -10,7 +10,9 @@
 // absent from every frame keeps zero in all its channels (its rest pose); one missing from
 // some frames only is damaged data, an error unless read leniently. Values for a bone
 // without DOFs must be zero. Frame numbers must increase by one. docs/acclaim.md has the
-// dialects of other exporters.
+// dialects of other exporters. AMC has no frame rate: kinema writes one in a comment,
+// `# kinema: frames-per-second 30`, and reads it back (src/amc_frame_rate.h); without it
+// the motion has the default rate.
 #pragma once
 
 #include <string>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "kinema/motion.h"
+#include "kinema/number_format.h"
 #include "kinema/skeleton.h"
 #include "kinema/skeleton_builder.h"
 
@@ -55,8 +58,10 @@ Skeleton force_all_joints_3dof(Skeleton skeleton);
 
 // Writes `:FULLY-SPECIFIED`, the angle unit, then every frame with every non-root bone
 // that has DOFs, in ASF bone order and DOF order. Written to a temporary name and renamed.
-std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees = true);
+// Numbers as number_format.h writes them: `digits` is Digits::computed for a warp's output.
+std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degrees = true,
+                       Digits digits = Digits::exact);
 void write_amc(const std::string& path, const Motion& motion, const Skeleton& skeleton,
-               bool degrees = true);
+               bool degrees = true, Digits digits = Digits::exact);
 
 }  // namespace kinema

@@ -17,15 +17,17 @@ void print_warnings(const std::vector<std::string>& warnings) {
 }
 
 Clip load_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required) {
-  Clip clip = read_clip(first_path, second_path, motion_required, motion_reading);
+               ReadOptions options) {
+  options.amc = motion_reading;
+  Clip clip = read_clip(first_path, second_path, options);
   print_warnings(clip.warnings);
   return clip;
 }
 
-Motion load_other_motion(const Clip& clip, const std::string& path) {
+Motion load_other_motion(const Clip& clip, const std::string& path,
+                         std::optional<double> frames_per_second) {
   std::vector<std::string> warnings;
-  Motion motion = read_other_motion(clip, path, motion_reading, &warnings);
+  Motion motion = read_other_motion(clip, path, frames_per_second, motion_reading, &warnings);
   print_warnings(warnings);
   return motion;
 }

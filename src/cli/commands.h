@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kinema/mocap.h"
+#include "kinema/number_format.h"
 
 namespace kinema::cli {
 
@@ -21,9 +22,11 @@ void add_lenient_flag(CLI::App& command);
 
 // read_clip and read_other_motion with motion_reading, their warnings printed on stderr
 // (escaped). The commands read their clips through these.
+// `options.amc` is replaced by motion_reading.
 Clip load_clip(const std::string& first_path, const std::string& second_path,
-               bool motion_required = true);
-Motion load_other_motion(const Clip& clip, const std::string& path);
+               ReadOptions options = {});
+Motion load_other_motion(const Clip& clip, const std::string& path,
+                         std::optional<double> frames_per_second = {});
 void print_warnings(const std::vector<std::string>& warnings);
 
 // The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
@@ -52,8 +55,9 @@ void add_strip_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 
 // Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
-// ASF one (convert.cpp).
-void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion);
+// ASF one (convert.cpp). `digits`: Digits::computed for a warp's output (number_format.h).
+void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion,
+                       Digits digits = Digits::exact);
 // Whether an output path names a BVH file (.bvh).
 bool is_bvh_path(const std::string& path);
 

@@ -66,8 +66,10 @@ void add_info_command(CLI::App& app) {
     std::optional<Clip> read;
     std::optional<Bounds> box;
     if (!options->skeleton_path.empty()) {
-      read = load_clip(options->skeleton_path, options->motion_path, false);
-      if (options->fps > 0) read->motion.frames_per_second = options->fps;
+      ReadOptions how;
+      how.motion_required = false;
+      if (options->fps > 0) how.frames_per_second = options->fps;
+      read = load_clip(options->skeleton_path, options->motion_path, how);
       if (read->motion.frame_count() > 0)
         box = bounds(forward_kinematics(read->skeleton, read->motion));
     }
