@@ -36,6 +36,7 @@ add_executable(kinema_render_tests
   test_support.cpp
   image_test.cpp
   render_test.cpp
+  camera_test.cpp
   bvh_render_test.cpp
   golden_test.cpp
   strip_test.cpp
@@ -68,7 +69,7 @@ set(KINEMA_OTHER_GL_BACKENDS ${KINEMA_GL_BACKENDS})
 list(POP_FRONT KINEMA_OTHER_GL_BACKENDS)
 foreach(backend IN LISTS KINEMA_OTHER_GL_BACKENDS)
   gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "${backend}."
-    TEST_FILTER "Renderer.*:ClipView.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
+    TEST_FILTER "Renderer.*:ClipView.*:Camera.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
     PROPERTIES ENVIRONMENT KINEMA_GL=${backend} LABELS render)
 endforeach()
 

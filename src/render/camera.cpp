@@ -162,11 +162,11 @@ CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vect
     // The box's centre is not the middle of the picture once seen in perspective: centre
     // what is seen, then fit again.
     for (int pass = 0; pass < 2; ++pass) {
-      const Eigen::Vector3d shift = off_centre(n, pose_at, targets[0], distance, v);
-      // NB: std::fill is given the unevaluated sum, which each element evaluates anew, after
-      // targets[0] has moved: every frame but the first gets twice the shift. Left as it is
-      // for now, since the fixed camera's golden images were made with it.
-      std::fill(targets.begin(), targets.end(), targets[0] + shift);
+      // Evaluated into a value first: given to std::fill as the sum, the expression was
+      // evaluated anew for every element after targets[0] had moved, so every frame but
+      // the first took the shift twice and sat off centre.
+      const Eigen::Vector3d centred = targets[0] + off_centre(n, pose_at, targets[0], distance, v);
+      std::fill(targets.begin(), targets.end(), centred);
       if (!options.distance) distance = fit_distance(pose_at, targets, v, pad);
     }
   }

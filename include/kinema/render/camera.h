@@ -43,9 +43,8 @@ double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vecto
 // in a few passes over the clip, so that no clip's poses need be kept whole.
 using PoseAt = std::function<const Pose&(int frame)>;
 
-// The camera at every frame: its target moves (follow) or stays put (fixed; but see the
-// NB in camera.cpp: frame 0 differs from the rest); its direction, distance and lens stay
-// the same.
+// The camera at every frame: its target moves (follow) or stays put (fixed: the same
+// target at every frame); its direction, distance and lens stay the same.
 struct CameraPath {
   std::vector<Eigen::Vector3d> targets;  // one per frame
   Eigen::Vector3d to_eye = Eigen::Vector3d::UnitZ();
