@@ -9,6 +9,7 @@
 // Linear-light shading: a key light, a sky/ground hemisphere ambient and a soft highlight.
 // The framebuffer is sRGB, so the colour is encoded once when it is stored.
 in vec3 v_ray;
+in vec3 v_origin;
 flat in vec3 v_start;
 flat in vec3 v_axis;
 flat in float v_radius;
@@ -16,6 +17,7 @@ flat in vec4 v_color;
 
 uniform mat4 u_view_projection;
 uniform vec3 u_eye;
+uniform bool u_orthographic;  // the ray starts at v_origin (perspective: all at u_eye)
 uniform vec3 u_up;
 uniform vec3 u_light_direction;  // unit, towards the light
 uniform bool u_edges;            // false: the fully covered pixels; true: the partly covered
@@ -24,7 +26,8 @@ out vec4 fragment;
 
 void main() {
   vec3 rd = normalize(v_ray);
-  vec3 oa = u_eye - v_start;
+  vec3 origin = u_orthographic ? v_origin : u_eye;
+  vec3 oa = origin - v_start;
   float baba = dot(v_axis, v_axis);
   float bard = dot(v_axis, rd);
   float baoa = dot(v_axis, oa);
@@ -66,7 +69,7 @@ void main() {
       normal = (oc + hit_t * rd) / v_radius;
     }
   }
-  vec4 clip = u_view_projection * vec4(u_eye + hit_t * rd, 1.0);
+  vec4 clip = u_view_projection * vec4(origin + hit_t * rd, 1.0);
   gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
 
   vec3 n = normalize(normal);

@@ -16,8 +16,12 @@ uniform float u_focal;     // the projection's 1 / tan(fov / 2)
 uniform vec3 u_ray_centre;  // the view ray through the screen's centre (the view direction)
 uniform vec3 u_ray_x;       // added per unit of x in normalised device coordinates
 uniform vec3 u_ray_y;       // the same for y
+uniform bool u_orthographic;  // parallel rays: u_ray_x, u_ray_y are 0, the starts move instead
+uniform vec3 u_origin_x;      // orthographic: the ray's start moves this per unit of x from u_eye
+uniform vec3 u_origin_y;      // the same for y
 
 out vec3 v_ray;  // the pixel's view ray: linear in device coordinates, so interpolated exactly
+out vec3 v_origin;  // orthographic: where the pixel's ray starts (likewise linear)
 flat out vec3 v_start;
 flat out vec3 v_axis;  // end - start
 flat out float v_radius;
@@ -33,7 +37,16 @@ void main() {
   // (10% more for the ellipse's offset).
   float nearest = min(a.w, b.w) - radius;
   vec2 corner;
-  if (nearest > 1e-3 * radius) {
+  if (u_orthographic) {
+    // A sphere of radius r is r / half height half-heights wide at any depth.
+    float reach = u_focal * radius * u_half_size.y + 2.0;
+    vec2 pa = a.xy * u_half_size, pb = b.xy * u_half_size;  // pixels (w is 1)
+    float len = length(pb - pa);
+    vec2 along = len > 1e-3 ? (pb - pa) / len : vec2(1.0, 0.0);
+    vec2 across = vec2(-along.y, along.x);
+    vec2 pixel = (a_corner.x < 0.0 ? pa : pb) + reach * (a_corner.x * along + a_corner.y * across);
+    corner = pixel / u_half_size;
+  } else if (nearest > 1e-3 * radius) {
     float obliquity = max(length(start - u_eye) / a.w, length(i_end - u_eye) / b.w);
     float reach = 1.1 * u_focal * radius * obliquity / nearest * u_half_size.y + 2.0;
     vec2 pa = a.xy / a.w * u_half_size, pb = b.xy / b.w * u_half_size;  // pixels
@@ -46,6 +59,7 @@ void main() {
     corner = a_corner;  // reaching behind the eye: the whole screen
   }
   v_ray = u_ray_centre + corner.x * u_ray_x + corner.y * u_ray_y;
+  v_origin = u_eye + corner.x * u_origin_x + corner.y * u_origin_y;
   v_start = start;
   v_axis = i_end - start;
   v_radius = radius;

@@ -2,6 +2,8 @@
 // of the golden comparison.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 
 #include "kinema/image.h"
@@ -25,6 +27,39 @@ inline CompareThresholds golden_thresholds() {
   t.fail = 0.02;
   t.fail_percent = 0.05;
   return t;
+}
+
+// Classifies an RGBA pixel as one of the figure's three colours, by hue.
+enum class Hue { other, blue, orange, grey };
+inline Hue hue(const std::uint8_t* p) {
+  const int r = p[0], g = p[1], b = p[2];
+  if (b > r + 40 && b > g + 10) return Hue::blue;
+  if (r > b + 60 && r > g + 20) return Hue::orange;
+  if (std::max({r, g, b}) - std::min({r, g, b}) < 30 && r < 170) return Hue::grey;
+  return Hue::other;
+}
+
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+};
+
+// The bounding box of the figure's left and right pixels (blue and orange: not the centre
+// line, floor or grid), counting every pixel's hue into `counts`.
+inline Box figure_box(const Pixels& p, int counts[4]) {
+  Box box;
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      const Hue h = hue(p.rgba.data() + (std::size_t(y) * p.width + x) * 4);
+      counts[int(h)]++;
+      if (h == Hue::blue || h == Hue::orange) {
+        box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
+        box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
+      }
+    }
+  }
+  return box;
 }
 
 }  // namespace kinema::test

@@ -25,6 +25,9 @@ namespace kinema::render {
 namespace {
 namespace fs = std::filesystem;
 
+using test::Box;
+using test::figure_box;
+using test::Hue;
 using test::sample_amc;
 using test::sample_asf;
 
@@ -190,36 +193,6 @@ TEST(Colors, NamesAndHex) {
   EXPECT_THROW(parse_color("#12345"), InputError);
   EXPECT_THROW(parse_color("not-a-colour"), InputError);
   EXPECT_THROW(parse_color("#gg0000"), InputError);
-}
-
-// Classifies a pixel as one of the figure's three colours, by hue.
-enum class Hue { other, blue, orange, grey };
-Hue hue(const std::uint8_t* p) {
-  const int r = p[0], g = p[1], b = p[2];
-  if (b > r + 40 && b > g + 10) return Hue::blue;
-  if (r > b + 60 && r > g + 20) return Hue::orange;
-  if (std::max({r, g, b}) - std::min({r, g, b}) < 30 && r < 170) return Hue::grey;
-  return Hue::other;
-}
-
-struct Box {
-  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-};
-
-// The bounding box of the figure's pixels (coloured or dark grey, not floor or grid).
-Box figure_box(const Pixels& p, int counts[4]) {
-  Box box;
-  for (int y = 0; y < p.height; ++y) {
-    for (int x = 0; x < p.width; ++x) {
-      const Hue h = hue(pixel(p, x, y));
-      counts[int(h)]++;
-      if (h == Hue::blue || h == Hue::orange) {
-        box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
-        box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
-      }
-    }
-  }
-  return box;
 }
 
 TEST(ClipView, SampleFigureShowsThreeSidesAndStaysInFrame) {

@@ -78,19 +78,33 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                  "follow: tracks the root, smoothed; fixed: frames the whole motion once")
       ->check(CLI::IsMember({"follow", "fixed"}))
       ->capture_default_str();
+  cmd.add_option("--view", o.view,
+                 "Where the camera looks from, relative to the root's travel from the first "
+                 "frame to the last: side (three-quarters from the front of the figure's left "
+                 "side), front (ahead of it: it walks towards you), top (from straight above, "
+                 "the travel left to right, its left side up). A motion that hardly travels counts "
+                 "as facing +Z "
+                 "(Y-up data), as CMU's rest pose does")
+      ->check(CLI::IsMember({"side", "front", "top"}))
+      ->capture_default_str();
   cmd.add_option("--azimuth", o.azimuth,
                  "Camera angle around the up axis in degrees; 0 looks from +Z for Y-up data "
-                 "(default: three-quarter view of the direction of travel)")
+                 "(default: the --view's)")
       ->check(number_in());
-  cmd.add_option("--elevation", o.elevation, "Camera angle above the ground in degrees")
-      ->check(number_in(-89.0, 89.0))
-      ->capture_default_str();
+  cmd.add_option("--elevation", o.elevation,
+                 "Camera angle above the ground in degrees, -90 (from below) to 90 (from above)")
+      ->check(number_in(-90.0, 90.0))
+      ->default_str(CLI::detail::to_string(render::CameraOptions::default_elevation_deg) +
+                    "; 90 with --view top");
   cmd.add_option("--distance", o.distance,
                  "Camera distance from its target in length units (default: fit the figure)")
       ->check(positive_number());
   cmd.add_option("--fov", o.fov, "Vertical field of view in degrees")
       ->check(number_in(1.0, 150.0))
       ->capture_default_str();
+  cmd.add_flag("--ortho", o.ortho,
+               "Orthographic projection: parallel rays, sizes independent of depth, the view "
+               "fitted to the figure (--fov then only places the eye)");
   cmd.add_option("--background", o.background, "Background colour: #rrggbb or a name")
       ->capture_default_str();
   cmd.add_option("--bone-radius", o.bone_radius,
@@ -124,10 +138,14 @@ RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
   parse_size("--size", o.size, clip.width, clip.height);
   clip.background = render::parse_color(o.background);
   clip.camera.mode = o.camera == "fixed" ? render::CameraMode::fixed : render::CameraMode::follow;
+  clip.camera.view = o.view == "front" ? render::CameraView::front
+                     : o.view == "top" ? render::CameraView::top
+                                       : render::CameraView::side;
   clip.camera.azimuth_deg = o.azimuth;
   clip.camera.elevation_deg = o.elevation;
   clip.camera.distance = o.distance;
   clip.camera.fov_deg = o.fov;
+  clip.camera.orthographic = o.ortho;
   if (o.bone_radius) clip.figure.bone_radius = *o.bone_radius;
   if (!o.up.empty()) clip.up = Axis(o.up[0] - 'x');
   clip.label = o.label;

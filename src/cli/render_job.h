@@ -28,9 +28,11 @@ struct RenderOptions {
   std::string size = "640x480";
   std::string frames;
   std::string camera = "follow";
-  std::optional<double> azimuth, distance, bone_radius;
-  double elevation = 12.0, fov = 35.0;
-  std::string background = "#f3f2ee";
+  std::string view = "side";
+  std::optional<double> azimuth, elevation, distance, bone_radius;
+  double fov = render::CameraOptions{}.fov_deg;
+  bool ortho = false;
+  std::string background = render::to_hex(render::ClipOptions{}.background);
   std::string up;
   bool label = false, transparent = false, no_ground = false, skip_existing = false;
   int png_level = default_png_level;

@@ -22,9 +22,8 @@ void add_strip_command(CLI::App& app) {
     std::string skeleton_path, motion_path, after_path, output_path;
     WarpOptions warp;
     std::string cell = "320x240";
-    std::string background = "#f3f2ee";
-    std::optional<double> azimuth;
-    double elevation = 12.0;
+    std::string background = render::to_hex(render::ClipOptions{}.background);
+    std::optional<double> azimuth, elevation;
     int columns = 6;
     bool overlay = false;
     std::string gl = "auto";
@@ -52,9 +51,10 @@ void add_strip_command(CLI::App& app) {
                   "Camera angle around the up axis in degrees (default: from the side of the "
                   "travel, so motion reads left to right)")
       ->check(number_in());
-  cmd->add_option("--elevation", o->elevation, "Camera angle above the ground in degrees")
-      ->check(number_in(-89.0, 89.0))
-      ->capture_default_str();
+  cmd->add_option("--elevation", o->elevation,
+                  "Camera angle above the ground in degrees, -90 (from below) to 90 (from above)")
+      ->check(number_in(-90.0, 90.0))
+      ->default_str(CLI::detail::to_string(render::CameraOptions::default_elevation_deg));
   cmd->add_option("--background", o->background, "Background colour: #rrggbb or a name")
       ->capture_default_str();
   add_gl_option(*cmd, o->gl);

@@ -42,24 +42,93 @@ Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg,
       .normalized();
 }
 
-double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
-                           const Eigen::Vector3d& up, double figure_height) {
-  const Eigen::Vector3d travel = horizontal(last_root - first_root, up);
-  if (travel.norm() < 0.3 * figure_height) return 30.0;
-  const Eigen::Vector3d forward = travel.normalized();
-  const Eigen::Vector3d left = up.cross(forward);
-  const Eigen::Vector3d eye = std::cos(30 * degrees) * left + std::sin(30 * degrees) * forward;
-  Eigen::Vector3d zero, ninety;
-  azimuth_axes(up, zero, ninety);
-  return std::atan2(eye.dot(ninety), eye.dot(zero)) / degrees;
+Eigen::Vector3d screen_up(const Eigen::Vector3d& up, double azimuth_deg,
+                          const Eigen::Vector3d& to_eye) {
+  // Screen right is the same at every elevation (up × the azimuth's horizontal direction),
+  // so it never degenerates; screen up is perpendicular to it and to the view.
+  const Eigen::Vector3d right = up.cross(view_direction(up, azimuth_deg, 0.0)).normalized();
+  return right.cross(-to_eye).normalized();
 }
 
 namespace {
 
+// The root's overall horizontal travel as a unit vector; none when it moves less than
+// 0.3 figure heights.
+std::optional<Eigen::Vector3d> travel_direction(const Eigen::Vector3d& first_root,
+                                                const Eigen::Vector3d& last_root,
+                                                const Eigen::Vector3d& up, double figure_height) {
+  const Eigen::Vector3d travel = horizontal(last_root - first_root, up);
+  if (travel.norm() < 0.3 * figure_height) return std::nullopt;
+  return travel.normalized();
+}
+
+double azimuth_of(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up) {
+  Eigen::Vector3d zero, ninety;
+  azimuth_axes(up, zero, ninety);
+  return std::atan2(to_eye.dot(ninety), to_eye.dot(zero)) / degrees;
+}
+
+}  // namespace
+
+double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
+                           const Eigen::Vector3d& up, double figure_height) {
+  const auto forward = travel_direction(first_root, last_root, up, figure_height);
+  if (!forward) return 30.0;
+  const Eigen::Vector3d left = up.cross(*forward);
+  return azimuth_of(std::cos(30 * degrees) * left + std::sin(30 * degrees) * *forward, up);
+}
+
+double view_azimuth_deg(CameraView view, const Eigen::Vector3d& first_root,
+                        const Eigen::Vector3d& last_root, const Eigen::Vector3d& up,
+                        double figure_height) {
+  if (view == CameraView::side) {
+    return default_azimuth_deg(first_root, last_root, up, figure_height);
+  }
+  // Without travel, the azimuth-0 axis: CMU's rest pose faces it (+Z, its left hip at +X).
+  Eigen::Vector3d forward, unused;
+  azimuth_axes(up, forward, unused);
+  if (const auto travel = travel_direction(first_root, last_root, up, figure_height)) {
+    forward = *travel;
+  }
+  // Screen right is up × the direction to the eye (camera.h's screen_up), so from the
+  // figure's right side (forward × up) it is the travel.
+  return azimuth_of(view == CameraView::front ? forward : forward.cross(up), up);
+}
+
+double view_elevation_deg(CameraView view) {
+  return view == CameraView::top ? 90.0 : CameraOptions::default_elevation_deg;
+}
+
+namespace {
+
+// The part of the view's height (and width) the figure may fill.
+constexpr double view_margin = 0.88;
+
 struct ViewFrame {
   Eigen::Vector3d back, right, screen_up;
   double tan_x, tan_y;  // half extents of the view at unit distance, margin included
+  bool orthographic = false;
 };
+
+// The half height an orthographic view needs so that every joint of frame f, seen around
+// targets[f], lies inside it (with the same margin as the perspective fit).
+double fit_half_height(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>& targets,
+                       const ViewFrame& v, double pad) {
+  const double aspect = v.tan_x / v.tan_y;
+  double half = 1e-3;
+  for (int f = 0; f < int(targets.size()); ++f) {
+    const Eigen::Vector3d& target = targets[std::size_t(f)];
+    const Pose& pose = pose_at(f);
+    for (const auto* points : {&pose.tip, &pose.start}) {
+      for (const Eigen::Vector3d& p : *points) {
+        const Eigen::Vector3d q = p - target;
+        half = std::max(
+            {half, (std::abs(q.dot(v.right)) + pad) / aspect, std::abs(q.dot(v.screen_up)) + pad});
+      }
+    }
+  }
+  return half / view_margin;
+}
 
 // The nearest distance from which every joint of frame f, seen around targets[f], lies
 // inside the view.
@@ -89,7 +158,8 @@ Eigen::Vector3d off_centre(int frame_count, const PoseAt& pose_at, const Eigen::
   for (int f = 0; f < frame_count; ++f) {
     for (const Eigen::Vector3d& p : pose_at(f).tip) {
       const Eigen::Vector3d q = p - target;
-      const double depth = distance - q.dot(v.back);
+      // Orthographic: as if at the target's depth, whatever the depth.
+      const double depth = v.orthographic ? distance : distance - q.dot(v.back);
       if (depth <= 0) continue;
       const double x = q.dot(v.right) / depth, y = q.dot(v.screen_up) / depth;
       lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
@@ -147,17 +217,27 @@ CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vect
   }
   roots = {};
 
+  // One frame has no travel: the view's azimuth as for a motion that stays put.
+  const Eigen::Vector3d& travel_end = n < 2 ? first_root : last_root;
   const double azimuth = options.azimuth_deg ? *options.azimuth_deg
-                         : n < 2             ? 30.0
-                                 : default_azimuth_deg(first_root, last_root, up, figure_height);
+                                             : view_azimuth_deg(options.view, first_root,
+                                                                travel_end, up, figure_height);
+  const double elevation =
+      options.elevation_deg ? *options.elevation_deg : view_elevation_deg(options.view);
   ViewFrame v;
-  v.back = view_direction(up, azimuth, options.elevation_deg);
-  v.right = (-v.back).cross(up).normalized();
-  v.screen_up = v.right.cross(-v.back);
-  v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * 0.88;
+  v.back = view_direction(up, azimuth, elevation);
+  v.right = up.cross(view_direction(up, azimuth, 0.0)).normalized();
+  v.screen_up = screen_up(up, azimuth, v.back);
+  v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * view_margin;
   v.tan_x = v.tan_y * aspect;
+  v.orthographic = options.orthographic;
 
-  double distance = options.distance ? *options.distance : fit_distance(pose_at, targets, v, pad);
+  // Orthographic: the eye where the perspective fit would put it, a figure height further
+  // back, so that everything is well in front of it; the view's size is fitted instead.
+  const auto fit = [&] {
+    return fit_distance(pose_at, targets, v, pad) + (v.orthographic ? figure_height : 0.0);
+  };
+  double distance = options.distance ? *options.distance : fit();
   if (options.mode == CameraMode::fixed) {
     // The box's centre is not the middle of the picture once seen in perspective: centre
     // what is seen, then fit again.
@@ -167,13 +247,15 @@ CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vect
       // the first took the shift twice and sat off centre.
       const Eigen::Vector3d centred = targets[0] + off_centre(n, pose_at, targets[0], distance, v);
       std::fill(targets.begin(), targets.end(), centred);
-      if (!options.distance) distance = fit_distance(pose_at, targets, v, pad);
+      if (!options.distance) distance = fit();
     }
   }
 
   path.to_eye = v.back * distance;
   path.lens.up = up;
+  path.lens.screen_up = v.screen_up;
   path.lens.fov_y_deg = options.fov_deg;
+  if (v.orthographic) path.lens.ortho_height = 2.0 * fit_half_height(pose_at, targets, v, pad);
   path.lens.near_distance = 0.02 * distance;
   path.lens.far_distance = 10.0 * distance + 10.0 * figure_height;
   return path;

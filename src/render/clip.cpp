@@ -142,7 +142,9 @@ Scene ClipView::scene(int frame_index) const {
   scene.background = options_.background;
   scene.transparent = options_.transparent;
   scene.camera = camera(frame_index);
-  if (options_.ground) {
+  // Seen from below, the floor would lie over the figure and its shadow darken it: left out.
+  const bool from_below = up_.dot(scene.camera.eye) < ground_height(frame_index);
+  if (options_.ground && !from_below) {
     Ground ground;
     ground.up = up_;
     if (options_.camera.mode == CameraMode::follow) {

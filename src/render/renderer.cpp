@@ -64,14 +64,16 @@ Eigen::Vector3f linear(const Color& c) {
 struct View {
   Eigen::Matrix4f view_projection;
   Eigen::Vector3f eye, right, up, back;  // camera frame in world space
-  float focal;                           // 1 / tan(fov / 2)
+  float focal;                           // 1 / tan(fov / 2); orthographic: 1 / half height
   Eigen::Vector3f ray_x, ray_y;          // view ray change per unit of device x and y
+  bool orthographic;
+  Eigen::Vector3f origin_x, origin_y;  // orthographic: the ray's start per unit of x and y
 };
 
 View make_view(const Camera& camera, int width, int height) {
   const double aspect = double(width) / height;
   const Eigen::Vector3d forward = (camera.target - camera.eye).normalized();
-  const Eigen::Vector3d right = forward.cross(camera.up).normalized();
+  const Eigen::Vector3d right = forward.cross(camera.screen_up.value_or(camera.up)).normalized();
   const Eigen::Vector3d up = right.cross(forward);
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
   view.block<1, 3>(0, 0) = right.transpose();
@@ -79,9 +81,29 @@ View make_view(const Camera& camera, int width, int height) {
   view.block<1, 3>(2, 0) = -forward.transpose();
   view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * camera.eye;
 
-  const double tan_half = std::tan(camera.fov_y_deg * std::numbers::pi / 360.0);
   const double n = camera.near_distance, far = camera.far_distance;
   Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
+  if (camera.ortho_height > 0) {
+    // Parallel rays: each pixel's starts on the plane through the eye, all along forward.
+    const double half = 0.5 * camera.ortho_height;
+    projection(0, 0) = 1.0 / (half * aspect);
+    projection(1, 1) = -1.0 / half;  // upside down: the top row at y = 0
+    projection(2, 2) = 2.0 / (n - far);
+    projection(2, 3) = (far + n) / (n - far);
+    projection(3, 3) = 1.0;
+    return {(projection * view).cast<float>(),
+            camera.eye.cast<float>(),
+            right.cast<float>(),
+            up.cast<float>(),
+            (-forward).cast<float>(),
+            float(1.0 / half),
+            Eigen::Vector3f::Zero(),
+            Eigen::Vector3f::Zero(),
+            true,
+            (right * half * aspect).cast<float>(),
+            (-up * half).cast<float>()};
+  }
+  const double tan_half = std::tan(camera.fov_y_deg * std::numbers::pi / 360.0);
   projection(0, 0) = 1.0 / (tan_half * aspect);
   projection(1, 1) = -1.0 / tan_half;  // upside down: the top row at y = 0
   projection(2, 2) = (far + n) / (n - far);
@@ -94,7 +116,10 @@ View make_view(const Camera& camera, int width, int height) {
           (-forward).cast<float>(),
           float(1.0 / tan_half),
           (right * tan_half * aspect).cast<float>(),
-          (-up * tan_half).cast<float>()};
+          (-up * tan_half).cast<float>(),
+          false,
+          Eigen::Vector3f::Zero(),
+          Eigen::Vector3f::Zero()};
 }
 
 // The in-plane axes of the ground: u is the coordinate axis least aligned with `up`
@@ -192,7 +217,7 @@ struct Renderer::Impl {
   // Uniform locations, looked up once.
   struct {
     GLint view_projection, eye, half_size, focal, ray_centre, ray_x, ray_y, up, light_direction,
-        edges;
+        edges, orthographic, origin_x, origin_y;
   } figure_uniforms;
   struct {
     GLint view_projection, origin, axis_u, axis_v, centre, fade_radius, grid_spacing, line_color,
@@ -309,9 +334,10 @@ struct Renderer::Impl {
 
   void find_uniforms() {
     const auto f = [&](const char* name) { return figure_program.uniform(name); };
-    figure_uniforms = {f("u_view_projection"), f("u_eye"),   f("u_half_size"), f("u_focal"),
-                       f("u_ray_centre"),      f("u_ray_x"), f("u_ray_y"),     f("u_up"),
-                       f("u_light_direction"), f("u_edges")};
+    figure_uniforms = {f("u_view_projection"), f("u_eye"),   f("u_half_size"),    f("u_focal"),
+                       f("u_ray_centre"),      f("u_ray_x"), f("u_ray_y"),        f("u_up"),
+                       f("u_light_direction"), f("u_edges"), f("u_orthographic"), f("u_origin_x"),
+                       f("u_origin_y")};
     const auto g = [&](const char* name) { return ground_program.uniform(name); };
     ground_uniforms = {g("u_view_projection"), g("u_origin"),       g("u_axis_u"),
                        g("u_axis_v"),          g("u_centre"),       g("u_fade_radius"),
@@ -370,6 +396,9 @@ struct Renderer::Impl {
     uniform3(u.ray_centre, Eigen::Vector3f(-view.back));
     uniform3(u.ray_x, view.ray_x);
     uniform3(u.ray_y, view.ray_y);
+    gl::Uniform1i(u.orthographic, view.orthographic);
+    uniform3(u.origin_x, view.origin_x);
+    uniform3(u.origin_y, view.origin_y);
     uniform3(u.up, world_up);
     // The key light moves with the camera (above, to the left, in front), so the figure is
     // lit the same from every azimuth.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "kinema/error.h"
@@ -70,6 +71,13 @@ Color parse_color(std::string_view text) {
     components[i] = float(value) / 255.0f;
   }
   return {components[0], components[1], components[2]};
+}
+
+std::string to_hex(const Color& color) {
+  char text[8];
+  const auto byte = [](float c) { return int(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(color.r), byte(color.g), byte(color.b));
+  return text;
 }
 
 }  // namespace kinema::render

@@ -21,22 +21,51 @@ enum class CameraMode {
   fixed,   // frames every pose of the whole clip once, and never moves
 };
 
+// Where the camera looks from, relative to the root's travel from the first frame to the
+// last (a motion that hardly travels is taken to face the azimuth-90 axis, Y-up: +X).
+enum class CameraView {
+  side,   // three-quarters from the front of the figure's left side, a little above
+  front,  // ahead of the figure, looking back along its travel: it walks towards the eye
+  top,    // straight down, the travel running left to right (as in a strip), its left side up
+};
+
 struct CameraOptions {
+  static constexpr double default_elevation_deg = 12.0;  // the side and front views'
+
   CameraMode mode = CameraMode::follow;
-  std::optional<double> azimuth_deg;  // default: a three-quarter view of the travel
-  double elevation_deg = 12.0;
-  std::optional<double> distance;  // length units; default: fit the figure in view
-  double fov_deg = 35.0;           // vertical field of view
+  CameraView view = CameraView::side;
+  std::optional<double> azimuth_deg;    // default: the view's
+  std::optional<double> elevation_deg;  // default: the view's (default_elevation_deg; top: 90)
+  std::optional<double> distance;       // length units; default: fit the figure in view
+  double fov_deg = 35.0;                // vertical field of view (perspective)
+  // Parallel rays: sizes do not change with depth, and the view is as high as the figure
+  // needs (fov_deg only places the eye).
+  bool orthographic = false;
 };
 
 // The unit vector from the target towards the eye.
 Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg, double elevation_deg);
+
+// Up on screen for a view along `to_eye` (unit) at `azimuth_deg`: `up` made perpendicular
+// to the view, tipping over continuously to the far side of the azimuth as the elevation
+// reaches ±90° (where `up` itself lies along the view).
+Eigen::Vector3d screen_up(const Eigen::Vector3d& up, double azimuth_deg,
+                          const Eigen::Vector3d& to_eye);
 
 // The default azimuth: three-quarters from the front of the root's overall travel from
 // the first frame to the last (the figure's left side, 30° towards where it goes); 30°
 // when it does not travel.
 double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
                            const Eigen::Vector3d& up, double figure_height);
+
+// The azimuth and elevation of `view` for a motion whose root goes from `first_root` to
+// `last_root`: side is default_azimuth_deg's; front looks from ahead along the travel; top
+// from above the figure's right side, so that screen right is the travel (as in a strip)
+// and the figure's left side is up on screen.
+double view_azimuth_deg(CameraView view, const Eigen::Vector3d& first_root,
+                        const Eigen::Vector3d& last_root, const Eigen::Vector3d& up,
+                        double figure_height);
+double view_elevation_deg(CameraView view);
 
 // A clip's frames, one at a time: frame f's pose, worked out on demand (the reference
 // stays valid until the next call). The camera's fit looks at every joint of every frame,

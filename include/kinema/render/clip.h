@@ -25,7 +25,7 @@ struct ClipOptions {
   int height = 480;
   CameraOptions camera;
   FigureStyle figure;
-  Color background{0.953f, 0.949f, 0.933f};  // #f3f2ee, a warm light grey
+  Color background = default_background;
   bool transparent = false;
   bool ground = true;
   bool label = false;      // frame number and time in the lower-left corner

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct Color {
 // blue, orange, yellow, cyan, magenta, navy, teal, ivory, cream, charcoal, sky). Throws
 // InputError naming the text otherwise.
 Color parse_color(std::string_view text);
+// "#rrggbb": the colour as parse_color reads it back (each component rounded to 8 bits).
+std::string to_hex(const Color& color);
 double luminance(const Color& color);  // relative luminance, 0..1, of the decoded colour
 
 // A capsule: a cylinder between two points with hemispherical caps. A joint is a capsule
@@ -41,12 +44,23 @@ struct Figure {
   float opacity = 1.0f;
 };
 
-// A pinhole camera in world units. Looks from `eye` at `target`, `up` pointing up on screen.
+// The background of every picture unless asked otherwise: #f3f2ee, a warm light grey.
+inline constexpr Color default_background{243 / 255.0f, 242 / 255.0f, 238 / 255.0f};
+
+// A camera in world units: a pinhole (perspective) or, with `ortho_height`, parallel rays.
+// Looks from `eye` at `target`, `up` pointing up on screen.
 struct Camera {
   Eigen::Vector3d eye{0, 0, 5};
   Eigen::Vector3d target{0, 0, 0};
+  // The world's up: the sky's light comes from it without a ground. Up on screen too,
+  // made perpendicular to the view, unless `screen_up` says otherwise.
   Eigen::Vector3d up{0, 1, 0};
-  double fov_y_deg = 40.0;
+  // Up on screen, when the view may run along `up` (a view from straight above has no
+  // screen up of its own): perpendicular to the view.
+  std::optional<Eigen::Vector3d> screen_up;
+  double fov_y_deg = 40.0;  // perspective
+  // > 0: orthographic, the view this many world units high at any depth (fov_y_deg unused).
+  double ortho_height = 0.0;
   double near_distance = 0.1;
   double far_distance = 1000.0;
 };
@@ -74,7 +88,7 @@ struct Polyline2D {
 struct Scene {
   int width = 640;
   int height = 480;
-  Color background{0.95f, 0.95f, 0.93f};
+  Color background = default_background;
   bool transparent = false;  // background alpha 0; the figure and ground keep theirs
   Camera camera;
   std::optional<Ground> ground;
