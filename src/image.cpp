@@ -55,22 +55,96 @@ void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& image) {
   }
 }
 
-void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {
+namespace {
+void require_font() {
   if (!fs::exists(label_font_path)) {
     throw InputError(std::string(label_font_path) +
                      ": font missing (install the Debian package fonts-dejavu-core)");
   }
-  const int height = image.spec().height;
-  const int font_size = std::max(11, height / 28);
-  const int margin = std::max(4, font_size / 2);
-  // Dark text on a light background and light on dark; an opaque alpha where there is one.
-  const float ink = background_luminance > 0.45 ? 0.08f : 0.95f;
-  const float color[] = {ink, ink, ink, 1.0f};
-  if (!OIIO::ImageBufAlgo::render_text(image, margin, height - margin, text, font_size,
-                                       label_font_path,
-                                       {color, OIIO::cspan<float>::size_type(image.nchannels())})) {
+}
+
+// `text` split at runs of two or more spaces.
+std::vector<std::string> label_fields(std::string_view text) {
+  std::vector<std::string> fields;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t gap = text.find("  ", at);
+    if (gap == std::string_view::npos) gap = text.size();
+    if (gap > at) fields.emplace_back(text.substr(at, gap - at));
+    at = text.find_first_not_of(' ', gap);
+    if (at == std::string_view::npos) break;
+  }
+  return fields;
+}
+}  // namespace
+
+void draw_text(OIIO::ImageBuf& image, int x, int y, std::string_view text, int size,
+               const Rgb& color, OIIO::ImageBufAlgo::TextAlignX align_x,
+               OIIO::ImageBufAlgo::TextAlignY align_y) {
+  require_font();
+  const float rgba[] = {float(color[0]), float(color[1]), float(color[2]), 1.0f};
+  const int channels = std::min(image.nchannels(), 4);
+  if (!OIIO::ImageBufAlgo::render_text(image, x, y, text, size, label_font_path,
+                                       {rgba, OIIO::cspan<float>::size_type(channels)}, align_x,
+                                       align_y)) {
     throw InputError(std::string(label_font_path) + ": " + image.geterror());
   }
+}
+
+int text_width(std::string_view text, int size) {
+  require_font();
+  return OIIO::ImageBufAlgo::text_size(text, size, label_font_path).width();
+}
+
+std::string fit_text_middle(std::string_view text, int size, int max_width) {
+  if (text_width(text, size) <= max_width) return std::string(text);
+  // Whole UTF-8 characters only: cut points never fall on a continuation byte.
+  std::vector<std::size_t> starts;
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) starts.push_back(i);
+  // Three dots, not U+2026: OpenImageIO 2.4 draws that as "&" (it keeps the low byte).
+  const std::string ellipsis = "...";
+  for (std::size_t keep = starts.size(); keep-- > 0;) {
+    const std::size_t head = (keep + 1) / 2, tail = keep / 2;
+    std::string fitted(text.substr(0, head < starts.size() ? starts[head] : text.size()));
+    fitted += ellipsis;
+    if (tail > 0) fitted += text.substr(starts[starts.size() - tail]);
+    if (text_width(fitted, size) <= max_width) return fitted;
+  }
+  return ellipsis;
+}
+
+LabelLayout label_layout(int width, int height, std::string_view text) {
+  const int side = std::min(width, height);
+  LabelLayout layout;
+  // 1/28 of the smaller side, and at least 11 px unless that is over an eighth of it (a
+  // 64x48 frame gets 6 px, a strip's 80x60 cell 7 px: more would cover the feet).
+  layout.size_px = std::max({side / 28, std::min(11, side / 8), 1});
+  layout.margin_px = std::max(std::min(4, side / 12), layout.size_px / 2);
+  const int room = width - 2 * layout.margin_px;
+  std::vector<std::string> fields = label_fields(text);
+  const auto joined = [&] {
+    std::string s;
+    for (const std::string& f : fields) s += (s.empty() ? "" : "   ") + f;
+    return s;
+  };
+  // The text as given while it fits (its own spacing), else fewer fields.
+  layout.text = std::string(text);
+  while (fields.size() > 1 && text_width(layout.text, layout.size_px) > room) {
+    fields.pop_back();
+    layout.text = joined();
+  }
+  while (layout.size_px > 6 && text_width(layout.text, layout.size_px) > room) --layout.size_px;
+  return layout;
+}
+
+void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {
+  const int height = image.spec().height;
+  const LabelLayout layout = label_layout(image.spec().width, height, text);
+  // Dark text on a light background and light on dark; an opaque alpha where there is one.
+  const double ink = background_luminance > 0.45 ? 0.08 : 0.95;
+  draw_text(image, layout.margin_px, height - layout.margin_px, layout.text, layout.size_px,
+            {ink, ink, ink});
 }
 
 namespace {

@@ -39,6 +39,7 @@ add_executable(kinema_render_tests
   bvh_render_test.cpp
   golden_test.cpp
   strip_test.cpp
+  label_test.cpp
   render_safety_test.cpp
   png_test.cpp
   smoothing_test.cpp

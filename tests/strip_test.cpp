@@ -5,6 +5,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "kinema/acclaim.h"
@@ -77,18 +78,145 @@ TEST_F(StripRender, LayoutOfRowsOverlayAndNoCurve) {
   EXPECT_EQ(rows.spec().nchannels, 3);
 }
 
-TEST_F(StripRender, OneColumnStillFitsThePlotAndTitle) {
+// The pixels of `image` in `roi` with a saturated colour (the figure's orange and blue, the
+// curve's red): max - min channel over 0.25.
+OIIO::ROI saturated_box(const OIIO::ImageBuf& image, OIIO::ROI roi) {
+  OIIO::ROI box;
+  box.xbegin = box.ybegin = 1 << 30;
+  box.xend = box.yend = -1;
+  float p[3];
+  for (int y = roi.ybegin; y < roi.yend; ++y)
+    for (int x = roi.xbegin; x < roi.xend; ++x) {
+      image.getpixel(x, y, p, 3);
+      if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 0.25f) {
+        box.xbegin = std::min(box.xbegin, x), box.xend = std::max(box.xend, x + 1);
+        box.ybegin = std::min(box.ybegin, y), box.yend = std::max(box.yend, y + 1);
+      }
+    }
+  if (box.xend < 0) return {};
+  box.zbegin = 0, box.zend = 1, box.chbegin = 0, box.chend = 3;
+  return box;
+}
+
+// Whether every pixel of `roi` has the colour of pixel (x, y).
+bool uniform(const OIIO::ImageBuf& image, OIIO::ROI roi) {
+  const auto stats = OIIO::ImageBufAlgo::computePixelStats(image, roi);
+  for (int c = 0; c < 3; ++c)
+    if (stats.max[std::size_t(c)] != stats.min[std::size_t(c)]) return false;
+  return true;
+}
+
+constexpr int font_at_small_cells = 12, margin_at_small_cells = 12 * 9;
+
+TEST_F(StripRender, OneColumnKeepsThePlotAsWideAsTheCellAndTheTitleInside) {
   StripOptions options;
   options.columns = 1;
-  options.cell_width = 100;
-  options.cell_height = 80;
-  options.title = "a title far wider than one narrow column of the strip";
+  options.cell_width = 320;
+  options.cell_height = 240;
+  options.title = "a title far wider than one narrow column of the strip, and then some more";
   const WarpCurve curve = speed_warp(motion, 2);
   const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
                                             warp_motion(skeleton, motion, curve), &curve, options);
-  const int title_width = OIIO::ImageBufAlgo::text_size(options.title, 12, label_font_path).width();
-  EXPECT_GT(strip.spec().width, std::max(100 + 12 * 9, title_width));
-  EXPECT_GE(strip.spec().width, 12 * 48);
+  // Before: the plot was at least 48 text heights wide, and the title widened the strip.
+  const int font = 240 / 15;
+  EXPECT_EQ(strip.spec().width, font * 9 + 320 + 4);
+  // The title ends before the right edge: the last columns of its line are untouched.
+  const int w = strip.spec().width;
+  EXPECT_TRUE(uniform(strip, OIIO::ROI(w - 4, w, 0, font * 2)));
+}
+
+TEST_F(StripRender, SmallCellsKeepLabelsInsideAndThePlotAsWideAsTheCells) {
+  StripOptions options;
+  options.cell_width = 80;
+  options.cell_height = 60;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
+                                            warp_motion(skeleton, motion, curve), &curve, options);
+  // 6 cells of 80 and 5 gaps; before, the plot made it 576 + 112 wide.
+  EXPECT_EQ(strip.spec().width, margin_at_small_cells + 6 * 80 + 5 * 4 + 4);
+  // Each cell's label ends inside its cell: no dark text in the last 3 columns of its label
+  // band (before, "0.00 s  frame 1" at 11 px ran on past the cell's edge and was cut).
+  for (int c = 0; c < 6; ++c) {
+    const int right = margin_at_small_cells + c * 84 + 80;
+    const auto stats =
+        OIIO::ImageBufAlgo::computePixelStats(strip, OIIO::ROI(right - 3, right, 60 - 16, 60));
+    EXPECT_GT(*std::min_element(stats.min.begin(), stats.min.end()), 0.3f) << "column " << c;
+  }
+}
+
+TEST_F(StripRender, LongNamesAreShortenedInTheMiddleNotCutAtTheLeft) {
+  StripOptions options;
+  options.columns = 2;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  options.before_name = "an_extremely_long_motion_capture_file_name_that_goes_on_and_on.amc";
+  options.after_name = options.before_name;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
+                                            warp_motion(skeleton, motion, curve), nullptr, options);
+  // The left edge of the margin is page colour in every row: no text runs off it.
+  EXPECT_TRUE(uniform(strip, OIIO::ROI(0, 4, 0, strip.spec().height)));
+}
+
+TEST_F(StripRender, ColumnCameraMakesTheFigureFillItsCell) {
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 320;
+  options.cell_height = 240;
+  const WarpCurve curve = speed_warp(motion, 1.25);
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const int margin = 16 * 9;
+  const OIIO::ROI first_cell(margin, margin + 320, 0, 240);
+  const OIIO::ImageBuf column =
+      render_strip(renderer(), skeleton, motion, warped, nullptr, options);
+  options.camera = StripCamera::fixed;
+  const OIIO::ImageBuf fixed = render_strip(renderer(), skeleton, motion, warped, nullptr, options);
+  const int column_height = saturated_box(column, first_cell).height();
+  const int fixed_height = saturated_box(fixed, first_cell).height();
+  RecordProperty("column_figure_px", column_height);
+  RecordProperty("fixed_figure_px", fixed_height);
+  EXPECT_GT(column_height, 240 * 6 / 10);  // was about 95 px
+  EXPECT_LT(fixed_height, 240 / 2);
+}
+
+TEST_F(StripRender, AnEndedMotionSaysSoOnceThenLeavesItsCellsEmpty) {
+  StripOptions options;
+  options.columns = 4;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  const WarpCurve curve = speed_warp(motion, 2);  // the warped motion lasts half as long
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const int margin = 12 * 9, y = 120 + 4;
+  const auto cell = [&](int c) {
+    return OIIO::ROI(margin + c * 164, margin + c * 164 + 160, y, y + 120);
+  };
+  // Instants 0, 1.10, 2.19, 3.29 s; the warped motion ends at 1.64 s.
+  EXPECT_TRUE(saturated_box(strip, cell(1)).defined());   // a figure
+  EXPECT_FALSE(saturated_box(strip, cell(2)).defined());  // no figure: "ended at 1.65 s"
+  EXPECT_FALSE(uniform(strip, cell(2)));                  // but the text
+  EXPECT_TRUE(uniform(strip, cell(3)));                   // said once
+}
+
+TEST_F(StripRender, PlotOfAnFpsWarpIsInSecondsAndShowsTheIdentity) {
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  const WarpCurve curve = fps_warp(motion, 30);
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const int font = 12, margin = font * 9, plot_top = 2 * (120 + 4);
+  const int plot_height = strip.spec().height - plot_top;
+  // The curve's red inside the plotting area (left of the legend): in seconds it runs from
+  // the bottom-left corner to the top-right one, as tall as the area. In frames (120 fps
+  // against 30) it rose to a quarter of it.
+  const int grid_width = 3 * 160 + 2 * 4, area_width = grid_width - font * 5 - font * 14;
+  const OIIO::ROI area(margin + font * 5 + 4, margin + font * 5 + area_width - 4, plot_top,
+                       plot_top + plot_height);
+  const OIIO::ROI red = saturated_box(strip, area);
+  ASSERT_TRUE(red.defined());
+  EXPECT_GT(red.height(), 0.8 * (plot_height - font * 5));
 }
 
 TEST_F(StripRender, TooLargeIsAnInputError) {

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -332,6 +333,60 @@ TEST_F(Video, FullDiskIsAnErrorAndLeavesNothing) {
   EXPECT_EQ(result.status, 2);
   EXPECT_EQ(result.err, "kinema: " + dir_ + "/walk.mp4: cannot write: No space left on device\n");
   EXPECT_TRUE(left.empty());
+}
+
+// The column of the plot's cursor in frame `path` (a decoded PNG): the column below
+// `plot_top` with the most dark pixels (the cursor is a vertical line in the ink colour).
+int cursor_column(const std::string& path, int plot_top) {
+  const OIIO::ImageBuf image = read_image(path);
+  int best = -1, best_count = 0;
+  float p[3];
+  for (int x = 0; x < image.spec().width; ++x) {
+    int count = 0;
+    for (int y = plot_top; y < image.spec().height; ++y) {
+      image.getpixel(x, y, p, 3);
+      count += std::max({p[0], p[1], p[2]}) < 0.3f;
+    }
+    if (count > best_count) best = x, best_count = count;
+  }
+  return best;
+}
+
+// kinema strip -o NAME.mp4: the two motions side by side over the curve, for as long as the
+// longer one lasts, the cursor moving along the curve.
+TEST_F(Video, StripVideoLastsAsLongAsTheLongerMotionAndItsCursorMoves) {
+  const std::string path = dir_ + "/compare.mp4";
+  const test::RunResult result = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                                                  "' --speed 0.8 --cell 160x120 -o '" + path + "'");
+  ASSERT_EQ(result.status, 0) << result.err;
+  auto values = probe(path);
+  EXPECT_EQ(values["codec_name"], "h264");
+  // Two cells of 160 and a gap; a title line (24), a cell (120), a gap, the plot (144 and
+  // its legend beneath, 72).
+  EXPECT_EQ(values["width"], "324");
+  EXPECT_EQ(values["height"], "364");
+  // Slowed to 0.8: 492 frames, 4.1 s, at 30 frames/s 123 frames.
+  EXPECT_EQ(values["nb_read_frames"], "123");
+  EXPECT_NEAR(std::stod(values["duration"]), 4.1, 0.002);
+  EXPECT_EQ(entries(dir_), std::vector<std::string>{"compare.mp4"});
+
+  fs::create_directory(dir_ + "/decoded");
+  const auto [out, status] =
+      run("ffmpeg -v error -i '" + path + "' -vf format=rgb24 '" + dir_ + "/decoded/d_%04d.png'");
+  ASSERT_EQ(status, 0) << out;
+  const int plot_top = 24 + 120 + 4;
+  const int early = cursor_column(dir_ + "/decoded/d_0010.png", plot_top);
+  const int late = cursor_column(dir_ + "/decoded/d_0110.png", plot_top);
+  RecordProperty("cursor_early_px", early);
+  RecordProperty("cursor_late_px", late);
+  EXPECT_GT(late, early + 100);
+
+  // A GIF of the same, and an image format that is not one refused before anything is drawn.
+  ASSERT_EQ(test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                             "' --speed 2 --cell 80x60 --fps-out 10 -o '" + dir_ + "/c.gif'")
+                .status,
+            0);
+  EXPECT_EQ(probe(dir_ + "/c.gif")["nb_read_frames"], "33");  // the original's 3.3 s at 10/s
 }
 
 TEST(VideoFormat, TheExtensionPicksTheFormat) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 
 #include <cstdint>
 #include <limits>
@@ -31,13 +32,41 @@ OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels);
 // already: a sequence of frames then allocates no image per frame.
 void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& out);
 
-// Burns `text` into the lower-left corner of `image` with OpenImageIO's text rendering and
-// the DejaVu Sans font, dark or light so that it reads on `background_luminance` (0..1).
-// Throws InputError when the font is missing.
+// The font every text kinema draws uses (fonts-dejavu-core).
+inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+// Draws `text` at (x, y) (its baseline, or as the alignments say) in `color` (sRGB, 0..1;
+// an opaque alpha where the image has one) at `size` pixels, in the font above: the one
+// text-drawing routine for labels, strips and plots. Throws InputError when the font is
+// missing.
+void draw_text(OIIO::ImageBuf& image, int x, int y, std::string_view text, int size,
+               const Rgb& color,
+               OIIO::ImageBufAlgo::TextAlignX align_x = OIIO::ImageBufAlgo::TextAlignX::Left,
+               OIIO::ImageBufAlgo::TextAlignY align_y = OIIO::ImageBufAlgo::TextAlignY::Baseline);
+
+// The width in pixels of `text` drawn at `size`.
+int text_width(std::string_view text, int size);
+
+// `text` if it is at most `max_width` pixels wide at `size`; otherwise as many of its
+// first and last characters as fit around an ellipsis in the middle ("07_05-wa...walk.amc"),
+// so that both a long name's start and its extension stay readable.
+std::string fit_text_middle(std::string_view text, int size, int max_width);
+
+// Burns `text` into the lower-left corner of `image`, dark or light so that it reads on
+// `background_luminance` (0..1). The text's size follows the image's smaller side (1/28 of
+// it: 17 px at 640x480, at least 11 px where that is at most an eighth of it), so that a tall image does not
+// get text wider than itself. Fields of the text are separated by two or more spaces
+// ("frame 12   0.100 s"); when the whole text does not fit the width, fields are dropped
+// from the end, and a first field still too wide is drawn smaller (down to 6 px).
 void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance);
 
-// The font draw_label uses (fonts-dejavu-core).
-inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// The size and the text draw_label draws into an image of `width` x `height` pixels.
+struct LabelLayout {
+  int size_px = 0;
+  int margin_px = 0;
+  std::string text;
+};
+LabelLayout label_layout(int width, int height, std::string_view text);
 
 // Throws InputError("path: ...") unless OpenImageIO can write the format that the file
 // extension of `path` names (.png, .jpg, .tif, .exr, ...) into memory.

@@ -11,6 +11,7 @@
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/mocap.h"
+#include "kinema/render/video.h"
 #include "size_option.h"
 #include "validators.h"
 #include "warp_options.h"
@@ -27,6 +28,9 @@ void add_strip_command(CLI::App& app) {
     double elevation = 12.0;
     int columns = 6;
     bool overlay = false;
+    std::string camera = "column";
+    double fps_out = 30.0;
+    CLI::Option* fps_out_option = nullptr;
     std::string gl = "auto";
   };
   auto o = std::make_shared<Options>();
@@ -41,13 +45,29 @@ void add_strip_command(CLI::App& app) {
       "Compare with this motion (.amc, or a .bvh with the same joints) instead of a warp "
       "of the clip");
   warp->require_option(1);
-  cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
+  cmd->add_option("-o,--output", o->output_path,
+                  "The strip image (.png, or any image format), or a video of the comparison "
+                  "(.mp4, .mkv, .webm, .gif): both motions side by side (or the overlay) at the "
+                  "same instant, the warp curve beneath with a cursor at that instant")
+      ->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--cell", o->cell, "Size of one cell WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--overlay", o->overlay,
                 "One row: the warped figure over a translucent ghost of the original");
+  cmd->add_option("--camera", o->camera,
+                  "column: one camera per column, shared by both rows, framing the two figures "
+                  "at that instant; fixed: one camera for every cell, framing both whole "
+                  "motions (a video always uses fixed)")
+      ->check(CLI::IsMember({"column", "fixed"}))
+      ->capture_default_str();
+  o->fps_out_option =
+      cmd->add_option("--fps-out", o->fps_out,
+                      "Frames per second of a video (-o NAME.mp4, .mkv, .webm, .gif), 1 to 240 "
+                      "(a GIF at most 50); it lasts as long as the longer motion")
+          ->check(number_in(1.0, 240.0))
+          ->capture_default_str();
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
                   "travel, so motion reads left to right)")
@@ -64,10 +84,23 @@ void add_strip_command(CLI::App& app) {
     parse_size("--cell", o->cell, options.cell_width, options.cell_height);
     options.columns = o->columns;
     options.overlay = o->overlay;
+    options.camera =
+        o->camera == "fixed" ? render::StripCamera::fixed : render::StripCamera::column;
     options.clip.background = render::parse_color(o->background);
     options.clip.camera.azimuth_deg = o->azimuth;
     options.clip.camera.elevation_deg = o->elevation;
-    check_writable_format(o->output_path);
+    const std::optional<render::VideoFormat> video_format =
+        render::video_format_for_path(o->output_path);
+    render::VideoOptions video;
+    if (video_format) {
+      video.path = o->output_path;
+      video.format = *video_format;
+      video.frames_per_second = o->fps_out;
+    } else {
+      if (*o->fps_out_option)
+        throw InputError("--fps-out is for video output (-o NAME.mp4, .mkv, .webm, .gif)");
+      check_writable_format(o->output_path);
+    }
 
     Clip clip = read_clip(o->skeleton_path, o->motion_path);
     const Skeleton& skeleton = clip.skeleton;
@@ -93,6 +126,13 @@ void add_strip_command(CLI::App& app) {
     }
     ensure_writable_directory(std::filesystem::path(o->output_path).parent_path().string());
     render::Renderer renderer(to_gl_backend(o->gl));
+    if (video_format) {
+      const render::StripAnimation animation(renderer, skeleton, before, after,
+                                             curve ? &*curve : nullptr, options, o->fps_out);
+      render::write_video(video, animation.width(), animation.height(), animation.frame_count(),
+                          [&](int i) { return animation.frame(i); });
+      return;
+    }
     const OIIO::ImageBuf strip =
         render::render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
     write_image_atomic(o->output_path, strip);

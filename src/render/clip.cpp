@@ -6,6 +6,7 @@
 
 #include "kinema/error.h"
 #include "kinema/image.h"
+#include "nice_step.h"
 #include "smoothing.h"
 
 namespace kinema::render {
@@ -14,15 +15,6 @@ namespace {
 // How far from the origin, in figure heights, a figure may reach and still be drawn
 // (analyse() says why).
 constexpr double max_distance_in_heights = 1e4;
-
-// 1, 2 or 5 times a power of ten, the largest not above `limit`.
-double nice_step(double limit) {
-  const double power = std::pow(10.0, std::floor(std::log10(limit)));
-  for (double m : {5.0, 2.0, 1.0}) {
-    if (m * power <= limit) return m * power;
-  }
-  return power;
-}
 
 }  // namespace
 

@@ -67,10 +67,7 @@ Color side_color(BodySide side, const FigureStyle& style) {
 }
 
 // Joints a shade lighter than their bones, so that the articulation reads.
-Color lighter(const Color& c) {
-  const float t = 0.22f;
-  return {c.r + (1 - c.r) * t, c.g + (1 - c.g) * t, c.b + (1 - c.b) * t};
-}
+Color lighter(const Color& c) { return mix(c, {1, 1, 1}, 0.22f); }
 }  // namespace
 
 Figure make_figure(std::span<const Eigen::Vector3d> starts, std::span<const Eigen::Vector3d> tips,

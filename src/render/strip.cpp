@@ -9,22 +9,28 @@
 
 #include "kinema/error.h"
 #include "kinema/image.h"
+#include "nice_step.h"
 
 namespace kinema::render {
 namespace {
 
+using AlignX = OIIO::ImageBufAlgo::TextAlignX;
+using AlignY = OIIO::ImageBufAlgo::TextAlignY;
+
 constexpr int gap_px = 4;  // between cells, rows and the plot
 
-// The two motions one after the other: a clip of both, so that one fixed camera frames
-// everything either row shows, and one floor lies under both.
+// The two motions one after the other: a clip of both, so that one view holds every pose
+// either row shows, and one floor lies under both.
 Motion both_motions(const Motion& before, const Motion& after) {
   Motion both = before;
   both.channels.insert(both.channels.end(), after.channels.begin(), after.channels.end());
   return both;
 }
 
-// The azimuth that puts the camera at the side of the travel from the first root position
-// to the last, so that the figure moves left to right; none when it hardly travels.
+// The azimuth that puts the camera at the right side of the original's travel, so that the
+// figure moves left to right: the default three-quarter view (camera.h: the figure's left
+// side turned 30° towards where it goes) turned 150° on, so that the same rule decides
+// whether the figure travels at all.
 std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& motion,
                                        const ClipOptions& clip) {
   const int n = motion.frame_count();
@@ -36,39 +42,28 @@ std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& m
   Pose first, last;
   forward_kinematics(skeleton, motion.frame(0), first);
   forward_kinematics(skeleton, motion.frame(n - 1), last);
-  Eigen::Vector3d travel = last.tip[0] - first.tip[0];
-  travel -= up * up.dot(travel);
-  if (travel.norm() < 0.5 * figure_height) return std::nullopt;
-  // Screen right is forward × up with forward = −eye direction, so the eye direction
-  // travel × up makes screen right the direction of travel.
-  const Eigen::Vector3d eye = travel.normalized().cross(up);
-  int k = 0;
-  up.cwiseAbs().maxCoeff(&k);
-  const int a1 = (k + 1) % 3, a2 = (k + 2) % 3;  // azimuth 0 along a1, 90 along a2 (camera.h)
-  return std::atan2(eye[a2], eye[a1]) * 180.0 / std::numbers::pi;
-}
-
-Color mix(const Color& a, const Color& b, float t) {
-  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+  return default_azimuth_deg(first.tip[0], last.tip[0], up, figure_height) - 150.0;
 }
 
 void text(OIIO::ImageBuf& image, int x, int y, const std::string& s, int size, const Color& color,
-          OIIO::ImageBufAlgo::TextAlignX align_x = OIIO::ImageBufAlgo::TextAlignX::Left,
-          OIIO::ImageBufAlgo::TextAlignY align_y = OIIO::ImageBufAlgo::TextAlignY::Baseline) {
-  const float rgb[] = {color.r, color.g, color.b};
-  if (!OIIO::ImageBufAlgo::render_text(image, x, y, s, size, label_font_path, rgb, align_x,
-                                       align_y)) {
-    throw InputError(std::string(label_font_path) + ": " + image.geterror());
-  }
+          AlignX align_x = AlignX::Left, AlignY align_y = AlignY::Baseline) {
+  draw_text(image, x, y, s, size, to_rgb(color), align_x, align_y);
 }
 
-std::string cell_label(const Motion& motion, double seconds) {
-  const int index = frame_index_at(motion, seconds);
-  char s[64];
-  std::snprintf(
-      s, sizeof s, "%.2f s  frame %d%s", seconds, motion.frame_number(index),
-      seconds > (motion.frame_count() - 1) / motion.frames_per_second + 1e-9 ? " (end)" : "");
+std::string seconds_text(double seconds) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.2f s", seconds);
   return s;
+}
+
+// The time first: it is what a narrow cell keeps (draw_label drops fields from the end).
+std::string cell_label(const Motion& motion, double seconds) {
+  return seconds_text(seconds) + "  frame " +
+         std::to_string(motion.frame_number(frame_index_at(motion, seconds)));
+}
+
+std::string ended_text(const Motion& motion) {
+  return "ended at " + seconds_text(motion.duration_seconds());
 }
 
 // A small circle (for markers) as a closed polyline.
@@ -81,47 +76,79 @@ Polyline2D circle(float x, float y, float radius, const Color& color, float widt
   return line;
 }
 
-// 1, 2 or 5 times a power of ten, so that about `count` ticks cover `span`.
-double tick_step(double span, int count) {
-  const double raw = span / std::max(count, 1);
-  const double power = std::pow(10.0, std::floor(std::log10(std::max(raw, 1e-9))));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * power >= raw) return m * power;
-  return 10.0 * power;
-}
-
-struct PlotFrame {
-  int left, top, width, height;  // the plotting area inside the plot image, in pixels
-  double lo, hi;                 // the frame-number range of both axes
-  Eigen::Vector2f at(double old_frame, double new_frame) const {
-    return {float(left + (old_frame - lo) / (hi - lo) * width),
-            float(top + height - (new_frame - lo) / (hi - lo) * height)};
+// The plot's axes: frame numbers when both motions have one rate, else seconds (an --fps
+// warp changes the rate: in frames its identity would be a slope of the rate ratio).
+struct PlotAxes {
+  bool seconds = false;
+  int first = 1;
+  double old_rate = 1, new_rate = 1;
+  double old_value(double old_index) const {
+    return seconds ? old_index / old_rate : first + old_index;
+  }
+  double new_value(double new_index) const {
+    return seconds ? new_index / new_rate : first + new_index;
   }
 };
 
-// The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text).
+struct PlotFrame {
+  int left, top, width, height;  // the plotting area inside the plot image, in pixels
+  double lo, hi;                 // the range of both axes
+  Eigen::Vector2f at(double old_value, double new_value) const {
+    return {float(left + (old_value - lo) / (hi - lo) * width),
+            float(top + height - (new_value - lo) / (hi - lo) * height)};
+  }
+};
+
+// Room for the legend right of the plotting area; narrower plots put it beneath.
+bool legend_at_right(int width, int font) { return width >= font * 40; }
+int plot_height_for(int rows_height, int width, int font) {
+  return std::max(font * 12, rows_height) + (legend_at_right(width, font) ? 0 : font * 6);
+}
+
+// The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text). With a
+// `cursor` (seconds), a vertical line and a dot mark that instant on the curve.
 OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motion& after,
                            const WarpCurve& curve, const std::vector<double>& instants, int width,
-                           int height, int font, const Color& background, const Color& ink) {
+                           int height, int font, const Color& background, const Color& ink,
+                           std::optional<double> cursor = std::nullopt) {
   const Color faint = mix(background, ink, 0.18f);
   const Color mid = mix(background, ink, 0.45f);
   const Color curve_color{0.80f, 0.16f, 0.30f};
   const Color pin_color{0.10f, 0.10f, 0.10f};
-  const int first = before.first_frame;
-  const double last_old = before.frame_number(before.frame_count() - 1);
-  const double last_new = after.frame_number(after.frame_count() - 1);
-  PlotFrame f{font * 5,          font * 2,      width - font * 5 - font * 14,
-              height - font * 5, double(first), std::max({last_old, last_new, double(first + 1)})};
+  const PlotAxes axes{before.frames_per_second != after.frames_per_second, before.first_frame,
+                      before.frames_per_second, after.frames_per_second};
+  const double lo = axes.old_value(0);
+  const double hi =
+      std::max({axes.old_value(before.frame_count() - 1), axes.new_value(after.frame_count() - 1),
+                lo + (axes.seconds ? 0.1 : 1.0)});
+  const bool right = legend_at_right(width, font);
+  const int bottom = right ? 0 : font * 6;  // the legend's rows beneath
+  PlotFrame f{font * 5,
+              font * 2,
+              width - font * 5 - (right ? font * 14 : font * 2),
+              height - font * 5 - bottom,
+              lo,
+              hi};
 
   Scene scene;
   scene.width = width;
   scene.height = height;
   scene.background = background;
-  const double step = tick_step(f.hi - f.lo, 8);
-  for (double v = std::ceil(f.lo / step) * step; v <= f.hi + 1e-9; v += step) {
+  // About one tick per five text heights along each axis: nice_step(2 L) lies in
+  // (0.8 L, 2 L].
+  const auto tick_step = [&](int pixels) {
+    return nice_step(2.0 * (f.hi - f.lo) / std::max(2, pixels / (font * 5)));
+  };
+  const double x_step = tick_step(f.width), y_step = tick_step(f.height);
+  const auto ticks = [&](double step, const auto& each) {
+    for (double v = std::ceil(f.lo / step) * step; v <= f.hi + 1e-9; v += step) each(v);
+  };
+  ticks(x_step, [&](double v) {
     scene.lines.push_back({{f.at(v, f.lo), f.at(v, f.hi)}, faint, 1.0f});
+  });
+  ticks(y_step, [&](double v) {
     scene.lines.push_back({{f.at(f.lo, v), f.at(f.hi, v)}, faint, 1.0f});
-  }
+  });
   scene.lines.push_back({{f.at(f.lo, f.hi), f.at(f.lo, f.lo), f.at(f.hi, f.lo)}, mid, 1.5f});
   // The identity, dashed: where a frame would land without the warp.
   const Eigen::Vector2f a = f.at(f.lo, f.lo), b = f.at(f.hi, f.hi);
@@ -133,17 +160,18 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
          1.5f});
   Polyline2D warp{{}, curve_color, 2.5f};
   for (const WarpKnot& k : curve.knots())
-    warp.points.push_back(f.at(first + k.old_frame, first + k.new_frame));
+    warp.points.push_back(f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame)));
   scene.lines.push_back(warp);
   // Where the columns sample the curve: the pose the bottom row shows at each instant.
   for (double t : instants) {
+    if (ended_at(after, t)) continue;
     const int n = frame_index_at(after, t);
-    const Eigen::Vector2f p = f.at(first + curve.old_frame_at(n), after.frame_number(n));
+    const Eigen::Vector2f p = f.at(axes.old_value(curve.old_frame_at(n)), axes.new_value(n));
     scene.lines.push_back(circle(p.x(), p.y(), 3.0f, curve_color, 2.0f));
   }
   for (const WarpKnot& k : curve.knots()) {
     if (!k.pinned) continue;
-    const Eigen::Vector2f p = f.at(first + k.old_frame, first + k.new_frame);
+    const Eigen::Vector2f p = f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
     const float r = 6.0f;
     scene.lines.push_back({{{p.x() - r, p.y()},
                             {p.x(), p.y() - r},
@@ -153,46 +181,105 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
                            pin_color,
                            2.0f});
   }
+  if (cursor) {
+    const double n = std::min(*cursor * after.frames_per_second, double(after.frame_count() - 1));
+    const Eigen::Vector2f p = f.at(axes.old_value(curve.old_frame_at(n)), axes.new_value(n));
+    scene.lines.push_back({{{p.x(), float(f.top)}, {p.x(), float(f.top + f.height)}}, ink, 1.5f});
+    scene.lines.push_back(circle(p.x(), p.y(), 5.0f, ink, 2.5f));
+  }
   OIIO::ImageBuf plot = to_image_buf(renderer.render(scene), 3);
 
-  using AlignX = OIIO::ImageBufAlgo::TextAlignX;
-  using AlignY = OIIO::ImageBufAlgo::TextAlignY;
   const int small = std::max(10, font * 4 / 5);
-  for (double v = std::ceil(f.lo / step) * step; v <= f.hi + 1e-9; v += step) {
+  const auto tick_text = [](double v) {
     char s[32];
-    std::snprintf(s, sizeof s, "%g", v);
-    const Eigen::Vector2f x = f.at(v, f.lo), y = f.at(f.lo, v);
-    text(plot, int(x.x()), int(x.y()) + small + 4, s, small, mid, AlignX::Center);
-    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, s, small, mid, AlignX::Right);
-  }
-  text(plot, f.left + f.width / 2, height - font / 3, "old frame (original)", font, ink,
-       AlignX::Center);
-  text(plot, f.left - font * 4, f.top - font * 2 / 3, "new frame (warped)", font, ink);
+    std::snprintf(s, sizeof s, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
+    return std::string(s);
+  };
+  ticks(x_step, [&](double v) {
+    const Eigen::Vector2f x = f.at(v, f.lo);
+    text(plot, int(x.x()), int(x.y()) + small + 4, tick_text(v), small, mid, AlignX::Center);
+  });
+  ticks(y_step, [&](double v) {
+    const Eigen::Vector2f y = f.at(f.lo, v);
+    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, mid, AlignX::Right);
+  });
+  const std::string x_title = axes.seconds ? "original (s)" : "old frame (original)";
+  const std::string y_title = axes.seconds ? "warped (s)" : "new frame (warped)";
+  text(plot, f.left + f.width / 2, f.top + f.height + font * 3 - font / 3,
+       fit_text_middle(x_title, font, width), font, ink, AlignX::Center);
+  text(plot, std::max(2, f.left - font * 4), f.top - font * 2 / 3,
+       fit_text_middle(y_title, font, width - 4), font, ink);
   for (const WarpKnot& k : curve.knots()) {
     if (!k.pinned) continue;
-    const Eigen::Vector2f p = f.at(first + k.old_frame, first + k.new_frame);
+    const Eigen::Vector2f p = f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
     char s[48];  // as the pin is written on the command line, OLD:NEW
-    std::snprintf(s, sizeof s, "%g:%g", first + k.old_frame, first + k.new_frame);
+    std::snprintf(s, sizeof s, "%g:%g", axes.first + k.old_frame, axes.first + k.new_frame);
     text(plot, int(p.x()) + 9, int(p.y()) - 6, s, small, pin_color);
   }
-  // Legend, right of the plot.
-  const int lx = f.left + f.width + font * 2;
-  int ly = f.top + font;
+  // Legend, right of the plot, or beneath it in two columns when the plot is narrow.
+  int entry = 0;
   const auto legend = [&](const std::string& s, const Color& c) {
+    const int column = right ? 0 : entry % 2, row = right ? entry : entry / 2;
+    const int lx = right ? f.left + f.width + font * 2 : font / 2 + column * (width / 2);
+    const int ly = right ? f.top + font + row * font * 3 / 2
+                         : f.top + f.height + font * 5 + row * font * 3 / 2;
     text(plot, lx + font * 2, ly, s, small, ink, AlignX::Left, AlignY::Baseline);
-    const float row[] = {c.r, c.g, c.b};
+    const float row_rgb[] = {c.r, c.g, c.b};
     OIIO::ImageBufAlgo::fill(
-        plot, row, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
-    ly += font * 3 / 2;
+        plot, row_rgb, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
+    ++entry;
   };
   legend("warp curve", curve_color);
-  legend("identity (dashed)", mid);
-  legend("pins (diamonds)", pin_color);
-  legend("columns (dots)", curve_color);
+  legend(right ? "identity (dashed)" : "identity", mid);
+  legend(right ? "pins (diamonds)" : "pins", pin_color);
+  legend(right ? "columns (dots)" : "columns", curve_color);
   return plot;
 }
 
+// The inks of a strip on its background.
+struct Inks {
+  Color background, ink, page;
+  explicit Inks(const Color& b)
+      : background(b),
+        ink(luminance(b) < 0.45 ? Color{0.93f, 0.93f, 0.93f} : Color{0.12f, 0.12f, 0.13f}),
+        page(mix(b, ink, 0.08f)) {}
+};
+
+ClipOptions cell_clip_options(const Skeleton& skeleton, const Motion& before,
+                              const StripOptions& options) {
+  ClipOptions clip = options.clip;
+  clip.width = options.cell_width;
+  clip.height = options.cell_height;
+  clip.camera.mode = CameraMode::fixed;
+  clip.label = false;
+  clip.transparent = false;
+  if (!clip.camera.azimuth_deg) clip.camera.azimuth_deg = side_azimuth_deg(skeleton, before, clip);
+  return clip;
+}
+
+// A camera for one column: the view's fixed camera made to frame just `frames` (indices
+// into the view's clip), at the view's angles, so that the figures fill the cell.
+Camera framing(const ClipView& view, const std::vector<int>& frames) {
+  std::vector<Pose> poses;
+  std::vector<double> grounds;
+  for (int f : frames) {
+    poses.push_back(view.pose(f));
+    grounds.push_back(view.ground_height(f));
+  }
+  const ClipOptions& o = view.options();
+  // A fixed camera's first frame is the one framed as described (see camera.cpp's NB).
+  const CameraPath path = camera_path(
+      int(frames.size()), [&](int i) -> const Pose& { return poses[std::size_t(i)]; }, view.up(),
+      grounds, view.figure_height(), 1.0, double(o.width) / o.height,
+      view.bone_radius() * o.figure.joint_radius_scale, o.camera);
+  return path.camera(0);
+}
+
 }  // namespace
+
+bool ended_at(const Motion& motion, double seconds) {
+  return seconds * motion.frames_per_second > motion.frame_count() - 1 + 0.5;
+}
 
 int frame_index_at(const Motion& motion, double seconds) {
   const long index = std::lround(seconds * motion.frames_per_second);
@@ -211,51 +298,42 @@ std::vector<double> strip_instants(const Motion& before, const Motion& after, in
 OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
                             const Motion& after, const WarpCurve* curve,
                             const StripOptions& options) {
-  if (options.columns < 1 || options.columns > 64) throw InputError("--columns must be 1 to 64");
-  ClipOptions clip = options.clip;
-  clip.width = options.cell_width;
-  clip.height = options.cell_height;
-  clip.camera.mode = CameraMode::fixed;
-  clip.label = false;
-  clip.transparent = false;
-  if (!clip.camera.azimuth_deg) clip.camera.azimuth_deg = side_azimuth_deg(skeleton, before, clip);
-  // One view of both motions, one after the other, so that one fixed camera frames every
-  // cell of either row and one floor lies under both. Frame b of `before` is its frame b,
-  // frame a of `after` its frame after_start + a. Every cell takes frame 0's camera: the
-  // fixed camera's target at later frames is not quite frame 0's (camera_path).
+  if (options.columns < 1 || options.columns > 64) throw InputError("columns must be 1 to 64");
+  const ClipOptions clip = cell_clip_options(skeleton, before, options);
+  // One view of both motions, one after the other, so that one floor lies under both and a
+  // camera can frame any of their poses. Frame b of `before` is its frame b, frame a of
+  // `after` its frame after_start + a. The fixed camera takes frame 0's camera: its target
+  // at later frames is not quite frame 0's (camera_path).
   const Motion both = both_motions(before, after);
   const ClipView view = ClipView::analyse(skeleton, both, clip);
   const Scene frame_scene = view.scene(0);
   const int after_start = before.frame_count();
 
   const std::vector<double> instants = strip_instants(before, after, options.columns);
-  const Color background = clip.background;
-  const bool dark = luminance(background) < 0.45;
-  const Color ink = dark ? Color{0.93f, 0.93f, 0.93f} : Color{0.12f, 0.12f, 0.13f};
-  const Color page = mix(background, ink, 0.08f);
+  const Inks inks(clip.background);
+  const Color &background = inks.background, &ink = inks.ink, &page = inks.page;
   const int font = std::clamp(options.cell_height / 15, 12, 28);
   const int margin = font * 9;
   const int title_height = options.title.empty() ? 0 : font * 2;
   const int rows = options.overlay ? 1 : 2;
   const int grid_width = options.columns * options.cell_width + (options.columns - 1) * gap_px;
-  const int plot_height = curve ? std::max(font * 12, options.cell_height) : 0;
-  // Few or narrow columns still leave the plot (its axes, legend) and the title room.
-  const int plot_width = curve ? std::max(grid_width, font * 48) : 0;
-  const int title_width =
-      options.title.empty()
-          ? 0
-          : OIIO::ImageBufAlgo::text_size(options.title, font, label_font_path).width();
-  const int width = margin + std::max({grid_width, plot_width, title_width}) + gap_px;
+  // As wide as the cells: the plot's layout adapts (legend_at_right).
+  const int plot_width = grid_width;
+  const int plot_height = curve ? plot_height_for(options.cell_height, plot_width, font) : 0;
+  const int width = margin + grid_width + gap_px;
   const int height =
       title_height + rows * (options.cell_height + gap_px) + (curve ? plot_height + gap_px : 0);
   if (width > Renderer::max_size || height > Renderer::max_size)
     throw InputError("the strip would be " + std::to_string(width) + "x" + std::to_string(height) +
-                     " pixels, over 16384: use fewer --columns or a smaller --cell");
+                     " pixels, over " + std::to_string(Renderer::max_size) +
+                     ": use fewer columns or smaller cells");
 
   OIIO::ImageBuf strip(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
   const float page_rgb[] = {page.r, page.g, page.b};
   OIIO::ImageBufAlgo::fill(strip, page_rgb);
-  if (title_height) text(strip, margin, font * 3 / 2, options.title, font, ink);
+  if (title_height)
+    text(strip, font / 2, font * 3 / 2, fit_text_middle(options.title, font, width - font), font,
+         ink);
 
   FigureStyle ghost_style = clip.figure;
   ghost_style.left = ghost_style.right = ghost_style.centre = mix(clip.figure.centre, ink, 0.25f);
@@ -266,35 +344,66 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
     draw_label(cell, label, luminance(background));
     OIIO::ImageBufAlgo::paste(strip, x, y, 0, 0, cell);
   };
+  // A motion's first cell past its end: the background and the time it ended, once.
+  const auto ended_cell = [&](const Motion& motion, int x, int y) {
+    OIIO::ImageBuf cell(
+        OIIO::ImageSpec(options.cell_width, options.cell_height, 3, OIIO::TypeDesc::UINT8));
+    const float rgb[] = {background.r, background.g, background.b};
+    OIIO::ImageBufAlgo::fill(cell, rgb);
+    const std::string s = ended_text(motion);
+    const LabelLayout layout = label_layout(options.cell_width, options.cell_height, s);
+    text(cell, options.cell_width / 2, options.cell_height / 2, layout.text, layout.size_px,
+         mix(background, ink, 0.7f), AlignX::Center, AlignY::Center);
+    OIIO::ImageBufAlgo::paste(strip, x, y, 0, 0, cell);
+  };
+  const int small = std::max(10, font * 4 / 5);
+  const int title_room = margin - font - font / 2;
   const auto row_label = [&](int row, const std::string& name, const std::string& detail) {
     const int y = title_height + row * (options.cell_height + gap_px) + options.cell_height / 2;
-    text(strip, margin - font, y, name, font, ink, OIIO::ImageBufAlgo::TextAlignX::Right);
-    text(strip, margin - font, y + font * 3 / 2, detail, std::max(10, font * 4 / 5),
-         mix(page, ink, 0.6f), OIIO::ImageBufAlgo::TextAlignX::Right);
+    text(strip, margin - font, y, fit_text_middle(name, font, title_room), font, ink,
+         AlignX::Right);
+    text(strip, margin - font, y + font * 3 / 2, fit_text_middle(detail, small, title_room), small,
+         mix(page, ink, 0.6f), AlignX::Right);
   };
   const auto frames_detail = [](const Motion& m) {
-    char s[64];
-    std::snprintf(s, sizeof s, "%d frames", m.frame_count());
-    return std::string(s);
+    return std::to_string(m.frame_count()) + " frames";
   };
 
+  bool before_ended = false, after_ended = false;  // said so already
   for (int c = 0; c < options.columns; ++c) {
     const double t = instants[std::size_t(c)];
     const int x = margin + c * (options.cell_width + gap_px);
     const int b = frame_index_at(before, t), a = frame_index_at(after, t);
-    Scene after_scene = view.scene(after_start + a);
-    after_scene.camera = frame_scene.camera;
-    after_scene.ground = frame_scene.ground;
+    const bool b_on = !ended_at(before, t), a_on = !ended_at(after, t);
+    std::vector<int> shown;
+    if (b_on) shown.push_back(b);
+    if (a_on) shown.push_back(after_start + a);
+    const Camera camera = options.camera == StripCamera::fixed || shown.empty()
+                              ? frame_scene.camera
+                              : framing(view, shown);
+    const auto scene_at = [&](int frame) {
+      Scene scene = view.scene(frame);
+      scene.camera = camera;
+      scene.ground = frame_scene.ground;
+      return scene;
+    };
     if (options.overlay) {
-      after_scene.figures.push_back(view.figure(b, ghost_style));
-      paste(after_scene, cell_label(after, t), x, title_height);
+      if (!a_on && !b_on) continue;
+      Scene scene = scene_at(a_on ? after_start + a : b);
+      if (!a_on) scene.figures.clear();
+      if (b_on) scene.figures.push_back(view.figure(b, ghost_style));
+      paste(scene, a_on ? cell_label(after, t) : ended_text(after), x, title_height);
       continue;
     }
-    Scene before_scene = view.scene(b);
-    before_scene.camera = frame_scene.camera;
-    before_scene.ground = frame_scene.ground;
-    paste(before_scene, cell_label(before, t), x, title_height);
-    paste(after_scene, cell_label(after, t), x, title_height + options.cell_height + gap_px);
+    const int y_after = title_height + options.cell_height + gap_px;
+    if (b_on)
+      paste(scene_at(b), cell_label(before, t), x, title_height);
+    else if (!std::exchange(before_ended, true))
+      ended_cell(before, x, title_height);
+    if (a_on)
+      paste(scene_at(after_start + a), cell_label(after, t), x, y_after);
+    else if (!std::exchange(after_ended, true))
+      ended_cell(after, x, y_after);
   }
   if (options.overlay) {
     row_label(0, options.after_name, "over " + options.before_name + " (ghost)");
@@ -309,6 +418,120 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
                               0, 0, plot);
   }
   return strip;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The strip as a video.
+
+struct StripAnimation::Parts {
+  Motion both;
+  ClipOptions clip;
+  std::optional<ClipView> view;
+  Camera camera;
+  std::optional<Ground> ground;
+  FigureStyle ghost_style;
+  int font = 12, title_height = 0, plot_top = 0, plot_height = 0, after_x = 0;
+};
+
+StripAnimation::StripAnimation(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+                               const Motion& after, const WarpCurve* curve,
+                               const StripOptions& options, double frames_per_second)
+    : renderer_(&renderer),
+      before_(&before),
+      after_(&after),
+      curve_(curve),
+      options_(options),
+      frames_per_second_(frames_per_second),
+      parts_(std::make_unique<Parts>()) {
+  if (!(frames_per_second > 0) || !std::isfinite(frames_per_second))
+    throw InputError("the video's frame rate must be a positive number");
+  Parts& p = *parts_;
+  p.both = both_motions(before, after);
+  p.clip = cell_clip_options(skeleton, before, options);
+  p.view.emplace(ClipView::analyse(skeleton, p.both, p.clip));
+  const Scene first = p.view->scene(0);
+  p.camera = first.camera;
+  p.ground = first.ground;
+  p.ghost_style = p.clip.figure;
+  p.ghost_style.left = p.ghost_style.right = p.ghost_style.centre =
+      mix(p.clip.figure.centre, Inks(p.clip.background).ink, 0.25f);
+  p.ghost_style.opacity = options.ghost_opacity;
+
+  const double seconds = std::max(before.duration_seconds(), after.duration_seconds());
+  frame_count_ = std::max(1, int(std::lround(seconds * frames_per_second)));
+  p.font = std::clamp(options.cell_height / 15, 12, 28);
+  p.title_height = options.title.empty() ? 0 : p.font * 2;
+  const int cells = options.overlay ? 1 : 2;
+  const int cells_width = cells * options.cell_width + (cells - 1) * gap_px;
+  p.after_x = options.cell_width + gap_px;
+  p.plot_top = p.title_height + options.cell_height + gap_px;
+  p.plot_height = curve ? plot_height_for(options.cell_height * 2 / 3, cells_width, p.font) : 0;
+  width_ = cells_width;
+  height_ = p.plot_top + p.plot_height;
+  width_ += width_ % 2, height_ += height_ % 2;  // yuv420p halves both
+  if (width_ > Renderer::max_size || height_ > Renderer::max_size)
+    throw InputError("the video would be " + std::to_string(width_) + "x" +
+                     std::to_string(height_) + " pixels, over " +
+                     std::to_string(Renderer::max_size) + ": use smaller cells");
+}
+
+StripAnimation::~StripAnimation() = default;
+
+OIIO::ImageBuf StripAnimation::frame(int index) const {
+  const Parts& p = *parts_;
+  const Motion &before = *before_, &after = *after_;
+  const Inks inks(p.clip.background);
+  const double t = index / frames_per_second_;
+  const int after_start = before.frame_count();
+  OIIO::ImageBuf image(OIIO::ImageSpec(width_, height_, 3, OIIO::TypeDesc::UINT8));
+  const float page_rgb[] = {inks.page.r, inks.page.g, inks.page.b};
+  OIIO::ImageBufAlgo::fill(image, page_rgb);
+  if (p.title_height)
+    text(image, p.font / 2, p.font * 3 / 2,
+         fit_text_middle(options_.title, p.font, width_ - p.font), p.font, inks.ink);
+
+  const bool b_on = !ended_at(before, t), a_on = !ended_at(after, t);
+  const int b = frame_index_at(before, t), a = after_start + frame_index_at(after, t);
+  const auto cell = [&](std::vector<Figure> figures, const std::string& name,
+                        const std::string& label, int x) {
+    Scene scene;
+    scene.width = options_.cell_width;
+    scene.height = options_.cell_height;
+    scene.background = p.clip.background;
+    scene.camera = p.camera;
+    scene.ground = p.ground;
+    scene.figures = std::move(figures);
+    OIIO::ImageBuf picture = to_image_buf(renderer_->render(scene), 3);
+    draw_label(picture, label, luminance(p.clip.background));
+    const LabelLayout layout = label_layout(options_.cell_width, options_.cell_height, name);
+    draw_text(picture, layout.margin_px, layout.margin_px + layout.size_px,
+              fit_text_middle(name, layout.size_px, options_.cell_width - 2 * layout.margin_px),
+              layout.size_px, to_rgb(inks.ink));
+    OIIO::ImageBufAlgo::paste(image, x, p.title_height, 0, 0, picture);
+  };
+  const auto figures = [&](bool on, int frame) {
+    return on ? std::vector<Figure>{p.view->figure(frame, p.clip.figure)} : std::vector<Figure>{};
+  };
+  const auto label = [&](bool on, const Motion& m) {
+    return on ? cell_label(m, t) : ended_text(m);
+  };
+  if (options_.overlay) {
+    std::vector<Figure> both = figures(a_on, a);
+    if (b_on) both.push_back(p.view->figure(b, p.ghost_style));
+    cell(std::move(both), options_.after_name + " over " + options_.before_name, label(a_on, after),
+         0);
+  } else {
+    cell(figures(b_on, b), options_.before_name, label(b_on, before), 0);
+    cell(figures(a_on, a), options_.after_name, label(a_on, after), p.after_x);
+  }
+  if (curve_) {
+    const int cells = options_.overlay ? 1 : 2;
+    const int plot_width = cells * options_.cell_width + (cells - 1) * gap_px;
+    const OIIO::ImageBuf plot = render_plot(*renderer_, before, after, *curve_, {}, plot_width,
+                                            p.plot_height, p.font, p.clip.background, inks.ink, t);
+    OIIO::ImageBufAlgo::paste(image, 0, p.plot_top, 0, 0, plot);
+  }
+  return image;
 }
 
 }  // namespace kinema::render

@@ -805,4 +805,68 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()};
 }
 
+namespace {
+// An image from write_video's caller into `frame` (RGB24 for a GIF, else through `scaler`).
+void convert_image(const OIIO::ImageBuf& image, int width, int height, AVFrame* frame,
+                   SwsContext* scaler) {
+  const OIIO::ImageSpec& spec = image.spec();
+  if (spec.width != width || spec.height != height || spec.nchannels != 3 ||
+      spec.format != OIIO::TypeDesc::UINT8 || !image.localpixels())
+    throw std::invalid_argument("write_video: a frame is not 8-bit RGB of the video's size");
+  if (const int result = av_frame_make_writable(frame); result < 0)
+    throw std::runtime_error("cannot allocate a video frame: " + av_error_text(result));
+  const auto* rgb = static_cast<const std::uint8_t*>(image.localpixels());
+  const int stride = int(image.scanline_stride());
+  if (scaler) {
+    sws_scale(scaler, &rgb, &stride, 0, height, frame->data, frame->linesize);
+    return;
+  }
+  for (int y = 0; y < height; ++y)
+    std::memcpy(frame->data[0] + std::ptrdiff_t(y) * frame->linesize[0],
+                rgb + std::ptrdiff_t(y) * stride, std::size_t(width) * 3);
+}
+}  // namespace
+
+SequenceSummary write_video(const VideoOptions& options, int width, int height, int frame_count,
+                            const std::function<OIIO::ImageBuf(int)>& frame_at) {
+  if (frame_count < 1) throw std::invalid_argument("write_video: no frames");
+  check_video_options(options, width, height, /*transparent=*/false);
+  const auto started = std::chrono::steady_clock::now();
+  av_log_set_level(AV_LOG_ERROR);
+  const bool gif = options.format == VideoFormat::gif;
+  const AVRational time_base = av_inv_q(frame_rate_of(options.frames_per_second));
+  Output output(options);
+  Encoder encoder(options, width, height, output);
+  encoder.write_header(options, frame_count);
+  const FramePtr frame = make_frame(gif ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P, width, height);
+  const ScalerPtr scaler = gif ? nullptr : make_scaler(width, height, AV_PIX_FMT_RGB24);
+  std::unique_ptr<PaletteMapper> mapper;
+  if (gif) {
+    PaletteMaker maker(width, height, time_base);
+    const int samples = std::min(frame_count, palette_sample_frames);
+    for (int k = 0; k < samples; ++k) {
+      const int index = samples > 1 ? int((long long)k * (frame_count - 1) / (samples - 1)) : 0;
+      convert_image(frame_at(index), width, height, frame.get(), nullptr);
+      frame->pts = index;
+      maker.add(frame.get());
+    }
+    const FramePtr palette = maker.palette();
+    mapper = std::make_unique<PaletteMapper>(width, height, time_base, palette.get());
+  }
+  for (int index = 0; index < frame_count; ++index) {
+    convert_image(frame_at(index), width, height, frame.get(), scaler.get());
+    frame->pts = index;
+    if (mapper)
+      mapper->map(frame.get(), encoder);
+    else
+      encoder.send(frame.get());
+    if (options.progress) options.progress({index + 1, output.bytes_written()});
+  }
+  if (mapper) mapper->map(nullptr, encoder);
+  encoder.finish();
+  output.commit();
+  return {frame_count, output.bytes_written(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()};
+}
+
 }  // namespace kinema::render

@@ -24,6 +24,13 @@ struct Color {
 // InputError naming the text otherwise.
 Color parse_color(std::string_view text);
 double luminance(const Color& color);  // relative luminance, 0..1, of the decoded colour
+// `a` moved the fraction `t` of the way to `b`, in encoded values (tints for text, grids,
+// ghosts and joints: shades chosen by eye, not light added up).
+inline Color mix(const Color& a, const Color& b, float t) {
+  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+}
+// As the Rgb of color.h, for drawing text (image.h).
+inline Rgb to_rgb(const Color& c) { return {c.r, c.g, c.b}; }
 
 // A capsule: a cylinder between two points with hemispherical caps. A joint is a capsule
 // whose two ends coincide (a sphere).

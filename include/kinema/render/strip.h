@@ -1,16 +1,21 @@
 // Before/after comparison strips: what a time warp did, in one picture.
 //
 // Rows mode: the top row is the original motion, the bottom row the warped one, both
-// sampled at the same N instants (columns) and seen by the same fixed camera, so that the
-// motion reads left to right and a column compares the two at one moment. Overlay mode:
-// one row, the warped figure drawn over a translucent ghost of the original. Under the
-// rows, when a warp curve is given, a plot of it: new frame against old frame, the pins
-// marked, the identity dashed.
+// sampled at the same N instants (columns), so that the motion reads left to right and a
+// column compares the two at one moment. Both rows of a column share one camera (see
+// StripCamera). A motion that has ended by a column's instant says so once, in its first
+// cell past the end, and leaves the later ones empty. Overlay mode: one row, the warped
+// figure drawn over a translucent ghost of the original. Under the rows, when a warp curve
+// is given, a plot of it: new frame against old frame (in seconds when the two rates
+// differ, as after --fps, so that an unchanged speed is the identity), the pins marked, the
+// identity dashed.
 #pragma once
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "kinema/motion.h"
 #include "kinema/render/clip.h"
@@ -20,6 +25,14 @@
 
 namespace kinema::render {
 
+enum class StripCamera {
+  // One camera per column, shared by both rows: it frames the two figures at that
+  // instant, so that they fill the cell and before and after stay comparable.
+  column,
+  // One camera for every cell, framing both whole motions (where they go over the clip).
+  fixed,
+};
+
 struct StripOptions {
   int columns = 6;
   int cell_width = 320;
@@ -28,8 +41,9 @@ struct StripOptions {
   std::string before_name = "original";  // row labels in the left margin
   std::string after_name = "warped";
   std::string title;  // a line over the rows; empty for none
-  // Style, background, camera angles. The camera mode is always fixed; with no azimuth
-  // given the camera looks at the side of the original's travel, so it runs left to right.
+  StripCamera camera = StripCamera::column;
+  // Style, background, camera angles. With no azimuth given the camera looks at the side of
+  // the original's travel, so that it runs left to right.
   ClipOptions clip;
   float ghost_opacity = 0.3f;
 };
@@ -41,10 +55,47 @@ std::vector<double> strip_instants(const Motion& before, const Motion& after, in
 // The frame index of `motion` shown at `seconds` (nearest frame, clamped to the motion).
 int frame_index_at(const Motion& motion, double seconds);
 
+// Whether `motion` has ended by `seconds`: its last frame is more than half a frame before.
+bool ended_at(const Motion& motion, double seconds);
+
 // Renders the strip as one 8-bit RGB image. `curve` may be null (e.g. comparing with
 // another recorded motion): then there is no plot.
 OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton,
                             const Motion& before, const Motion& after, const WarpCurve* curve,
                             const StripOptions& options);
+
+// The comparison as a video: the two motions side by side (or the overlay), each cell
+// labelled with its name and the instant, both at the same instant in every frame, seen
+// by one fixed camera (a camera that moved with each instant would pump in and out), and
+// the warp curve beneath with a cursor at the current instant. Frame i shows i /
+// frames_per_second seconds; there are as many frames as last the longer motion
+// (Motion::duration_seconds). Width and height are even, as H.264 needs.
+class StripAnimation {
+ public:
+  StripAnimation(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+                 const Motion& after, const WarpCurve* curve, const StripOptions& options,
+                 double frames_per_second);
+  ~StripAnimation();
+  StripAnimation(const StripAnimation&) = delete;
+  StripAnimation& operator=(const StripAnimation&) = delete;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int frame_count() const { return frame_count_; }
+  double frames_per_second() const { return frames_per_second_; }
+  // Frame `index`, 8-bit RGB, width() x height(). Renders on the calling thread.
+  OIIO::ImageBuf frame(int index) const;
+
+ private:
+  struct Parts;
+  Renderer* renderer_;
+  const Motion* before_;
+  const Motion* after_;
+  const WarpCurve* curve_;
+  StripOptions options_;
+  double frames_per_second_;
+  int width_ = 0, height_ = 0, frame_count_ = 0;
+  std::unique_ptr<Parts> parts_;  // the view of both motions and the layout
+};
 
 }  // namespace kinema::render

@@ -83,4 +83,11 @@ void check_video_options(const VideoOptions& options, int width, int height, boo
 // InputError "path: cannot write: <reason>" (e.g. "No space left on device").
 SequenceSummary render_video(const ClipView& view, Renderer& renderer, const VideoOptions& options);
 
+// The frames `frame_at` draws, 8-bit RGB of width x height, into the video `options.path`:
+// frame i is frame_at(i), asked for in order on the calling thread (and, for a GIF, for a
+// sample of frames first, for the palette). For pictures that are not one clip's frames
+// (kinema strip's video); written atomically and checked as render_video, but serially.
+SequenceSummary write_video(const VideoOptions& options, int width, int height, int frame_count,
+                            const std::function<OIIO::ImageBuf(int)>& frame_at);
+
 }  // namespace kinema::render
