@@ -54,8 +54,8 @@ std::string fit_text_middle(std::string_view text, int size, int max_width);
 
 // Burns `text` into the lower-left corner of `image`, dark or light so that it reads on
 // `background_luminance` (0..1). The text's size follows the image's smaller side (1/28 of
-// it: 17 px at 640x480, at least 11 px where that is at most an eighth of it), so that a tall image does not
-// get text wider than itself. Fields of the text are separated by two or more spaces
+// it: 17 px at 640x480, at least 11 px where that is at most an eighth of it), so that a tall image
+// does not get text wider than itself. Fields of the text are separated by two or more spaces
 // ("frame 12   0.100 s"); when the whole text does not fit the width, fields are dropped
 // from the end, and a first field still too wide is drawn smaller (down to 6 px).
 void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance);
