@@ -16,8 +16,7 @@ void print_warnings(const std::vector<std::string>& warnings) {
     std::fprintf(stderr, "kinema: warning: %s\n", escape_for_terminal(w).c_str());
 }
 
-Clip load_clip(const std::string& first_path, const std::string& second_path,
-               ReadOptions options) {
+Clip load_clip(const std::string& first_path, const std::string& second_path, ReadOptions options) {
   options.amc = motion_reading;
   Clip clip = read_clip(first_path, second_path, options);
   print_warnings(clip.warnings);

@@ -11,6 +11,7 @@
 #include "kinema/file.h"
 #include "kinema/image.h"
 #include "kinema/mocap.h"
+#include "kinema/render/video.h"
 #include "size_option.h"
 #include "validators.h"
 #include "warp_options.h"
@@ -26,6 +27,9 @@ void add_strip_command(CLI::App& app) {
     std::optional<double> azimuth, elevation;
     int columns = 6;
     bool overlay = false;
+    std::string camera = "column";
+    double fps_out = 30.0;
+    CLI::Option* fps_out_option = nullptr;
     std::string gl = "auto";
     std::optional<double> fps_after;
   };
@@ -45,13 +49,29 @@ void add_strip_command(CLI::App& app) {
                   "Frames per second of the --after motion (default: what its file records, "
                   "else 120, as for the first motion; --fps-in is the first motion's alone)")
       ->check(frame_rate());
-  cmd->add_option("-o,--output", o->output_path, "The strip image (.png)")->required();
+  cmd->add_option("-o,--output", o->output_path,
+                  "The strip image (.png, or any image format), or a video of the comparison "
+                  "(.mp4, .mkv, .webm, .gif): both motions side by side (or the overlay) at the "
+                  "same instant, the warp curve beneath with a cursor at that instant")
+      ->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--cell", o->cell, "Size of one cell WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--overlay", o->overlay,
                 "One row: the warped figure over a translucent ghost of the original");
+  cmd->add_option("--camera", o->camera,
+                  "column: one camera per column, shared by both rows, framing the two figures "
+                  "at that instant; fixed: one camera for every cell, framing both whole "
+                  "motions (a video always uses fixed)")
+      ->check(CLI::IsMember({"column", "fixed"}))
+      ->capture_default_str();
+  o->fps_out_option =
+      cmd->add_option("--fps-out", o->fps_out,
+                      "Frames per second of a video (-o NAME.mp4, .mkv, .webm, .gif), 1 to 240 "
+                      "(a GIF at most 50); it lasts as long as the longer motion")
+          ->check(number_in(1.0, 240.0))
+          ->capture_default_str();
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
                   "travel, so motion reads left to right)")
@@ -69,10 +89,23 @@ void add_strip_command(CLI::App& app) {
     parse_size("--cell", o->cell, options.cell_width, options.cell_height);
     options.columns = o->columns;
     options.overlay = o->overlay;
+    options.camera =
+        o->camera == "fixed" ? render::StripCamera::fixed : render::StripCamera::column;
     options.clip.background = render::parse_color(o->background);
     options.clip.camera.azimuth_deg = o->azimuth;
     options.clip.camera.elevation_deg = o->elevation;
-    check_writable_format(o->output_path);
+    const std::optional<render::VideoFormat> video_format =
+        render::video_format_for_path(o->output_path);
+    render::VideoOptions video;
+    if (video_format) {
+      video.path = o->output_path;
+      video.format = *video_format;
+      video.frames_per_second = o->fps_out;
+    } else {
+      if (*o->fps_out_option)
+        throw UsageError("--fps-out is for video output (-o NAME.mp4, .mkv, .webm, .gif)");
+      check_writable_format(o->output_path);
+    }
 
     if (o->fps_after && o->after_path.empty())
       throw UsageError("--fps-after is the rate of the --after motion; it goes with --after");
@@ -98,6 +131,13 @@ void add_strip_command(CLI::App& app) {
     }
     ensure_writable_directory(std::filesystem::path(o->output_path).parent_path().string());
     render::Renderer renderer(to_gl_backend(o->gl));
+    if (video_format) {
+      const render::StripAnimation animation(renderer, skeleton, before, after,
+                                             curve ? &*curve : nullptr, options, o->fps_out);
+      render::write_video(video, animation.width(), animation.height(), animation.frame_count(),
+                          [&](int i) { return animation.frame(i); });
+      return;
+    }
     const OIIO::ImageBuf strip =
         render::render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
     write_image_atomic(o->output_path, strip);
