@@ -22,18 +22,12 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton, bool degr
                      std::to_string(skeleton.channel_count));
   std::string out;
   out.reserve(std::size_t(motion.frame_count()) * skeleton.bones.size() * 40 + 128);
-  out +=
-      "# written by kinema
-      ";
-      out += frame_rate_comment(motion.frames_per_second);  // AMC has no field for it
-  out +=
-      ":FULLY-SPECIFIED
-      ";
-      // A skeleton widened for mocapPlayer's files is written the same way, readable with its ASF.
-      if (skeleton.all_joints_3dof) out +=
-      ":FORCE-ALL-JOINTS-BE-3DOF
-      ";
-      out += degrees ? ":DEGREES\n" : ":RADIANS\n";
+  out += "# written by kinema\n";
+  out += frame_rate_comment(motion.frames_per_second);  // AMC has no field for it
+  out += ":FULLY-SPECIFIED\n";
+  // A skeleton widened for mocapPlayer's files is written the same way, readable with its ASF.
+  if (skeleton.all_joints_3dof) out += ":FORCE-ALL-JOINTS-BE-3DOF\n";
+  out += degrees ? ":DEGREES\n" : ":RADIANS\n";
   for (int f = 0; f < motion.frame_count(); ++f) {
     const std::span<const double> frame = motion.frame(f);
     out += std::to_string(motion.frame_number(f));
