@@ -286,9 +286,9 @@ TEST(ReadClip, OneBvhOrAnAsfAndAnAmc) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("needs its AMC motion"), std::string::npos);
   }
-  EXPECT_EQ(read_clip(test::sample_asf, "", {.motion_required = false, .frames_per_second = {}})
-                .motion.frame_count(),
-            0);
+  ReadOptions skeleton_only;
+  skeleton_only.motion_required = false;
+  EXPECT_EQ(read_clip(test::sample_asf, "", skeleton_only).motion.frame_count(), 0);
   EXPECT_GT(read_clip(test::sample_asf, test::sample_amc).motion.frame_count(), 0);
 }
 
