@@ -110,23 +110,28 @@ struct ViewFrame {
   bool orthographic = false;
 };
 
+// Calls `visit` with every joint of every frame f, relative to targets[f].
+template <typename Visit>
+void for_each_joint_around(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>& targets,
+                           Visit visit) {
+  for (int f = 0; f < int(targets.size()); ++f) {
+    const Eigen::Vector3d& target = targets[std::size_t(f)];
+    const Pose& pose = pose_at(f);
+    for (const auto* points : {&pose.tip, &pose.start})
+      for (const Eigen::Vector3d& p : *points) visit(Eigen::Vector3d(p - target));
+  }
+}
+
 // The half height an orthographic view needs so that every joint of frame f, seen around
 // targets[f], lies inside it (with the same margin as the perspective fit).
 double fit_half_height(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>& targets,
                        const ViewFrame& v, double pad) {
   const double aspect = v.tan_x / v.tan_y;
   double half = 1e-3;
-  for (int f = 0; f < int(targets.size()); ++f) {
-    const Eigen::Vector3d& target = targets[std::size_t(f)];
-    const Pose& pose = pose_at(f);
-    for (const auto* points : {&pose.tip, &pose.start}) {
-      for (const Eigen::Vector3d& p : *points) {
-        const Eigen::Vector3d q = p - target;
-        half = std::max(
-            {half, (std::abs(q.dot(v.right)) + pad) / aspect, std::abs(q.dot(v.screen_up)) + pad});
-      }
-    }
-  }
+  for_each_joint_around(pose_at, targets, [&](const Eigen::Vector3d& q) {
+    half = std::max(
+        {half, (std::abs(q.dot(v.right)) + pad) / aspect, std::abs(q.dot(v.screen_up)) + pad});
+  });
   return half / view_margin;
 }
 
@@ -135,18 +140,11 @@ double fit_half_height(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>
 double fit_distance(const PoseAt& pose_at, const std::vector<Eigen::Vector3d>& targets,
                     const ViewFrame& v, double pad) {
   double distance = 1e-3;
-  for (int f = 0; f < int(targets.size()); ++f) {
-    const Eigen::Vector3d& target = targets[std::size_t(f)];
-    const Pose& pose = pose_at(f);
-    for (const auto* points : {&pose.tip, &pose.start}) {
-      for (const Eigen::Vector3d& p : *points) {
-        const Eigen::Vector3d q = p - target;
-        const double z = q.dot(v.back);
-        distance = std::max({distance, z + (std::abs(q.dot(v.right)) + pad) / v.tan_x,
-                             z + (std::abs(q.dot(v.screen_up)) + pad) / v.tan_y});
-      }
-    }
-  }
+  for_each_joint_around(pose_at, targets, [&](const Eigen::Vector3d& q) {
+    const double z = q.dot(v.back);
+    distance = std::max({distance, z + (std::abs(q.dot(v.right)) + pad) / v.tan_x,
+                         z + (std::abs(q.dot(v.screen_up)) + pad) / v.tan_y});
+  });
   return distance;
 }
 
