@@ -24,21 +24,8 @@ using test::sample_asf;
 
 using Files = std::map<std::string, std::string>;  // relative name -> bytes
 
-Files files_with_bytes(const std::string& dir) {
-  Files files;
-  if (!fs::exists(dir)) return files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file())
-      files[fs::relative(entry.path(), dir).string()] = test::read_text(entry.path().string());
-  }
-  return files;
-}
-
-std::set<std::string> names_of(const Files& files) {
-  std::set<std::string> names;
-  for (const auto& [name, bytes] : files) names.insert(name);
-  return names;
-}
+using test::files_with_bytes;
+using test::names_of;
 
 // Both hold the same files with the same bytes (names listed on failure, not bytes).
 void expect_same_files(const Files& actual, const Files& expected, const std::string& what) {

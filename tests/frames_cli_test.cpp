@@ -14,18 +14,11 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  if (!fs::exists(dir)) return files;
-  for (const auto& entry : fs::directory_iterator(dir))
-    files[entry.path().filename().string()] = test::read_text(entry.path().string());
-  return files;
-}
+using test::files_with_bytes;
 
+// The files directly in `dir` (its output directories have no subdirectories).
 std::set<std::string> names_in(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& [name, bytes] : files_with_bytes(dir)) names.insert(name);
-  return names;
+  return test::names_of(test::files_with_bytes(dir));
 }
 
 class FramesCli : public ::testing::Test {

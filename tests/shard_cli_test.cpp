@@ -18,23 +18,8 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// Every regular file under `dir` (relative name) with its bytes.
-std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  if (!fs::exists(dir)) return files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) {
-      files[fs::relative(entry.path(), dir).string()] = test::read_text(entry.path().string());
-    }
-  }
-  return files;
-}
-
-std::set<std::string> names_of(const std::map<std::string, std::string>& files) {
-  std::set<std::string> names;
-  for (const auto& [name, bytes] : files) names.insert(name);
-  return names;
-}
+using test::files_with_bytes;
+using test::names_of;
 
 // "f_00010.png" ... for AMC frame numbers first..last.
 std::set<std::string> frame_names(int first, int last) {

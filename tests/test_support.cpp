@@ -77,4 +77,20 @@ void unset_scheduler_variables() {
     unsetenv(name);
 }
 
+std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> files;
+  if (!fs::exists(dir)) return files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file())
+      files[fs::relative(entry.path(), dir).string()] = read_text(entry.path().string());
+  return files;
+}
+
+std::set<std::string> names_of(const std::map<std::string, std::string>& files) {
+  std::set<std::string> names;
+  for (const auto& [name, bytes] : files) names.insert(name);
+  return names;
+}
+
 }  // namespace kinema::test

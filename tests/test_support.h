@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,12 @@ std::string make_temp_dir();
 // Kubernetes Indexed Jobs): the kinema processes a test starts inherit the environment, and
 // a test run inside a job array must not pass its own task ID on.
 void unset_scheduler_variables();
+
+// Every regular file under `dir` (name relative to it) with its bytes; empty when `dir` does
+// not exist.
+std::map<std::string, std::string> files_with_bytes(const std::string& dir);
+// The names of `files`.
+std::set<std::string> names_of(const std::map<std::string, std::string>& files);
 
 // One row of a `frame,bone,x,y,z` positions CSV (kinema positions, shared/mocap/reference).
 struct PositionRow {
