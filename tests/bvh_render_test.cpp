@@ -16,7 +16,7 @@ namespace kinema::render {
 namespace {
 
 using test::Box;
-using test::coloured_box;
+using test::figure_box;
 
 const char* const leg_bvh =
     "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
@@ -106,7 +106,7 @@ TEST(BvhFigure, CmuWalkIsFramedAlikeInAnyUnit) {
     const Clip clip = parse_bvh(scaled_walk(scale), "walk.bvh");
     const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, options);
     EXPECT_EQ(view.up(), Eigen::Vector3d::UnitY());
-    boxes.push_back(coloured_box(renderer.render(view.scene(200))));
+    boxes.push_back(figure_box(renderer.render(view.scene(200))));
   }
   const Box& a = boxes[0];
   EXPECT_GT(a.count, 1500);                    // both sides drawn

@@ -53,10 +53,9 @@ double fill(const Box& box, int width, int height) {
 // (the follow camera, which frames one instant, not the whole path) fills a good part of it.
 void expect_framed(const ClipView& clip, int frame, const std::string& what) {
   const Pixels p = renderer().render(clip.scene(frame));
-  int counts[4] = {0, 0, 0, 0};
-  const Box box = figure_box(p, counts);
-  EXPECT_GT(counts[int(Hue::blue)], 50) << what << ", frame " << frame;
-  EXPECT_GT(counts[int(Hue::orange)], 50) << what << ", frame " << frame;
+  const Box box = figure_box(p);
+  EXPECT_GT(box.of(Hue::blue), 50) << what << ", frame " << frame;
+  EXPECT_GT(box.of(Hue::orange), 50) << what << ", frame " << frame;
   EXPECT_GT(box.x0, 2) << what << ", frame " << frame;
   EXPECT_GT(box.y0, 2) << what << ", frame " << frame;
   EXPECT_LT(box.x1, p.width - 3) << what << ", frame " << frame;
@@ -86,8 +85,7 @@ TEST(Camera, FixedCameraCentresTheWholeMotion) {
   const ClipView clip = view_of(camera);
   Box all;
   for (int f = 0; f < clip.frame_count(); f += 10) {
-    int counts[4] = {0, 0, 0, 0};
-    const Box box = figure_box(renderer().render(clip.scene(f)), counts);
+    const Box box = figure_box(renderer().render(clip.scene(f)));
     all.x0 = std::min(all.x0, box.x0), all.x1 = std::max(all.x1, box.x1);
     all.y0 = std::min(all.y0, box.y0), all.y1 = std::max(all.y1, box.y1);
   }
@@ -204,8 +202,7 @@ TEST(Camera, FitFillsTheFrameAtAnyFieldOfView) {
     CameraOptions camera;
     camera.fov_deg = fov;
     const ClipView clip = view_of(camera);
-    int counts[4] = {0, 0, 0, 0};
-    const Box box = figure_box(renderer().render(clip.scene(100)), counts);
+    const Box box = figure_box(renderer().render(clip.scene(100)));
     fills[i++] = fill(box, 320, 240);
     expect_framed(clip, 100, "fov " + std::to_string(fov));
   }

@@ -90,7 +90,7 @@ TEST(Cli, UsageErrorsInKinemasWords) {
       {"render " + clip + "--camera fixd",
        "kinema render: --camera: expected follow or fixed, got 'fixd'"},
       {"render " + clip + "--elevation 100",
-       "kinema render: --elevation: expected a number from -89 to 89, got '100'"},
+       "kinema render: --elevation: expected a number from -90 to 90, got '100'"},
       {"render " + clip + "--fov nan", "kinema render: --fov: expected a finite number, got 'nan'"},
       {"render " + clip + "--size", "kinema render: --size: needs a value"},
       {"render", "kinema render: missing SKELETON (see 'kinema render --help')"},

@@ -48,7 +48,7 @@ TEST(DialectRender, EveryDialectShowsTheWholeFigure) {
         std::pair{dialects + "motiondata.asf", dialects + "motiondata.amc"}}) {
     const Clip clip = read_clip(asf, amc);
     const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, options);
-    const test::Box box = test::coloured_box(renderer.render(view.scene(20)));
+    const test::Box box = test::figure_box(renderer.render(view.scene(20)));
     EXPECT_GT(box.count, 1500) << amc;                      // both sides drawn
     EXPECT_GT(box.y1 - box.y0, options.height / 2) << amc;  // a standing figure
     EXPECT_GT(box.x0, 2) << amc;

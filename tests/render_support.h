@@ -36,29 +36,6 @@ inline CompareThresholds golden_thresholds() {
   return t;
 }
 
-// The figure's bounding box in a rendered frame.
-struct Box {
-  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-  int count = 0;  // coloured_box: the pixels inside that count
-  int width() const { return x1 - x0 + 1; }
-  int height() const { return y1 - y0 + 1; }
-};
-
-// Pixels that are neither background nor floor: saturated ones.
-inline Box coloured_box(const Pixels& p) {
-  Box box;
-  for (int y = 0; y < p.height; ++y)
-    for (int x = 0; x < p.width; ++x) {
-      const std::uint8_t* px = p.rgba.data() + 4 * (std::size_t(y) * p.width + x);
-      const int spread = std::max({px[0], px[1], px[2]}) - std::min({px[0], px[1], px[2]});
-      if (spread < 60) continue;  // grey: background, floor, grid, shadow, centre line
-      ++box.count;
-      box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
-      box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
-    }
-  return box;
-}
-
 // Classifies an RGBA pixel as one of the figure's three colours, by hue.
 enum class Hue { other, blue, orange, grey };
 inline Hue hue(const std::uint8_t* p) {
@@ -70,14 +47,24 @@ inline Hue hue(const std::uint8_t* p) {
 }
 
 // The bounding box of the figure's left and right pixels (blue and orange: not the centre
-// line, floor or grid), counting every pixel's hue into `counts`.
-inline Box figure_box(const Pixels& p, int counts[4]) {
+// line, floor or grid) in a rendered frame.
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int count = 0;               // the blue and orange pixels
+  int hues[4] = {0, 0, 0, 0};  // every pixel's Hue
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+  int of(Hue h) const { return hues[int(h)]; }
+};
+
+inline Box figure_box(const Pixels& p) {
   Box box;
   for (int y = 0; y < p.height; ++y) {
     for (int x = 0; x < p.width; ++x) {
       const Hue h = hue(p.rgba.data() + (std::size_t(y) * p.width + x) * 4);
-      counts[int(h)]++;
+      box.hues[int(h)]++;
       if (h == Hue::blue || h == Hue::orange) {
+        ++box.count;
         box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
         box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
       }

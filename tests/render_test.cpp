@@ -203,11 +203,10 @@ TEST(ClipView, SampleFigureShowsThreeSidesAndStaysInFrame) {
     EXPECT_EQ(clip.up(), Eigen::Vector3d::UnitY());
     for (int f = 0; f < clip.frame_count(); f += 60) {
       const Pixels p = renderer().render(clip.scene(f));
-      int counts[4] = {0, 0, 0, 0};
-      const Box box = figure_box(p, counts);
-      EXPECT_GT(counts[int(Hue::blue)], 150) << "left side, frame " << f;
-      EXPECT_GT(counts[int(Hue::orange)], 150) << "right side, frame " << f;
-      EXPECT_GT(counts[int(Hue::grey)], 100) << "centre line, frame " << f;
+      const Box box = figure_box(p);
+      EXPECT_GT(box.of(Hue::blue), 150) << "left side, frame " << f;
+      EXPECT_GT(box.of(Hue::orange), 150) << "right side, frame " << f;
+      EXPECT_GT(box.of(Hue::grey), 100) << "centre line, frame " << f;
       // Inside the picture, not touching an edge.
       EXPECT_GT(box.x0, 2);
       EXPECT_GT(box.y0, 2);

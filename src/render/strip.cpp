@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <numbers>
 
 #include "kinema/error.h"
@@ -134,10 +135,11 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
   scene.width = width;
   scene.height = height;
   scene.background = background;
-  // About one tick per five text heights along each axis: nice_step(2 L) lies in
-  // (0.8 L, 2 L].
+  // About one tick per five text heights along each axis (nice_step(2 L) lies in
+  // (0.8 L, 2 L]), and at least two ticks on a short axis.
   const auto tick_step = [&](int pixels) {
-    return nice_step(2.0 * (f.hi - f.lo) / std::max(2, pixels / (font * 5)));
+    const double range = f.hi - f.lo;
+    return nice_step(std::min(2.0 * range / std::max(1, pixels / (font * 5)), range / 2.0));
   };
   const double x_step = tick_step(f.width), y_step = tick_step(f.height);
   const auto ticks = [&](double step, const auto& each) {
@@ -357,12 +359,17 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
   };
   const int small = std::max(10, font * 4 / 5);
   const int title_room = margin - font - font / 2;
-  const auto row_label = [&](int row, const std::string& name, const std::string& detail) {
-    const int y = title_height + row * (options.cell_height + gap_px) + options.cell_height / 2;
+  // The row's name, then one or more smaller lines beneath it.
+  const auto row_label = [&](int row, const std::string& name,
+                             std::initializer_list<std::string> details) {
+    int y = title_height + row * (options.cell_height + gap_px) + options.cell_height / 2;
     text(strip, margin - font, y, fit_text_middle(name, font, title_room), font, ink,
          AlignX::Right);
-    text(strip, margin - font, y + font * 3 / 2, fit_text_middle(detail, small, title_room), small,
-         mix(page, ink, 0.6f), AlignX::Right);
+    for (const std::string& detail : details) {
+      y += font * 3 / 2;
+      text(strip, margin - font, y, fit_text_middle(detail, small, title_room), small,
+           mix(page, ink, 0.6f), AlignX::Right);
+    }
   };
   const auto frames_detail = [](const Motion& m) {
     return std::to_string(m.frame_count()) + " frames";
@@ -405,10 +412,10 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
       ended_cell(after, x, y_after);
   }
   if (options.overlay) {
-    row_label(0, options.after_name, "over " + options.before_name + " (ghost)");
+    row_label(0, options.after_name, {"over " + options.before_name, "(ghost)"});
   } else {
-    row_label(0, options.before_name, frames_detail(before));
-    row_label(1, options.after_name, frames_detail(after));
+    row_label(0, options.before_name, {frames_detail(before)});
+    row_label(1, options.after_name, {frames_detail(after)});
   }
   if (curve) {
     const OIIO::ImageBuf plot = render_plot(renderer, before, after, *curve, instants, plot_width,
