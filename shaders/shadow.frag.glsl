@@ -1,6 +1,6 @@
 #version 330 core
 // One caster's shadow into the shadow map, blended with GL_MAX: where shadows overlap the
-// strongest counts. The same shadow as shaders/ground.frag.glsl's shadow().
+// strongest counts. The same shadow as shaders/floor_shadow.frag.glsl computes exactly.
 in vec2 v_plane;
 flat in vec4 v_start;  // plane u, plane v, height, radius
 flat in vec4 v_end;    // plane u, plane v, height, opacity

@@ -23,7 +23,8 @@
 //   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane);
 //   1. the background, by glClear (any full-screen pass costs llvmpipe some 2 ms of CPU);
 //   2. solid figures' fully covered pixels, opaque, writing depth;
-//   3. the ground's grid and shadows, over the background, behind the figures;
+//   3. the ground's grid, over the background, behind the figures, and its shadows over
+//      the grid, drawn only over the shadows' box;
 //   4. solid figures' partly covered pixels, over all that (depth tested, not written);
 //   5. ghosts: their front-most surface once (depth, then colour where equal), their edges
 //      once per pixel (the stencil);
@@ -42,7 +43,7 @@ namespace {
 
 // Per capsule: start.xyz, radius, end.xyz, colour rgba (linear, alpha = opacity).
 constexpr int floats_per_capsule = 11;
-// Shadows (shaders/ground.frag.glsl's limits): casters, tiles per side of their box, and
+// Shadows (shaders/floor_shadow.frag.glsl's limits): casters, tiles per side of their box, and
 // entries in the tiles' lists of casters; the shadow map's size.
 constexpr int max_casters = 128, max_tiles_per_side = 8, max_tile_entries = 1024;
 constexpr int shadow_map_size = 64;
@@ -210,6 +211,7 @@ struct Renderer::Impl {
   std::unique_ptr<GlContext> context;
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
+  ShaderProgram floor_shadow_program{"floor_shadow.vert.glsl", "floor_shadow.frag.glsl"};
   ShaderProgram shadow_program{"shadow.vert.glsl", "shadow.frag.glsl"};
   ShaderProgram overlay_program{"overlay.vert.glsl", "overlay.frag.glsl"};
   Framebuffers framebuffers;
@@ -219,11 +221,19 @@ struct Renderer::Impl {
     GLint view_projection, eye, half_size, focal, ray_centre, ray_x, ray_y, up, light_direction,
         edges, orthographic, origin_x, origin_y;
   } figure_uniforms;
+  // Both ground programs place their polygon on the plane with these.
+  struct PlaneUniforms {
+    GLint view_projection, origin, axis_u, axis_v;
+  };
   struct {
-    GLint view_projection, origin, axis_u, axis_v, centre, fade_radius, grid_spacing, line_color,
-        strength, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists, tile_casters,
-        shadow_map;
+    PlaneUniforms plane;
+    GLint centre, fade_radius, grid_spacing, line_color;
   } ground_uniforms;
+  struct {
+    PlaneUniforms plane;
+    GLint strength, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists, tile_casters,
+        shadow_map;
+  } floor_shadow_uniforms;
   GLint shadow_map_box = shadow_program.uniform("u_shadow_box");
   GLint shadow_map_falloff = shadow_program.uniform("u_shadow_falloff");
   struct {
@@ -234,6 +244,7 @@ struct Renderer::Impl {
 
   GLuint quad_vao = 0, quad_vertices = 0;  // capsules: a rectangle per instance
   GLuint ground_vao = 0, ground_vertices = 0;
+  GLuint box_vao = 0;  // the floor shadows' rectangle: quad_vertices alone
   GLuint overlay_vao = 0;
   GLuint shadow_vao = 0, shadow_map = 0, shadow_framebuffer = 0;
   StreamBuffer capsules, overlay, map_casters;
@@ -244,6 +255,7 @@ struct Renderer::Impl {
   std::vector<float> map_caster_data;             // start and end, for the shadow map
   std::vector<Eigen::AlignedBox2d> caster_reach;  // where each caster's shadow can show
   std::vector<int> tile_lists, tile_casters;      // as the shader's u_tile_*
+  int shadow_tiles = 0;                           // this frame's u_tiles; 0: no shadow
   struct Range {
     GLsizei first, count;
   };
@@ -260,12 +272,13 @@ struct Renderer::Impl {
     capsules.id = buffers[2];
     overlay.id = buffers[3];
     map_casters.id = buffers[4];
-    GLuint arrays[4];
-    gl::GenVertexArrays(4, arrays);
+    GLuint arrays[5];
+    gl::GenVertexArrays(5, arrays);
     quad_vao = arrays[0];
     ground_vao = arrays[1];
     overlay_vao = arrays[2];
     shadow_vao = arrays[3];
+    box_vao = arrays[4];
 
     const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
     gl::BindVertexArray(quad_vao);
@@ -276,6 +289,8 @@ struct Renderer::Impl {
     gl::BindVertexArray(shadow_vao);
     point_attributes(quad_vertices, {2}, 0, 0);
     point_attributes(map_casters.id, {4, 4}, 1, 1);
+    gl::BindVertexArray(box_vao);
+    point_attributes(quad_vertices, {2}, 0, 0);
     make_shadow_map();
 
     // A polygon around the unit circle (a triangle fan), its sides tangent to the circle.
@@ -307,8 +322,8 @@ struct Renderer::Impl {
     const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
                               map_casters.id};
     gl::DeleteBuffers(5, buffers);
-    const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, shadow_vao};
-    gl::DeleteVertexArrays(4, arrays);
+    const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, shadow_vao, box_vao};
+    gl::DeleteVertexArrays(5, arrays);
     gl::DeleteFramebuffers(1, &shadow_framebuffer);
     gl::DeleteTextures(1, &shadow_map);
   }
@@ -328,8 +343,8 @@ struct Renderer::Impl {
     if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw std::runtime_error("shadow map framebuffer incomplete");
     }
-    ground_program.use();
-    gl::Uniform1i(ground_uniforms.shadow_map, 0);  // texture unit 0, bound for good
+    floor_shadow_program.use();
+    gl::Uniform1i(floor_shadow_uniforms.shadow_map, 0);  // texture unit 0, bound for good
   }
 
   void find_uniforms() {
@@ -338,13 +353,19 @@ struct Renderer::Impl {
                        f("u_ray_centre"),      f("u_ray_x"), f("u_ray_y"),        f("u_up"),
                        f("u_light_direction"), f("u_edges"), f("u_orthographic"), f("u_origin_x"),
                        f("u_origin_y")};
+    const auto plane = [](const ShaderProgram& program) {
+      return PlaneUniforms{program.uniform("u_view_projection"), program.uniform("u_origin"),
+                           program.uniform("u_axis_u"), program.uniform("u_axis_v")};
+    };
     const auto g = [&](const char* name) { return ground_program.uniform(name); };
-    ground_uniforms = {g("u_view_projection"), g("u_origin"),       g("u_axis_u"),
-                       g("u_axis_v"),          g("u_centre"),       g("u_fade_radius"),
-                       g("u_grid_spacing"),    g("u_line_color"),   g("u_shadow_strength"),
-                       g("u_shadow_falloff"),  g("u_caster_start"), g("u_caster_end"),
-                       g("u_tiles"),           g("u_shadow_box"),   g("u_tile_lists"),
-                       g("u_tile_casters"),    g("u_shadow_map")};
+    ground_uniforms = {plane(ground_program), g("u_centre"), g("u_fade_radius"),
+                       g("u_grid_spacing"), g("u_line_color")};
+    const auto s = [&](const char* name) { return floor_shadow_program.uniform(name); };
+    floor_shadow_uniforms = {plane(floor_shadow_program), s("u_shadow_strength"),
+                             s("u_shadow_falloff"),       s("u_caster_start"),
+                             s("u_caster_end"),           s("u_tiles"),
+                             s("u_shadow_box"),           s("u_tile_lists"),
+                             s("u_tile_casters"),         s("u_shadow_map")};
     overlay_uniforms = {overlay_program.uniform("u_size"), overlay_program.uniform("u_color")};
   }
 
@@ -436,23 +457,34 @@ struct Renderer::Impl {
     gl::Disable(GL_STENCIL_TEST);
   }
 
+  static void set_plane(const PlaneUniforms& u, const Plane& plane, const View& view) {
+    gl::UniformMatrix4fv(u.view_projection, 1, GL_FALSE, view.view_projection.data());
+    uniform3(u.origin, Eigen::Vector3d(plane.up * plane.height));
+    uniform3(u.axis_u, plane.axis_u);
+    uniform3(u.axis_v, plane.axis_v);
+  }
+
+  // The grid, then the shadows over it (premultiplied "over" twice is the shadow over the
+  // grid over the background). Tested against the figures' depth, but never hiding them:
+  // the plane is below.
   void draw_ground(const Scene& scene, const View& view) {
     const Ground& ground = *scene.ground;
     const Plane plane = make_plane(ground);
     ground_program.use();
     const auto& u = ground_uniforms;
-    gl::UniformMatrix4fv(u.view_projection, 1, GL_FALSE, view.view_projection.data());
-    uniform3(u.origin, Eigen::Vector3d(plane.up * plane.height));
-    uniform3(u.axis_u, plane.axis_u);
-    uniform3(u.axis_v, plane.axis_v);
+    set_plane(u.plane, plane, view);
     gl::Uniform2f(u.centre, float(plane.centre.x()), float(plane.centre.y()));
     gl::Uniform1f(u.fade_radius, float(ground.fade_radius));
     gl::Uniform1f(u.grid_spacing, float(ground.grid_spacing));
     uniform3(u.line_color, linear(ground.line_color));
-    gl::Uniform1f(u.strength, ground.shadow_strength);
-    // Tested against the figures' depth, but never hiding them: the plane is below.
     gl::BindVertexArray(ground_vao);
     gl::DrawArrays(GL_TRIANGLE_FAN, 0, ground_sides);
+    if (shadow_tiles == 0) return;
+    floor_shadow_program.use();
+    set_plane(floor_shadow_uniforms.plane, plane, view);
+    gl::Uniform1f(floor_shadow_uniforms.strength, ground.shadow_strength);
+    gl::BindVertexArray(box_vao);
+    gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
 
   // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
@@ -503,13 +535,11 @@ struct Renderer::Impl {
                           {float(b.x()), float(b.y()), float(he), std::min(figure.opacity, 1.0f)});
       }
     }
-    ground_program.use();
-    const auto& u = ground_uniforms;
+    floor_shadow_program.use();
+    const auto& u = floor_shadow_uniforms;
     gl::Uniform1f(u.falloff, float(falloff));
-    if (caster_reach.empty()) {
-      gl::Uniform1i(u.tiles, 0);
-      return;
-    }
+    shadow_tiles = 0;
+    if (caster_reach.empty()) return;
     // Blurred casters to the map, the others kept (in order) for the exact lists.
     const Eigen::Vector2d size = box.sizes();
     const double texel = size.maxCoeff() / shadow_map_size;
@@ -555,12 +585,13 @@ struct Renderer::Impl {
       if (int(tile_casters.size()) <= max_tile_entries || tiles == 1) break;
     }
     tile_casters.resize((tile_casters.size() + 3) / 4 * 4, 0);
-    ground_program.use();
+    floor_shadow_program.use();
     if (casters > 0) {
       gl::Uniform4fv(u.caster_start, casters, caster_start.data());
       gl::Uniform4fv(u.caster_end, casters, caster_end.data());
     }
     gl::Uniform1i(u.tiles, tiles);
+    shadow_tiles = tiles;
     gl::Uniform4f(u.shadow_box, float(box.min().x()), float(box.min().y()), float(tiles / size.x()),
                   float(tiles / size.y()));
     gl::Uniform2iv(u.tile_lists, tiles * tiles, tile_lists.data());
