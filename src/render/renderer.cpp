@@ -490,7 +490,7 @@ struct Renderer::Impl {
   // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
   // too high above the floor to leave a visible mark. The blurred ones are drawn into the
   // shadow map now (so before the frame, which is drawn into another framebuffer); the
-  // sharp ones are listed per tile for the ground's shader.
+  // sharp ones are listed per tile for the floor shadows' shader.
   void prepare_shadows(const Scene& scene) {
     const Plane plane = make_plane(*scene.ground);
     const Eigen::Vector3d& up = plane.up;
