@@ -602,7 +602,7 @@ Skeleton force_all_joints_3dof(Skeleton skeleton) {
 }
 
 Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
-                 const AmcReadOptions& options, std::vector<std::string>* warnings) {
+                 const MotionReadOptions& options, std::vector<std::string>* warnings) {
   check_file_kind(text, path, FileKind::amc);
   Motion motion;
   motion.channel_count = skeleton.channel_count;
@@ -814,7 +814,7 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
 
 Skeleton read_asf(const std::string& path) { return parse_asf(read_file(path), path); }
 
-Motion read_amc(const std::string& path, const Skeleton& skeleton, const AmcReadOptions& options,
+Motion read_amc(const std::string& path, const Skeleton& skeleton, const MotionReadOptions& options,
                 std::vector<std::string>* warnings) {
   return parse_amc(read_file(path), path, skeleton, options, warnings);
 }

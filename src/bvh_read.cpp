@@ -65,8 +65,13 @@ bool parse_channel(std::string_view token, Dof& dof) {
 
 class BvhReader {
  public:
-  BvhReader(std::string_view text, const std::string& path)
-      : path_(path), text_size_(text.size()), lines_(split_lines(text)) {
+  BvhReader(std::string_view text, const std::string& path, const MotionReadOptions& options,
+            std::vector<std::string>* warnings)
+      : path_(path),
+        options_(options),
+        warnings_(warnings),
+        text_size_(text.size()),
+        lines_(split_lines(text)) {
     document_.path = path;
     document_.angles_in_degrees = true;
   }
@@ -277,11 +282,18 @@ class BvhReader {
         fail(line, "more frame rows than the " + std::to_string(frames) +
                        " 'Frames:' gives (line " + std::to_string(frames_line) + ")");
       const int values = int(tokens_.size());
-      if (values != skeleton.channel_count)
-        fail(line, std::string(values < skeleton.channel_count ? "too few" : "too many") +
-                       " values in frame " + std::to_string(row) + ": expected " +
-                       std::to_string(skeleton.channel_count) + ", found " +
-                       std::to_string(values));
+      if (values != skeleton.channel_count) {
+        const std::string why =
+            std::string(values < skeleton.channel_count ? "too few" : "too many") +
+            " values in frame " + std::to_string(row) + ": expected " +
+            std::to_string(skeleton.channel_count) + ", found " + std::to_string(values);
+        // A file cut in its last row (a copy or a capture stopped early) loses that row.
+        if (options_.lenient && values < skeleton.channel_count && !next_line()) {
+          warn(line, "the last frame row, cut short, is left out (" + why + ")");
+          break;
+        }
+        fail(line, why);
+      }
       motion.channels.resize(motion.channels.size() + std::size_t(values));
       double* out = motion.channels.data() + std::size_t(row) * std::size_t(values);
       for (int v = 0; v < values; ++v) {
@@ -290,13 +302,29 @@ class BvhReader {
       }
       ++row;
     }
-    if (row != frames)
-      fail(frames_line, "'Frames: " + std::to_string(frames) + "' but " + std::to_string(row) +
-                            " frame row" + (row == 1 ? "" : "s") + " follow");
+    if (row != frames) {
+      const std::string rows = "'Frames: " + std::to_string(frames) + "' but " +
+                               std::to_string(row) + " frame row" + (row == 1 ? "" : "s") +
+                               " follow";
+      if (!options_.lenient || row == 0) fail(frames_line, rows);
+      const std::string missing = row + 1 == frames ? "frame " + std::to_string(row) + " is"
+                                                    : "frames " + std::to_string(row) + "-" +
+                                                          std::to_string(frames - 1) + " are";
+      warn(frames_line,
+           rows + ": " + missing + " missing, the motion ends at frame " + std::to_string(row - 1));
+    }
     return motion;
   }
 
+  // A warning at `line` (0: none), when they are collected.
+  void warn(int line, const std::string& message) const {
+    if (warnings_)
+      warnings_->push_back(path_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
+  }
+
   const std::string& path_;
+  const MotionReadOptions& options_;
+  std::vector<std::string>* warnings_;
   std::size_t text_size_;
   std::vector<std::string_view> lines_;
   std::size_t line_index_ = std::size_t(-1);
@@ -307,12 +335,16 @@ class BvhReader {
 
 }  // namespace
 
-Clip parse_bvh(std::string_view text, const std::string& path) {
+Clip parse_bvh(std::string_view text, const std::string& path, const MotionReadOptions& options,
+               std::vector<std::string>* warnings) {
   check_file_kind(text, path, FileKind::bvh);
-  return BvhReader(text, path).read();
+  return BvhReader(text, path, options, warnings).read();
 }
 
-Clip read_bvh(const std::string& path) { return parse_bvh(read_file(path), path); }
+Clip read_bvh(const std::string& path, const MotionReadOptions& options,
+              std::vector<std::string>* warnings) {
+  return parse_bvh(read_file(path), path, options, warnings);
+}
 
 bool is_bvh(const std::string& path, std::string_view text) {
   if (path.size() >= 4 &&

@@ -23,7 +23,7 @@ void override_rate(Motion& motion, std::optional<double> frames_per_second) {
 }
 
 // The motion at `path` for `clip`'s skeleton, at the rate its file gives.
-Motion read_motion_for(const Clip& clip, const std::string& path, const AmcReadOptions& options,
+Motion read_motion_for(const Clip& clip, const std::string& path, const MotionReadOptions& options,
                        std::vector<std::string>* warnings) {
   const std::string text = read_file(path);
   const std::string name = display_path(path);
@@ -33,7 +33,7 @@ Motion read_motion_for(const Clip& clip, const std::string& path, const AmcReadO
     return parse_amc(text, name, clip.skeleton, options, warnings);
   }
   if (!is_bvh(path, text)) fail_at(name, 0, "not a BVH file, to go with " + clip.skeleton.path);
-  Clip other = parse_bvh(text, name);
+  Clip other = parse_bvh(text, name, options, warnings);
   const auto& a = clip.skeleton.bones;
   const auto& b = other.skeleton.bones;
   bool same = a.size() == b.size();
@@ -58,7 +58,9 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
     if (!second_path.empty())
       fail_at(first_name, 0,
               "a BVH file holds its own motion: give it alone, without " + second_path);
-    clip = parse_bvh(text, first_name);
+    std::vector<std::string> warnings;  // not into clip's: the assignment replaces them
+    clip = parse_bvh(text, first_name, options.motion, &warnings);
+    clip.warnings = std::move(warnings);
     clip.bvh = true;
   } else {
     clip.skeleton = parse_asf(text, first_name);
@@ -71,7 +73,7 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
       const std::string motion_text = read_file(second_path);
       if (amc_forces_all_joints_3dof(motion_text))
         clip.skeleton = force_all_joints_3dof(std::move(clip.skeleton));
-      clip.motion = parse_amc(motion_text, display_path(second_path), clip.skeleton, options.amc,
+      clip.motion = parse_amc(motion_text, display_path(second_path), clip.skeleton, options.motion,
                               &clip.warnings);
     }
   }
@@ -80,7 +82,7 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
 }
 
 Motion read_other_motion(const Clip& clip, const std::string& path,
-                         std::optional<double> frames_per_second, const AmcReadOptions& options,
+                         std::optional<double> frames_per_second, const MotionReadOptions& options,
                          std::vector<std::string>* warnings) {
   Motion motion = read_motion_for(clip, path, options, warnings);
   override_rate(motion, frames_per_second);

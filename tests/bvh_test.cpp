@@ -256,6 +256,47 @@ TEST(ReadBvh, EndOfTextWithoutMotion) {
   }
 }
 
+// A file cut short (a copy or a capture stopped early) is an error unless read leniently:
+// then the motion ends at the last whole row, and a warning names the frames lost.
+TEST(ReadBvh, LenientReadsAFileCutShort) {
+  std::string cut = small_bvh;
+  cut = cut.substr(0, cut.rfind(" 0 0 0 0 0\n"));  // frame 1 cut after 6 of its 11 values
+  std::string message = "no error";
+  try {
+    parse_bvh(cut, "cut.bvh");
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, "cut.bvh:29: too few values in frame 1: expected 11, found 6");
+  std::vector<std::string> warnings;
+  const Clip clip = parse_bvh(cut, "cut.bvh", {.lenient = true}, &warnings);
+  ASSERT_EQ(clip.motion.frame_count(), 1);
+  EXPECT_DOUBLE_EQ(clip.motion.frame(0)[3], 1.0);  // frame 0's Xposition, whole
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0],
+            "cut.bvh:29: the last frame row, cut short, is left out (too few values in frame 1: "
+            "expected 11, found 6)");
+  EXPECT_EQ(warnings[1],
+            "cut.bvh:26: 'Frames: 2' but 1 frame row follow: frame 1 is missing, the motion "
+            "ends at frame 0");
+
+  // Fewer whole rows than Frames: gives, as when a file is cut at a line's end.
+  std::string short_rows = small_bvh;
+  short_rows.replace(short_rows.find("Frames: 2"), 9, "Frames: 5");
+  warnings.clear();
+  EXPECT_EQ(parse_bvh(short_rows, "s.bvh", {.lenient = true}, &warnings).motion.frame_count(), 2);
+  EXPECT_EQ(warnings,
+            std::vector<std::string>{"s.bvh:26: 'Frames: 5' but 2 frame rows follow: "
+                                     "frames 2-4 are missing, the motion ends at frame 1"});
+  // Damage that is not a cut stays an error: a short row before the last, more rows.
+  std::string gap = small_bvh;
+  gap.replace(gap.find("0 0 0 1 2 3 90 90 0 0 0"), 23, "0 0 0 1 2 3");
+  EXPECT_THROW(parse_bvh(gap, "g.bvh", {.lenient = true}), InputError);
+  std::string more = small_bvh;
+  more.replace(more.find("Frames: 2"), 9, "Frames: 1");
+  EXPECT_THROW(parse_bvh(more, "m.bvh", {.lenient = true}), InputError);
+}
+
 TEST(ReadBvh, TooManyJoints) {
   std::string text = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
   for (int i = 0; i < 10000; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\n}\n";

@@ -139,6 +139,39 @@ TEST(DialectsCli, LenientWarnsNamingTheFramesAndHoldsTheBone) {
   std::filesystem::remove_all(dir);
 }
 
+// A BVH cut in its last row: an error, or with --lenient the whole rows and a warning.
+TEST(DialectsCli, LenientReadsABvhCutShort) {
+  const std::string dir = test::make_temp_dir();
+  const std::string bvh = dir + "/s.bvh";
+  ASSERT_EQ(test::run_kinema("convert " + quoted(test::sample_asf) + " " +
+                             quoted(test::sample_amc) + " -o " + quoted(bvh))
+                .status,
+            0);
+  std::string text = test::read_text(bvh);
+  text.resize(text.size() - 40);  // into the last row
+  const int last_line = int(std::count(text.begin(), text.end(), '\n')) + 1;
+  test::write_text(bvh, text);
+  const auto strict = test::run_kinema("info " + quoted(bvh));
+  EXPECT_EQ(strict.status, 2);
+  EXPECT_EQ(
+      strict.err.rfind(
+          "kinema: " + bvh + ":" + std::to_string(last_line) + ": too few values in frame 395", 0),
+      0u)
+      << strict.err;
+  EXPECT_EQ(strict.out, "");
+  const auto lenient = test::run_kinema("info " + quoted(bvh) + " --lenient");
+  EXPECT_EQ(lenient.status, 0) << lenient.err;
+  EXPECT_NE(lenient.out.find("frames   395 (0 to 394)"), std::string::npos) << lenient.out;
+  EXPECT_NE(lenient.err.find("kinema: warning: " + bvh + ":" + std::to_string(last_line) +
+                             ": the last frame row, cut short, is left out"),
+            std::string::npos)
+      << lenient.err;
+  EXPECT_NE(lenient.err.find("frame 395 is missing, the motion ends at frame 394"),
+            std::string::npos)
+      << lenient.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DialectsCli, InfoPrintsNothingUntilBothFilesAreRead) {
   const std::string dir = test::make_temp_dir();
   test::write_text(dir + "/bad.amc", ":DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1\n");

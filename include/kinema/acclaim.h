@@ -26,13 +26,6 @@
 
 namespace kinema {
 
-struct AmcReadOptions {
-  // Damaged data (a bone missing from some frames but not all, the last line cut short)
-  // read anyway: the line left out, the bone held at its previous values, and a warning for
-  // each bone naming its frames. Otherwise an InputError at the first frame it is missing.
-  bool lenient = false;
-};
-
 // `path` is used in messages only. parse_asf is build_skeleton(read_asf_document(...)).
 // Each reader first checks that the text looks like its kind (file_kind.h).
 SkeletonDocument read_asf_document(std::string_view text, const std::string& path);
@@ -41,11 +34,13 @@ Skeleton parse_asf(std::string_view text, const std::string& path);
 // prints nothing. A :FORCE-ALL-JOINTS-BE-3DOF file read with a skeleton that was not widened
 // for it has its added rotations checked to be zero instead.
 Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
-                 const AmcReadOptions& options = {}, std::vector<std::string>* warnings = nullptr);
+                 const MotionReadOptions& options = {},
+                 std::vector<std::string>* warnings = nullptr);
 
 Skeleton read_asf(const std::string& path);
 Motion read_amc(const std::string& path, const Skeleton& skeleton,
-                const AmcReadOptions& options = {}, std::vector<std::string>* warnings = nullptr);
+                const MotionReadOptions& options = {},
+                std::vector<std::string>* warnings = nullptr);
 
 // Whether an AMC's header holds :FORCE-ALL-JOINTS-BE-3DOF.
 bool amc_forces_all_joints_3dof(std::string_view text);

@@ -21,15 +21,19 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "kinema/mocap.h"
 #include "kinema/number_format.h"
 
 namespace kinema {
 
-// `path` is used in messages only.
-Clip parse_bvh(std::string_view text, const std::string& path);
-Clip read_bvh(const std::string& path);
+// `path` is used in messages only. Warnings (leniency's, "path:line: ...") are appended to
+// `warnings` when given; the library prints nothing.
+Clip parse_bvh(std::string_view text, const std::string& path,
+               const MotionReadOptions& options = {}, std::vector<std::string>* warnings = nullptr);
+Clip read_bvh(const std::string& path, const MotionReadOptions& options = {},
+              std::vector<std::string>* warnings = nullptr);
 
 // Writing BVH, for a skeleton of BVH shape (as read from BVH, or made by bvh_from_acclaim):
 // every bone of length 0 with the identity axis, no `l` channel, and its rotations either in

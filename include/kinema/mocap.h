@@ -31,7 +31,7 @@ bool is_bvh(const std::string& path, std::string_view text);
 struct ReadOptions {
   bool motion_required = true;  // false: an ASF alone gives a motion with no frames
   std::optional<double> frames_per_second;
-  AmcReadOptions amc;  // --lenient
+  MotionReadOptions motion;  // --lenient
 };
 
 // `first_path` alone: a BVH file. Both: an ASF skeleton and an AMC motion. An ASF alone is
@@ -49,7 +49,7 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
 // else the default. Warnings of lenient reading are appended to `warnings`.
 Motion read_other_motion(const Clip& clip, const std::string& path,
                          std::optional<double> frames_per_second = {},
-                         const AmcReadOptions& options = {},
+                         const MotionReadOptions& options = {},
                          std::vector<std::string>* warnings = nullptr);
 
 }  // namespace kinema

@@ -48,4 +48,13 @@ struct Motion {
   }
 };
 
+// How the readers (AMC: acclaim.h, BVH: bvh.h) take damaged data.
+struct MotionReadOptions {
+  // Damaged data read anyway, with a warning naming its frames, instead of an InputError:
+  // AMC: a bone missing from some frames but not all (held at its previous values); a last
+  // line cut short (left out). BVH: a last frame row cut short (left out), and fewer rows
+  // than `Frames:` gives (the rows there are).
+  bool lenient = false;
+};
+
 }  // namespace kinema

@@ -7,8 +7,10 @@ namespace kinema::cli {
 
 void add_lenient_flag(CLI::App& command) {
   command.add_flag("--lenient", motion_reading.lenient,
-                   "Read damaged AMC data (a bone missing from some frames, a last line cut "
-                   "short) with a warning, each missing bone held at its previous values");
+                   "Read damaged motion data with a warning: in an AMC, a bone missing from "
+                   "some frames (held at its previous values) or a last line cut short (left "
+                   "out); in a BVH, a last frame row cut short (left out) or fewer rows than "
+                   "'Frames:' gives");
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -17,7 +19,7 @@ void print_warnings(const std::vector<std::string>& warnings) {
 }
 
 Clip load_clip(const std::string& first_path, const std::string& second_path, ReadOptions options) {
-  options.amc = motion_reading;
+  options.motion = motion_reading;
   Clip clip = read_clip(first_path, second_path, options);
   print_warnings(clip.warnings);
   return clip;

@@ -17,12 +17,12 @@ inline int exit_status = 0;
 
 // How every command reads its motions: --lenient (add_lenient_flag) sets it. One process
 // runs one command, so the flag has one owner (clip_loading.cpp).
-inline AmcReadOptions motion_reading;
+inline MotionReadOptions motion_reading;
 void add_lenient_flag(CLI::App& command);
 
 // read_clip and read_other_motion with motion_reading, their warnings printed on stderr
 // (escaped). The commands read their clips through these.
-// `options.amc` is replaced by motion_reading.
+// `options.motion` is replaced by motion_reading.
 Clip load_clip(const std::string& first_path, const std::string& second_path,
                ReadOptions options = {});
 Motion load_other_motion(const Clip& clip, const std::string& path,
