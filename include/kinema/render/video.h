@@ -49,7 +49,9 @@ inline constexpr int default_vp9_crf = 32;
 // x264's speed preset. The CMU walk at 640x480, 130 frames, whole process (CPU seconds,
 // file): ultrafast 3.2 s, 1529 KB; superfast 3.5 s, 830 KB; veryfast 3.9 s, 463 KB; faster
 // 4.3 s, 450 KB; medium 5.2 s, 433 KB. veryfast is 7% larger than medium for three quarters
-// of the CPU, and keeps MP4 output at least as fast as PNG frames (bench/RESULTS.md).
+// of the CPU. Since the renderer got faster, MP4 at the PNG frames' own rate (120) is 0.89x
+// their frames/s; at the default 30 frames/s the same motion is written in half the time
+// (bench/RESULTS.md).
 inline constexpr const char* default_h264_preset = "veryfast";
 // The frame rate a video gets unless told: 30 frames/s for MP4, MKV and WebM; 15 for a GIF,
 // whose every frame pays for each pixel that changed. A following camera moves the floor's
