@@ -144,6 +144,42 @@ TEST_F(StripRender, SmallCellsKeepLabelsInsideAndThePlotAsWideAsTheCells) {
   }
 }
 
+// One 80 px cell: the legend beneath the plot in one column, the plotting area between
+// narrower margins. Before, two columns of 40 px ran into each other and the margins left
+// the area no width at all.
+TEST_F(StripRender, OneSmallColumnStacksTheLegendAndKeepsAPlottingArea) {
+  StripOptions options;
+  options.columns = 1;
+  options.cell_width = 80;
+  options.cell_height = 60;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
+                                            warp_motion(skeleton, motion, curve), &curve, options);
+  const int plot_top = 2 * (60 + 4), height = strip.spec().height;
+  // The legend's swatches of the curve's red (its first and last entry) in the left column,
+  // one above the other: two runs of red rows at x = margin + font.
+  const int x = margin_at_small_cells + font_at_small_cells;
+  int runs = 0;
+  bool in_run = false;
+  for (int y = plot_top; y < height; ++y) {
+    float p[3];
+    strip.getpixel(x, y, p, 3);
+    const bool red = std::abs(p[0] - 0.80f) < 0.02f && std::abs(p[1] - 0.16f) < 0.02f &&
+                     std::abs(p[2] - 0.30f) < 0.02f;
+    runs += red && !in_run;
+    in_run = red;
+  }
+  EXPECT_EQ(runs, 2);
+  // The curve itself: red (saturated) pixels within the plot's top part, right of the
+  // ticks' numbers, a plotting area some 30 px wide.
+  const OIIO::ROI curve_box =
+      saturated_box(strip, OIIO::ROI(margin_at_small_cells + 30, margin_at_small_cells + 80,
+                                     plot_top, plot_top + 12 * 14));
+  ASSERT_TRUE(curve_box.defined());
+  EXPECT_GE(curve_box.width(), 20);
+  EXPECT_GE(curve_box.height(), 40);
+}
+
 TEST_F(StripRender, LongNamesAreShortenedInTheMiddleNotCutAtTheLeft) {
   StripOptions options;
   options.columns = 2;

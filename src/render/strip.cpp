@@ -100,10 +100,19 @@ struct PlotFrame {
   }
 };
 
-// Room for the legend right of the plotting area; narrower plots put it beneath.
-bool legend_at_right(int width, int font) { return width >= font * 40; }
+// The legend goes right of the plotting area on a wide plot, beneath it in two columns on a
+// narrower one, and in one column on a plot too narrow for two (a strip of one 80 px cell).
+int legend_columns_below(int width, int font) {
+  return width >= font * 40 ? 0 : width >= font * 20 ? 2 : 1;
+}
+// The room beneath the plotting area for the legend's rows.
+int legend_room_below(int width, int font) {
+  static constexpr int rows_of[] = {0, 4, 2};  // by legend_columns_below
+  const int rows = rows_of[legend_columns_below(width, font)];
+  return rows ? font * 3 + rows * font * 3 / 2 : 0;
+}
 int plot_height_for(int rows_height, int width, int font) {
-  return std::max(font * 12, rows_height) + (legend_at_right(width, font) ? 0 : font * 6);
+  return std::max(font * 12, rows_height) + legend_room_below(width, font);
 }
 
 // The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text). With a
@@ -122,12 +131,17 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
   const double hi =
       std::max({axes.old_value(before.frame_count() - 1), axes.new_value(after.frame_count() - 1),
                 lo + (axes.seconds ? 0.1 : 1.0)});
-  const bool right = legend_at_right(width, font);
-  const int bottom = right ? 0 : font * 6;  // the legend's rows beneath
-  PlotFrame f{font * 5,
+  const int columns_below = legend_columns_below(width, font);
+  const bool right = columns_below == 0;
+  // A narrow plot keeps less room left of its area for the ticks' numbers (small text).
+  const int left = width >= font * 20 ? font * 5 : font * 3;
+  PlotFrame f{left,
               font * 2,
-              width - font * 5 - (right ? font * 14 : font * 2),
-              height - font * 5 - bottom,
+              width - left -
+                  (right                ? font * 14
+                   : columns_below == 2 ? font * 2
+                                        : font),
+              height - font * 5 - legend_room_below(width, font),
               lo,
               hi};
 
@@ -136,10 +150,11 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
   scene.height = height;
   scene.background = background;
   // About one tick per five text heights along each axis (nice_step(2 L) lies in
-  // (0.8 L, 2 L]), and at least two ticks on a short axis.
+  // (0.8 L, 2 L]), and at least two ticks on an axis with room for two numbers.
   const auto tick_step = [&](int pixels) {
     const double range = f.hi - f.lo;
-    return nice_step(std::min(2.0 * range / std::max(1, pixels / (font * 5)), range / 2.0));
+    const int room = pixels / (font * 5);  // numbers that fit
+    return nice_step(room >= 2 ? std::min(2.0 * range / room, range / 2.0) : range);
   };
   const double x_step = tick_step(f.width), y_step = tick_step(f.height);
   const auto ticks = [&](double step, const auto& each) {
@@ -218,10 +233,11 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
     std::snprintf(s, sizeof s, "%g:%g", axes.first + k.old_frame, axes.first + k.new_frame);
     text(plot, int(p.x()) + 9, int(p.y()) - 6, s, small, pin_color);
   }
-  // Legend, right of the plot, or beneath it in two columns when the plot is narrow.
+  // Legend, right of the plot, or beneath it in columns_below columns.
   int entry = 0;
   const auto legend = [&](const std::string& s, const Color& c) {
-    const int column = right ? 0 : entry % 2, row = right ? entry : entry / 2;
+    const int column = right ? 0 : entry % columns_below;
+    const int row = right ? entry : entry / columns_below;
     const int lx = right ? f.left + f.width + font * 2 : font / 2 + column * (width / 2);
     const int ly = right ? f.top + font + row * font * 3 / 2
                          : f.top + f.height + font * 5 + row * font * 3 / 2;
@@ -231,7 +247,7 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
         plot, row_rgb, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
     ++entry;
   };
-  legend("warp curve", curve_color);
+  legend(columns_below == 1 ? "curve" : "warp curve", curve_color);
   legend(right ? "identity (dashed)" : "identity", mid);
   legend(right ? "pins (diamonds)" : "pins", pin_color);
   legend(right ? "columns (dots)" : "columns", curve_color);
@@ -318,7 +334,7 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
   const int title_height = options.title.empty() ? 0 : font * 2;
   const int rows = options.overlay ? 1 : 2;
   const int grid_width = options.columns * options.cell_width + (options.columns - 1) * gap_px;
-  // As wide as the cells: the plot's layout adapts (legend_at_right).
+  // As wide as the cells: the plot's layout adapts (legend_columns_below).
   const int plot_width = grid_width;
   const int plot_height = curve ? plot_height_for(options.cell_height, plot_width, font) : 0;
   const int width = margin + grid_width + gap_px;
