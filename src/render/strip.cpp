@@ -105,10 +105,19 @@ struct PlotFrame {
 int legend_columns_below(int width, int font) {
   return width >= font * 40 ? 0 : width >= font * 20 ? 2 : 1;
 }
+// The plot's margins around its plotting area, in text heights, by legend_columns_below: a
+// narrow plot keeps less room on the left for the ticks' numbers (small text), and beneath
+// it the legend's rows.
+struct PlotMargins {
+  int left, right, legend_rows;
+};
+PlotMargins plot_margins(int width, int font) {
+  static constexpr PlotMargins by_columns_below[] = {{5, 14, 0}, {3, 1, 4}, {5, 2, 2}};
+  return by_columns_below[legend_columns_below(width, font)];
+}
 // The room beneath the plotting area for the legend's rows.
 int legend_room_below(int width, int font) {
-  static constexpr int rows_of[] = {0, 4, 2};  // by legend_columns_below
-  const int rows = rows_of[legend_columns_below(width, font)];
+  const int rows = plot_margins(width, font).legend_rows;
   return rows ? font * 3 + rows * font * 3 / 2 : 0;
 }
 int plot_height_for(int rows_height, int width, int font) {
@@ -133,14 +142,10 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
                 lo + (axes.seconds ? 0.1 : 1.0)});
   const int columns_below = legend_columns_below(width, font);
   const bool right = columns_below == 0;
-  // A narrow plot keeps less room left of its area for the ticks' numbers (small text).
-  const int left = width >= font * 20 ? font * 5 : font * 3;
-  PlotFrame f{left,
+  const PlotMargins margins = plot_margins(width, font);
+  PlotFrame f{font * margins.left,
               font * 2,
-              width - left -
-                  (right                ? font * 14
-                   : columns_below == 2 ? font * 2
-                                        : font),
+              width - font * (margins.left + margins.right),
               height - font * 5 - legend_room_below(width, font),
               lo,
               hi};
