@@ -1,8 +1,6 @@
 #include "kinema/render/sequence.h"
 
-#include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
 #include <exception>
 #include <mutex>
@@ -10,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "frame_slots.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
 
@@ -25,34 +24,17 @@ struct Slot {
   std::size_t position = 0;  // in frame_indices
 };
 
-// What the calling thread and the workers share, under one mutex.
-class Pipeline {
+// The calling thread renders into the slots; the workers label, encode and write them.
+class Pipeline : public FrameSlots<Slot> {
  public:
   Pipeline(const ClipView& view, const SequenceOptions& options)
-      : view_(view), options_(options), slots_(std::size_t(2 * options.threads)) {
-    for (Slot& slot : slots_) free_.push_back(&slot);
-  }
-
-  // The calling thread: a free slot, or null once a worker has failed. Reports progress
-  // while it waits.
-  Slot* take_free_slot() {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      report(lock);
-      if (error_) return nullptr;
-      if (!free_.empty()) break;
-      changed_.wait(lock);
-    }
-    Slot* slot = free_.back();
-    free_.pop_back();
-    return slot;
-  }
+      : FrameSlots(std::size_t(2 * options.threads), options.progress),
+        view_(view),
+        options_(options) {}
 
   void submit(Slot* slot) {
-    {
-      std::lock_guard lock(mutex_);
-      ready_.push_back(slot);
-    }
+    std::lock_guard lock(mutex_);
+    ready_.push_back(slot);
     changed_.notify_all();
   }
 
@@ -62,8 +44,8 @@ class Pipeline {
     {
       std::lock_guard lock(mutex_);
       closed_ = true;
+      changed_.notify_all();
     }
-    changed_.notify_all();
     for (;;) {
       std::unique_lock lock(mutex_);
       report(lock);
@@ -98,57 +80,30 @@ class Pipeline {
       }
       lock.lock();
       --busy_workers_;
-      free_.push_back(slot);
       if (failure) {
-        // Of the frames that failed, the earliest in the sequence is the one reported, so
-        // that the message does not depend on which worker was quicker.
-        if (!error_ || slot->position < error_position_) {
-          error_ = failure;
-          error_position_ = slot->position;
-        }
+        fail_locked(failure, slot->position);
       } else {
         ++progress_.frames_written;
         progress_.bytes_written += (long long)bytes;
       }
-      changed_.notify_all();
+      release_locked(slot);
     }
   }
 
-  std::exception_ptr error() {
-    std::lock_guard lock(mutex_);
-    return error_;
-  }
   SequenceProgress progress() {
     std::lock_guard lock(mutex_);
     return progress_;
   }
 
  private:
-  // Calls the progress callback, outside the lock, when frames were written since the
-  // last call.
-  void report(std::unique_lock<std::mutex>& lock, bool always = false) {
-    if (!options_.progress) return;
-    if (!always && progress_.frames_written == reported_) return;
-    const SequenceProgress now = progress_;
-    reported_ = now.frames_written;
-    lock.unlock();
-    options_.progress(now);
-    lock.lock();
-  }
+  SequenceProgress progress_locked() const override { return progress_; }
 
   const ClipView& view_;
   const SequenceOptions& options_;
-  std::vector<Slot> slots_;
-  std::mutex mutex_;
-  std::condition_variable changed_;  // any change below: one condition for all waits
-  std::vector<Slot*> free_;
   std::deque<Slot*> ready_;  // rendered, waiting for a worker
   bool closed_ = false;      // no more frames will be submitted
   int busy_workers_ = 0;     // workers with a frame in hand
-  std::exception_ptr error_;
-  std::size_t error_position_ = 0;
   SequenceProgress progress_;
-  int reported_ = -1;
 };
 
 }  // namespace
@@ -166,7 +121,7 @@ SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
   try {
     for (int i = 0; i < options.threads; ++i) workers.emplace_back([&] { pipeline.work(); });
     for (std::size_t position = 0; position < frame_indices.size(); ++position) {
-      Slot* slot = pipeline.take_free_slot();
+      Slot* slot = pipeline.take_free();
       if (!slot) break;  // a write failed: render nothing more
       slot->frame_index = frame_indices[position];
       slot->position = position;

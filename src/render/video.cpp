@@ -20,7 +20,6 @@ extern "C" {
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstring>
 #include <deque>
 #include <exception>
@@ -31,6 +30,7 @@ extern "C" {
 #include <thread>
 #include <vector>
 
+#include "frame_slots.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
 
@@ -518,30 +518,13 @@ void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
 
 // What the three stages share, under one mutex: render (the calling thread) → convert (the
 // workers, in any order) → encode (one thread, in frame order).
-class Stages {
+class Stages : public FrameSlots<Slot> {
  public:
   Stages(int frame_count, int slot_count, const VideoOptions& options, const Output& output)
-      : frame_count_(frame_count),
-        options_(options),
-        output_(output),
-        slots_(std::size_t(slot_count)) {
-    for (Slot& slot : slots_) free_.push_back(&slot);
-  }
-  std::vector<Slot>& slots() { return slots_; }
+      : FrameSlots(std::size_t(slot_count), options.progress),
+        frame_count_(frame_count),
+        output_(output) {}
 
-  // The calling thread: a free slot, or null once a stage has failed.
-  Slot* take_free() {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      report(lock);
-      if (error_) return nullptr;
-      if (!free_.empty()) break;
-      changed_.wait(lock);
-    }
-    Slot* slot = free_.back();
-    free_.pop_back();
-    return slot;
-  }
   void rendered(Slot* slot) {
     std::lock_guard lock(mutex_);
     rendered_.push_back(slot);
@@ -582,24 +565,12 @@ class Stages {
   void encoded(Slot* slot) {
     std::lock_guard lock(mutex_);
     ++next_;
-    free_.push_back(slot);
-    changed_.notify_all();
+    release_locked(slot);
   }
   void encoder_done() {
     std::lock_guard lock(mutex_);
     encoder_done_ = true;
     changed_.notify_all();
-  }
-
-  // Any stage: the first failure stops every stage.
-  void fail(std::exception_ptr error) {
-    std::lock_guard lock(mutex_);
-    if (!error_) error_ = error;
-    changed_.notify_all();
-  }
-  std::exception_ptr error() {
-    std::lock_guard lock(mutex_);
-    return error_;
   }
 
   // The calling thread: waits for the encoder to finish (or give up), reporting progress.
@@ -618,30 +589,15 @@ class Stages {
   }
 
  private:
-  void report(std::unique_lock<std::mutex>& lock, bool always = false) {
-    if (!options_.progress) return;
-    if (!always && next_ == reported_) return;
-    reported_ = next_;
-    const SequenceProgress now{next_, output_.bytes_written()};
-    lock.unlock();
-    options_.progress(now);
-    lock.lock();
-  }
+  SequenceProgress progress_locked() const override { return {next_, output_.bytes_written()}; }
 
   const int frame_count_;
-  const VideoOptions& options_;
   const Output& output_;
-  std::vector<Slot> slots_;
-  std::mutex mutex_;
-  std::condition_variable changed_;  // any change: one condition for all waits
-  std::vector<Slot*> free_;
   std::deque<Slot*> rendered_;
   std::map<int, Slot*> converted_;  // by frame index
   bool closed_ = false;
   int next_ = 0;  // the next frame index to encode; frames before it are encoded
   bool encoder_done_ = false;
-  std::exception_ptr error_;
-  int reported_ = -1;
 };
 
 FramePtr make_palette(const ClipView& view, Renderer& renderer, AVRational time_base) {
