@@ -138,7 +138,8 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                    "instead (no %d field)")
         ->capture_default_str();
   }
-  cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT, each 1 to 16384")
+  cmd.add_option("--size", o.size,
+                 "Image size WIDTHxHEIGHT, each 1 to " + std::to_string(render::Renderer::max_size))
       ->capture_default_str();
   cmd.add_option("--frames", o.frames,
                  "Frames to render (AMC's numbers, or from 0 for BVH; of the warped motion when "

@@ -651,7 +651,8 @@ struct Renderer::Impl {
   void render(const Scene& scene, Pixels& out) {
     if (scene.width < 1 || scene.height < 1 || scene.width > max_size || scene.height > max_size) {
       throw InputError("image size " + std::to_string(scene.width) + "x" +
-                       std::to_string(scene.height) + " is outside 1x1 .. 16384x16384");
+                       std::to_string(scene.height) + " is outside 1x1 .. " +
+                       std::to_string(max_size) + "x" + std::to_string(max_size));
     }
     context->make_current();
     if (scene.ground) prepare_shadows(scene);
