@@ -1,4 +1,6 @@
-// Reader and forward-kinematics throughput on the sample and (when present) a CMU clip.
+// Reader, forward-kinematics and warp-sampling throughput on a CMU clip (when ../shared is
+// there), against issue 7's targets: AMC parsing at least 100 MB/s, forward kinematics at
+// least 20 million bone transforms a second on one core.
 //
 //   build/bench/kinema_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
@@ -8,6 +10,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/file.h"
 #include "kinema/kinematics.h"
+#include "kinema/timewarp.h"
 
 namespace {
 
@@ -25,6 +28,7 @@ void BM_ParseAmcWalk(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(kinema::parse_amc(text, walk_amc, skeleton));
   state.counters["lines/s"] =
       benchmark::Counter(double(lines) * state.iterations(), benchmark::Counter::kIsRate);
+  state.SetBytesProcessed(std::int64_t(text.size()) * state.iterations());
 }
 BENCHMARK(BM_ParseAmcWalk)->Unit(benchmark::kMillisecond);
 
@@ -35,7 +39,29 @@ void BM_ParseAsfWalk(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseAsfWalk)->Unit(benchmark::kMicrosecond);
 
+// Frame by frame into one Pose, as the renderer samples a motion: forward kinematics
+// alone, its output kept from frame to frame.
 void BM_ForwardKinematicsWalk(benchmark::State& state) {
+  if (!have_walk()) return state.SkipWithError("../shared absent");
+  const kinema::Skeleton skeleton = kinema::read_asf(walk_asf);
+  const kinema::Motion motion = kinema::read_amc(walk_amc, skeleton);
+  kinema::Pose pose;
+  for (auto _ : state) {
+    for (int f = 0; f < motion.frame_count(); ++f) {
+      kinema::forward_kinematics(skeleton, motion.frame(f), pose);
+      benchmark::DoNotOptimize(pose.tip.data());
+    }
+    benchmark::ClobberMemory();
+  }
+  const double bones = double(motion.frame_count()) * double(skeleton.bones.size());
+  state.counters["bone transforms/s"] =
+      benchmark::Counter(bones * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ForwardKinematicsWalk)->Unit(benchmark::kMillisecond);
+
+// The whole clip at once into fresh Poses (what ClipView does once per clip): the same
+// forward kinematics plus allocating and first touching 3.7 KB a frame.
+void BM_ForwardKinematicsWalkAllFrames(benchmark::State& state) {
   if (!have_walk()) return state.SkipWithError("../shared absent");
   const kinema::Skeleton skeleton = kinema::read_asf(walk_asf);
   const kinema::Motion motion = kinema::read_amc(walk_amc, skeleton);
@@ -43,7 +69,29 @@ void BM_ForwardKinematicsWalk(benchmark::State& state) {
   state.counters["frames/s"] = benchmark::Counter(double(motion.frame_count()) * state.iterations(),
                                                   benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ForwardKinematicsWalk)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForwardKinematicsWalkAllFrames)->Unit(benchmark::kMillisecond);
+
+// Warp sampling: the walk slowed to 0.7x, every output frame slerped between two of the
+// clip's (the sampler made once, as warp_motion and the renderer's sampling do).
+void BM_WarpSampleWalk(benchmark::State& state) {
+  if (!have_walk()) return state.SkipWithError("../shared absent");
+  const kinema::Skeleton skeleton = kinema::read_asf(walk_asf);
+  const kinema::Motion motion = kinema::read_amc(walk_amc, skeleton);
+  const kinema::WarpCurve curve = kinema::speed_warp(motion, 0.7);
+  const kinema::MotionSampler sampler(skeleton);
+  std::vector<double> frame(std::size_t(motion.channel_count)), previous(frame.size());
+  for (auto _ : state) {
+    for (int f = 0; f < curve.new_frame_count(); ++f) {
+      sampler.sample(motion, curve.old_frame_at(f),
+                     f > 0 ? std::span<const double>(previous) : std::span<const double>(), frame);
+      std::swap(frame, previous);
+    }
+    benchmark::DoNotOptimize(previous.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(
+      double(curve.new_frame_count()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_WarpSampleWalk)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

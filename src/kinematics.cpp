@@ -34,22 +34,29 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
     double angles[3];
     for (int n = 0; n < kind.rotation_count; ++n) angles[n] = channels[kind.rotation[n]];
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-    for (int a = 0; a < 3; ++a)
-      if (kind.translation[a] >= 0) translation[a] = channels[kind.translation[a]];
+    bool translates = false;
+    for (int a = 0; a < 3; ++a) {
+      if (kind.translation[a] < 0) continue;
+      translation[a] = channels[kind.translation[a]];
+      translates = true;
+    }
     const double length = kind.length >= 0 ? bone.length + channels[kind.length] : bone.length;
-    const Eigen::Matrix3d motion_rotation = euler_to_matrix(
-        std::span<const double>(angles, std::size_t(kind.rotation_count)), kind.axes());
+    const std::span<const double> motion_angles(angles, std::size_t(kind.rotation_count));
     if (bone.parent < 0) {
-      rotation[i] = bone.axis * motion_rotation;
+      rotation[i] = bone.axis;
+      multiply_by_euler(rotation[i], motion_angles, kind.axes());
       start[i] = bone.offset + translation;
       tip[i] = start[i];
       continue;
     }
-    const Eigen::Matrix3d parent_frame = rotation[bone.parent] * bone.axis;
-    rotation[i] = parent_frame * motion_rotation * bone.axis_inverse;
-    start[i] = tip[bone.parent] + parent_frame * translation;
-    // Acclaim bones have no offset; skipping the product keeps their positions bit for bit.
+    Eigen::Matrix3d frame_rotation = rotation[bone.parent] * bone.axis;
+    // Most bones neither translate nor (Acclaim's) have an offset: skipping the products keeps
+    // their positions bit for bit, and saves time.
+    start[i] = tip[bone.parent];
+    if (translates) start[i] += frame_rotation * translation;
     if (bone.offset != Eigen::Vector3d::Zero()) start[i] += rotation[bone.parent] * bone.offset;
+    multiply_by_euler(frame_rotation, motion_angles, kind.axes());
+    rotation[i] = frame_rotation * bone.axis_inverse;
     tip[i] = start[i] + rotation[i] * (bone.direction * length);
   }
 }

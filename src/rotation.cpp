@@ -12,7 +12,7 @@ Eigen::Matrix3d axis_rotation(Axis axis, double angle_rad) {
 
 Eigen::Matrix3d euler_to_matrix(std::span<const double> angles_rad, std::span<const Axis> axes) {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  for (std::size_t i = 0; i < axes.size(); ++i) r = axis_rotation(axes[i], angles_rad[i]) * r;
+  multiply_by_euler(r, angles_rad, axes);
   return r;
 }
 

@@ -25,6 +25,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -38,6 +39,21 @@ Eigen::Matrix3d axis_rotation(Axis axis, double angle_rad);
 
 // R = R_{axes[n-1]}(angles[n-1]) ··· R_{axes[0]}(angles[0]); the identity for n = 0.
 Eigen::Matrix3d euler_to_matrix(std::span<const double> angles_rad, std::span<const Axis> axes);
+// m · euler_to_matrix(angles_rad, axes) into m. Each rotation about a coordinate axis mixes
+// two of m's columns, 12 products against 27 for a product of full matrices: forward
+// kinematics' inner loop (bench/RESULTS.md, "Forward kinematics"), inline for it.
+inline void multiply_by_euler(Eigen::Matrix3d& m, std::span<const double> angles_rad,
+                              std::span<const Axis> axes) {
+  // m · R_{n-1} ··· R_0, the last rotation first. About axis a, with (a, j, k) a cyclic
+  // order of (x, y, z), R's columns j and k are (c, s) and (-s, c) in rows j and k.
+  for (std::size_t i = axes.size(); i-- > 0;) {
+    const int a = int(axes[i]), j = (a + 1) % 3, k = (a + 2) % 3;
+    const double c = std::cos(angles_rad[i]), s = std::sin(angles_rad[i]);
+    const Eigen::Vector3d column_j = m.col(j);
+    m.col(j) = c * column_j + s * m.col(k);
+    m.col(k) = c * m.col(k) - s * column_j;
+  }
+}
 Eigen::Quaterniond euler_to_quaternion(std::span<const double> angles_rad,
                                        std::span<const Axis> axes);
 
