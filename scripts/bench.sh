@@ -78,7 +78,10 @@ row "MP4, --fps-out 120" "$work/v_mp4" 517 "$(cat "$work/size_mp4")"
 row "MP4, 30 frames/s" "$work/v_mp4_30" 130 "$(cat "$work/size_mp4_30")"
 row "GIF, 15 frames/s" "$work/v_gif" 65 "$(cat "$work/size_gif")"
 echo "(640x480, medians of $runs interleaved runs, the whole process)"
-# Issue 8's requirement: MP4 at least as fast as PNG frames of the same motion and size.
-awk -v p="$(median <"$work/v_png")" -v m="$(median <"$work/v_mp4")" \
-  'BEGIN {printf "MP4 / PNG frames: %.2fx the frames/s (at least 1 is the target)\n", p / m}'
+# Issue 8's requirement: writing the motion as an MP4 at least as fast as writing it as PNG
+# frames, at the same size; with the defaults (the MP4 at 30 frames/s), and frame for frame
+# (the MP4 at the motion's 120), where H.264 costs more CPU a frame than a PNG (RESULTS.md).
+awk -v p="$(median <"$work/v_png")" -v m="$(median <"$work/v_mp4_30")" -v e="$(median <"$work/v_mp4")" \
+  'BEGIN {printf "the motion as MP4 (30 frames/s) against PNG frames: %.1f s against %.1f s, %.2fx as fast\n", m, p, p / m
+          printf "frame for frame (MP4 at 120 frames/s): %.2fx the PNG frames/s\n", p / e}'
 uptime
