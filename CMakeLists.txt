@@ -84,6 +84,9 @@ add_executable(kinema
   src/cli/convert.cpp
 )
 target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
+# kinema's own functions exported, for the OpenImageIO module that calls back into them
+# (include/kinema/oiio_module.h).
+set_target_properties(kinema PROPERTIES ENABLE_EXPORTS ON)
 # `kinema --version`: the project's version, one place (project() above).
 target_compile_definitions(kinema PRIVATE KINEMA_VERSION="${PROJECT_VERSION}")
 
@@ -98,8 +101,8 @@ target_include_directories(kinema_png PUBLIC include)
 target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE PkgConfig::SPNG)
 
 # The renderer: OpenGL 3.3 core through EGL (surfaceless) or OSMesa, both llvmpipe in
-# software with no display (include/kinema/render/gl_backend.h); images through
-# OpenImageIO; shaders/ embedded into the binary so it runs from any directory.
+# software with no display (include/kinema/render/gl_backend.h); images in image.h (no
+# OpenImageIO); shaders/ embedded into the binary so it runs from any directory.
 # Each backend: AUTO (if pkg-config finds it), ON (required) or OFF; at least one.
 set(KINEMA_WITH_EGL AUTO CACHE STRING "The EGL backend (libegl-dev): AUTO, ON or OFF")
 set(KINEMA_WITH_OSMESA AUTO CACHE STRING "The OSMesa backend (libosmesa6-dev): AUTO, ON or OFF")
@@ -124,13 +127,35 @@ if(NOT KINEMA_GL_BACKENDS)
                       "or do not turn both off")
 endif()
 message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
+# Images without OpenGL and without OpenImageIO (include/kinema/image.h): the 8-bit image,
+# text drawn with FreeType, PNG written, and the loader of the OpenImageIO module.
+find_package(Freetype REQUIRED)
+add_library(kinema_image STATIC src/image.cpp src/text_drawing.cpp src/oiio_module_loader.cpp)
+target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png
+                      PRIVATE Freetype::Freetype ${CMAKE_DL_LIBS})
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which only exists with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-# Images without OpenGL: reading, writing, comparing single images and whole directories,
-# and the comparison reports (JUnit, HTML), for `kinema diff`.
-add_library(kinema_image STATIC src/image.cpp src/compare.cpp src/compare_report.cpp)
-target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png PkgConfig::OIIO)
+# Images through OpenImageIO (include/kinema/image_oiio.h): other formats, reading,
+# comparing single images and whole directories, the comparison reports (JUnit, HTML). Its
+# objects go into the module kinema_oiio.so, which the kinema program loads on first use
+# (oiio_module.h: loading OpenImageIO costs 0.6 s), and into kinema_image_oiio for tests.
+add_library(kinema_image_oiio_objects OBJECT src/image_oiio.cpp src/compare.cpp
+                                             src/compare_report.cpp)
+set_target_properties(kinema_image_oiio_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(kinema_image_oiio_objects PUBLIC include)
+target_link_libraries(kinema_image_oiio_objects PUBLIC PkgConfig::OIIO)
+add_library(kinema_image_oiio STATIC $<TARGET_OBJECTS:kinema_image_oiio_objects>)
+target_link_libraries(kinema_image_oiio PUBLIC kinema_image PkgConfig::OIIO)
+# The module: those objects and kinema diff's run, linked with OpenImageIO and nothing of
+# kinema's own, whose functions it finds in the program that loads it (ENABLE_EXPORTS), so
+# that the process has one atomic writer and one input limit. Beside the program.
+add_library(kinema_oiio MODULE src/oiio_module.cpp src/cli/diff_run.cpp
+                               $<TARGET_OBJECTS:kinema_image_oiio_objects>)
+set_target_properties(kinema_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET default)
+target_include_directories(kinema_oiio PRIVATE include src)
+target_link_libraries(kinema_oiio PRIVATE PkgConfig::OIIO)
+add_dependencies(kinema kinema_oiio)
 file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
 set(KINEMA_SHADER_CPP "${PROJECT_BINARY_DIR}/generated/shader_sources.cpp")
 add_custom_command(
@@ -155,7 +180,7 @@ add_library(kinema_render STATIC
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib kinema_image kinema_png PkgConfig::OIIO)
+target_link_libraries(kinema_render PUBLIC kinema_lib kinema_image kinema_png)
 foreach(module IN LISTS KINEMA_GL_BACKENDS)
   string(TOUPPER "${module}" backend)
   target_sources(kinema_render PRIVATE src/render/context_${module}.cpp)

@@ -5,7 +5,7 @@ target_compile_definitions(kinema_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOU
 
 # One frame's PNG encode, on a frame the renderer draws first.
 add_executable(kinema_encode_bench encode_bench.cpp)
-target_link_libraries(kinema_encode_bench PRIVATE kinema_render benchmark::benchmark)
+target_link_libraries(kinema_encode_bench PRIVATE kinema_render kinema_image_oiio benchmark::benchmark)
 target_compile_definitions(kinema_encode_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The measurement that chose the PNG encoder (bench/RESULTS.md, "Encoding one frame"):
@@ -32,4 +32,4 @@ target_link_libraries(kinema_encode_floor PRIVATE kinema_png PkgConfig::OIIO)
 # The measurement behind directory comparisons (bench/RESULTS.md, "Comparing directories"):
 # reading, decoding (OpenImageIO, libspng) and comparing a pair of frames.
 add_executable(decode_compare_bench decode_compare_bench.cpp)
-target_link_libraries(decode_compare_bench PRIVATE kinema_image)
+target_link_libraries(decode_compare_bench PRIVATE kinema_image_oiio)

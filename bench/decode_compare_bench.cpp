@@ -17,7 +17,7 @@
 
 #include "kinema/compare.h"
 #include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/png.h"
 
 namespace {

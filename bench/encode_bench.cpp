@@ -12,6 +12,7 @@
 #include <map>
 
 #include "kinema/acclaim.h"
+#include "kinema/image_oiio.h"
 #include "kinema/png.h"
 #include "kinema/render/clip.h"
 
@@ -35,7 +36,7 @@ const OIIO::ImageBuf& frame(int width, int height) {
     options.height = height;
     static kinema::render::Renderer renderer;
     const auto view = kinema::render::ClipView::analyse(skeleton, motion, options);
-    it->second = kinema::render::render_frame(renderer, view, 249);
+    it->second = kinema::to_image_buf(kinema::render::render_frame(renderer, view, 249));
   }
   return it->second;
 }

@@ -70,8 +70,8 @@ void BM_RenderFrame(benchmark::State& state, const Clip* (*clip)(), int width, i
   render::render_frame(renderer(), view, 0);  // llvmpipe compiles shader variants on first use
   int frame = 0;
   for (auto _ : state) {
-    OIIO::ImageBuf image = render::render_frame(renderer(), view, frame);
-    benchmark::DoNotOptimize(image.localpixels());
+    Image image = render::render_frame(renderer(), view, frame);
+    benchmark::DoNotOptimize(image.data.data());
     frame = (frame + 1) % view.frame_count();
   }
   report(state);

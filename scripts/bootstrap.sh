@@ -10,6 +10,7 @@ packages=(
   libosmesa6-dev libopenimageio-dev fonts-dejavu-core
   libegl-dev libegl-mesa0  # the EGL backend: glvnd's libEGL and Mesa's surfaceless llvmpipe
   libdeflate-dev
+  libfreetype-dev  # text in frames, strips and plots (src/text_drawing.cpp)
   libcsv-dev  # kinema batch reads its CSV manifests with libcsv
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate; kinema diff

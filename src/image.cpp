@@ -1,53 +1,40 @@
 #include "kinema/image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
-#include <array>
 #include <cctype>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <memory>
-#include <system_error>
 
 #include "kinema/error.h"
 #include "kinema/file.h"
-#include "kinema/text.h"
+#include "kinema/oiio_module.h"
 
 namespace kinema {
 namespace fs = std::filesystem;
-namespace {
-// Where to_image_buf leaves Pixels::background for write_image_atomic.
-constexpr const char* background_attribute = "kinema:background";
-}  // namespace
 
-OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels) {
-  OIIO::ImageBuf image;
-  to_image_buf(pixels, channels, image);
+Image::Image(int width_px, int height_px, int channel_count)
+    : width(width_px),
+      height(height_px),
+      channels(channel_count),
+      data(std::size_t(width_px) * height_px * channel_count, 0) {}
+
+Image to_image(const Pixels& pixels, int channels) {
+  Image image;
+  to_image(pixels, channels, image);
   return image;
 }
 
-void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& image) {
-  const OIIO::ImageSpec& spec = image.spec();
-  if (!image.localpixels() || spec.width != pixels.width || spec.height != pixels.height ||
-      spec.nchannels != channels || spec.format != OIIO::TypeDesc::UINT8) {
-    image.reset(OIIO::ImageSpec(pixels.width, pixels.height, channels, OIIO::TypeDesc::UINT8));
-  }
-  // A plain loop into the buffer's own memory: ImageBufAlgo::channels() costs more than
-  // rendering the frame did.
-  auto* out = static_cast<std::uint8_t*>(image.localpixels());
+void to_image(const Pixels& pixels, int channels, Image& image) {
+  image.width = pixels.width;
+  image.height = pixels.height;
+  image.channels = channels;
+  image.background = pixels.background;
   const std::size_t count = std::size_t(pixels.width) * pixels.height;
+  image.data.resize(count * channels);  // memory kept from frame to frame
+  std::uint8_t* out = image.data.data();
   if (channels == 4) {
     std::memcpy(out, pixels.rgba.data(), count * 4);
-    // What the straight colours are relative to, for linear formats (color.h).
-    const float background[3] = {float(pixels.background[0]), float(pixels.background[1]),
-                                 float(pixels.background[2])};
-    image.specmod().attribute(background_attribute, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 3),
-                              background);
   } else {
     for (std::size_t i = 0; i < count; ++i) {
       for (int c = 0; c < channels; ++c) out[i * channels + c] = pixels.rgba[i * 4 + c];
@@ -55,14 +42,39 @@ void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& image) {
   }
 }
 
-namespace {
-void require_font() {
-  if (!fs::exists(label_font_path)) {
-    throw InputError(std::string(label_font_path) +
-                     ": font missing (install the Debian package fonts-dejavu-core)");
+std::uint8_t to_level(float value) {
+  // OpenImageIO's float to 8-bit conversion (fmath.h, scaled_conversion): scaled, rounded
+  // half away from zero, clamped, truncated.
+  float s = value * 255.0f;
+  s += s < 0 ? -0.5f : 0.5f;
+  return std::uint8_t(std::clamp(s, 0.0f, 255.0f));
+}
+
+void fill(Image& image, const std::array<float, 3>& rgb) {
+  fill(image, rgb, {0, 0, image.width, image.height});
+}
+
+void fill(Image& image, const std::array<float, 3>& rgb, PixelBox box) {
+  const int x0 = std::max(box.x0, 0), x1 = std::min(box.x1, image.width);
+  const int y0 = std::max(box.y0, 0), y1 = std::min(box.y1, image.height);
+  const std::uint8_t value[4] = {to_level(rgb[0]), to_level(rgb[1]), to_level(rgb[2]), 255};
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x)
+      std::memcpy(image.pixel(x, y), value, std::size_t(image.channels));
   }
 }
 
+void paste(Image& image, int x, int y, const Image& source) {
+  const int x0 = std::max(x, 0), x1 = std::min(x + source.width, image.width);
+  const int y0 = std::max(y, 0), y1 = std::min(y + source.height, image.height);
+  if (x0 >= x1 || source.channels != image.channels) return;
+  for (int row = y0; row < y1; ++row) {
+    std::memcpy(image.pixel(x0, row), source.pixel(x0 - x, row - y),
+                std::size_t(x1 - x0) * image.channels);
+  }
+}
+
+namespace {
 // `text` split at runs of two or more spaces.
 std::vector<std::string> label_fields(std::string_view text) {
   std::vector<std::string> fields;
@@ -78,31 +90,14 @@ std::vector<std::string> label_fields(std::string_view text) {
 }
 }  // namespace
 
-void draw_text(OIIO::ImageBuf& image, int x, int y, std::string_view text, int size,
-               const Rgb& color, OIIO::ImageBufAlgo::TextAlignX align_x,
-               OIIO::ImageBufAlgo::TextAlignY align_y) {
-  require_font();
-  const float rgba[] = {float(color[0]), float(color[1]), float(color[2]), 1.0f};
-  const int channels = std::min(image.nchannels(), 4);
-  if (!OIIO::ImageBufAlgo::render_text(image, x, y, text, size, label_font_path,
-                                       {rgba, OIIO::cspan<float>::size_type(channels)}, align_x,
-                                       align_y)) {
-    throw InputError(std::string(label_font_path) + ": " + image.geterror());
-  }
-}
-
-int text_width(std::string_view text, int size) {
-  require_font();
-  return OIIO::ImageBufAlgo::text_size(text, size, label_font_path).width();
-}
-
 std::string fit_text_middle(std::string_view text, int size, int max_width) {
   if (text_width(text, size) <= max_width) return std::string(text);
   // Whole UTF-8 characters only: cut points never fall on a continuation byte.
   std::vector<std::size_t> starts;
   for (std::size_t i = 0; i < text.size(); ++i)
     if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) starts.push_back(i);
-  // Three dots, not U+2026: OpenImageIO 2.4 draws that as "&" (it keeps the low byte).
+  // Three dots, not U+2026: what the golden images show (OpenImageIO 2.4, which drew the
+  // strips before, drew U+2026 as "&": it kept the low byte).
   const std::string ellipsis = "...";
   for (std::size_t keep = starts.size(); keep-- > 0;) {
     const std::size_t head = (keep + 1) / 2, tail = keep / 2;
@@ -138,338 +133,36 @@ LabelLayout label_layout(int width, int height, std::string_view text) {
   return layout;
 }
 
-void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance) {
-  const int height = image.spec().height;
-  const LabelLayout layout = label_layout(image.spec().width, height, text);
+void draw_label(Image& image, std::string_view text, double background_luminance) {
+  const LabelLayout layout = label_layout(image.width, image.height, text);
   // Dark text on a light background and light on dark; an opaque alpha where there is one.
   const double ink = background_luminance > 0.45 ? 0.08 : 0.95;
-  draw_text(image, layout.margin_px, height - layout.margin_px, layout.text, layout.size_px,
+  draw_text(image, layout.margin_px, image.height - layout.margin_px, layout.text, layout.size_px,
             {ink, ink, ink});
 }
 
-namespace {
-// The OpenImageIO writer for the format `path`'s extension names, able to write into memory;
-// InputError otherwise.
-std::unique_ptr<OIIO::ImageOutput> create_output(const std::string& path) {
+bool is_png_path(std::string_view path) {
   const std::string extension = fs::path(path).extension().string();
-  if (extension.empty()) {
-    throw InputError(path +
-                     ": no file extension to choose an image format (.png, .jpg, .tif, .exr)");
-  }
-  auto output = OIIO::ImageOutput::create(path);
-  if (!output || !output->supports("ioproxy")) {
-    OIIO::geterror();  // clear OIIO's pending message; ours says it better
-    throw InputError(path + ": unknown image format " + quote(extension) +
-                     " (use .png, .jpg, .tif, .exr)");
-  }
-  return output;
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
+  return extension.size() == 4 &&
+         std::equal(extension.begin(), extension.end(), ".png", [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == y;
          });
 }
-}  // namespace
 
-void check_writable_format(const std::string& path) { create_output(path); }
+void check_writable_format(const std::string& path) {
+  if (is_png_path(path)) return;  // kinema's own encoder: no need to load OpenImageIO
+  oiio_module().check_writable_format(path);
+}
 
-std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
-                               int png_level) {
-  const OIIO::ImageSpec& in = image.spec();
+std::size_t write_image_atomic(const std::string& path, const Image& image, int png_level) {
   // kinema's own encoder: 6 to 9 times faster than OpenImageIO's PNG plugin (png.h). Chosen
   // by the extension, as OpenImageIO chooses its plugin, without looking one up per frame.
-  if (iequals(fs::path(path).extension().string(), ".png") && in.format == OIIO::TypeDesc::UINT8 &&
-      (in.nchannels == 3 || in.nchannels == 4) && image.localpixels()) {
-    const std::string encoded =
-        encode_png(static_cast<const std::uint8_t*>(image.localpixels()), in.width, in.height,
-                   in.nchannels, std::ptrdiff_t(image.scanline_stride()), png_level);
-    write_file_atomic(path, encoded);
-    return encoded.size();
-  }
-  auto output = create_output(path);
-  const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
-  // OpenEXR and Radiance HDR hold linear light, premultiplied; the others straight
-  // sRGB-encoded values as rendered (color.h).
-  const std::string format = output->format_name();
-  OIIO::ImageBuf linear;
-  const OIIO::ImageBuf* source = &image;
-  if ((format == "openexr" || format == "hdr") && in.format == OIIO::TypeDesc::UINT8 &&
-      image.localpixels()) {
-    if (in.nchannels == 4) {
-      float background[3] = {1, 1, 1};
-      in.getattribute(background_attribute, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 3), background);
-      linear.reset(OIIO::ImageSpec(in.width, in.height, 4, OIIO::TypeDesc::FLOAT));
-      const std::size_t values = std::size_t(in.width) * in.height * 4;
-      straight_to_premultiplied_linear(
-          {static_cast<const std::uint8_t*>(image.localpixels()), values},
-          {background[0], background[1], background[2]},
-          {static_cast<float*>(linear.localpixels()), values});
-    } else {
-      OIIO::ImageBuf as_float;
-      as_float.copy(image, OIIO::TypeDesc::FLOAT);
-      linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
-      if (linear.has_error()) fail(linear.geterror());
-    }
-    source = &linear;
-  }
-  OIIO::ImageSpec spec = source->spec();
-  spec.erase_attribute(background_attribute);
-  if (source == &linear) {
-    spec.set_format(OIIO::TypeDesc::HALF);
-    spec.attribute("oiio:ColorSpace", "Linear");
-  } else if (spec.nchannels == 4) {
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // TIFF: ExtraSamples = unassociated
-  }
-  // Encoded into memory, because the image plugins do not report failed writes (a full
-  // disk left truncated PNGs behind): the file itself is written by checked system calls.
-  std::vector<unsigned char> encoded;
-  OIIO::Filesystem::IOVecOutput memory(encoded);
-  if (!output->set_ioproxy(&memory)) fail(output->geterror());
-  if (!output->open(path, spec)) fail(output->geterror());
-  if (!source->write(output.get())) fail(source->geterror());
-  if (!output->close()) fail(output->geterror());
-  write_file_atomic(
-      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  const std::string encoded =
+      is_png_path(path) ? encode_png(image.data.data(), image.width, image.height, image.channels,
+                                     std::ptrdiff_t(image.row_bytes()), png_level)
+                        : oiio_module().encode_image(path, image);
+  write_file_atomic(path, encoded);
   return encoded.size();
-}
-
-OIIO::ImageBuf read_image(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path + ": no such file");
-  OIIO::ImageBuf image(path);
-  // Read everything now, as float, so that errors surface here and not in compare().
-  if (!image.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-    throw InputError(path + ": cannot read image: " + image.geterror());
-  }
-  return image;
-}
-
-OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
-                            std::vector<std::uint8_t>* storage) {
-  try {
-    PngLayout layout;
-    if (!png_layout(bytes, layout)) return read_image(path);
-    const OIIO::ImageSpec spec(layout.width, layout.height, layout.channels, OIIO::TypeDesc::UINT8);
-    if (storage) {
-      storage->resize(layout.size_bytes);
-      decode_png(bytes, layout, storage->data());
-      return OIIO::ImageBuf(spec, storage->data());
-    }
-    // Not zero-filled first: OpenImageIO does that through an iterator, which cost as much
-    // as decoding.
-    OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
-    decode_png(bytes, layout, static_cast<std::uint8_t*>(image.localpixels()));
-    return image;
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {  // libspng's
-    throw InputError(path + ": cannot read image: " + e.what());
-  }
-}
-
-namespace {
-
-// ImageBufAlgo::compare's figures for two 8-bit images in memory, computed directly: the
-// same values as OpenImageIO gives (tests/image_test.cpp checks them against it on
-// rendered frames) in 0.5 ms per 640x480 pair instead of 9.8 ms, which made comparing a
-// directory of frames cost four times as much as decoding it (bench/RESULTS.md,
-// "Comparing directories"). False, computing nothing, for any other pair of images.
-bool compare_8bit(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                  const CompareThresholds& thresholds, CompareResult& result) {
-  const OIIO::ImageSpec& spec = a.spec();
-  if (spec.format != OIIO::TypeDesc::UINT8 || b.spec().format != OIIO::TypeDesc::UINT8 ||
-      !a.localpixels() || !b.localpixels() || spec.depth > 1 || spec.x != 0 || spec.y != 0 ||
-      b.spec().x != 0 || b.spec().y != 0) {
-    return false;
-  }
-  const int channels = spec.nchannels;
-  // Each difference of two levels as OpenImageIO computes it: both values converted to
-  // float (v / 255) and subtracted, so that thresholds compare exactly as they do there.
-  static const std::array<float, 256> level = [] {
-    std::array<float, 256> table{};
-    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = float(v) * (1.0f / 255.0f);
-    return table;
-  }();
-  const float fail = float(thresholds.fail), warn = float(thresholds.warn);
-  double total = 0.0, total_squares = 0.0;
-  float largest = 0.0f;
-  long long over_fail = 0, over_warn = 0;
-  const auto* pa = static_cast<const std::uint8_t*>(a.localpixels());
-  const auto* pb = static_cast<const std::uint8_t*>(b.localpixels());
-  const std::ptrdiff_t stride_a = std::ptrdiff_t(a.scanline_stride());
-  const std::ptrdiff_t stride_b = std::ptrdiff_t(b.scanline_stride());
-  for (int y = 0; y < spec.height; ++y) {
-    const std::uint8_t* ra = pa + y * stride_a;
-    const std::uint8_t* rb = pb + y * stride_b;
-    // Rows that match byte for byte (most of a frame: background, floor) add nothing.
-    if (std::memcmp(ra, rb, std::size_t(spec.width) * channels) == 0) continue;
-    for (int x = 0; x < spec.width; ++x) {
-      bool failed = false, warned = false;
-      for (int c = 0; c < channels; ++c) {
-        const std::size_t i = std::size_t(x) * channels + c;
-        if (ra[i] == rb[i]) continue;
-        const float f = std::fabs(level[ra[i]] - level[rb[i]]);
-        total += f;
-        total_squares += double(f) * f;
-        if (f > largest) {
-          largest = f;
-          result.max_x = x;
-          result.max_y = y;
-          result.max_channel = c;
-        }
-        failed = failed || f > fail;
-        warned = warned || f > warn;
-      }
-      over_fail += failed;
-      over_warn += warned;
-    }
-  }
-  const double values = double(spec.width) * spec.height * channels;
-  result.mean_error = values > 0 ? total / values : 0.0;
-  result.rms_error = values > 0 ? std::sqrt(total_squares / values) : 0.0;
-  // As OpenImageIO: 20 log10(1 / RMS), infinite for identical images.
-  result.peak_snr_db = result.rms_error > 0 ? 20.0 * std::log10(1.0 / result.rms_error)
-                                            : std::numeric_limits<double>::infinity();
-  result.max_error = largest;
-  result.pixels_over = over_fail;
-  result.pixels_over_warn = over_warn;
-  return true;
-}
-
-}  // namespace
-
-int compared_channels(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b) {
-  if (a.width != b.width || a.height != b.height) return 0;
-  if (a.nchannels == b.nchannels) return a.nchannels;
-  const int colour = std::min(a.nchannels, b.nchannels);
-  const int wider = std::max(a.nchannels, b.nchannels);
-  return (colour == 3 || colour == 1) && wider == colour + 1 ? colour : 0;
-}
-
-CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                             const CompareThresholds& thresholds, const std::string& what,
-                             int threads) {
-  const OIIO::ImageSpec& sa = a.spec();
-  const OIIO::ImageSpec& sb = b.spec();
-  const int channels = compared_channels(sa, sb);
-  if (channels > 0 && channels != std::max(sa.nchannels, sb.nchannels)) {
-    // The colour channels of the one with alpha, against the other whole.
-    const bool a_has_alpha = sa.nchannels > channels;
-    const OIIO::ImageBuf colour =
-        OIIO::ImageBufAlgo::channels(a_has_alpha ? a : b, channels, {}, {}, {}, false, threads);
-    CompareResult result = a_has_alpha ? compare_images(colour, b, thresholds, what, threads)
-                                       : compare_images(a, colour, thresholds, what, threads);
-    result.alpha_ignored = true;
-    return result;
-  }
-  if (channels == 0) {
-    char message[256];
-    std::snprintf(message, sizeof message,
-                  "%s differ in size: %dx%d with %d channels against %dx%d with %d channels",
-                  what.c_str(), sa.width, sa.height, sa.nchannels, sb.width, sb.height,
-                  sb.nchannels);
-    throw InputError(message);
-  }
-  CompareResult result;
-  if (!compare_8bit(a, b, thresholds, result)) {
-    const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),
-                                                  float(thresholds.warn), OIIO::ROI(), threads);
-    // oiio.error only says that some value was over the threshold; the sizes were checked.
-    result.mean_error = oiio.meanerror;
-    result.rms_error = oiio.rms_error;
-    result.peak_snr_db = oiio.PSNR;
-    result.max_error = oiio.maxerror;
-    result.max_x = oiio.maxx;
-    result.max_y = oiio.maxy;
-    result.max_channel = oiio.maxc;
-    result.pixels_over = (long long)oiio.nfail;
-    result.pixels_over_warn = (long long)oiio.nwarn;
-  }
-  result.pixel_count = (long long)sa.width * sa.height;
-  // As idiff 2.4 decides (checked against it): FAIL when the failing pixels exceed
-  // failpercent of all pixels, or when some pixel fails and a value is off by more than
-  // hardfail. With no value over `fail`, hardfail has no say, even if it is below `fail`.
-  result.passed =
-      !(double(result.pixels_over) > thresholds.fail_percent / 100.0 * result.pixel_count ||
-        (result.pixels_over > 0 && result.max_error > thresholds.hard_fail));
-  // A warning on the same terms, for a comparison that passed.
-  result.warned =
-      result.passed &&
-      (double(result.pixels_over_warn) > thresholds.warn_percent / 100.0 * result.pixel_count ||
-       (result.pixels_over_warn > 0 && result.max_error > thresholds.hard_warn));
-  return result;
-}
-
-OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                                double fail_threshold) {
-  const int width = a.spec().width, height = a.spec().height;
-  const int channels = std::min(3, std::min(a.nchannels(), b.nchannels()));
-  OIIO::ImageBuf out(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
-  std::vector<float> pa(std::size_t(a.nchannels())), pb(std::size_t(b.nchannels()));
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      a.getpixel(x, y, pa.data(), a.nchannels());
-      b.getpixel(x, y, pb.data(), b.nchannels());
-      float luminance = 0.0f, largest = 0.0f;
-      float difference[3] = {0, 0, 0};
-      for (int c = 0; c < channels; ++c) {
-        difference[c] = std::fabs(pa[c] - pb[c]);
-        largest = std::max(largest, difference[c]);
-        luminance += pb[c] / float(channels);
-      }
-      if (a.nchannels() > 3 && b.nchannels() > 3)
-        largest = std::max(largest, std::fabs(pa[3] - pb[3]));
-      float rgb[3];
-      if (largest > fail_threshold) {
-        rgb[0] = 1.0f, rgb[1] = 0.0f, rgb[2] = 1.0f;  // magenta: over the threshold
-      } else {
-        for (int c = 0; c < 3; ++c) {
-          const float d = c < channels ? difference[c] : 0.0f;
-          rgb[c] = std::min(1.0f, 0.3f * luminance + 4.0f * d);
-        }
-      }
-      out.setpixel(x, y, rgb, 3);
-    }
-  }
-  return out;
-}
-
-OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                                            double fail_threshold) {
-  const int width = a.spec().width, height = a.spec().height;
-  const int na = a.nchannels(), nb = b.nchannels();
-  // Whole images as floats at once: getpixel() per pixel took 40 ms at 640x480.
-  std::vector<float> pa(std::size_t(width) * height * na), pb(std::size_t(width) * height * nb);
-  a.get_pixels(a.roi(), OIIO::TypeDesc::FLOAT, pa.data());
-  b.get_pixels(b.roi(), OIIO::TypeDesc::FLOAT, pb.data());
-  OIIO::ImageBuf out(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
-  auto* rgb = static_cast<std::uint8_t*>(out.localpixels());
-  const int colour = std::min(3, std::min(na, nb));
-  const bool alpha = na > 3 && nb > 3;
-  for (std::size_t i = 0, n = std::size_t(width) * height; i < n; ++i) {
-    const float* x = &pa[i * na];
-    const float* y = &pb[i * nb];
-    float largest = 0.0f, luminance = 0.0f;
-    for (int c = 0; c < colour; ++c) {
-      largest = std::max(largest, std::fabs(x[c] - y[c]));
-      luminance += y[c] / float(colour);
-    }
-    if (alpha) largest = std::max(largest, std::fabs(x[3] - y[3]));
-    std::uint8_t* p = rgb + i * 3;
-    if (largest > fail_threshold) {
-      p[0] = 255, p[1] = 0, p[2] = 255;  // magenta: over the threshold
-    } else if (largest > 0.0f) {
-      // One level (1/255) gives (184, 64, 0) against a ghost of at most 51: plain to see.
-      const float amount = std::min(1.0f, largest * 64.0f);
-      p[0] = std::uint8_t(std::lround(160.0f + 95.0f * amount));
-      p[1] = std::uint8_t(std::lround(255.0f * amount));
-      p[2] = 0;
-    } else {
-      p[0] = p[1] = p[2] = std::uint8_t(std::lround(std::clamp(luminance, 0.0f, 1.0f) * 51.0f));
-    }
-  }
-  return out;
 }
 
 std::string format_comparison(const CompareResult& r, const CompareThresholds& t) {

@@ -25,6 +25,7 @@ add_executable(kinema_tests
   shard_cli_test.cpp
   csv_test.cpp
   batch_test.cpp
+  lazy_oiio_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE
@@ -55,18 +56,24 @@ add_executable(kinema_render_tests
   compare_test.cpp
   gl_backend_test.cpp
   video_test.cpp
+  text_drawing_test.cpp
 )
 # libpng directly: png_test.cpp checks that every PNG kinema encodes decodes in libpng too.
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
-target_link_libraries(kinema_render_tests PRIVATE kinema_render kinema_video PkgConfig::LIBPNG
-                      GTest::gtest_main)
+target_link_libraries(kinema_render_tests PRIVATE kinema_render kinema_video kinema_image_oiio
+                      PkgConfig::LIBPNG GTest::gtest_main)
+# As the program does for the OpenImageIO module (oiio_module.h), which the renderer's tests
+# load too (other formats) and which calls back into the process; test_support.cpp points
+# KINEMA_OIIO_MODULE at it.
+set_target_properties(kinema_render_tests PROPERTIES ENABLE_EXPORTS ON)
 target_include_directories(kinema_render_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/render")
 target_compile_definitions(kinema_render_tests PRIVATE
   KINEMA_SHARED_DIR="${KINEMA_SHARED_DIR}"
   KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KINEMA_BINARY="$<TARGET_FILE:kinema>"
   KINEMA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/golden"
-  KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output")
+  KINEMA_GOLDEN_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-output"
+  KINEMA_OIIO_MODULE_PATH="$<TARGET_FILE:kinema_oiio>")
 add_dependencies(kinema_render_tests kinema)
 gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 # Those draw with auto: the first of KINEMA_GL_BACKENDS (egl when built). The tests that

@@ -15,7 +15,7 @@
 #include "kinema/compare_report.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/clip.h"
 #include "test_support.h"
 
@@ -403,9 +403,9 @@ class GoldenDirectory : public ::testing::Test {
       fs::copy_file(std::string(KINEMA_GOLDEN_DIR) + "/" + name, *root_ + "/golden/sample/" + name);
       // The frames whose poses did not change render as before; frame 34 is rendered as
       // the golden tests' Perturbation cases render theirs, from the changed motion.
-      write_image_atomic(
-          *root_ + "/out/sample/" + name,
-          render_frame(renderer, frame == 34 ? turned_view : view, frame - motion.first_frame));
+      write_image_atomic(*root_ + "/out/sample/" + name,
+                         to_image_buf(render_frame(renderer, frame == 34 ? turned_view : view,
+                                                   frame - motion.first_frame)));
     }
   }
   static void TearDownTestSuite() {

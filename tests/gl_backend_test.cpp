@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/renderer.h"
 #include "render_support.h"
 #include "test_support.h"

@@ -20,7 +20,7 @@
 #include <memory>
 
 #include "kinema/acclaim.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/strip.h"
 #include "kinema/timewarp.h"
@@ -103,7 +103,7 @@ ClipOptions options(int width, int height, CameraMode mode, bool label) {
 
 OIIO::ImageBuf render(const Clip& clip, const ClipOptions& options, int frame_number) {
   const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, options);
-  return render_frame(renderer(), view, frame_number - clip.motion.first_frame);
+  return to_image_buf(render_frame(renderer(), view, frame_number - clip.motion.first_frame));
 }
 
 // Compares with golden/<name>.png (or rewrites it when updating). On failure the images
@@ -209,7 +209,8 @@ OIIO::ImageBuf map_strip(const Clip& clip, std::vector<WarpPin> pins, bool overl
   options.cell_height = 180;
   options.overlay = overlay;
   options.title = "golden";
-  return render_strip(renderer(), clip.skeleton, clip.motion, warped, &curve, options);
+  return to_image_buf(
+      render_strip(renderer(), clip.skeleton, clip.motion, warped, &curve, options));
 }
 
 TEST(StripGolden, SampleMapRows) {

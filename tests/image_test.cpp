@@ -1,6 +1,4 @@
 // kinema/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
-#include "kinema/image.h"
-
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +8,7 @@
 #include "image_support.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/image_oiio.h"
 #include "test_support.h"
 
 namespace kinema {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "kinema/acclaim.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/clip.h"
 #include "render_support.h"
 #include "test_support.h"
@@ -56,10 +56,10 @@ class LabelRender : public testing::Test {
     options.width = width;
     options.height = height;
     const ClipView view = ClipView::analyse(skeleton, motion, options);
-    const OIIO::ImageBuf plain = render_frame(renderer(), view, 100);
+    const OIIO::ImageBuf plain = to_image_buf(render_frame(renderer(), view, 100));
     options.label = true;
     const ClipView labelled = ClipView::analyse(skeleton, motion, options);
-    const OIIO::ImageBuf with = render_frame(renderer(), labelled, 100);
+    const OIIO::ImageBuf with = to_image_buf(render_frame(renderer(), labelled, 100));
     return OIIO::ImageBufAlgo::nonzero_region(OIIO::ImageBufAlgo::absdiff(with, plain));
   }
   Skeleton skeleton = read_asf(sample_asf);

@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "test_support.h"
 
 namespace kinema {

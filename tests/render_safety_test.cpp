@@ -14,7 +14,7 @@
 #include <regex>
 #include <string>
 
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "test_support.h"
 
 namespace kinema {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/gl_backend.h"
 #include "kinema/render/renderer.h"
 

@@ -14,7 +14,7 @@
 #include "gl.h"
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/clip.h"
 #include "kinema/render/renderer.h"
 #include "render_support.h"

@@ -15,7 +15,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "render_support.h"
 #include "test_support.h"
 
@@ -68,7 +68,7 @@ TEST_F(Sequence, WritesTheFramesAskedForTheSameWithAnyNumberOfThreads) {
   const std::string reference_dir = temp_dir();
   for (const int f : frames_) {
     write_image_atomic(format_frame_path(reference_dir + "/f_%03d.png", view_->frame_number(f)),
-                       render_frame(renderer(), *view_, f));
+                       to_image_buf(render_frame(renderer(), *view_, f)));
   }
   const auto reference = files_under(reference_dir);
   ASSERT_EQ(reference.size(), frames_.size());
@@ -134,7 +134,7 @@ TEST_F(Sequence, AFailedWriteStopsTheRunWithItsError) {
     EXPECT_LT(f, 5) << name;
     EXPECT_EQ(fs::path(name).filename(), "f.png") << name;
     const std::string alone = temp_dir() + "/f.png";
-    write_image_atomic(alone, render_frame(renderer(), *view_, f));
+    write_image_atomic(alone, to_image_buf(render_frame(renderer(), *view_, f)));
     EXPECT_EQ(bytes, test::read_text(alone)) << name;
   }
 }

@@ -10,7 +10,7 @@
 
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "render_support.h"
 #include "test_support.h"
 
@@ -64,12 +64,14 @@ TEST_F(StripRender, LayoutOfRowsOverlayAndNoCurve) {
   options.cell_height = 90;
   const WarpCurve curve = speed_warp(motion, 1.5);
   const Motion warped = warp_motion(skeleton, motion, curve);
-  const OIIO::ImageBuf rows = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const OIIO::ImageBuf rows =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
   options.overlay = true;
   const OIIO::ImageBuf overlay =
-      render_strip(renderer(), skeleton, motion, warped, &curve, options);
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
   options.overlay = false;
-  const OIIO::ImageBuf plain = render_strip(renderer(), skeleton, motion, warped, nullptr, options);
+  const OIIO::ImageBuf plain =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
   // Same width; the overlay has one row fewer, the strip without a curve no plot.
   EXPECT_EQ(rows.spec().width, overlay.spec().width);
   EXPECT_GT(rows.spec().width, 3 * 120);
@@ -115,8 +117,8 @@ TEST_F(StripRender, OneColumnKeepsThePlotAsWideAsTheCellAndTheTitleInside) {
   options.cell_height = 240;
   options.title = "a title far wider than one narrow column of the strip, and then some more";
   const WarpCurve curve = speed_warp(motion, 2);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
-                                            warp_motion(skeleton, motion, curve), &curve, options);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
   // Before: the plot was at least 48 text heights wide, and the title widened the strip.
   const int font = 240 / 15;
   EXPECT_EQ(strip.spec().width, font * 9 + 320 + 4);
@@ -130,8 +132,8 @@ TEST_F(StripRender, SmallCellsKeepLabelsInsideAndThePlotAsWideAsTheCells) {
   options.cell_width = 80;
   options.cell_height = 60;
   const WarpCurve curve = speed_warp(motion, 1.5);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
-                                            warp_motion(skeleton, motion, curve), &curve, options);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
   // 6 cells of 80 and 5 gaps; before, the plot made it 576 + 112 wide.
   EXPECT_EQ(strip.spec().width, margin_at_small_cells + 6 * 80 + 5 * 4 + 4);
   // Each cell's label ends inside its cell: no dark text in the last 3 columns of its label
@@ -153,8 +155,8 @@ TEST_F(StripRender, OneSmallColumnStacksTheLegendAndKeepsAPlottingArea) {
   options.cell_width = 80;
   options.cell_height = 60;
   const WarpCurve curve = speed_warp(motion, 1.5);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
-                                            warp_motion(skeleton, motion, curve), &curve, options);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
   const int plot_top = 2 * (60 + 4), height = strip.spec().height;
   // The legend's swatches of the curve's red (its first and last entry) in the left column,
   // one above the other: two runs of red rows at x = margin + font.
@@ -188,8 +190,8 @@ TEST_F(StripRender, LongNamesAreShortenedInTheMiddleNotCutAtTheLeft) {
   options.before_name = "an_extremely_long_motion_capture_file_name_that_goes_on_and_on.amc";
   options.after_name = options.before_name;
   const WarpCurve curve = speed_warp(motion, 1.5);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion,
-                                            warp_motion(skeleton, motion, curve), nullptr, options);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), nullptr, options));
   // The left edge of the margin is page colour in every row: no text runs off it.
   EXPECT_TRUE(uniform(strip, OIIO::ROI(0, 4, 0, strip.spec().height)));
 }
@@ -204,9 +206,10 @@ TEST_F(StripRender, ColumnCameraMakesTheFigureFillItsCell) {
   const int margin = 16 * 9;
   const OIIO::ROI first_cell(margin, margin + 320, 0, 240);
   const OIIO::ImageBuf column =
-      render_strip(renderer(), skeleton, motion, warped, nullptr, options);
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
   options.camera = StripCamera::fixed;
-  const OIIO::ImageBuf fixed = render_strip(renderer(), skeleton, motion, warped, nullptr, options);
+  const OIIO::ImageBuf fixed =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
   const int column_height = saturated_box(column, first_cell).height();
   const int fixed_height = saturated_box(fixed, first_cell).height();
   RecordProperty("column_figure_px", column_height);
@@ -222,7 +225,8 @@ TEST_F(StripRender, AnEndedMotionSaysSoOnceThenLeavesItsCellsEmpty) {
   options.cell_height = 120;
   const WarpCurve curve = speed_warp(motion, 2);  // the warped motion lasts half as long
   const Motion warped = warp_motion(skeleton, motion, curve);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const OIIO::ImageBuf strip =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
   const int margin = 12 * 9, y = 120 + 4;
   const auto cell = [&](int c) {
     return OIIO::ROI(margin + c * 164, margin + c * 164 + 160, y, y + 120);
@@ -241,7 +245,8 @@ TEST_F(StripRender, PlotOfAnFpsWarpIsInSecondsAndShowsTheIdentity) {
   options.cell_height = 120;
   const WarpCurve curve = fps_warp(motion, 30);
   const Motion warped = warp_motion(skeleton, motion, curve);
-  const OIIO::ImageBuf strip = render_strip(renderer(), skeleton, motion, warped, &curve, options);
+  const OIIO::ImageBuf strip =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
   const int font = 12, margin = font * 9, plot_top = 2 * (120 + 4);
   const int plot_height = strip.spec().height - plot_top;
   // The curve's red inside the plotting area (left of the legend): in seconds it runs from

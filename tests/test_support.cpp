@@ -10,6 +10,16 @@
 
 namespace kinema::test {
 
+#ifdef KINEMA_OIIO_MODULE_PATH
+namespace {
+// The OpenImageIO module (oiio_module.h) of this build, for the tests that write other
+// formats in-process: a test program is not beside it, as the kinema program is.
+const bool oiio_module_named = [] {
+  return setenv("KINEMA_OIIO_MODULE", KINEMA_OIIO_MODULE_PATH, 0) == 0;
+}();
+}  // namespace
+#endif
+
 std::string shared_path(const std::string& relative) {
   const std::filesystem::path root = KINEMA_SHARED_DIR;
   if (!std::filesystem::is_directory(root / "mocap")) return "";
@@ -61,7 +71,9 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory)
   const std::string out = dir + "/stdout", err = dir + "/stderr";
   std::string command;
   if (!directory.empty()) command += "cd '" + directory + "' && ";
-  command += "env -u DISPLAY '" KINEMA_BINARY "' " + arguments + " >'" + out + "' 2>'" + err + "'";
+  // The program finds its OpenImageIO module beside itself, as it does when installed.
+  command += "env -u DISPLAY -u KINEMA_OIIO_MODULE '" KINEMA_BINARY "' " + arguments + " >'" + out +
+             "' 2>'" + err + "'";
   const int raw = std::system(command.c_str());
   RunResult result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "kinema/color.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "test_support.h"
 
 namespace kinema {

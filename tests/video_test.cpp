@@ -25,7 +25,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 #include "kinema/render/clip.h"
 #include "kinema/timewarp.h"
 #include "test_support.h"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "kinema/cpu.h"
-#include "kinema/image.h"
+#include "kinema/image_oiio.h"
 
 namespace kinema {
 

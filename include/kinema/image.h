@@ -1,10 +1,11 @@
-// Images in and out of kinema, through OpenImageIO: rendered pixels to files (written
-// atomically), reading images back, and comparing two images the way OIIO's `idiff` does.
+// Images in kinema without OpenImageIO: the 8-bit picture every frame, strip and label is
+// drawn into, the few operations on it that rendering needs (fill, paste, text), and writing
+// it to a file. PNG is written by kinema's own encoder (png.h); any other format, and
+// reading and comparing images, go through OpenImageIO (image_oiio.h), which is loaded only
+// then (oiio_module.h): loading it costs 0.6 s, more than all else a short command does.
 #pragma once
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -26,23 +27,66 @@ struct Pixels {
   Rgb background{1.0, 1.0, 1.0};
 };
 
-// An 8-bit ImageBuf of `channels` (3: RGB, alpha dropped; 4: RGBA) holding `pixels`.
-OIIO::ImageBuf to_image_buf(const Pixels& pixels, int channels);
-// The same into `out`, whose memory is reused when it has that size and channel count
-// already: a sequence of frames then allocates no image per frame.
-void to_image_buf(const Pixels& pixels, int channels, OIIO::ImageBuf& out);
+// An 8-bit image: `channels` (3: RGB; 4: RGBA, straight alpha) interleaved, rows top to
+// bottom with no padding, sRGB-encoded as rendered. `background` is what the straight
+// colours of a partly transparent pixel are relative to (color.h), which linear formats
+// (EXR, HDR) need to premultiply.
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 3;
+  std::vector<std::uint8_t> data;  // width * height * channels
+  Rgb background{1.0, 1.0, 1.0};
+
+  Image() = default;
+  // Black (and clear, with 4 channels).
+  Image(int width_px, int height_px, int channel_count);
+  std::size_t row_bytes() const { return std::size_t(width) * channels; }
+  std::uint8_t* pixel(int x, int y) {
+    return data.data() + (std::size_t(y) * width + x) * channels;
+  }
+  const std::uint8_t* pixel(int x, int y) const {
+    return data.data() + (std::size_t(y) * width + x) * channels;
+  }
+};
+
+// An image of `channels` (3: RGB, alpha dropped; 4: RGBA) holding `pixels`.
+Image to_image(const Pixels& pixels, int channels);
+// The same into `out`, whose memory is reused when it has that size already: a sequence of
+// frames then allocates no image per frame.
+void to_image(const Pixels& pixels, int channels, Image& out);
+
+// A value 0..1 as an 8-bit level, rounded as OpenImageIO converts float to 8 bits (so that
+// pictures drawn before kinema drew without it stay the same to the bit).
+std::uint8_t to_level(float value);
+
+// A rectangle of pixels: columns x0 to x1 - 1, rows y0 to y1 - 1.
+struct PixelBox {
+  int x0, y0, x1, y1;
+};
+
+// Sets every pixel of `image` (of `box`, clipped to the image) to `rgb`, and an alpha to
+// opaque.
+void fill(Image& image, const std::array<float, 3>& rgb);
+void fill(Image& image, const std::array<float, 3>& rgb, PixelBox box);
+
+// Copies `source` into `image` with its top-left corner at (x, y), clipped to `image`. Both
+// have the same number of channels.
+void paste(Image& image, int x, int y, const Image& source);
 
 // The font every text kinema draws uses (fonts-dejavu-core).
 inline constexpr const char* label_font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-// Draws `text` at (x, y) (its baseline, or as the alignments say) in `color` (sRGB, 0..1;
-// an opaque alpha where the image has one) at `size` pixels, in the font above: the one
-// text-drawing routine for labels, strips and plots. Throws InputError when the font is
-// missing.
-void draw_text(OIIO::ImageBuf& image, int x, int y, std::string_view text, int size,
-               const Rgb& color,
-               OIIO::ImageBufAlgo::TextAlignX align_x = OIIO::ImageBufAlgo::TextAlignX::Left,
-               OIIO::ImageBufAlgo::TextAlignY align_y = OIIO::ImageBufAlgo::TextAlignY::Baseline);
+// Where draw_text puts the text relative to its point, as OpenImageIO's render_text does.
+enum class AlignX { left, right, center };
+enum class AlignY { baseline, top, bottom, center };
+
+// Draws `text` (UTF-8) at (x, y) (its baseline, or as the alignments say) in `color`
+// (sRGB, 0..1; an opaque alpha where the image has one) at `size` pixels, in the font
+// above: the one text-drawing routine for labels, strips and plots (src/text_drawing.cpp,
+// FreeType). Throws InputError when the font is missing.
+void draw_text(Image& image, int x, int y, std::string_view text, int size, const Rgb& color,
+               AlignX align_x = AlignX::left, AlignY align_y = AlignY::baseline);
 
 // The width in pixels of `text` drawn at `size`.
 int text_width(std::string_view text, int size);
@@ -58,7 +102,7 @@ std::string fit_text_middle(std::string_view text, int size, int max_width);
 // does not get text wider than itself. Fields of the text are separated by two or more spaces
 // ("frame 12   0.100 s"); when the whole text does not fit the width, fields are dropped
 // from the end, and a first field still too wide is drawn smaller (down to 6 px).
-void draw_label(OIIO::ImageBuf& image, std::string_view text, double background_luminance);
+void draw_label(Image& image, std::string_view text, double background_luminance);
 
 // The size and the text draw_label draws into an image of `width` x `height` pixels.
 struct LabelLayout {
@@ -68,29 +112,21 @@ struct LabelLayout {
 };
 LabelLayout label_layout(int width, int height, std::string_view text);
 
-// Throws InputError("path: ...") unless OpenImageIO can write the format that the file
-// extension of `path` names (.png, .jpg, .tif, .exr, ...) into memory.
+// Whether `path`'s extension is .png (any case): the format kinema writes itself.
+bool is_png_path(std::string_view path);
+
+// Throws InputError("path: ...") unless the format that the file extension of `path` names
+// (.png, .jpg, .tif, .exr, ...) can be written: .png always; any other is asked of
+// OpenImageIO, which loads it.
 void check_writable_format(const std::string& path);
 
 // Encodes `image` in the format its extension names, in memory, then writes the bytes with
 // write_file_atomic (file.h): whole or not at all, never through a planted symlink, every
-// write checked. 8-bit RGB and RGBA PNGs go through encode_png (png.h) at `png_level`, the
-// rest through OpenImageIO. Returns the file's size in bytes; throws InputError "path: ..."
-// on failure.
-std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
+// write checked. PNGs go through encode_png (png.h) at `png_level`, the rest through
+// OpenImageIO (loaded then). Returns the file's size in bytes; throws InputError
+// "path: ..." on failure.
+std::size_t write_image_atomic(const std::string& path, const Image& image,
                                int png_level = default_png_level);
-
-// Reads a whole image into memory. Throws InputError("path: ...") when it cannot.
-OIIO::ImageBuf read_image(const std::string& path);
-
-// The image in `bytes`, the contents of the file `path`, for comparing: 8-bit RGB and RGBA
-// PNGs (all that kinema writes) decoded by decode_png (png.h) into 8-bit pixels, the rest
-// read by OpenImageIO as read_image does. With `storage`, a PNG's pixels go there (reused
-// from call to call: fresh memory costs more in page faults than decoding) and the image
-// refers to them, so `storage` must outlive it. Throws InputError("path: ...") when it
-// cannot.
-OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
-                            std::vector<std::uint8_t>* storage = nullptr);
 
 // Thresholds with the meaning of idiff's -fail, -failpercent and -hardfail: a channel value
 // "fails" when |A - B| > fail; the comparison fails when more than fail_percent of the
@@ -122,33 +158,6 @@ struct CompareResult {
   // channels were compared, and the alpha left out.
   bool alpha_ignored = false;
 };
-
-// How many channels of two images of this size are compared: all when they have as many;
-// the colour channels when one has one channel more, an alpha (RGB and RGBA, grey and grey
-// with alpha), as an opaque picture saved with and without alpha is the same picture; 0
-// when they cannot be compared (other sizes or channels).
-int compared_channels(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b);
-
-// Compares with OIIO::ImageBufAlgo::compare, on `threads` threads (0: OpenImageIO's pool,
-// all cores; 1 when the caller runs many comparisons on threads of its own). The images may
-// hold any pixel type (values compare as 0..1). Throws InputError when the images differ in
-// size, or in channels beyond an alpha (compared_channels; `what` names them in the message).
-CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                             const CompareThresholds& thresholds,
-                             const std::string& what = "images", int threads = 0);
-
-// A difference image a person can read: B dimmed to a grey ghost for context, the
-// absolute difference added on top amplified 4x, and every pixel over `fail_threshold`
-// marked in magenta. RGB, 8-bit, the size of the inputs.
-OIIO::ImageBuf difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                                double fail_threshold);
-
-// A difference image in which a change of one level in 255 shows: B dimmed to a dark grey
-// ghost, every differing pixel at least half-bright red rising to yellow with the size of
-// the difference (amplified 64x), and every pixel over `fail_threshold` in magenta. RGB,
-// 8-bit, the size of the inputs. For reports, where a person looks for where it changed.
-OIIO::ImageBuf highlighted_difference_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
-                                            double fail_threshold);
 
 // The lines `kinema diff` prints: mean, RMS, PSNR, max error, count over the threshold,
 // then PASS, WARNING or FAIL.

@@ -1,5 +1,6 @@
 // kinema diff: compare two images, or two directories of images pair by pair, with idiff's
-// thresholds; exit 0 pass, 1 fail, 2 bad input.
+// thresholds; exit 0 pass, 1 fail, 2 bad input. The options are parsed here; the comparing
+// (diff_run.cpp) is in the OpenImageIO module, loaded now (oiio_module.h).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,115 +10,17 @@
 #include <string>
 
 #include "commands.h"
-#include "kinema/compare.h"
-#include "kinema/compare_report.h"
+#include "diff_options.h"
 #include "kinema/error.h"
-#include "kinema/file.h"
-#include "kinema/image.h"
-#include "kinema/text.h"
+#include "kinema/oiio_module.h"
 #include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
-namespace {
 namespace fs = std::filesystem;
 
-struct Options {
-  std::string a_path, b_path, output_path;
-  CompareThresholds thresholds;
-  std::string junit_path, html_dir;
-  bool allow_new = false, update = false, force = false, verbose = false;
-  int threads = usable_cpu_count();
-};
-
-void diff_files(const Options& o) {
-  const OIIO::ImageBuf a = read_image(o.a_path);
-  const OIIO::ImageBuf b = read_image(o.b_path);
-  const CompareResult result =
-      compare_images(a, b, o.thresholds, "'" + o.a_path + "' and '" + o.b_path + "'");
-  std::printf("Comparing \"%s\" and \"%s\"\n%s", o.a_path.c_str(), o.b_path.c_str(),
-              format_comparison(result, o.thresholds).c_str());
-  std::fflush(stdout);
-  if (!o.output_path.empty()) {
-    check_writable_format(o.output_path);
-    write_image_atomic(o.output_path, difference_image(a, b, o.thresholds.fail));
-  }
-  exit_status = result.passed ? 0 : 1;
-}
-
-// Copies B's file over A's for each failed pair and new file; returns how many it copied.
-int update_expected(const DirectoryComparison& c) {
-  int copied = 0;
-  for (const PairResult& pair : c.pairs) {
-    if (pair.status != PairStatus::failed && pair.status != PairStatus::added) continue;
-    const std::string from = (fs::path(c.actual_dir) / pair.relative_path).string();
-    const std::string to = (fs::path(c.expected_dir) / pair.relative_path).string();
-    write_file_atomic(to, read_file(from));
-    std::printf("updated %s (%s)\n", escape_for_terminal(to).c_str(),
-                pair.status == PairStatus::added ? "new" : "differed");
-    ++copied;
-  }
-  return copied;
-}
-
-void diff_directories(const Options& o) {
-  // Refused before anything is compared or written.
-  if (o.update && std::getenv("CI") && !o.force) {
-    throw InputError(
-        "--update: refusing to rewrite the expected images because CI is set (a CI job must "
-        "not bless its own output); add --force to do it anyway");
-  }
-  if (!o.junit_path.empty()) ensure_writable_directory(fs::path(o.junit_path).parent_path());
-  std::optional<HtmlReport> html;
-  if (!o.html_dir.empty()) html.emplace(o.html_dir, o.thresholds);
-
-  DirectoryCompareOptions options;
-  options.thresholds = o.thresholds;
-  options.threads = o.threads;
-  if (html) {
-    options.on_pair = [&](std::size_t index, const PairResult& pair, const OIIO::ImageBuf* a,
-                          const OIIO::ImageBuf* b) {
-      html->add_pair(index, pair, o.a_path, o.b_path, a, b);
-    };
-  }
-  const DirectoryComparison c = compare_directories(o.a_path, o.b_path, options);
-
-  std::printf("Comparing directories \"%s\" and \"%s\"\n", escape_for_terminal(o.a_path).c_str(),
-              escape_for_terminal(o.b_path).c_str());
-  for (const PairResult& pair : c.pairs) {
-    const bool quiet_pass =
-        pair.status == PairStatus::passed && !(pair.compared && pair.comparison.warned);
-    if (o.verbose || !quiet_pass)
-      std::printf("%s\n", escape_for_terminal(format_pair(pair, o.thresholds)).c_str());
-  }
-  if (c.warned) std::printf("%d of the passed pairs warned\n", c.warned);
-  std::printf("%s\n", format_summary(c).c_str());
-  std::fflush(stdout);
-
-  if (!o.junit_path.empty()) {
-    write_file_atomic(o.junit_path, junit_report(c, o.allow_new));
-    std::printf("JUnit report: %s\n", escape_for_terminal(o.junit_path).c_str());
-  }
-  if (html) {
-    std::printf("HTML report: %s\n",
-                escape_for_terminal(html->write_index(c, o.allow_new)).c_str());
-  }
-  if (o.update) {
-    const int copied = update_expected(c);
-    std::printf("updated %d file%s in %s\n", copied, copied == 1 ? "" : "s",
-                escape_for_terminal(o.a_path).c_str());
-    // What a comparison would find now: the failures and new files are gone.
-    exit_status = c.missing ? 1 : 0;
-  } else {
-    exit_status = c.ok(o.allow_new) ? 0 : 1;
-  }
-  std::fflush(stdout);
-}
-
-}  // namespace
-
 void add_diff_command(CLI::App& app) {
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<DiffOptions>();
   CLI::App* cmd = app.add_subcommand(
       "diff",
       "Compare two images, or two directories of images by relative path, with idiff's "
@@ -186,7 +89,8 @@ void add_diff_command(CLI::App& app) {
     if (a_dir) {
       if (!o->output_path.empty())
         throw UsageError("-o/--output writes one difference image: use --html for directories");
-      diff_directories(*o);
+      o->directories = true;
+      exit_status = oiio_module().run_diff(*o);
       return;
     }
     for (const auto& [given, flag] : {std::pair{!o->junit_path.empty(), "--junit"},
@@ -195,7 +99,7 @@ void add_diff_command(CLI::App& app) {
                                       {o->allow_new, "--allow-new"}}) {
       if (given) throw UsageError(std::string(flag) + " is for comparing two directories");
     }
-    diff_files(*o);
+    exit_status = oiio_module().run_diff(*o);
   });
 }
 

@@ -138,7 +138,7 @@ void add_strip_command(CLI::App& app) {
                           [&](int i) { return animation.frame(i); });
       return;
     }
-    const OIIO::ImageBuf strip =
+    const Image strip =
         render::render_strip(renderer, skeleton, before, after, curve ? &*curve : nullptr, options);
     write_image_atomic(o->output_path, strip);
   });

@@ -168,15 +168,14 @@ std::string ClipView::label(int frame_index) const {
   return text;
 }
 
-OIIO::ImageBuf render_frame(Renderer& renderer, const ClipView& clip, int frame_index) {
-  OIIO::ImageBuf image;
+Image render_frame(Renderer& renderer, const ClipView& clip, int frame_index) {
+  Image image;
   finish_frame(clip, frame_index, renderer.render(clip.scene(frame_index)), image);
   return image;
 }
 
-void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels,
-                  OIIO::ImageBuf& out) {
-  to_image_buf(pixels, clip.options().transparent ? 4 : 3, out);
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, Image& out) {
+  to_image(pixels, clip.options().transparent ? 4 : 3, out);
   if (clip.options().label) {
     draw_label(out, clip.label(frame_index), luminance(clip.options().background));
   }

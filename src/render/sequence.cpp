@@ -19,7 +19,7 @@ namespace {
 // from frame to frame.
 struct Slot {
   Pixels pixels;
-  OIIO::ImageBuf image;
+  Image image;
   int frame_index = 0;
   std::size_t position = 0;  // in frame_indices
 };

@@ -1,12 +1,11 @@
 #include "kinema/render/strip.h"
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
 #include <numbers>
+#include <utility>
 
 #include "kinema/error.h"
 #include "kinema/image.h"
@@ -14,9 +13,6 @@
 
 namespace kinema::render {
 namespace {
-
-using AlignX = OIIO::ImageBufAlgo::TextAlignX;
-using AlignY = OIIO::ImageBufAlgo::TextAlignY;
 
 constexpr int gap_px = 4;  // between cells, rows and the plot
 
@@ -46,8 +42,8 @@ std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& m
   return default_azimuth_deg(first.tip[0], last.tip[0], up, figure_height) - 150.0;
 }
 
-void text(OIIO::ImageBuf& image, int x, int y, const std::string& s, int size, const Color& color,
-          AlignX align_x = AlignX::Left, AlignY align_y = AlignY::Baseline) {
+void text(Image& image, int x, int y, const std::string& s, int size, const Color& color,
+          AlignX align_x = AlignX::left, AlignY align_y = AlignY::baseline) {
   draw_text(image, x, y, s, size, to_rgb(color), align_x, align_y);
 }
 
@@ -124,12 +120,12 @@ int plot_height_for(int rows_height, int width, int font) {
   return std::max(font * 12, rows_height) + legend_room_below(width, font);
 }
 
-// The warp curve plot, drawn by the renderer (lines) and OpenImageIO (text). With a
+// The warp curve plot, drawn by the renderer (lines) and draw_text (text). With a
 // `cursor` (seconds), a vertical line and a dot mark that instant on the curve.
-OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motion& after,
-                           const WarpCurve& curve, const std::vector<double>& instants, int width,
-                           int height, int font, const Color& background, const Color& ink,
-                           std::optional<double> cursor = std::nullopt) {
+Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
+                  const WarpCurve& curve, const std::vector<double>& instants, int width,
+                  int height, int font, const Color& background, const Color& ink,
+                  std::optional<double> cursor = std::nullopt) {
   const Color faint = mix(background, ink, 0.18f);
   const Color mid = mix(background, ink, 0.45f);
   const Color curve_color{0.80f, 0.16f, 0.30f};
@@ -209,7 +205,7 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
     scene.lines.push_back({{{p.x(), float(f.top)}, {p.x(), float(f.top + f.height)}}, ink, 1.5f});
     scene.lines.push_back(circle(p.x(), p.y(), 5.0f, ink, 2.5f));
   }
-  OIIO::ImageBuf plot = to_image_buf(renderer.render(scene), 3);
+  Image plot = to_image(renderer.render(scene), 3);
 
   const int small = std::max(10, font * 4 / 5);
   const auto tick_text = [](double v) {
@@ -219,16 +215,16 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
   };
   ticks(x_step, [&](double v) {
     const Eigen::Vector2f x = f.at(v, f.lo);
-    text(plot, int(x.x()), int(x.y()) + small + 4, tick_text(v), small, mid, AlignX::Center);
+    text(plot, int(x.x()), int(x.y()) + small + 4, tick_text(v), small, mid, AlignX::center);
   });
   ticks(y_step, [&](double v) {
     const Eigen::Vector2f y = f.at(f.lo, v);
-    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, mid, AlignX::Right);
+    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, mid, AlignX::right);
   });
   const std::string x_title = axes.seconds ? "original (s)" : "old frame (original)";
   const std::string y_title = axes.seconds ? "warped (s)" : "new frame (warped)";
   text(plot, f.left + f.width / 2, f.top + f.height + font * 3 - font / 3,
-       fit_text_middle(x_title, font, width), font, ink, AlignX::Center);
+       fit_text_middle(x_title, font, width), font, ink, AlignX::center);
   text(plot, std::max(2, f.left - font * 4), f.top - font * 2 / 3,
        fit_text_middle(y_title, font, width - 4), font, ink);
   for (const WarpKnot& k : curve.knots()) {
@@ -246,10 +242,8 @@ OIIO::ImageBuf render_plot(Renderer& renderer, const Motion& before, const Motio
     const int lx = right ? f.left + f.width + font * 2 : font / 2 + column * (width / 2);
     const int ly = right ? f.top + font + row * font * 3 / 2
                          : f.top + f.height + font * 5 + row * font * 3 / 2;
-    text(plot, lx + font * 2, ly, s, small, ink, AlignX::Left, AlignY::Baseline);
-    const float row_rgb[] = {c.r, c.g, c.b};
-    OIIO::ImageBufAlgo::fill(
-        plot, row_rgb, OIIO::ROI(lx, lx + font * 3 / 2, ly - small / 2 - 1, ly - small / 2 + 2));
+    text(plot, lx + font * 2, ly, s, small, ink, AlignX::left, AlignY::baseline);
+    fill(plot, {c.r, c.g, c.b}, {lx, ly - small / 2 - 1, lx + font * 3 / 2, ly - small / 2 + 2});
     ++entry;
   };
   legend(columns_below == 1 ? "curve" : "warp curve", curve_color);
@@ -317,9 +311,8 @@ std::vector<double> strip_instants(const Motion& before, const Motion& after, in
   return instants;
 }
 
-OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
-                            const Motion& after, const WarpCurve* curve,
-                            const StripOptions& options) {
+Image render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+                   const Motion& after, const WarpCurve* curve, const StripOptions& options) {
   if (options.columns < 1 || options.columns > 64) throw InputError("columns must be 1 to 64");
   const ClipOptions clip = cell_clip_options(skeleton, before, options);
   // One view of both motions, one after the other, so that one floor lies under both and a
@@ -350,9 +343,8 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
                      " pixels, over " + std::to_string(Renderer::max_size) +
                      ": use fewer columns or smaller cells");
 
-  OIIO::ImageBuf strip(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8));
-  const float page_rgb[] = {page.r, page.g, page.b};
-  OIIO::ImageBufAlgo::fill(strip, page_rgb);
+  Image strip(width, height, 3);
+  fill(strip, {page.r, page.g, page.b});
   if (title_height)
     text(strip, font / 2, font * 3 / 2, fit_text_middle(options.title, font, width - font), font,
          ink);
@@ -362,21 +354,19 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
   ghost_style.opacity = options.ghost_opacity;
 
   const auto paste = [&](const Scene& scene, const std::string& label, int x, int y) {
-    OIIO::ImageBuf cell = to_image_buf(renderer.render(scene), 3);
+    Image cell = to_image(renderer.render(scene), 3);
     draw_label(cell, label, luminance(background));
-    OIIO::ImageBufAlgo::paste(strip, x, y, 0, 0, cell);
+    kinema::paste(strip, x, y, cell);
   };
   // A motion's first cell past its end: the background and the time it ended, once.
   const auto ended_cell = [&](const Motion& motion, int x, int y) {
-    OIIO::ImageBuf cell(
-        OIIO::ImageSpec(options.cell_width, options.cell_height, 3, OIIO::TypeDesc::UINT8));
-    const float rgb[] = {background.r, background.g, background.b};
-    OIIO::ImageBufAlgo::fill(cell, rgb);
+    Image cell(options.cell_width, options.cell_height, 3);
+    fill(cell, {background.r, background.g, background.b});
     const std::string s = ended_text(motion);
     const LabelLayout layout = label_layout(options.cell_width, options.cell_height, s);
     text(cell, options.cell_width / 2, options.cell_height / 2, layout.text, layout.size_px,
-         mix(background, ink, 0.7f), AlignX::Center, AlignY::Center);
-    OIIO::ImageBufAlgo::paste(strip, x, y, 0, 0, cell);
+         mix(background, ink, 0.7f), AlignX::center, AlignY::center);
+    kinema::paste(strip, x, y, cell);
   };
   const int small = std::max(10, font * 4 / 5);
   const int title_room = margin - font - font / 2;
@@ -385,11 +375,11 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
                              std::initializer_list<std::string> details) {
     int y = title_height + row * (options.cell_height + gap_px) + options.cell_height / 2;
     text(strip, margin - font, y, fit_text_middle(name, font, title_room), font, ink,
-         AlignX::Right);
+         AlignX::right);
     for (const std::string& detail : details) {
       y += font * 3 / 2;
       text(strip, margin - font, y, fit_text_middle(detail, small, title_room), small,
-           mix(page, ink, 0.6f), AlignX::Right);
+           mix(page, ink, 0.6f), AlignX::right);
     }
   };
   const auto frames_detail = [](const Motion& m) {
@@ -439,10 +429,9 @@ OIIO::ImageBuf render_strip(Renderer& renderer, const Skeleton& skeleton, const 
     row_label(1, options.after_name, {frames_detail(after)});
   }
   if (curve) {
-    const OIIO::ImageBuf plot = render_plot(renderer, before, after, *curve, instants, plot_width,
-                                            plot_height, font, background, ink);
-    OIIO::ImageBufAlgo::paste(strip, margin, title_height + rows * (options.cell_height + gap_px),
-                              0, 0, plot);
+    const Image plot = render_plot(renderer, before, after, *curve, instants, plot_width,
+                                   plot_height, font, background, ink);
+    kinema::paste(strip, margin, title_height + rows * (options.cell_height + gap_px), plot);
   }
   return strip;
 }
@@ -504,15 +493,14 @@ StripAnimation::StripAnimation(Renderer& renderer, const Skeleton& skeleton, con
 
 StripAnimation::~StripAnimation() = default;
 
-OIIO::ImageBuf StripAnimation::frame(int index) const {
+Image StripAnimation::frame(int index) const {
   const Parts& p = *parts_;
   const Motion &before = *before_, &after = *after_;
   const Inks inks(p.clip.background);
   const double t = index / frames_per_second_;
   const int after_start = before.frame_count();
-  OIIO::ImageBuf image(OIIO::ImageSpec(width_, height_, 3, OIIO::TypeDesc::UINT8));
-  const float page_rgb[] = {inks.page.r, inks.page.g, inks.page.b};
-  OIIO::ImageBufAlgo::fill(image, page_rgb);
+  Image image(width_, height_, 3);
+  fill(image, {inks.page.r, inks.page.g, inks.page.b});
   if (p.title_height)
     text(image, p.font / 2, p.font * 3 / 2,
          fit_text_middle(options_.title, p.font, width_ - p.font), p.font, inks.ink);
@@ -528,13 +516,13 @@ OIIO::ImageBuf StripAnimation::frame(int index) const {
     scene.camera = p.camera;
     scene.ground = p.ground;
     scene.figures = std::move(figures);
-    OIIO::ImageBuf picture = to_image_buf(renderer_->render(scene), 3);
+    Image picture = to_image(renderer_->render(scene), 3);
     draw_label(picture, label, luminance(p.clip.background));
     const LabelLayout layout = label_layout(options_.cell_width, options_.cell_height, name);
     draw_text(picture, layout.margin_px, layout.margin_px + layout.size_px,
               fit_text_middle(name, layout.size_px, options_.cell_width - 2 * layout.margin_px),
               layout.size_px, to_rgb(inks.ink));
-    OIIO::ImageBufAlgo::paste(image, x, p.title_height, 0, 0, picture);
+    kinema::paste(image, x, p.title_height, picture);
   };
   const auto figures = [&](bool on, int frame) {
     return on ? std::vector<Figure>{p.view->figure(frame, p.clip.figure)} : std::vector<Figure>{};
@@ -554,9 +542,9 @@ OIIO::ImageBuf StripAnimation::frame(int index) const {
   if (curve_) {
     const int cells = options_.overlay ? 1 : 2;
     const int plot_width = cells * options_.cell_width + (cells - 1) * gap_px;
-    const OIIO::ImageBuf plot = render_plot(*renderer_, before, after, *curve_, {}, plot_width,
-                                            p.plot_height, p.font, p.clip.background, inks.ink, t);
-    OIIO::ImageBufAlgo::paste(image, 0, p.plot_top, 0, 0, plot);
+    const Image plot = render_plot(*renderer_, before, after, *curve_, {}, plot_width,
+                                   p.plot_height, p.font, p.clip.background, inks.ink, t);
+    kinema::paste(image, 0, p.plot_top, plot);
   }
   return image;
 }

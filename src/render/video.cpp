@@ -483,13 +483,13 @@ constexpr int palette_sample_frames = 24;
 
 struct Slot {
   Pixels pixels;
-  OIIO::ImageBuf image;
+  Image image;
   FramePtr frame;  // what the encoder takes: YUV 4:2:0, or RGB for a GIF
   int frame_index = 0;
 };
 
 // A rendered frame into `slot.frame`: RGB24 for a GIF, or through `scaler` to YUV. Only a
-// labelled frame goes through an image (the label is drawn with OpenImageIO); the others are
+// labelled frame goes through an image (the label is drawn into it, image.h); the others are
 // converted straight from the renderer's RGBA, which saves a copy of every pixel.
 void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
   AVFrame* frame = slot.frame.get();
@@ -505,7 +505,7 @@ void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
     return;
   }
   finish_frame(view, slot.frame_index, slot.pixels, slot.image);
-  const auto* rgb = static_cast<const std::uint8_t*>(slot.image.localpixels());
+  const std::uint8_t* rgb = slot.image.data.data();
   const int stride = width * 3;
   if (scaler) {
     sws_scale(scaler, &rgb, &stride, 0, height, frame->data, frame->linesize);
@@ -770,16 +770,13 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
 
 namespace {
 // An image from write_video's caller into `frame` (RGB24 for a GIF, else through `scaler`).
-void convert_image(const OIIO::ImageBuf& image, int width, int height, AVFrame* frame,
-                   SwsContext* scaler) {
-  const OIIO::ImageSpec& spec = image.spec();
-  if (spec.width != width || spec.height != height || spec.nchannels != 3 ||
-      spec.format != OIIO::TypeDesc::UINT8 || !image.localpixels())
+void convert_image(const Image& image, int width, int height, AVFrame* frame, SwsContext* scaler) {
+  if (image.width != width || image.height != height || image.channels != 3)
     throw std::invalid_argument("write_video: a frame is not 8-bit RGB of the video's size");
   if (const int result = av_frame_make_writable(frame); result < 0)
     throw std::runtime_error("cannot allocate a video frame: " + av_error_text(result));
-  const auto* rgb = static_cast<const std::uint8_t*>(image.localpixels());
-  const int stride = int(image.scanline_stride());
+  const std::uint8_t* rgb = image.data.data();
+  const int stride = int(image.row_bytes());
   if (scaler) {
     sws_scale(scaler, &rgb, &stride, 0, height, frame->data, frame->linesize);
     return;
@@ -791,7 +788,7 @@ void convert_image(const OIIO::ImageBuf& image, int width, int height, AVFrame* 
 }  // namespace
 
 SequenceSummary write_video(const VideoOptions& options, int width, int height, int frame_count,
-                            const std::function<OIIO::ImageBuf(int)>& frame_at) {
+                            const std::function<Image(int)>& frame_at) {
   if (frame_count < 1) throw std::invalid_argument("write_video: no frames");
   check_video_options(options, width, height, /*transparent=*/false);
   const auto started = std::chrono::steady_clock::now();

@@ -4,8 +4,6 @@
 // view's frames (two figures in one Scene, one of them a ghost).
 #pragma once
 
-#include <OpenImageIO/imagebuf.h>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,10 +90,10 @@ class ClipView {
 
 // Renders one frame of `clip` and burns in the label when the options ask for it. RGB,
 // or RGBA when the options ask for transparency; 8 bits per channel.
-OIIO::ImageBuf render_frame(Renderer& renderer, const ClipView& clip, int frame_index);
+Image render_frame(Renderer& renderer, const ClipView& clip, int frame_index);
 // The second half of render_frame, which needs no OpenGL and so runs on any thread: the
 // image of frame `frame_index` from the pixels the renderer drew for it, into `out`
-// (its memory reused, see to_image_buf).
-void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, OIIO::ImageBuf& out);
+// (its memory reused, see to_image).
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, Image& out);
 
 }  // namespace kinema::render

@@ -11,8 +11,6 @@
 // identity dashed.
 #pragma once
 
-#include <OpenImageIO/imagebuf.h>
-
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,9 +58,8 @@ bool ended_at(const Motion& motion, double seconds);
 
 // Renders the strip as one 8-bit RGB image. `curve` may be null (e.g. comparing with
 // another recorded motion): then there is no plot.
-OIIO::ImageBuf render_strip(render::Renderer& renderer, const Skeleton& skeleton,
-                            const Motion& before, const Motion& after, const WarpCurve* curve,
-                            const StripOptions& options);
+Image render_strip(render::Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+                   const Motion& after, const WarpCurve* curve, const StripOptions& options);
 
 // The comparison as a video: the two motions side by side (or the overlay), each cell
 // labelled with its name and the instant, both at the same instant in every frame, seen
@@ -84,7 +81,7 @@ class StripAnimation {
   int frame_count() const { return frame_count_; }
   double frames_per_second() const { return frames_per_second_; }
   // Frame `index`, 8-bit RGB, width() x height(). Renders on the calling thread.
-  OIIO::ImageBuf frame(int index) const;
+  Image frame(int index) const;
 
  private:
   struct Parts;

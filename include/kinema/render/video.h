@@ -104,6 +104,6 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer, const Vid
 // sample of frames first, for the palette). For pictures that are not one clip's frames
 // (kinema strip's video); written atomically and checked as render_video, but serially.
 SequenceSummary write_video(const VideoOptions& options, int width, int height, int frame_count,
-                            const std::function<OIIO::ImageBuf(int)>& frame_at);
+                            const std::function<Image(int)>& frame_at);
 
 }  // namespace kinema::render
