@@ -6,7 +6,7 @@
 // "Time" is wall time and "CPU" the whole process's CPU time (llvmpipe rasterises on its
 // own threads, LP_NUM_THREADS), both per frame. Each iteration draws the next frame of
 // the clip, as `kinema render` does, so the figure's pose and the camera change.
-//   render_frame:   ClipView::scene + Renderer::render + the ImageBuf (what the CLI encodes)
+//   render_frame:   ClipView::scene + Renderer::render + the Image (what the CLI encodes)
 //   renderer:       Renderer::render of a prepared Scene into reused Pixels
 #include <benchmark/benchmark.h>
 

@@ -1,9 +1,6 @@
 #include <dlfcn.h>
-#include <link.h>
-#include <unistd.h>
 
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <mutex>
 
@@ -47,20 +44,6 @@ const OiioModule& oiio_module() {
   static const OiioModule* module = nullptr;
   std::call_once(once, [] { module = load(); });
   return *module;
-}
-
-bool oiio_loaded() {
-  bool found = false;
-  dl_iterate_phdr(
-      [](dl_phdr_info* info, std::size_t, void* data) {
-        if (info->dlpi_name && std::strstr(info->dlpi_name, "libOpenImageIO.so")) {
-          *static_cast<bool*>(data) = true;
-          return 1;
-        }
-        return 0;
-      },
-      &found);
-  return found;
 }
 
 }  // namespace kinema

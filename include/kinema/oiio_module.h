@@ -39,7 +39,4 @@ inline constexpr const char* oiio_module_file = "kinema_oiio.so";
 // file when it is missing or cannot be loaded.
 const OiioModule& oiio_module();
 
-// Whether this process has loaded libOpenImageIO (for tests and `kinema info`).
-bool oiio_loaded();
-
 }  // namespace kinema
