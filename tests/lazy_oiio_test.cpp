@@ -53,12 +53,14 @@ class LazyOiio : public ::testing::Test {
 };
 
 TEST_F(LazyOiio, CommonCommandsDoNotLoadIt) {
+  test::write_text(dir_ + "/jobs.csv", "skeleton,motion,output,size,frames,label\n" + sample_asf +
+                                           "," + sample_amc + ",b/f_%05d.png,64x48,1:2,true\n");
   for (const std::string& arguments :
        {std::string("--version"), std::string("--help"), "info " + clip(),
         "positions " + clip() + " -o pos.csv",
         "render -q " + clip() + " --size 64x48 --frames 1:3 --label -o 'f/f_%04d.png'",
         "render -q " + clip() + " --size 64x48 --frames 1:4 -o walk.mp4",
-        "strip " + clip() + " --speed 2 --columns 2 -o strip.png"}) {
+        "strip " + clip() + " --speed 2 --columns 2 -o strip.png", std::string("batch jobs.csv")}) {
     const Traced t = traced(arguments, dir_);
     EXPECT_EQ(t.run.status, 0) << arguments << "\n" << t.run.err;
     EXPECT_FALSE(t.loaded_oiio) << arguments;
@@ -66,6 +68,7 @@ TEST_F(LazyOiio, CommonCommandsDoNotLoadIt) {
   EXPECT_TRUE(fs::exists(dir_ + "/f/f_0003.png"));
   EXPECT_TRUE(fs::exists(dir_ + "/walk.mp4"));
   EXPECT_TRUE(fs::exists(dir_ + "/strip.png"));
+  EXPECT_TRUE(fs::exists(dir_ + "/b/f_00002.png"));
 }
 
 TEST_F(LazyOiio, OtherFormatsAndDiffLoadItAndWork) {
