@@ -1,7 +1,6 @@
 #include "kinema/image.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/oiio_module.h"
+#include "kinema/text.h"
 
 namespace kinema {
 namespace fs = std::filesystem;
@@ -142,11 +142,7 @@ void draw_label(Image& image, std::string_view text, double background_luminance
 }
 
 bool is_png_path(std::string_view path) {
-  const std::string extension = fs::path(path).extension().string();
-  return extension.size() == 4 &&
-         std::equal(extension.begin(), extension.end(), ".png", [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == y;
-         });
+  return equal_ignoring_case(fs::path(path).extension().string(), ".png");
 }
 
 void check_writable_format(const std::string& path) {

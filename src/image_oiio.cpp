@@ -112,15 +112,13 @@ std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& im
                                int png_level) {
   const OIIO::ImageSpec& in = image.spec();
   // kinema's own encoder for what it can take (png.h), OpenImageIO for the rest.
-  if (is_png_path(path) && in.format == OIIO::TypeDesc::UINT8 &&
-      (in.nchannels == 3 || in.nchannels == 4) && image.localpixels()) {
-    const std::string encoded =
-        encode_png(static_cast<const std::uint8_t*>(image.localpixels()), in.width, in.height,
-                   in.nchannels, std::ptrdiff_t(image.scanline_stride()), png_level);
-    write_file_atomic(path, encoded);
-    return encoded.size();
-  }
-  const std::string encoded = encode_oiio(path, image);
+  const bool own_png = is_png_path(path) && in.format == OIIO::TypeDesc::UINT8 &&
+                       (in.nchannels == 3 || in.nchannels == 4) && image.localpixels();
+  const std::string encoded =
+      own_png
+          ? encode_png(static_cast<const std::uint8_t*>(image.localpixels()), in.width, in.height,
+                       in.nchannels, std::ptrdiff_t(image.scanline_stride()), png_level)
+          : encode_oiio(path, image);
   write_file_atomic(path, encoded);
   return encoded.size();
 }
