@@ -1,18 +1,22 @@
 #version 330 core
 // One instance per capsule (a bone, or a joint: a capsule whose ends coincide), drawn as a
 // ray-cast impostor: this places a screen-aligned rectangle around the capsule's image,
-// and figure.frag.glsl finds the exact surface inside it. The rectangle bounds both end
-// spheres' images (so every sphere along the axis), grown by two pixels for the
-// anti-aliased edge, which reaches half a pixel beyond the silhouette.
+// and figure.frag.glsl finds the exact surface inside it. The capsule's image is the convex
+// hull of its end spheres' images, so the rectangle along the bone's image that bounds both
+// spheres' images exactly bounds it; grown by one pixel for the anti-aliased edge, which
+// reaches half a pixel beyond the silhouette (half a pixel of margin left 8 partly covered
+// pixels out in 13 frames of the CMU walk). Every pixel of the rectangle is ray-cast in both
+// of the figure's passes: a rectangle 1.1 radii and 2 pixels wide of each end's centre
+// cost 0.6 ms more of a 640x480 frame (6.0 against 5.4 ms, one thread).
 layout(location = 0) in vec2 a_corner;  // -1..1: x along the capsule's image, y across
 layout(location = 1) in vec4 i_start_radius;
 layout(location = 2) in vec3 i_end;
 layout(location = 3) in vec4 i_color;  // linear RGB, alpha = figure opacity
 
-uniform mat4 u_view_projection;
+uniform mat3 u_view_rotation;  // world to view space (x right, y up, z back)
+uniform vec2 u_device_scale;   // device x, y per unit of view x / -z, y / -z (orthographic: x, y)
 uniform vec3 u_eye;
 uniform vec2 u_half_size;  // half the viewport, pixels
-uniform float u_focal;     // the projection's 1 / tan(fov / 2)
 uniform vec3 u_ray_centre;  // the view ray through the screen's centre (the view direction)
 uniform vec3 u_ray_x;       // added per unit of x in normalised device coordinates
 uniform vec3 u_ray_y;       // the same for y
@@ -27,42 +31,62 @@ flat out vec3 v_axis;  // end - start
 flat out float v_radius;
 flat out vec4 v_color;
 
+const float margin_px = 1.0;
+
+// The interval that the image of a sphere (view-space centre (x, depth), radius r: depth > r
+// in front of the eye) covers along an axis of the image plane at unit depth, x being the
+// centre's coordinate along that axis: the image coordinates of the two planes through the
+// eye that contain the perpendicular axis and touch the sphere (Mara and McGuire, "2D
+// polyhedral bounds of a clipped, perspective-projected 3D sphere", 2013). False when a
+// touching plane is not in front of the eye.
+bool sphere_extent(float x, float depth, float r, out vec2 extent) {
+  float t2 = x * x + depth * depth - r * r;
+  if (t2 <= 0.0) return false;
+  float t = sqrt(t2);
+  float low = depth * t + x * r, high = depth * t - x * r;  // the two planes' depths (x L^2)
+  if (min(low, high) <= 1e-6 * (depth * depth + x * x)) return false;
+  extent = vec2((x * t - depth * r) / low, (x * t + depth * r) / high);
+  return true;
+}
+
 void main() {
   vec3 start = i_start_radius.xyz;
   float radius = i_start_radius.w;
-  vec4 a = u_view_projection * vec4(start, 1.0);
-  vec4 b = u_view_projection * vec4(i_end, 1.0);
-  // clip w is the depth in front of the eye. A sphere of radius r at depth w and angle
-  // theta off the view axis looks at most f r / ((w - r) cos theta) half-heights wide
-  // (10% more for the ellipse's offset).
-  float nearest = min(a.w, b.w) - radius;
-  vec2 corner;
-  if (u_orthographic) {
-    // A sphere of radius r is r / half height half-heights wide at any depth.
-    float reach = u_focal * radius * u_half_size.y + 2.0;
-    vec2 pa = a.xy * u_half_size, pb = b.xy * u_half_size;  // pixels (w is 1)
-    float len = length(pb - pa);
-    vec2 along = len > 1e-3 ? (pb - pa) / len : vec2(1.0, 0.0);
-    vec2 across = vec2(-along.y, along.x);
-    vec2 pixel = (a_corner.x < 0.0 ? pa : pb) + reach * (a_corner.x * along + a_corner.y * across);
-    corner = pixel / u_half_size;
-  } else if (nearest > 1e-3 * radius) {
-    float obliquity = max(length(start - u_eye) / a.w, length(i_end - u_eye) / b.w);
-    float reach = 1.1 * u_focal * radius * obliquity / nearest * u_half_size.y + 2.0;
-    vec2 pa = a.xy / a.w * u_half_size, pb = b.xy / b.w * u_half_size;  // pixels
-    float len = length(pb - pa);
-    vec2 along = len > 1e-3 ? (pb - pa) / len : vec2(1.0, 0.0);
-    vec2 across = vec2(-along.y, along.x);
-    vec2 pixel = (a_corner.x < 0.0 ? pa : pb) + reach * (a_corner.x * along + a_corner.y * across);
-    corner = pixel / u_half_size;
-  } else {
-    corner = a_corner;  // reaching behind the eye: the whole screen
-  }
-  v_ray = u_ray_centre + corner.x * u_ray_x + corner.y * u_ray_y;
-  v_origin = u_eye + corner.x * u_origin_x + corner.y * u_origin_y;
   v_start = start;
   v_axis = i_end - start;
   v_radius = radius;
   v_color = i_color;
+  vec2 corner = a_corner;  // unless a sphere reaches behind the eye: the whole screen
+  if (u_orthographic) {
+    // A sphere of radius r is a circle of radius r in view units at any depth.
+    vec2 pa = (u_view_rotation * (start - u_eye)).xy, pb = (u_view_rotation * (i_end - u_eye)).xy;
+    vec2 px = abs(u_device_scale) * u_half_size;  // pixels per view unit, x and y (equal)
+    float reach = radius + margin_px / px.y;
+    float len = length(pb - pa);
+    vec2 along = len > 1e-6 * radius ? (pb - pa) / len : vec2(1.0, 0.0);
+    vec2 across = vec2(-along.y, along.x);
+    vec2 p = (a_corner.x < 0.0 ? pa : pb) + reach * (a_corner.x * along + a_corner.y * across);
+    corner = p * u_device_scale;
+  } else {
+    vec3 a = u_view_rotation * (start - u_eye), b = u_view_rotation * (i_end - u_eye);
+    float margin = margin_px / (abs(u_device_scale.y) * u_half_size.y);  // image units
+    if (-a.z > radius && -b.z > radius) {
+      vec2 pa = a.xy / -a.z, pb = b.xy / -b.z;
+      float len = length(pb - pa);
+      vec2 along = len > 1e-6 ? (pb - pa) / len : vec2(1.0, 0.0);
+      vec2 across = vec2(-along.y, along.x);
+      vec2 sa, sb, qa, qb;  // the spheres' extents along and across
+      if (sphere_extent(dot(a.xy, along), -a.z, radius, sa) &&
+          sphere_extent(dot(b.xy, along), -b.z, radius, sb) &&
+          sphere_extent(dot(a.xy, across), -a.z, radius, qa) &&
+          sphere_extent(dot(b.xy, across), -b.z, radius, qb)) {
+        float s = a_corner.x < 0.0 ? min(sa.x, sb.x) - margin : max(sa.y, sb.y) + margin;
+        float q = a_corner.y < 0.0 ? min(qa.x, qb.x) - margin : max(qa.y, qb.y) + margin;
+        corner = (s * along + q * across) * u_device_scale;
+      }
+    }
+  }
+  v_ray = u_ray_centre + corner.x * u_ray_x + corner.y * u_ray_y;
+  v_origin = u_eye + corner.x * u_origin_x + corner.y * u_origin_y;
   gl_Position = vec4(corner, 0.0, 1.0);  // the depth is the fragment shader's
 }

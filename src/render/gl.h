@@ -84,6 +84,7 @@ namespace kinema::render::gl {
   X(PFNGLUNIFORM4FVPROC, Uniform4fv)                           \
   X(PFNGLUNIFORM2IVPROC, Uniform2iv)                           \
   X(PFNGLUNIFORM4IVPROC, Uniform4iv)                           \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)               \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)
 
 #define KINEMA_GL_DECLARE(type, name) inline type name = nullptr;

@@ -65,8 +65,10 @@ Eigen::Vector3f linear(const Color& c) {
 struct View {
   Eigen::Matrix4f view_projection;
   Eigen::Vector3f eye, right, up, back;  // camera frame in world space
-  float focal;                           // 1 / tan(fov / 2); orthographic: 1 / half height
-  Eigen::Vector3f ray_x, ray_y;          // view ray change per unit of device x and y
+  // Device x, y per unit of view-space x / -z and y / -z (orthographic: of x and y): the
+  // projection's scale, its flip included.
+  Eigen::Vector2f device_scale;
+  Eigen::Vector3f ray_x, ray_y;  // view ray change per unit of device x and y
   bool orthographic;
   Eigen::Vector3f origin_x, origin_y;  // orthographic: the ray's start per unit of x and y
 };
@@ -97,7 +99,7 @@ View make_view(const Camera& camera, int width, int height) {
             right.cast<float>(),
             up.cast<float>(),
             (-forward).cast<float>(),
-            float(1.0 / half),
+            Eigen::Vector2f(float(projection(0, 0)), float(projection(1, 1))),
             Eigen::Vector3f::Zero(),
             Eigen::Vector3f::Zero(),
             true,
@@ -115,7 +117,7 @@ View make_view(const Camera& camera, int width, int height) {
           right.cast<float>(),
           up.cast<float>(),
           (-forward).cast<float>(),
-          float(1.0 / tan_half),
+          Eigen::Vector2f(float(projection(0, 0)), float(projection(1, 1))),
           (right * tan_half * aspect).cast<float>(),
           (-up * tan_half).cast<float>(),
           false,
@@ -218,8 +220,8 @@ struct Renderer::Impl {
 
   // Uniform locations, looked up once.
   struct {
-    GLint view_projection, eye, half_size, focal, ray_centre, ray_x, ray_y, up, light_direction,
-        edges, orthographic, origin_x, origin_y;
+    GLint view_projection, view_rotation, device_scale, eye, half_size, ray_centre, ray_x, ray_y,
+        up, light_direction, edges, orthographic, origin_x, origin_y;
   } figure_uniforms;
   // Both ground programs place their polygon on the plane with these.
   struct PlaneUniforms {
@@ -349,9 +351,19 @@ struct Renderer::Impl {
 
   void find_uniforms() {
     const auto f = [&](const char* name) { return figure_program.uniform(name); };
-    figure_uniforms = {f("u_view_projection"), f("u_eye"),   f("u_half_size"),    f("u_focal"),
-                       f("u_ray_centre"),      f("u_ray_x"), f("u_ray_y"),        f("u_up"),
-                       f("u_light_direction"), f("u_edges"), f("u_orthographic"), f("u_origin_x"),
+    figure_uniforms = {f("u_view_projection"),
+                       f("u_view_rotation"),
+                       f("u_device_scale"),
+                       f("u_eye"),
+                       f("u_half_size"),
+                       f("u_ray_centre"),
+                       f("u_ray_x"),
+                       f("u_ray_y"),
+                       f("u_up"),
+                       f("u_light_direction"),
+                       f("u_edges"),
+                       f("u_orthographic"),
+                       f("u_origin_x"),
                        f("u_origin_y")};
     const auto plane = [](const ShaderProgram& program) {
       return PlaneUniforms{program.uniform("u_view_projection"), program.uniform("u_origin"),
@@ -413,7 +425,10 @@ struct Renderer::Impl {
     gl::UniformMatrix4fv(u.view_projection, 1, GL_FALSE, view.view_projection.data());
     uniform3(u.eye, view.eye);
     gl::Uniform2f(u.half_size, 0.5f * float(scene.width), 0.5f * float(scene.height));
-    gl::Uniform1f(u.focal, view.focal);
+    Eigen::Matrix3f rotation;
+    rotation << view.right.transpose(), view.up.transpose(), view.back.transpose();
+    gl::UniformMatrix3fv(u.view_rotation, 1, GL_FALSE, rotation.data());
+    gl::Uniform2f(u.device_scale, view.device_scale.x(), view.device_scale.y());
     uniform3(u.ray_centre, Eigen::Vector3f(-view.back));
     uniform3(u.ray_x, view.ray_x);
     uniform3(u.ray_y, view.ray_y);
