@@ -48,31 +48,25 @@ void main() {
   float coverage = clamp(0.5 - outside / max(pixel, 1e-12), 0.0, 1.0);
   if (u_edges ? (coverage <= 0.0 || coverage >= 1.0) : coverage < 1.0) discard;
 
-  // Where the ray hits: the first intersection (after Inigo Quilez's capsule intersector,
+  // Where the ray hits: the first intersection with the capsule is the first with the sphere
+  // around the axis point that the infinite cylinder's hit projects to, clamped to the
+  // segment (beyond its ends, the end cap's sphere). That is Inigo Quilez's capsule
+  // intersector with its two cases as one (llvmpipe runs both sides of every branch),
   // written with the closest approach above so that float keeps its precision far from the
-  // eye). Where it passes just outside, the silhouette point nearest to the ray.
+  // eye. Where the ray passes just outside, the half chord is 0 and y is line_s: the point
+  // of the sphere's axis nearest to the ray, so the silhouette point nearest to the ray.
   float r2 = v_radius * v_radius;
-  float hit_t = t;
-  vec3 normal = gap / max(length(gap), 1e-12);
-  if (outside < 0.0) {
-    vec3 line_gap = oa + line_t * rd - line_s * v_axis;
-    float half_chord = sqrt(max(r2 - dot(line_gap, line_gap), 0.0) * baba / max(across, 1e-30));
-    float y = has_line ? (baoa + (line_t - half_chord) * bard) / baba : (bard > 0.0 ? -1.0 : 2.0);
-    if (has_line && y > 0.0 && y < 1.0) {
-      hit_t = line_t - half_chord;
-      normal = (oa + hit_t * rd - y * v_axis) / v_radius;
-    } else {
-      vec3 oc = y <= 0.0 ? oa : oa - v_axis;  // the cap the ray meets first
-      float tc = -dot(rd, oc);
-      vec3 gc = oc + tc * rd;
-      hit_t = tc - sqrt(max(r2 - dot(gc, gc), 0.0));
-      normal = (oc + hit_t * rd) / v_radius;
-    }
-  }
+  vec3 line_gap = oa + line_t * rd - line_s * v_axis;
+  float half_chord = sqrt(max(r2 - dot(line_gap, line_gap), 0.0) * baba / max(across, 1e-30));
+  float y = has_line ? (baoa + (line_t - half_chord) * bard) / baba : (bard > 0.0 ? -1.0 : 2.0);
+  vec3 oc = oa - clamp(y, 0.0, 1.0) * v_axis;
+  float tc = -dot(rd, oc);
+  vec3 gc = oc + tc * rd;
+  float hit_t = tc - sqrt(max(r2 - dot(gc, gc), 0.0));
+  vec3 n = normalize(oc + hit_t * rd);
   vec4 clip = u_view_projection * vec4(origin + hit_t * rd, 1.0);
   gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
 
-  vec3 n = normalize(normal);
   vec3 to_eye = -rd;
   float key = max(dot(n, u_light_direction), 0.0);
   // Hemisphere ambient: surfaces facing up see the sky, facing down the floor.
