@@ -3,8 +3,9 @@
 // and bonds: the exact surface, normal and depth, and the fraction of the pixel the capsule
 // covers, from how far the pixel's view ray passes from the capsule: a one-pixel ramp
 // across the silhouette, measured in pixels through the distance's screen derivative.
-// renderer.cpp draws each figure twice: the fully covered pixels opaque, writing depth,
-// then the partly covered ones blended over what lies behind them.
+// renderer.cpp draws the solid figures once, every covered pixel blended over what was drawn
+// before (capsules back to front), and ghosts in three passes: their fully covered pixels,
+// depth and then colour, then the partly covered ones.
 //
 // Linear-light shading: a key light, a sky/ground hemisphere ambient and a soft highlight.
 // The framebuffer is sRGB, so the colour is encoded once when it is stored.
@@ -20,7 +21,8 @@ uniform vec3 u_eye;
 uniform bool u_orthographic;  // the ray starts at v_origin (perspective: all at u_eye)
 uniform vec3 u_up;
 uniform vec3 u_light_direction;  // unit, towards the light
-uniform bool u_edges;            // false: the fully covered pixels; true: the partly covered
+// Which pixels to draw: 0 those the capsule covers fully, 1 those it covers partly, 2 both.
+uniform int u_covered;
 
 out vec4 fragment;
 
@@ -46,7 +48,9 @@ void main() {
   float outside = length(gap) - v_radius;
   float pixel = length(vec2(dFdx(outside), dFdy(outside)));
   float coverage = clamp(0.5 - outside / max(pixel, 1e-12), 0.0, 1.0);
-  if (u_edges ? (coverage <= 0.0 || coverage >= 1.0) : coverage < 1.0) discard;
+  if (coverage <= 0.0 || (u_covered == 0 && coverage < 1.0) || (u_covered == 1 && coverage >= 1.0)) {
+    discard;
+  }
 
   // Where the ray hits: the first intersection with the capsule is the first with the sphere
   // around the axis point that the infinite cylinder's hit projects to, clamped to the

@@ -5,9 +5,10 @@
 // hull of its end spheres' images, so the rectangle along the bone's image that bounds both
 // spheres' images exactly bounds it; grown by one pixel for the anti-aliased edge, which
 // reaches half a pixel beyond the silhouette (half a pixel of margin left 8 partly covered
-// pixels out in 13 frames of the CMU walk). Every pixel of the rectangle is ray-cast in both
-// of the figure's passes: a rectangle 1.1 radii and 2 pixels wide of each end's centre
-// cost 0.6 ms more of a 640x480 frame (6.0 against 5.4 ms, one thread).
+// pixels out in 13 frames of the CMU walk). llvmpipe runs the whole fragment shader for every
+// pixel of the rectangle: one 1.1 radii and 2 pixels wide of each end's centre cost 0.6 ms
+// more of a 640x480 frame (6.0 against 5.4 ms, one thread, when solid figures were drawn
+// in two passes).
 layout(location = 0) in vec2 a_corner;  // -1..1: x along the capsule's image, y across
 layout(location = 1) in vec4 i_start_radius;
 layout(location = 2) in vec3 i_end;

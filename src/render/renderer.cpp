@@ -18,22 +18,26 @@
 // the grid's lines from their screen-space width (fwidth), and the capsules, ray-cast in
 // screen-aligned rectangles, from the distance of each pixel's ray to the capsule
 // (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
-// behind it, so the solid figures are drawn in two passes around the ground:
+// behind it, so what is behind is drawn first:
 //
 //   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane);
 //   1. the background, by glClear (any full-screen pass costs llvmpipe some 2 ms of CPU);
-//   2. solid figures' fully covered pixels, opaque, writing depth;
-//   3. the ground's grid, over the background, behind the figures, and its shadows over
-//      the grid, drawn only over the shadows' box;
-//   4. solid figures' partly covered pixels, over all that (depth tested, not written);
-//   5. ghosts: their front-most surface once (depth, then colour where equal), their edges
+//   2. the ground's grid, and its shadows over it, drawn only over the shadows' box (when
+//      the eye is below the ground, the ground is in front of the figures: after them);
+//   3. solid figures, once: each covered pixel blended over what is there, writing depth,
+//      the capsules back to front (by their centres' depth);
+//   4. ghosts: their front-most surface once (depth, then colour where equal), their edges
 //      once per pixel (the stencil);
-//   6. 2-D lines.
+//   5. 2-D lines.
 //
-// Two partly covered pixels of solid figures in one pixel blend in drawing order: right
-// when the later one is in front, off by a fraction of a pixel's colour otherwise. Where a
-// bone enters its joint's sphere the two surfaces meet in a crease that is not smoothed
-// (both are fully covering there); the joint's lighter shade makes it a small step.
+// llvmpipe runs the whole fragment shader for every pixel of every capsule's rectangle
+// (it runs both sides of each branch), so each pass over the figures costs the same: one
+// pass instead of two (the fully covered pixels, then the ground, then the partly covered
+// ones) cost 1.0 ms less of a 640x480 frame of the CMU walk, 5.6 against 4.6 ms. Where two
+// capsules' order by centre is not their order at a pixel (a crossing, a bone entering
+// its joint's sphere), the partly covered pixel of the one in front, drawn first, hides the
+// other: up to about 90 pixels a frame of the walk change by more than 3 levels, each at a
+// silhouette, none visible as a fringe at 640x480.
 //
 // The picture is drawn upside down (the projection flips y), so that glReadPixels, which
 // starts at y = 0, gives the rows top first with no copy.
@@ -196,6 +200,12 @@ Plane make_plane(const Ground& ground) {
   return plane;
 }
 
+// Whether the eye is below the ground (the ground then lies in front of what is above it).
+bool eye_below(const Ground& ground, const Eigen::Vector3f& eye) {
+  const Plane plane = make_plane(ground);
+  return plane.up.dot(eye.cast<double>()) < plane.height;
+}
+
 void uniform3(GLint location, const Eigen::Vector3d& value) {
   gl::Uniform3f(location, float(value.x()), float(value.y()), float(value.z()));
 }
@@ -221,7 +231,7 @@ struct Renderer::Impl {
   // Uniform locations, looked up once.
   struct {
     GLint view_projection, view_rotation, device_scale, eye, half_size, ray_centre, ray_x, ray_y,
-        up, light_direction, edges, orthographic, origin_x, origin_y;
+        up, light_direction, covered, orthographic, origin_x, origin_y;
   } figure_uniforms;
   // Both ground programs place their polygon on the plane with these.
   struct PlaneUniforms {
@@ -262,6 +272,7 @@ struct Renderer::Impl {
     GLsizei first, count;
   };
   std::vector<Range> ghosts;
+  std::vector<std::pair<float, const Capsule*>> back_to_front;  // solid capsules, by depth
   std::vector<std::uint8_t> coverage;  // a transparent frame's second drawing
 
   explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
@@ -361,7 +372,7 @@ struct Renderer::Impl {
                        f("u_ray_y"),
                        f("u_up"),
                        f("u_light_direction"),
-                       f("u_edges"),
+                       f("u_covered"),
                        f("u_orthographic"),
                        f("u_origin_x"),
                        f("u_origin_y")};
@@ -388,26 +399,37 @@ struct Renderer::Impl {
     point_attributes(capsules.id, {4, 3, 4}, 1, 1, std::size_t(first) * floats_per_capsule);
   }
 
-  void append_capsules(const Figure& figure) {
-    const float opacity = std::min(figure.opacity, 1.0f);
-    for (const Capsule& capsule : figure.capsules) {
-      const Eigen::Vector3f color = linear(capsule.color);
-      capsule_data.insert(
-          capsule_data.end(),
-          {capsule.start.x(), capsule.start.y(), capsule.start.z(), capsule.radius, capsule.end.x(),
-           capsule.end.y(), capsule.end.z(), color.x(), color.y(), color.z(), opacity});
-    }
+  void append_capsule(const Capsule& capsule, float opacity) {
+    const Eigen::Vector3f color = linear(capsule.color);
+    capsule_data.insert(
+        capsule_data.end(),
+        {capsule.start.x(), capsule.start.y(), capsule.start.z(), capsule.radius, capsule.end.x(),
+         capsule.end.y(), capsule.end.z(), color.x(), color.y(), color.z(), opacity});
   }
 
-  // Uploads every capsule, the solid figures' first (drawn together), then each ghost's;
-  // returns how many are solid.
-  GLsizei upload_capsules(const Scene& scene) {
+  void append_capsules(const Figure& figure) {
+    const float opacity = std::min(figure.opacity, 1.0f);
+    for (const Capsule& capsule : figure.capsules) append_capsule(capsule, opacity);
+  }
+
+  // Uploads every capsule, the solid figures' first (drawn together, back to front), then
+  // each ghost's; returns how many are solid.
+  GLsizei upload_capsules(const Scene& scene, const View& view) {
     capsule_data.clear();
     ghosts.clear();
+    back_to_front.clear();
     for (const Figure& figure : scene.figures) {
-      if (figure.opacity >= 1.0f) append_capsules(figure);
+      if (figure.opacity < 1.0f) continue;
+      for (const Capsule& capsule : figure.capsules) {
+        // Along `back`, so the farthest is the least.
+        const float depth = (0.5f * (capsule.start + capsule.end) - view.eye).dot(view.back);
+        back_to_front.push_back({depth, &capsule});
+      }
     }
-    const GLsizei solid = GLsizei(capsule_data.size() / floats_per_capsule);
+    std::stable_sort(back_to_front.begin(), back_to_front.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [depth, capsule] : back_to_front) append_capsule(*capsule, 1.0f);
+    const GLsizei solid = GLsizei(back_to_front.size());
     for (const Figure& figure : scene.figures) {
       if (figure.opacity >= 1.0f || figure.opacity <= 0.0f || figure.capsules.empty()) continue;
       ghosts.push_back(
@@ -443,9 +465,11 @@ struct Renderer::Impl {
     uniform3(u.light_direction, light);
   }
 
-  // The pixels the capsules of `range` cover fully, or those they cover partly.
-  void draw_capsules(Range range, bool edges) {
-    gl::Uniform1i(figure_uniforms.edges, edges);
+  // Which of their pixels draw_capsules draws (shaders/figure.frag.glsl's u_covered).
+  enum class Covered { fully = 0, partly = 1, at_all = 2 };
+
+  void draw_capsules(Range range, Covered covered) {
+    gl::Uniform1i(figure_uniforms.covered, int(covered));
     gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, range.count);
   }
 
@@ -458,17 +482,17 @@ struct Renderer::Impl {
     const GLint mark = GLint(index % 255) + 1;
     gl::DepthMask(GL_TRUE);
     gl::ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    draw_capsules(range, false);
+    draw_capsules(range, Covered::fully);
     gl::ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     gl::DepthMask(GL_FALSE);
     gl::Enable(GL_STENCIL_TEST);
     gl::StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     gl::StencilFunc(GL_ALWAYS, mark, 0xff);
     gl::DepthFunc(GL_LEQUAL);
-    draw_capsules(range, false);
+    draw_capsules(range, Covered::fully);
     gl::DepthFunc(GL_LESS);
     gl::StencilFunc(GL_NOTEQUAL, mark, 0xff);
-    draw_capsules(range, true);
+    draw_capsules(range, Covered::partly);
     gl::Disable(GL_STENCIL_TEST);
   }
 
@@ -702,24 +726,23 @@ struct Renderer::Impl {
     const View view = make_view(scene.camera, scene.width, scene.height);
     const Eigen::Vector3f world_up =
         (scene.ground ? scene.ground->up : scene.camera.up).normalized().cast<float>();
-    const Range solid{0, upload_capsules(scene)};
+    const Range solid{0, upload_capsules(scene, view)};
     if (!capsule_data.empty()) set_figure_uniforms(scene, view, world_up);
     gl::Enable(GL_DEPTH_TEST);
     gl::DepthFunc(GL_LESS);
-    if (solid.count > 0) {
-      figure_program.use();
-      point_capsules(0);
-      draw_capsules(solid, false);  // opaque: no blending
-    }
     gl::Enable(GL_BLEND);
     gl::BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
     gl::DepthMask(GL_FALSE);
-    if (scene.ground) draw_ground(scene, view);
+    const bool ground_in_front = scene.ground && eye_below(*scene.ground, view.eye);
+    if (scene.ground && !ground_in_front) draw_ground(scene, view);
     if (solid.count > 0) {
       figure_program.use();
-      gl::BindVertexArray(quad_vao);
-      draw_capsules(solid, true);
+      point_capsules(0);
+      gl::DepthMask(GL_TRUE);
+      draw_capsules(solid, Covered::at_all);
+      gl::DepthMask(GL_FALSE);
     }
+    if (ground_in_front) draw_ground(scene, view);
     if (!ghosts.empty()) {
       figure_program.use();
       for (std::size_t i = 0; i < ghosts.size(); ++i) draw_ghost(i);
