@@ -117,6 +117,40 @@ TEST(Renderer, CapsuleCoversTheCentreInItsColour) {
   EXPECT_NEAR(corner[1], 128, 1);
 }
 
+// Solid figures are drawn in one pass, each capsule's partly covered pixels blended over what
+// is there, so the capsules are sorted back to front: the order they come in must not
+// matter. Two bars crossing, the red one in front: its edge is blended over the blue one
+// whichever comes first (unsorted, the blue one drawn second left the background showing
+// through the red one's edge where they cross).
+TEST(Renderer, CapsulesInAnyOrderGiveTheSamePicture) {
+  Scene scene = capsule_scene(parse_color("#c03020"));
+  scene.width = 96;
+  scene.height = 72;
+  Figure& figure = scene.figures[0];
+  figure.capsules[0] = {{-1.5f, -1, 0.5f}, {1.5f, 1, 0.5f}, 0.25f, parse_color("#c03020")};
+  figure.capsules.push_back({{-1.5f, 1, -0.5f}, {1.5f, -1, -0.5f}, 0.25f, parse_color("#2040c0")});
+  const Pixels red_first = renderer().render(scene);
+  std::reverse(figure.capsules.begin(), figure.capsules.end());
+  const Pixels blue_first = renderer().render(scene);
+  EXPECT_EQ(red_first.rgba, blue_first.rgba);
+  const std::uint8_t* centre = pixel(red_first, 48, 36);
+  EXPECT_GT(centre[0], centre[2] + 60) << "the nearer, red bar is in front where they cross";
+
+  // The same for a whole figure of a real clip.
+  const Skeleton skeleton = read_asf(sample_asf);
+  const Motion motion = read_amc(sample_amc, skeleton);
+  ClipOptions options;
+  options.width = 320;
+  options.height = 240;
+  const ClipView clip = ClipView::analyse(skeleton, motion, options);
+  for (int f : {0, 150, 300}) {
+    Scene frame = clip.scene(f);
+    const Pixels as_given = renderer().render(frame);
+    for (Figure& each : frame.figures) std::reverse(each.capsules.begin(), each.capsules.end());
+    EXPECT_EQ(as_given.rgba, renderer().render(frame).rgba) << "frame " << f;
+  }
+}
+
 TEST(Renderer, RowsAreTopFirst) {
   // A capsule above the centre shows in the upper half of the image.
   Scene scene = capsule_scene(parse_color("#ffffff"));
