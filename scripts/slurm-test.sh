@@ -282,8 +282,27 @@ EOF
 chmod 755 "$tmp/batch-shard.sh"
 
 submit batch "$tmp/batch-shard.sh"
-diff -r "$tmp/batch/single" "$tmp/batch/sharded" >&2 ||
+# For a video that differs: whether its decoded frames differ, and from which frame on, or
+# only the bytes around them (the container's). The lossy encoders' own choices show as
+# decoded frames that differ too; which frames tells a single bad frame from a drift.
+explain_video() {
+  if ! command -v ffmpeg >/dev/null; then return; fi
+  ffmpeg -v error -i "$1" -f framemd5 - >"$tmp/a.framemd5" 2>&1 || true
+  ffmpeg -v error -i "$2" -f framemd5 - >"$tmp/b.framemd5" 2>&1 || true
+  if cmp -s "$tmp/a.framemd5" "$tmp/b.framemd5"; then
+    say "$(basename "$1"): the decoded frames are the same; the encoded bytes are not"
+  else
+    say "$(basename "$1"): decoded frames differ (framemd5, < single, > sharded):"
+    diff "$tmp/a.framemd5" "$tmp/b.framemd5" | head -8 >&2 || true
+  fi
+}
+if ! diff -r "$tmp/batch/single" "$tmp/batch/sharded" >&2; then
+  for video in "$tmp/batch/single"/*.mp4 "$tmp/batch/single"/*.webm "$tmp/batch/single"/*.gif; do
+    other=$tmp/batch/sharded/$(basename "$video")
+    [ -f "$video" ] && [ -f "$other" ] && ! cmp -s "$video" "$other" && explain_video "$video" "$other"
+  done
   die "the batch shards together did not write exactly the files of one batch run"
+fi
 for task in 0 1 2; do
   jobs=$((task < 2 ? 2 : 1))
   grep -q "batch: $jobs of $jobs jobs\? done, .*shard $task/3" "$tmp/log/batch-$task.log" ||
