@@ -58,11 +58,12 @@ void main() {
   v_radius = radius;
   v_color = i_color;
   vec2 corner = a_corner;  // unless a sphere reaches behind the eye: the whole screen
+  // A pixel in view units (orthographic) or image-plane units at unit depth (perspective).
+  float margin = margin_px / (abs(u_device_scale.y) * u_half_size.y);
   if (u_orthographic) {
     // A sphere of radius r is a circle of radius r in view units at any depth.
     vec2 pa = (u_view_rotation * (start - u_eye)).xy, pb = (u_view_rotation * (i_end - u_eye)).xy;
-    vec2 px = abs(u_device_scale) * u_half_size;  // pixels per view unit, x and y (equal)
-    float reach = radius + margin_px / px.y;
+    float reach = radius + margin;
     float len = length(pb - pa);
     vec2 along = len > 1e-6 * radius ? (pb - pa) / len : vec2(1.0, 0.0);
     vec2 across = vec2(-along.y, along.x);
@@ -70,7 +71,6 @@ void main() {
     corner = p * u_device_scale;
   } else {
     vec3 a = u_view_rotation * (start - u_eye), b = u_view_rotation * (i_end - u_eye);
-    float margin = margin_px / (abs(u_device_scale.y) * u_half_size.y);  // image units
     if (-a.z > radius && -b.z > radius) {
       vec2 pa = a.xy / -a.z, pb = b.xy / -b.z;
       float len = length(pb - pa);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <optional>
 
 #include "context.h"
 #include "framebuffer.h"
@@ -200,12 +201,6 @@ Plane make_plane(const Ground& ground) {
   return plane;
 }
 
-// Whether the eye is below the ground (the ground then lies in front of what is above it).
-bool eye_below(const Ground& ground, const Eigen::Vector3f& eye) {
-  const Plane plane = make_plane(ground);
-  return plane.up.dot(eye.cast<double>()) < plane.height;
-}
-
 void uniform3(GLint location, const Eigen::Vector3d& value) {
   gl::Uniform3f(location, float(value.x()), float(value.y()), float(value.z()));
 }
@@ -272,7 +267,17 @@ struct Renderer::Impl {
     GLsizei first, count;
   };
   std::vector<Range> ghosts;
-  std::vector<std::pair<float, const Capsule*>> back_to_front;  // solid capsules, by depth
+  // The solid capsules, sorted back to front: depth along the view's back vector (the
+  // farthest least), then their order in the scene, so that equal depths keep it.
+  struct Sorted {
+    float depth;
+    int order;
+    const Capsule* capsule;
+    bool operator<(const Sorted& other) const {
+      return depth < other.depth || (depth == other.depth && order < other.order);
+    }
+  };
+  std::vector<Sorted> back_to_front;
   std::vector<std::uint8_t> coverage;  // a transparent frame's second drawing
 
   explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
@@ -421,14 +426,14 @@ struct Renderer::Impl {
     for (const Figure& figure : scene.figures) {
       if (figure.opacity < 1.0f) continue;
       for (const Capsule& capsule : figure.capsules) {
-        // Along `back`, so the farthest is the least.
         const float depth = (0.5f * (capsule.start + capsule.end) - view.eye).dot(view.back);
-        back_to_front.push_back({depth, &capsule});
+        back_to_front.push_back({depth, int(back_to_front.size()), &capsule});
       }
     }
-    std::stable_sort(back_to_front.begin(), back_to_front.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [depth, capsule] : back_to_front) append_capsule(*capsule, 1.0f);
+    // std::sort with the order as the tie-break: stable_sort's buffer would be a per-frame
+    // allocation.
+    std::sort(back_to_front.begin(), back_to_front.end());
+    for (const Sorted& sorted : back_to_front) append_capsule(*sorted.capsule, 1.0f);
     const GLsizei solid = GLsizei(back_to_front.size());
     for (const Figure& figure : scene.figures) {
       if (figure.opacity >= 1.0f || figure.opacity <= 0.0f || figure.capsules.empty()) continue;
@@ -506,9 +511,7 @@ struct Renderer::Impl {
   // The grid, then the shadows over it (premultiplied "over" twice is the shadow over the
   // grid over the background). Tested against the figures' depth, but never hiding them:
   // the plane is below.
-  void draw_ground(const Scene& scene, const View& view) {
-    const Ground& ground = *scene.ground;
-    const Plane plane = make_plane(ground);
+  void draw_ground(const Ground& ground, const Plane& plane, const View& view) {
     ground_program.use();
     const auto& u = ground_uniforms;
     set_plane(u.plane, plane, view);
@@ -530,8 +533,7 @@ struct Renderer::Impl {
   // too high above the floor to leave a visible mark. The blurred ones are drawn into the
   // shadow map now (so before the frame, which is drawn into another framebuffer); the
   // sharp ones are listed per tile for the floor shadows' shader.
-  void prepare_shadows(const Scene& scene) {
-    const Plane plane = make_plane(*scene.ground);
+  void prepare_shadows(const Scene& scene, const Plane& plane) {
     const Eigen::Vector3d& up = plane.up;
     double tallest = 0.0;
     for (const Figure& figure : scene.figures) {
@@ -694,24 +696,42 @@ struct Renderer::Impl {
                        std::to_string(max_size) + "x" + std::to_string(max_size));
     }
     context->make_current();
-    if (scene.ground) prepare_shadows(scene);
+    // What both drawings of a transparent frame share, once.
+    Frame frame{make_view(scene.camera, scene.width, scene.height), std::nullopt, {}};
+    if (scene.ground) {
+      frame.plane = make_plane(*scene.ground);
+      prepare_shadows(scene, *frame.plane);
+    }
+    frame.solid = {0, upload_capsules(scene, frame.view)};
+    if (!capsule_data.empty()) {
+      const Eigen::Vector3f world_up =
+          (scene.ground ? scene.ground->up : scene.camera.up).normalized().cast<float>();
+      set_figure_uniforms(scene, frame.view, world_up);
+    }
     out.width = scene.width;
     out.height = scene.height;
     out.background = {scene.background.r, scene.background.g, scene.background.b};
     // Top row first: drawn upside down.
-    draw(scene, false);
+    draw(scene, frame, false);
     framebuffers.read(out.rgba);
     if (!scene.transparent) return;
     // A transparent frame is the opaque one with the coverage of a second drawing on a
     // clear background as its alpha: the colours then composite back to the opaque render
     // exactly, which colours blended without the background cannot (the figure's
     // highlights saturate over it: 5 levels off at edges; color.h).
-    draw(scene, true);
+    draw(scene, frame, true);
     framebuffers.read(coverage);
     straighten_alpha(out.rgba, coverage, out.background);
   }
 
-  void draw(const Scene& scene, bool clear) {
+  // A frame's view, ground plane and solid capsules (the first `solid` of those uploaded).
+  struct Frame {
+    View view;
+    std::optional<Plane> plane;
+    Range solid;
+  };
+
+  void draw(const Scene& scene, const Frame& frame, bool clear) {
     framebuffers.begin(scene.width, scene.height);
     const Eigen::Vector3f background = linear(scene.background);
     if (clear) {
@@ -723,26 +743,24 @@ struct Renderer::Impl {
     gl::ClearStencil(0);
     gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
-    const View view = make_view(scene.camera, scene.width, scene.height);
-    const Eigen::Vector3f world_up =
-        (scene.ground ? scene.ground->up : scene.camera.up).normalized().cast<float>();
-    const Range solid{0, upload_capsules(scene, view)};
-    if (!capsule_data.empty()) set_figure_uniforms(scene, view, world_up);
+    const View& view = frame.view;
     gl::Enable(GL_DEPTH_TEST);
     gl::DepthFunc(GL_LESS);
     gl::Enable(GL_BLEND);
     gl::BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
     gl::DepthMask(GL_FALSE);
-    const bool ground_in_front = scene.ground && eye_below(*scene.ground, view.eye);
-    if (scene.ground && !ground_in_front) draw_ground(scene, view);
-    if (solid.count > 0) {
+    // With the eye below the ground, the ground lies in front of what is above it.
+    const bool ground_in_front =
+        frame.plane && frame.plane->up.dot(view.eye.cast<double>()) < frame.plane->height;
+    if (frame.plane && !ground_in_front) draw_ground(*scene.ground, *frame.plane, view);
+    if (frame.solid.count > 0) {
       figure_program.use();
       point_capsules(0);
       gl::DepthMask(GL_TRUE);
-      draw_capsules(solid, Covered::at_all);
+      draw_capsules(frame.solid, Covered::at_all);
       gl::DepthMask(GL_FALSE);
     }
-    if (ground_in_front) draw_ground(scene, view);
+    if (ground_in_front) draw_ground(*scene.ground, *frame.plane, view);
     if (!ghosts.empty()) {
       figure_program.use();
       for (std::size_t i = 0; i < ghosts.size(); ++i) draw_ghost(i);
