@@ -130,7 +130,8 @@ message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 # Images without OpenGL and without OpenImageIO (include/kinema/image.h): the 8-bit image,
 # text drawn with FreeType, PNG written, and the loader of the OpenImageIO module.
 find_package(Freetype REQUIRED)
-add_library(kinema_image STATIC src/image.cpp src/text_drawing.cpp src/oiio_module_loader.cpp)
+add_library(kinema_image STATIC src/image.cpp src/text_drawing.cpp src/module.cpp
+                         src/oiio_module_loader.cpp)
 target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png
                       PRIVATE Freetype::Freetype ${CMAKE_DL_LIBS})
 # pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
@@ -177,6 +178,8 @@ add_library(kinema_render STATIC
   src/render/clip.cpp
   src/render/sequence.cpp
   src/render/strip.cpp
+  src/render/video_options.cpp
+  src/render/video_module_loader.cpp
   "${KINEMA_SHADER_CPP}"
 )
 target_include_directories(kinema_render PRIVATE src/render)
@@ -192,12 +195,25 @@ target_sources(kinema PRIVATE src/cli/render.cpp src/cli/render_job.cpp src/cli/
 target_link_libraries(kinema PRIVATE kinema_render)
 
 # Video and animated GIF output through FFmpeg's libraries (include/kinema/render/video.h),
-# a library of its own so that the rest of kinema does not depend on FFmpeg.
+# a library of its own so that the rest of kinema does not depend on FFmpeg. Its objects go
+# into the module kinema_video.so, which the kinema program loads when it writes a video
+# (video_module.h: loading FFmpeg costs 0.13 s of every start), and into kinema_video for
+# tests.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
                   libavformat libavcodec libavfilter libswscale libavutil)
-add_library(kinema_video STATIC src/render/video.cpp)
+add_library(kinema_video_objects OBJECT src/render/video.cpp)
+set_target_properties(kinema_video_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(kinema_video_objects PRIVATE include src/render)
+target_link_libraries(kinema_video_objects PUBLIC PkgConfig::FFMPEG Eigen3::Eigen)
+add_library(kinema_video STATIC $<TARGET_OBJECTS:kinema_video_objects>)
 target_link_libraries(kinema_video PUBLIC kinema_render PRIVATE PkgConfig::FFMPEG)
-target_link_libraries(kinema PRIVATE kinema_video)
+add_library(kinema_video_module MODULE src/render/video_module.cpp
+                                       $<TARGET_OBJECTS:kinema_video_objects>)
+set_target_properties(kinema_video_module PROPERTIES PREFIX "" OUTPUT_NAME kinema_video
+                                                     CXX_VISIBILITY_PRESET default)
+target_include_directories(kinema_video_module PRIVATE include)
+target_link_libraries(kinema_video_module PRIVATE PkgConfig::FFMPEG Eigen3::Eigen)
+add_dependencies(kinema kinema_video_module)
 
 enable_testing()
 if(KINEMA_BUILD_TESTS)

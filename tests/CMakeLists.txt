@@ -25,7 +25,7 @@ add_executable(kinema_tests
   shard_cli_test.cpp
   csv_test.cpp
   batch_test.cpp
-  lazy_oiio_test.cpp
+  lazy_modules_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)
 target_compile_definitions(kinema_tests PRIVATE

@@ -71,9 +71,9 @@ RunResult run_kinema(const std::string& arguments, const std::string& directory)
   const std::string out = dir + "/stdout", err = dir + "/stderr";
   std::string command;
   if (!directory.empty()) command += "cd '" + directory + "' && ";
-  // The program finds its OpenImageIO module beside itself, as it does when installed.
-  command += "env -u DISPLAY -u KINEMA_OIIO_MODULE '" KINEMA_BINARY "' " + arguments + " >'" + out +
-             "' 2>'" + err + "'";
+  // The program finds its modules (module.h) beside itself, as it does when installed.
+  command += "env -u DISPLAY -u KINEMA_OIIO_MODULE -u KINEMA_VIDEO_MODULE '" KINEMA_BINARY "' " +
+             arguments + " >'" + out + "' 2>'" + err + "'";
   const int raw = std::system(command.c_str());
   RunResult result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

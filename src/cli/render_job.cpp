@@ -10,6 +10,7 @@
 #include "kinema/error.h"
 #include "kinema/file.h"
 #include "kinema/image.h"
+#include "kinema/render/video_module.h"
 #include "kinema/text.h"
 #include "kinema/timewarp.h"
 #include "size_option.h"
@@ -111,7 +112,7 @@ JobSummary run_video_job(const RenderJob& job, std::unique_ptr<render::Renderer>
   video.progress = run.progress;
   summary.frames_to_render = view.frame_count();
   if (run.started) run.started(summary.frames_to_render);
-  const render::SequenceSummary done = render::render_video(view, *renderer, video);
+  const render::SequenceSummary done = render::video_module().render_video(view, *renderer, video);
   summary.frames_written = done.frames_written;
   summary.bytes_written = done.bytes_written;
   summary.seconds = done.seconds;

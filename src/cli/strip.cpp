@@ -12,6 +12,7 @@
 #include "kinema/image.h"
 #include "kinema/mocap.h"
 #include "kinema/render/video.h"
+#include "kinema/render/video_module.h"
 #include "size_option.h"
 #include "validators.h"
 #include "warp_options.h"
@@ -134,8 +135,9 @@ void add_strip_command(CLI::App& app) {
     if (video_format) {
       const render::StripAnimation animation(renderer, skeleton, before, after,
                                              curve ? &*curve : nullptr, options, o->fps_out);
-      render::write_video(video, animation.width(), animation.height(), animation.frame_count(),
-                          [&](int i) { return animation.frame(i); });
+      render::video_module().write_video(video, animation.width(), animation.height(),
+                                         animation.frame_count(),
+                                         [&](int i) { return animation.frame(i); });
       return;
     }
     const Image strip =
