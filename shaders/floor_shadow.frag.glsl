@@ -5,9 +5,9 @@
 //
 // Shadows are computed no finer than they need (renderer.cpp sorts the casters): a caster
 // blurred over at least 12 texels of the shadow map (a 64x64 texture over the shadows'
-// box) was drawn into it (shaders/shadow.frag.glsl) and is sampled here; a sharper one,
-// near the floor, is computed here exactly, for the casters whose shadow reaches this
-// pixel's tile of the box.
+// box) was computed into it (renderer.cpp's fill_shadow_map) and is sampled here; a
+// sharper one, near the floor, is computed here exactly, for the casters whose shadow
+// reaches this pixel's tile of the box.
 in vec2 v_plane;
 
 uniform float u_shadow_strength;

@@ -21,13 +21,12 @@ namespace kinema::render::gl {
   X(PFNGLDEPTHFUNCPROC, DepthFunc)                             \
   X(PFNGLCOLORMASKPROC, ColorMask)                             \
   X(PFNGLBLENDFUNCPROC, BlendFunc)                             \
-  X(PFNGLBLENDEQUATIONPROC, BlendEquation)                     \
   X(PFNGLGENTEXTURESPROC, GenTextures)                         \
   X(PFNGLDELETETEXTURESPROC, DeleteTextures)                   \
   X(PFNGLBINDTEXTUREPROC, BindTexture)                         \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                           \
+  X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                     \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                     \
-  X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)       \
   X(PFNGLSTENCILFUNCPROC, StencilFunc)                         \
   X(PFNGLSTENCILOPPROC, StencilOp)                             \
   X(PFNGLVIEWPORTPROC, Viewport)                               \

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -21,7 +22,8 @@
 // (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
 // behind it, so what is behind is drawn first:
 //
-//   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane);
+//   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane),
+//      computed on the CPU;
 //   1. the background, by glClear (any full-screen pass costs llvmpipe some 2 ms of CPU);
 //   2. the ground's grid, and its shadows over it, drawn only over the shadows' box (when
 //      the eye is below the ground, the ground is in front of the figures: after them);
@@ -208,6 +210,9 @@ void uniform3(GLint location, const Eigen::Vector3f& value) {
   gl::Uniform3f(location, value.x(), value.y(), value.z());
 }
 
+// A row of the shadow map's texels, or part of one (no heap: at most the map's width).
+using TexelRow = Eigen::Array<float, Eigen::Dynamic, 1, Eigen::ColMajor, shadow_map_size, 1>;
+
 // Inverse of smoothstep(0, 1, x) = 3x² - 2x³ on 0..1.
 double inverse_smoothstep(double y) { return 0.5 - std::sin(std::asin(1.0 - 2.0 * y) / 3.0); }
 
@@ -219,7 +224,6 @@ struct Renderer::Impl {
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
   ShaderProgram floor_shadow_program{"floor_shadow.vert.glsl", "floor_shadow.frag.glsl"};
-  ShaderProgram shadow_program{"shadow.vert.glsl", "shadow.frag.glsl"};
   ShaderProgram overlay_program{"overlay.vert.glsl", "overlay.frag.glsl"};
   Framebuffers framebuffers;
 
@@ -241,8 +245,6 @@ struct Renderer::Impl {
     GLint strength, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists, tile_casters,
         shadow_map;
   } floor_shadow_uniforms;
-  GLint shadow_map_box = shadow_program.uniform("u_shadow_box");
-  GLint shadow_map_falloff = shadow_program.uniform("u_shadow_falloff");
   struct {
     GLint size, color;
   } overlay_uniforms;
@@ -253,16 +255,20 @@ struct Renderer::Impl {
   GLuint ground_vao = 0, ground_vertices = 0;
   GLuint box_vao = 0;  // the floor shadows' rectangle: quad_vertices alone
   GLuint overlay_vao = 0;
-  GLuint shadow_vao = 0, shadow_map = 0, shadow_framebuffer = 0;
-  StreamBuffer capsules, overlay, map_casters;
+  GLuint shadow_map = 0;
+  StreamBuffer capsules, overlay;
 
   // Reused between frames.
   std::vector<float> capsule_data, line_data;
-  std::vector<float> caster_start, caster_end;    // 4 floats per caster, as the shader's
-  std::vector<float> map_caster_data;             // start and end, for the shadow map
-  std::vector<Eigen::AlignedBox2d> caster_reach;  // where each caster's shadow can show
-  std::vector<int> tile_lists, tile_casters;      // as the shader's u_tile_*
-  int shadow_tiles = 0;                           // this frame's u_tiles; 0: no shadow
+  std::vector<float> caster_start, caster_end;  // 4 floats per caster, as the shader's
+  std::vector<float> map_caster_data;           // start and end, for the shadow map
+  // The shadow map, before it is 8-bit and as it is uploaded.
+  Eigen::Array<float, shadow_map_size * shadow_map_size, 1> shadow_texels;
+  std::array<std::uint8_t, shadow_map_size * shadow_map_size> shadow_bytes;
+  std::vector<std::pair<float, std::size_t>> map_order;  // darkest, first of its floats
+  std::vector<Eigen::AlignedBox2d> caster_reach;         // where each caster's shadow can show
+  std::vector<int> tile_lists, tile_casters;             // as the shader's u_tile_*
+  int shadow_tiles = 0;                                  // this frame's u_tiles; 0: no shadow
   struct Range {
     GLsizei first, count;
   };
@@ -283,20 +289,18 @@ struct Renderer::Impl {
   explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
     gl::Enable(GL_FRAMEBUFFER_SRGB);
     find_uniforms();
-    GLuint buffers[5];
-    gl::GenBuffers(5, buffers);
+    GLuint buffers[4];
+    gl::GenBuffers(4, buffers);
     quad_vertices = buffers[0];
     ground_vertices = buffers[1];
     capsules.id = buffers[2];
     overlay.id = buffers[3];
-    map_casters.id = buffers[4];
-    GLuint arrays[5];
-    gl::GenVertexArrays(5, arrays);
+    GLuint arrays[4];
+    gl::GenVertexArrays(4, arrays);
     quad_vao = arrays[0];
     ground_vao = arrays[1];
     overlay_vao = arrays[2];
-    shadow_vao = arrays[3];
-    box_vao = arrays[4];
+    box_vao = arrays[3];
 
     const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
     gl::BindVertexArray(quad_vao);
@@ -304,9 +308,6 @@ struct Renderer::Impl {
     gl::BufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
     point_attributes(quad_vertices, {2}, 0, 0);
     point_capsules(0);
-    gl::BindVertexArray(shadow_vao);
-    point_attributes(quad_vertices, {2}, 0, 0);
-    point_attributes(map_casters.id, {4, 4}, 1, 1);
     gl::BindVertexArray(box_vao);
     point_attributes(quad_vertices, {2}, 0, 0);
     make_shadow_map();
@@ -337,12 +338,10 @@ struct Renderer::Impl {
     } catch (const std::runtime_error&) {
       return;  // the context is gone or lost: so are its objects
     }
-    const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
-                              map_casters.id};
-    gl::DeleteBuffers(5, buffers);
-    const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, shadow_vao, box_vao};
-    gl::DeleteVertexArrays(5, arrays);
-    gl::DeleteFramebuffers(1, &shadow_framebuffer);
+    const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id};
+    gl::DeleteBuffers(4, buffers);
+    const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, box_vao};
+    gl::DeleteVertexArrays(4, arrays);
     gl::DeleteTextures(1, &shadow_map);
   }
 
@@ -355,12 +354,6 @@ struct Renderer::Impl {
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl::GenFramebuffers(1, &shadow_framebuffer);
-    gl::BindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer);
-    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, shadow_map, 0);
-    if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("shadow map framebuffer incomplete");
-    }
     floor_shadow_program.use();
     gl::Uniform1i(floor_shadow_uniforms.shadow_map, 0);  // texture unit 0, bound for good
   }
@@ -530,9 +523,8 @@ struct Renderer::Impl {
   }
 
   // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
-  // too high above the floor to leave a visible mark. The blurred ones are drawn into the
-  // shadow map now (so before the frame, which is drawn into another framebuffer); the
-  // sharp ones are listed per tile for the floor shadows' shader.
+  // too high above the floor to leave a visible mark. The blurred ones are computed into
+  // the shadow map; the sharp ones are listed per tile for the floor shadows' shader.
   void prepare_shadows(const Scene& scene, const Plane& plane) {
     const Eigen::Vector3d& up = plane.up;
     double tallest = 0.0;
@@ -600,7 +592,7 @@ struct Renderer::Impl {
       }
     }
     caster_reach.resize(kept);
-    draw_shadow_map(box, falloff);
+    fill_shadow_map(box, float(falloff));
 
     // The finest tiling whose lists fit.
     const int casters = int(kept);
@@ -641,25 +633,74 @@ struct Renderer::Impl {
     }
   }
 
-  // The strongest of the blurred casters' shadows over `box`, into the shadow map.
-  void draw_shadow_map(const Eigen::AlignedBox2d& box, double falloff) {
-    gl::BindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer);
-    gl::Viewport(0, 0, shadow_map_size, shadow_map_size);
-    gl::ClearColor(0, 0, 0, 0);
-    gl::Clear(GL_COLOR_BUFFER_BIT);
-    if (!map_caster_data.empty()) {
-      map_casters.upload(map_caster_data);
-      shadow_program.use();
-      gl::Uniform4f(shadow_map_box, float(box.min().x()), float(box.min().y()),
-                    float(1.0 / box.sizes().x()), float(1.0 / box.sizes().y()));
-      gl::Uniform1f(shadow_map_falloff, float(falloff));
-      gl::Enable(GL_BLEND);
-      gl::BlendEquation(GL_MAX);
-      gl::BindVertexArray(shadow_vao);
-      gl::DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(map_caster_data.size() / 8));
-      gl::BlendEquation(GL_FUNC_ADD);
-      gl::Disable(GL_BLEND);
+  // The strongest of the blurred casters' shadows over `box`, into the shadow map: at each
+  // texel's centre, the maximum over the casters of shaders/floor_shadow.frag.glsl's
+  // shadow, rounded to 8 bits as a GL_MAX blend into the texture would. Computed here
+  // rather than drawn: drawn, the map was a scene of its own before the frame's, one 64x64
+  // tile that one rasteriser thread drew while the others waited. Here, vectorised, it takes
+  // about what llvmpipe took on one thread (0.45 ms a frame of the CMU walk: some 44 casters,
+  // 100,000 texel evaluations), and the frame is one scene: the walk's 517 PNGs took 7% less
+  // time end to end (bench/RESULTS.md). Every 20th frame of the walk came out the same but
+  // for 2 pixels, by 1 level.
+  void fill_shadow_map(const Eigen::AlignedBox2d& box, float falloff) {
+    constexpr int n = shadow_map_size;
+    shadow_texels.setZero();
+    const Eigen::Vector2f corner = box.min().cast<float>();
+    const Eigen::Vector2f texel = (box.sizes() / n).cast<float>();
+    Eigen::Array<float, n, 1> centres_x;
+    for (int i = 0; i < n; ++i) centres_x[i] = corner.x() + (i + 0.5f) * texel.x();
+    // Strongest first, so that the weaker ones find more of the map dark enough already.
+    const float rate = -1.0f / falloff;
+    map_order.clear();
+    for (std::size_t c = 0; c < map_caster_data.size(); c += 8) {
+      const float* start = &map_caster_data[c];
+      map_order.push_back(
+          {std::exp(rate * std::max(std::min(start[2], start[6]), 0.0f)) * start[7], c});
     }
+    std::sort(map_order.begin(), map_order.end(), std::greater<>());
+    for (const auto& [darkest, c] : map_order) {
+      const float* start = &map_caster_data[c];
+      const float* end = start + 4;
+      const Eigen::Vector2f a(start[0], start[1]), b(end[0], end[1]);
+      const Eigen::Vector2f ab = b - a;
+      const float length2 = std::max(ab.dot(ab), 1e-12f);
+      const float radius = start[3], opacity = end[3];
+      // Beyond radius + blur the shadow is 0: the texels within that of the segment.
+      const float reach = 1.6f * radius + 0.45f * std::max(start[2], end[2]);
+      const auto first = [&](float lo, int axis) {
+        return std::clamp(int(std::ceil((lo - corner[axis]) / texel[axis] - 0.5f)), 0, n);
+      };
+      const auto last = [&](float hi, int axis) {
+        return std::clamp(int(std::floor((hi - corner[axis]) / texel[axis] - 0.5f)) + 1, 0, n);
+      };
+      const Eigen::Vector2f lo = a.cwiseMin(b).array() - reach;
+      const Eigen::Vector2f hi = a.cwiseMax(b).array() + reach;
+      const int x0 = first(lo.x(), 0), x1 = last(hi.x(), 0);
+      const int y0 = first(lo.y(), 1), y1 = last(hi.y(), 1);
+      if (x0 >= x1) continue;
+      // A row of texels at a time, as Eigen arrays (vectorised, exp included). Beyond
+      // radius + blur, u is 1 and the shadow exactly 0.
+      const auto x = centres_x.segment(x0, x1 - x0);
+      const float inverse_length2 = 1.0f / length2;
+      for (int y = y0; y < y1; ++y) {
+        auto row = shadow_texels.segment(y * n + x0, x1 - x0);
+        if (row.minCoeff() >= darkest) continue;  // as dark as this caster gets anywhere
+        const TexelRow dx = x - a.x();
+        const float dy = corner.y() + (y + 0.5f) * texel.y() - a.y();
+        const TexelRow t = ((dx * ab.x() + dy * ab.y()) * inverse_length2).max(0.0f).min(1.0f);
+        const TexelRow height = (start[2] + (end[2] - start[2]) * t).max(0.0f);
+        const TexelRow blur = 0.6f * radius + 0.45f * height;
+        const TexelRow d = ((dx - t * ab.x()).square() + (dy - t * ab.y()).square()).sqrt();
+        // smoothstep(radius - blur / 2, radius + blur, d)
+        const TexelRow u = ((d - radius + 0.5f * blur) / (1.5f * blur)).max(0.0f).min(1.0f);
+        row = row.max((1.0f - u.square() * (3.0f - 2.0f * u)) * (rate * height).exp() * opacity);
+      }
+    }
+    for (int i = 0; i < n * n; ++i)
+      shadow_bytes[std::size_t(i)] =
+          std::uint8_t(std::clamp(shadow_texels[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+    gl::BindTexture(GL_TEXTURE_2D, shadow_map);
+    gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, n, n, GL_RED, GL_UNSIGNED_BYTE, shadow_bytes.data());
   }
 
   void draw_lines(const Scene& scene) {
