@@ -502,8 +502,8 @@ struct Renderer::Impl {
   }
 
   // The grid, then the shadows over it (premultiplied "over" twice is the shadow over the
-  // grid over the background). Tested against the figures' depth, but never hiding them:
-  // the plane is below.
+  // grid over the background). Drawn after the figures (the eye below the ground), tested
+  // against their depth, but never hiding them: it writes none.
   void draw_ground(const Ground& ground, const Plane& plane, const View& view) {
     ground_program.use();
     const auto& u = ground_uniforms;
@@ -785,15 +785,16 @@ struct Renderer::Impl {
     gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
     const View& view = frame.view;
-    gl::Enable(GL_DEPTH_TEST);
-    gl::DepthFunc(GL_LESS);
     gl::Enable(GL_BLEND);
     gl::BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
     gl::DepthMask(GL_FALSE);
-    // With the eye below the ground, the ground lies in front of what is above it.
+    // With the eye below the ground, the ground lies in front of what is above it. Drawn
+    // first, over the cleared depth buffer, it would pass every depth test: it gets none.
     const bool ground_in_front =
         frame.plane && frame.plane->up.dot(view.eye.cast<double>()) < frame.plane->height;
     if (frame.plane && !ground_in_front) draw_ground(*scene.ground, *frame.plane, view);
+    gl::Enable(GL_DEPTH_TEST);
+    gl::DepthFunc(GL_LESS);
     if (frame.solid.count > 0) {
       figure_program.use();
       point_capsules(0);
