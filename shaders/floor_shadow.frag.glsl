@@ -16,8 +16,8 @@ uniform float u_shadow_falloff;  // height over which a shadow fades, world unit
 const int max_casters = 128;
 uniform vec4 u_caster_start[max_casters];  // plane u, plane v, height, radius
 uniform vec4 u_caster_end[max_casters];    // plane u, plane v, height, opacity
-const int max_tiles = 64;
-uniform int u_tiles;        // per side of the box: 1, 2, 4 or 8
+const int max_tiles = 256;
+uniform int u_tiles;        // per side of the box: 1, 2, 4, 8 or 16
 uniform vec4 u_shadow_box;  // plane u, v of the box's corner; tiles per unit of u, v
 uniform ivec2 u_tile_lists[max_tiles];  // first entry and count in u_tile_casters
 const int max_entries = 1024;

@@ -7,7 +7,7 @@ uniform mat4 u_view_projection;
 uniform vec3 u_origin;  // the plane's point at u = v = 0
 uniform vec3 u_axis_u;  // unit, in the plane
 uniform vec3 u_axis_v;  // unit, in the plane, u × v = up
-uniform int u_tiles;        // per side of the box: 1, 2, 4 or 8
+uniform int u_tiles;        // per side of the box: 1, 2, 4, 8 or 16
 uniform vec4 u_shadow_box;  // plane u, v of the box's corner; tiles per unit of u, v
 
 out vec2 v_plane;

@@ -51,8 +51,10 @@ namespace {
 // Per capsule: start.xyz, radius, end.xyz, colour rgba (linear, alpha = opacity).
 constexpr int floats_per_capsule = 11;
 // Shadows (shaders/floor_shadow.frag.glsl's limits): casters, tiles per side of their box, and
-// entries in the tiles' lists of casters; the shadow map's size.
-constexpr int max_casters = 128, max_tiles_per_side = 8, max_tile_entries = 1024;
+// entries in the tiles' lists of casters; the shadow map's size. 16 tiles a side rather
+// than 8: the CMU walk's 10 exact casters (the feet and shins) share fewer tiles, and a
+// 640x480 frame took 3% less time (4.25 against 4.39 ms, one thread); 32 gained nothing.
+constexpr int max_casters = 128, max_tiles_per_side = 16, max_tile_entries = 1024;
 constexpr int shadow_map_size = 64;
 // A caster goes into the shadow map when its shadow's edge (the smoothstep from r - blur/2
 // to r + blur) is at least this many texels wide everywhere: bilinear interpolation of a
