@@ -90,6 +90,12 @@ void add_diff_command(CLI::App& app) {
       if (!o->output_path.empty())
         throw UsageError("-o/--output writes one difference image: use --html for directories");
       o->directories = true;
+      // Refused before anything is compared or written, and before OpenImageIO is loaded.
+      if (o->update && std::getenv("CI") && !o->force) {
+        throw InputError(
+            "--update: refusing to rewrite the expected images because CI is set (a CI job "
+            "must not bless its own output); add --force to do it anyway");
+      }
       exit_status = oiio_module().run_diff(*o);
       return;
     }

@@ -1,7 +1,6 @@
 // kinema diff's comparing, in the OpenImageIO module (oiio_module.h): two images, or two
 // directories of images pair by pair, with idiff's thresholds.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -49,12 +48,6 @@ int update_expected(const DirectoryComparison& c) {
 }
 
 int diff_directories(const DiffOptions& o) {
-  // Refused before anything is compared or written.
-  if (o.update && std::getenv("CI") && !o.force) {
-    throw InputError(
-        "--update: refusing to rewrite the expected images because CI is set (a CI job must "
-        "not bless its own output); add --force to do it anyway");
-  }
   if (!o.junit_path.empty()) ensure_writable_directory(fs::path(o.junit_path).parent_path());
   std::optional<HtmlReport> html;
   if (!o.html_dir.empty()) html.emplace(o.html_dir, o.thresholds);
