@@ -128,7 +128,7 @@ if(NOT KINEMA_GL_BACKENDS)
 endif()
 message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 # Images without OpenGL and without OpenImageIO (include/kinema/image.h): the 8-bit image,
-# text drawn with FreeType, PNG written, and the loader of the OpenImageIO module.
+# text drawn with FreeType, PNG written, and the loader of the modules (module.h).
 find_package(Freetype REQUIRED)
 add_library(kinema_image STATIC src/image.cpp src/text_drawing.cpp src/module.cpp
                          src/oiio_module_loader.cpp)
