@@ -3,9 +3,9 @@
 // `kinema info` or `kinema --version` does; so the `kinema` program does not link it. What
 // needs it (formats other than PNG, `kinema diff`) is in the module kinema_oiio.so, loaded
 // with dlopen (module.h) the first time it is asked for, from beside the program (or from
-// the path in the environment variable KINEMA_OIIO_MODULE). The module calls back into the program for
-// kinema's own functions (the program exports them), so that there is one atomic writer
-// and one input limit in the process.
+// the path in the environment variable KINEMA_OIIO_MODULE). The module calls back into the
+// program for kinema's own functions (the program exports them), so that there is one
+// atomic writer and one input limit in the process.
 #pragma once
 
 #include <string>
