@@ -21,10 +21,10 @@ std::string module_path(const ModuleSpec& spec) {
 
 }  // namespace
 
-const void* load_module(const ModuleSpec& spec, const std::string& description, int version) {
+const void* load_module(const ModuleSpec& spec, int version) {
   const std::string path = module_path(spec);
   const auto fail = [&](const std::string& why) {
-    throw InputError(path + ": cannot load kinema's " + description + " module, needed for " +
+    throw InputError(path + ": cannot load kinema's " + spec.library + " module, needed for " +
                      spec.needed_for + ": " + why);
   };
   if (!std::filesystem::exists(path)) fail("no such file (it is built beside the kinema program)");

@@ -5,8 +5,6 @@
 // process.
 #pragma once
 
-#include <string>
-
 namespace kinema {
 
 // What load_module needs to know of one module.
@@ -14,13 +12,14 @@ struct ModuleSpec {
   const char* file;                  // its file name, looked for beside the program
   const char* environment_variable;  // names another path instead, when set
   const char* symbol;                // its one exported function, returning its table
+  const char* library;               // what it holds, for the error message: "FFmpeg"
   const char* needed_for;            // "needed for ...", for the error message
 };
 
 // Loads the module (never unloaded) and returns its table, which starts with an int, the
 // version it was built with, as every module's table does. InputError "path: cannot load
-// kinema's ... module, needed for ...: why" when the file is missing, cannot be loaded, or
-// is of another version.
-const void* load_module(const ModuleSpec& spec, const std::string& description, int version);
+// kinema's <library> module, needed for <needed_for>: why" when the file is missing, cannot
+// be loaded, or is of another version.
+const void* load_module(const ModuleSpec& spec, int version);
 
 }  // namespace kinema

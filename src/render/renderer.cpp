@@ -357,7 +357,9 @@ struct Renderer::Impl {
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     floor_shadow_program.use();
-    gl::Uniform1i(floor_shadow_uniforms.shadow_map, 0);  // texture unit 0, bound for good
+    // Texture unit 0, bound for good: fill_shadow_map's uploads and the floor shadows' shader
+    // both find it there.
+    gl::Uniform1i(floor_shadow_uniforms.shadow_map, 0);
   }
 
   void find_uniforms() {
@@ -620,7 +622,6 @@ struct Renderer::Impl {
       if (int(tile_casters.size()) <= max_tile_entries || tiles == 1) break;
     }
     tile_casters.resize((tile_casters.size() + 3) / 4 * 4, 0);
-    floor_shadow_program.use();
     if (casters > 0) {
       gl::Uniform4fv(u.caster_start, casters, caster_start.data());
       gl::Uniform4fv(u.caster_end, casters, caster_end.data());
@@ -657,7 +658,7 @@ struct Renderer::Impl {
     for (std::size_t c = 0; c < map_caster_data.size(); c += 8) {
       const float* start = &map_caster_data[c];
       map_order.push_back(
-          {std::exp(rate * std::max(std::min(start[2], start[6]), 0.0f)) * start[7], c});
+          {std::exp(rate * std::min(start[2], start[6])) * start[7], c});  // heights >= 0
     }
     std::sort(map_order.begin(), map_order.end(), std::greater<>());
     for (const auto& [darkest, c] : map_order) {
@@ -701,7 +702,6 @@ struct Renderer::Impl {
     for (int i = 0; i < n * n; ++i)
       shadow_bytes[std::size_t(i)] =
           std::uint8_t(std::clamp(shadow_texels[i], 0.0f, 1.0f) * 255.0f + 0.5f);
-    gl::BindTexture(GL_TEXTURE_2D, shadow_map);
     gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, n, n, GL_RED, GL_UNSIGNED_BYTE, shadow_bytes.data());
   }
 
