@@ -40,70 +40,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 
-# The library: everything but the command line.
-add_library(kinema_lib STATIC
-  src/error.cpp
-  src/cpu.cpp
-  src/text.cpp
-  src/file_kind.cpp
-  src/color.cpp
-  src/file.cpp
-  src/frame_path.cpp
-  src/skeleton.cpp
-  src/skeleton_builder.cpp
-  src/rotation.cpp
-  src/acclaim_read.cpp
-  src/acclaim_write.cpp
-  src/amc_frame_rate.cpp
-  src/bvh_read.cpp
-  src/bvh_write.cpp
-  src/number_format.cpp
-  src/mocap.cpp
-  src/kinematics.cpp
-  src/timewarp.cpp
-  src/shard.cpp
-  src/frame_list.cpp
-  src/csv.cpp
-)
-target_include_directories(kinema_lib PUBLIC include)
-# RFC 4180 CSV (kinema batch's manifests): Debian's libcsv, which has no pkg-config file.
-find_path(LIBCSV_INCLUDE_DIR csv.h REQUIRED)
-find_library(LIBCSV_LIBRARY csv REQUIRED)
-target_include_directories(kinema_lib PRIVATE "${LIBCSV_INCLUDE_DIR}")
-target_link_libraries(kinema_lib PUBLIC Eigen3::Eigen PRIVATE "${LIBCSV_LIBRARY}")
-
-# The command-line tool: one file per command, thin over the library.
-add_executable(kinema
-  src/cli/main.cpp
-  src/cli/usage.cpp
-  src/cli/interrupt.cpp
-  src/cli/clip_loading.cpp
-  src/cli/info.cpp
-  src/cli/positions.cpp
-  src/cli/warp.cpp
-  src/cli/convert.cpp
-)
-target_link_libraries(kinema PRIVATE kinema_lib CLI11::CLI11)
-# kinema's own functions exported, for the OpenImageIO module that calls back into them
-# (include/kinema/oiio_module.h).
-set_target_properties(kinema PROPERTIES ENABLE_EXPORTS ON)
-# `kinema --version`: the project's version, one place (project() above).
-target_compile_definitions(kinema PRIVATE KINEMA_VERSION="${PROJECT_VERSION}")
-
-# PNG encoding: a small PNG writer over libdeflate, with no OpenGL and no
-# OpenImageIO, chosen by measurement (include/kinema/png.h, bench/RESULTS.md).
-pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# PNG decoding for comparisons: libspng (png.h, decode_png; bench/RESULTS.md, "Comparing
-# directories").
-pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
-add_library(kinema_png STATIC src/png.cpp)
-target_include_directories(kinema_png PUBLIC include)
-target_link_libraries(kinema_png PRIVATE PkgConfig::LIBDEFLATE PkgConfig::SPNG)
-
-# The renderer: OpenGL 3.3 core through EGL (surfaceless) or OSMesa, both llvmpipe in
-# software with no display (include/kinema/render/gl_backend.h); images in image.h (no
-# OpenImageIO); shaders/ embedded into the binary so it runs from any directory.
-# Each backend: AUTO (if pkg-config finds it), ON (required) or OFF; at least one.
+# The OpenGL backends (src/render): each AUTO (if pkg-config finds it), ON (required) or
+# OFF; at least one.
 set(KINEMA_WITH_EGL AUTO CACHE STRING "The EGL backend (libegl-dev): AUTO, ON or OFF")
 set(KINEMA_WITH_OSMESA AUTO CACHE STRING "The OSMesa backend (libosmesa6-dev): AUTO, ON or OFF")
 set_property(CACHE KINEMA_WITH_EGL PROPERTY STRINGS AUTO ON OFF)
@@ -127,93 +65,34 @@ if(NOT KINEMA_GL_BACKENDS)
                       "or do not turn both off")
 endif()
 message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
-# Images without OpenGL and without OpenImageIO (include/kinema/image.h): the 8-bit image,
-# text drawn with FreeType, PNG written, and the loader of the modules (module.h).
-find_package(Freetype REQUIRED)
-add_library(kinema_image STATIC src/image.cpp src/text_drawing.cpp src/module.cpp
-                         src/oiio_module_loader.cpp)
-target_link_libraries(kinema_image PUBLIC kinema_lib kinema_png
-                      PRIVATE Freetype::Freetype ${CMAKE_DL_LIBS})
-# pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
-# which only exists with OpenCV installed.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-# Images through OpenImageIO (include/kinema/image_oiio.h): other formats, reading,
-# comparing single images and whole directories, the comparison reports (JUnit, HTML). Its
-# objects go into the module kinema_oiio.so, which the kinema program loads on first use
-# (oiio_module.h: loading OpenImageIO costs 0.6 s), and into kinema_image_oiio for tests.
-add_library(kinema_image_oiio_objects OBJECT src/image_oiio.cpp src/compare.cpp
-                                             src/compare_report.cpp)
-set_target_properties(kinema_image_oiio_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(kinema_image_oiio_objects PUBLIC include)
-target_link_libraries(kinema_image_oiio_objects PUBLIC PkgConfig::OIIO)
-add_library(kinema_image_oiio STATIC $<TARGET_OBJECTS:kinema_image_oiio_objects>)
-target_link_libraries(kinema_image_oiio PUBLIC kinema_image PkgConfig::OIIO)
-# The module: those objects and kinema diff's run, linked with OpenImageIO and nothing of
-# kinema's own, whose functions it finds in the program that loads it (ENABLE_EXPORTS), so
-# that the process has one atomic writer and one input limit. Beside the program.
-add_library(kinema_oiio MODULE src/oiio_module.cpp src/cli/diff_run.cpp
-                               $<TARGET_OBJECTS:kinema_image_oiio_objects>)
-set_target_properties(kinema_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET default)
-target_include_directories(kinema_oiio PRIVATE include src)
-target_link_libraries(kinema_oiio PRIVATE PkgConfig::OIIO)
-add_dependencies(kinema kinema_oiio)
-file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
-set(KINEMA_SHADER_CPP "${PROJECT_BINARY_DIR}/generated/shader_sources.cpp")
-add_custom_command(
-  OUTPUT "${KINEMA_SHADER_CPP}"
-  COMMAND "${CMAKE_COMMAND}" "-DOUTPUT=${KINEMA_SHADER_CPP}" "-DSHADERS=${KINEMA_SHADERS}"
-          -P "${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake"
-  DEPENDS ${KINEMA_SHADERS} "${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake"
-  COMMENT "Embedding shaders/*.glsl"
-  VERBATIM)
-add_library(kinema_render STATIC
-  src/render/gl.cpp
-  src/render/context.cpp
-  src/render/shader.cpp
-  src/render/framebuffer.cpp
-  src/render/scene.cpp
-  src/render/renderer.cpp
-  src/render/camera.cpp
-  src/render/figure.cpp
-  src/render/clip.cpp
-  src/render/sequence.cpp
-  src/render/strip.cpp
-  src/render/video_options.cpp
-  src/render/video_module_loader.cpp
-  "${KINEMA_SHADER_CPP}"
-)
-target_include_directories(kinema_render PRIVATE src/render)
-target_link_libraries(kinema_render PUBLIC kinema_lib kinema_image kinema_png)
-foreach(module IN LISTS KINEMA_GL_BACKENDS)
-  string(TOUPPER "${module}" backend)
-  target_sources(kinema_render PRIVATE src/render/context_${module}.cpp)
-  target_link_libraries(kinema_render PRIVATE PkgConfig::${backend})
-  target_compile_definitions(kinema_render PRIVATE KINEMA_WITH_${backend})
-endforeach()
-target_sources(kinema PRIVATE src/cli/render.cpp src/cli/render_job.cpp src/cli/batch.cpp
-                              src/cli/diff.cpp src/cli/strip.cpp)
-target_link_libraries(kinema PRIVATE kinema_render)
 
-# Video and animated GIF output through FFmpeg's libraries (include/kinema/render/video.h),
-# a library of its own so that the rest of kinema does not depend on FFmpeg. Its objects go
-# into the module kinema_video.so, which the kinema program loads when it writes a video
-# (video_module.h: loading FFmpeg costs 0.13 s of every start), and into kinema_video for
-# tests.
-pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
-                  libavformat libavcodec libavfilter libswscale libavutil)
-add_library(kinema_video_objects OBJECT src/render/video.cpp)
-set_target_properties(kinema_video_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(kinema_video_objects PRIVATE include src/render)
-target_link_libraries(kinema_video_objects PUBLIC PkgConfig::FFMPEG Eigen3::Eigen)
-add_library(kinema_video STATIC $<TARGET_OBJECTS:kinema_video_objects>)
-target_link_libraries(kinema_video PUBLIC kinema_render PRIVATE PkgConfig::FFMPEG)
-add_library(kinema_video_module MODULE src/render/video_module.cpp
-                                       $<TARGET_OBJECTS:kinema_video_objects>)
-set_target_properties(kinema_video_module PROPERTIES PREFIX "" OUTPUT_NAME kinema_video
-                                                     CXX_VISIBILITY_PRESET default)
-target_include_directories(kinema_video_module PRIVATE include)
-target_link_libraries(kinema_video_module PRIVATE PkgConfig::FFMPEG Eigen3::Eigen)
-add_dependencies(kinema kinema_video_module)
+# The modules the program loads on demand (src/oiio: OpenImageIO; src/video: FFmpeg), each
+# AUTO (if pkg-config finds its libraries), ON (required) or OFF. A program built without
+# one says so when it is needed ("cannot load kinema's ... module") and does the rest.
+set(KINEMA_WITH_OIIO AUTO CACHE STRING "The OpenImageIO module (libopenimageio-dev): AUTO, ON or OFF")
+set(KINEMA_WITH_VIDEO AUTO CACHE STRING "The FFmpeg video module (libav*-dev): AUTO, ON or OFF")
+foreach(module IN ITEMS OIIO VIDEO)
+  set_property(CACHE KINEMA_WITH_${module} PROPERTY STRINGS AUTO ON OFF)
+  if(module STREQUAL "OIIO")
+    set(packages OpenImageIO)
+  else()
+    set(packages libavformat libavcodec libavfilter libswscale libavutil)
+  endif()
+  if(KINEMA_WITH_${module} STREQUAL "ON")
+    pkg_check_modules(${module} REQUIRED IMPORTED_TARGET ${packages})
+  elseif(KINEMA_WITH_${module} STREQUAL "AUTO")
+    pkg_check_modules(${module} IMPORTED_TARGET ${packages})
+  elseif(NOT KINEMA_WITH_${module} STREQUAL "OFF")
+    message(FATAL_ERROR "KINEMA_WITH_${module} must be AUTO, ON or OFF, not ${KINEMA_WITH_${module}}")
+  endif()
+  set(KINEMA_${module} OFF)
+  if(NOT KINEMA_WITH_${module} STREQUAL "OFF" AND ${module}_FOUND)
+    set(KINEMA_${module} ON)
+  endif()
+  message(STATUS "Module ${module}: ${KINEMA_${module}}")
+endforeach()
+
+add_subdirectory(src)
 
 enable_testing()
 if(KINEMA_BUILD_TESTS)
@@ -222,6 +101,7 @@ endif()
 if(KINEMA_BUILD_TESTS OR KINEMA_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
-if(KINEMA_BUILD_BENCH)
+# The benchmarks compare with and read images through OpenImageIO.
+if(KINEMA_BUILD_BENCH AND KINEMA_OIIO)
   add_subdirectory(bench)
 endif()

@@ -1,20 +1,21 @@
 find_package(benchmark REQUIRED)
 add_executable(kinema_bench acclaim_bench.cpp)
-target_link_libraries(kinema_bench PRIVATE kinema_lib benchmark::benchmark)
+target_link_libraries(kinema_bench PRIVATE kinema_acclaim benchmark::benchmark)
 target_compile_definitions(kinema_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One frame's PNG encode, on a frame the renderer draws first.
 add_executable(kinema_encode_bench encode_bench.cpp)
-target_link_libraries(kinema_encode_bench PRIVATE kinema_render kinema_image_oiio benchmark::benchmark)
+target_link_libraries(kinema_encode_bench PRIVATE kinema_render kinema_oiio benchmark::benchmark)
 target_compile_definitions(kinema_encode_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The measurement that chose the PNG encoder (bench/RESULTS.md, "Encoding one frame"):
 # zlib, libdeflate, ISA-L, libspng and OpenImageIO side by side. Built when ISA-L and
 # libspng are installed (scripts/bootstrap.sh installs them).
 pkg_check_modules(ISAL QUIET IMPORTED_TARGET libisal)
+pkg_check_modules(LIBDEFLATE QUIET IMPORTED_TARGET libdeflate)
 pkg_check_modules(SPNG QUIET IMPORTED_TARGET spng)
 find_package(ZLIB)
-if(ISAL_FOUND AND SPNG_FOUND AND ZLIB_FOUND)
+if(ISAL_FOUND AND SPNG_FOUND AND LIBDEFLATE_FOUND AND ZLIB_FOUND)
   add_executable(png_candidates png_candidates.cpp)
   target_link_libraries(png_candidates PRIVATE PkgConfig::OIIO PkgConfig::LIBDEFLATE
                         PkgConfig::ISAL PkgConfig::SPNG ZLIB::ZLIB)
@@ -27,9 +28,9 @@ target_compile_definitions(kinema_render_bench PRIVATE KINEMA_SOURCE_DIR="${PROJ
 
 # The encode floor that scripts/bench.sh compares end-to-end rendering with.
 add_executable(kinema_encode_floor encode_floor.cpp)
-target_link_libraries(kinema_encode_floor PRIVATE kinema_png PkgConfig::OIIO)
+target_link_libraries(kinema_encode_floor PRIVATE kinema_image PkgConfig::OIIO)
 
 # The measurement behind directory comparisons (bench/RESULTS.md, "Comparing directories"):
 # reading, decoding (OpenImageIO, libspng) and comparing a pair of frames.
 add_executable(decode_compare_bench decode_compare_bench.cpp)
-target_link_libraries(decode_compare_bench PRIVATE kinema_image_oiio)
+target_link_libraries(decode_compare_bench PRIVATE kinema_oiio)

@@ -7,10 +7,10 @@
 
 #include <filesystem>
 
-#include "kinema/acclaim.h"
-#include "kinema/file.h"
-#include "kinema/kinematics.h"
-#include "kinema/timewarp.h"
+#include "kinema/base/file.h"
+#include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/mocap/kinematics.h"
+#include "kinema/mocap/timewarp.h"
 
 namespace {
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "kinema/compare.h"
-#include "kinema/file.h"
-#include "kinema/image_oiio.h"
-#include "kinema/png.h"
+#include "kinema/base/file.h"
+#include "kinema/image/png.h"
+#include "kinema/oiio/compare.h"
+#include "kinema/oiio/image_oiio.h"
 
 namespace {
 

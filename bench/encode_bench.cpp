@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <map>
 
-#include "kinema/acclaim.h"
-#include "kinema/image_oiio.h"
-#include "kinema/png.h"
-#include "kinema/render/clip.h"
+#include "kinema/image/png.h"
+#include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/oiio/image_oiio.h"
+#include "kinema/render/clip_view.h"
 
 namespace {
 

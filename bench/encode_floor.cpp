@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "kinema/png.h"
+#include "kinema/image/png.h"
 
 int main(int argc, char** argv) {
   if (argc != 4) {

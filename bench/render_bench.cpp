@@ -14,8 +14,8 @@
 #include <memory>
 #include <string>
 
-#include "kinema/acclaim.h"
-#include "kinema/render/clip.h"
+#include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/render/clip_view.h"
 
 namespace {
 

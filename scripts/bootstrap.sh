@@ -16,6 +16,7 @@ packages=(
   libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate; kinema diff
   # decodes PNGs with libspng (png.h, decode_png)
   time  # scripts/bench.sh measures peak memory with /usr/bin/time
+  ccache  # scripts/build.sh: the one-backend builds and rebuilds compile little again
   # tests/compare_test.cpp: JUnit reports against tests/junit/junit.xsd and read by a JUnit
   # consumer; the HTML report in a real browser (headless)
   libxml2-utils python3-junitparser chromium

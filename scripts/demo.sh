@@ -5,7 +5,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/bootstrap.sh"
-"$root/scripts/build.sh" Release
+# Only what the demo runs: the program and the modules it loads (not the tests and
+# benchmarks, which scripts/test.sh builds).
+"$root/scripts/build.sh" Release kinema
 kinema="${KINEMA_BUILD_DIR:-$root/build}/kinema"
 out="$root/out/demo"
 asf="$root/data/sample.asf"

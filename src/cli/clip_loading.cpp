@@ -1,7 +1,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "kinema/text.h"
+#include "kinema/base/text.h"
 
 namespace kinema::cli {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "kinema/mocap.h"
-#include "kinema/number_format.h"
+#include "kinema/base/number_format.h"
+#include "kinema/mocap/io/read_clip.h"
 
 namespace kinema::cli {
 

@@ -4,8 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "kinema/base/text.h"
 #include "kinema/render/gl_backend.h"
-#include "kinema/text.h"
 
 namespace kinema::cli {
 

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <thread>
 
-#include "kinema/file.h"
+#include "kinema/base/file.h"
 
 namespace kinema::cli {
 

@@ -6,10 +6,10 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "kinema/error.h"
-#include "kinema/file.h"
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/text.h"
 #include "kinema/render/gl_backend.h"
-#include "kinema/text.h"
 #include "usage.h"
 
 int main(int argc, char** argv) {

@@ -4,9 +4,9 @@
 #include <string>
 #include <string_view>
 
-#include "kinema/error.h"
+#include "kinema/base/error.h"
+#include "kinema/base/text.h"
 #include "kinema/render/renderer.h"
-#include "kinema/text.h"
 #include "usage.h"
 
 namespace kinema::cli {

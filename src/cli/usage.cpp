@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "kinema/text.h"
+#include "kinema/base/text.h"
 
 namespace kinema::cli {
 namespace {

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "kinema/error.h"
+#include "kinema/base/error.h"
 
 namespace kinema::cli {
 

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "kinema/motion.h"
-#include "kinema/text.h"
+#include "kinema/base/text.h"
+#include "kinema/mocap/motion.h"
 
 namespace kinema::cli {
 

@@ -7,9 +7,9 @@
 #include <optional>
 #include <string>
 
-#include "kinema/mocap.h"
-#include "kinema/motion.h"
-#include "kinema/timewarp.h"
+#include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/motion.h"
+#include "kinema/mocap/timewarp.h"
 #include "usage.h"
 #include "validators.h"
 
@@ -66,30 +66,19 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
   return group;
 }
 
-// The warp a command line asked for, as plain values (WarpOptions holds the CLI11 options
-// too, which belong to one parse): `kinema batch` lays a manifest line's choice over the
-// one from its own command line.
-struct WarpChoice {
-  enum class Kind { none, map, speed, fps };
-  Kind kind = Kind::none;
-  std::string map;
-  double speed = 0.0, fps = 0.0;
-  std::optional<double> fps_in;  // --fps-in, when given
-
-  bool requested() const { return kind != Kind::none; }
-};
-
-// What `options` hold after their command line was parsed.
-inline WarpChoice warp_choice(const WarpOptions& options) {
-  WarpChoice choice;
+// What `options` hold after their command line was parsed, as plain values (WarpOptions
+// holds the CLI11 options too, which belong to one parse): `kinema batch` lays a manifest
+// line's request over the one from its own command line.
+inline WarpRequest warp_choice(const WarpOptions& options) {
+  WarpRequest choice;
   if (*options.map_option) {
-    choice.kind = WarpChoice::Kind::map;
+    choice.kind = WarpRequest::Kind::map;
     choice.map = options.map;
   } else if (*options.speed_option) {
-    choice.kind = WarpChoice::Kind::speed;
+    choice.kind = WarpRequest::Kind::speed;
     choice.speed = options.speed;
   } else if (*options.fps_option) {
-    choice.kind = WarpChoice::Kind::fps;
+    choice.kind = WarpRequest::Kind::fps;
     choice.fps = options.fps;
   }
   if (*options.fps_in_option) choice.fps_in = options.fps_in;
@@ -97,7 +86,7 @@ inline WarpChoice warp_choice(const WarpOptions& options) {
 }
 
 // The clip's frame rate is --fps-in's when given: read_clip sets it once (mocap.h).
-inline ReadOptions read_options(const WarpChoice& choice) {
+inline ReadOptions read_options(const WarpRequest& choice) {
   ReadOptions options;
   options.frames_per_second = choice.fps_in;
   return options;
@@ -106,13 +95,6 @@ inline ReadOptions read_options(const WarpOptions& options) {
   return read_options(warp_choice(options));
 }
 
-// The requested curve over `motion`, at the rate it was read with. InputError on bad values.
-// Call only when the choice is requested().
-inline WarpCurve make_warp_curve(const Motion& motion, const WarpChoice& choice) {
-  if (choice.kind == WarpChoice::Kind::map) return map_warp(motion, parse_warp_pins(choice.map));
-  if (choice.kind == WarpChoice::Kind::speed) return speed_warp(motion, choice.speed);
-  return fps_warp(motion, choice.fps);
-}
 inline WarpCurve make_warp_curve(const Motion& motion, const WarpOptions& options) {
   return make_warp_curve(motion, warp_choice(options));
 }

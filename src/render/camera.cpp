@@ -33,6 +33,24 @@ Eigen::Vector3d horizontal(const Eigen::Vector3d& v, const Eigen::Vector3d& up) 
 
 }  // namespace
 
+const char* to_string(CameraMode mode) { return mode == CameraMode::fixed ? "fixed" : "follow"; }
+
+const char* to_string(CameraView view) {
+  return view == CameraView::front ? "front" : view == CameraView::top ? "top" : "side";
+}
+
+std::optional<CameraMode> camera_mode_from_name(std::string_view name) {
+  for (CameraMode mode : {CameraMode::follow, CameraMode::fixed})
+    if (name == to_string(mode)) return mode;
+  return std::nullopt;
+}
+
+std::optional<CameraView> camera_view_from_name(std::string_view name) {
+  for (CameraView view : {CameraView::side, CameraView::front, CameraView::top})
+    if (name == to_string(view)) return view;
+  return std::nullopt;
+}
+
 Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg,
                                double elevation_deg) {
   Eigen::Vector3d zero, ninety;

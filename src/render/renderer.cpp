@@ -11,7 +11,7 @@
 #include "context.h"
 #include "framebuffer.h"
 #include "gl.h"
-#include "kinema/error.h"
+#include "kinema/base/error.h"
 #include "shader.h"
 
 // How a frame is drawn, at one sample per pixel. 4x multisampling cost llvmpipe about 5x

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "kinema/error.h"
-#include "kinema/text.h"
+#include "kinema/base/error.h"
+#include "kinema/base/text.h"
 
 namespace kinema::render {
 

@@ -8,9 +8,9 @@
 #include <thread>
 #include <vector>
 
-#include "frame_slots.h"
-#include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/base/file.h"
+#include "kinema/image/image.h"
+#include "kinema/render/frame_slots.h"
 
 namespace kinema::render {
 namespace {

@@ -7,8 +7,8 @@
 #include <numbers>
 #include <utility>
 
-#include "kinema/error.h"
-#include "kinema/image.h"
+#include "kinema/base/error.h"
+#include "kinema/image/image.h"
 #include "nice_step.h"
 
 namespace kinema::render {

@@ -1,5 +1,5 @@
-#include "kinema/module.h"
-#include "kinema/render/video_module.h"
+#include "kinema/base/module.h"
+#include "kinema/video/video_module.h"
 
 namespace kinema::render {
 

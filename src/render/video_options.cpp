@@ -6,23 +6,25 @@
 #include <cmath>
 #include <iterator>
 
-#include "kinema/error.h"
+#include "kinema/base/error.h"
+#include "kinema/base/file_kind.h"
 #include "kinema/render/video.h"
 
 namespace kinema::render {
 
 std::optional<VideoFormat> video_format_for_path(std::string_view path) {
-  const std::size_t dot = path.rfind('.');
-  const std::size_t slash = path.rfind('/');
-  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash))
-    return std::nullopt;
-  std::string extension;
-  for (char c : path.substr(dot + 1)) extension += char(std::tolower((unsigned char)c));
-  if (extension == "mp4") return VideoFormat::mp4;
-  if (extension == "mkv") return VideoFormat::mkv;
-  if (extension == "webm") return VideoFormat::webm;
-  if (extension == "gif") return VideoFormat::gif;
-  return std::nullopt;
+  switch (file_kind_for_path(path)) {
+    case FileKind::mp4:
+      return VideoFormat::mp4;
+    case FileKind::mkv:
+      return VideoFormat::mkv;
+    case FileKind::webm:
+      return VideoFormat::webm;
+    case FileKind::gif:
+      return VideoFormat::gif;
+    default:
+      return std::nullopt;
+  }
 }
 
 double default_frames_per_second(VideoFormat format) {
@@ -46,14 +48,16 @@ const char* video_format_name(VideoFormat format) {
 void check_video_options(const VideoOptions& options, int width, int height, bool transparent) {
   const std::string& path = options.path;
   const std::string format = video_format_name(options.format);
-  if (transparent) fail_at(path, 0, format + " output has no transparency; use .png frames");
+  if (transparent)
+    fail_at(path, 0, format + " output has no transparency; use .png frames", "transparent");
   if (!(options.frames_per_second > 0) || !std::isfinite(options.frames_per_second))
-    fail_at(path, 0, "the frame rate must be a positive number");
+    fail_at(path, 0, "the frame rate must be a positive number", "fps_out");
   if (options.format == VideoFormat::gif) {
     if (options.frames_per_second > max_gif_frames_per_second)
       fail_at(path, 0,
               "a GIF can show at most 50 frames per second (its delays are in "
-              "hundredths of a second, and browsers slow faster ones down)");
+              "hundredths of a second, and browsers slow faster ones down)",
+              "fps_out");
     return;
   }
   if (width % 2 != 0 || height % 2 != 0) {
@@ -61,12 +65,13 @@ void check_video_options(const VideoOptions& options, int width, int height, boo
     fail_at(path, 0,
             format + " in yuv420p needs an even width and height, not " + std::to_string(width) +
                 "x" + std::to_string(height) + " (e.g. " + even(width) + "x" + even(height) +
-                "; a .gif takes any size)");
+                "; a .gif takes any size)",
+            "size");
   }
   const int max_crf = options.format == VideoFormat::webm ? 63 : 51;
   if (options.crf > max_crf)
-    fail_at(path, 0,
-            "the quality (crf) must be 0 to " + std::to_string(max_crf) + " for " + format);
+    fail_at(path, 0, "the quality (crf) must be 0 to " + std::to_string(max_crf) + " for " + format,
+            "crf");
   if (!options.preset.empty()) {
     static constexpr const char* presets[] = {"ultrafast", "superfast", "veryfast", "faster",
                                               "fast",      "medium",    "slow",     "slower",
@@ -76,7 +81,8 @@ void check_video_options(const VideoOptions& options, int width, int height, boo
       fail_at(path, 0,
               "unknown x264 preset '" + options.preset +
                   "' (ultrafast, superfast, veryfast, faster, fast, medium, slow, "
-                  "slower, veryslow)");
+                  "slower, veryslow)",
+              "preset");
   }
 }
 

@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "kinema/acclaim.h"
-#include "kinema/error.h"
-#include "kinema/kinematics.h"
+#include "kinema/base/error.h"
+#include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/mocap/kinematics.h"
 
 namespace {
 const kinema::Skeleton& skeleton() {

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "kinema/acclaim.h"
-#include "kinema/error.h"
+#include "kinema/base/error.h"
+#include "kinema/mocap/acclaim/acclaim.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

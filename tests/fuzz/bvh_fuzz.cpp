@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "kinema/bvh.h"
-#include "kinema/error.h"
-#include "kinema/kinematics.h"
+#include "kinema/base/error.h"
+#include "kinema/mocap/bvh/bvh.h"
+#include "kinema/mocap/kinematics.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

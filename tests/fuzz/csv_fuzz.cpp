@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "kinema/csv.h"
-#include "kinema/error.h"
+#include "kinema/base/csv.h"
+#include "kinema/base/error.h"
 
 namespace {
 std::string quoted(const std::string& cell) {

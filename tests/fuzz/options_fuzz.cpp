@@ -9,13 +9,13 @@
 #include <string_view>
 
 #include "../../src/cli/size_option.h"
-#include "kinema/error.h"
-#include "kinema/file.h"
-#include "kinema/image.h"
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/shard.h"
+#include "kinema/base/text.h"
+#include "kinema/image/image.h"
+#include "kinema/mocap/timewarp.h"
 #include "kinema/render/scene.h"
-#include "kinema/shard.h"
-#include "kinema/text.h"
-#include "kinema/timewarp.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

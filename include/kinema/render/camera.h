@@ -9,9 +9,10 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
-#include "kinema/kinematics.h"
+#include "kinema/mocap/kinematics.h"
 #include "kinema/render/scene.h"
 
 namespace kinema::render {
@@ -28,6 +29,13 @@ enum class CameraView {
   front,  // ahead of the figure, looking back along its travel: it walks towards the eye
   top,    // straight down, the travel running left to right (as in a strip), its left side up
 };
+
+// The names options and manifests use ("follow", "fixed"; "side", "front", "top"), both
+// ways: from_name gives none for a name that is not one.
+const char* to_string(CameraMode mode);
+const char* to_string(CameraView view);
+std::optional<CameraMode> camera_mode_from_name(std::string_view name);
+std::optional<CameraView> camera_view_from_name(std::string_view name);
 
 struct CameraOptions {
   static constexpr double default_elevation_deg = 12.0;  // the side and front views'

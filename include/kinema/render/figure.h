@@ -7,8 +7,8 @@
 #include <span>
 #include <vector>
 
+#include "kinema/mocap/skeleton.h"
 #include "kinema/render/scene.h"
-#include "kinema/skeleton.h"
 
 namespace kinema::render {
 

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "kinema/image.h"
+#include "kinema/image/image.h"
 #include "kinema/render/gl_backend.h"
 #include "kinema/render/scene.h"
 

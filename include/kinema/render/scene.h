@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "kinema/color.h"
+#include "kinema/image/color.h"
 
 namespace kinema::render {
 

@@ -11,9 +11,8 @@
 #include <span>
 #include <string>
 
-#include "kinema/cpu.h"
-#include "kinema/png.h"
-#include "kinema/render/clip.h"
+#include "kinema/image/png.h"
+#include "kinema/render/clip_view.h"
 #include "kinema/render/renderer.h"
 
 namespace kinema::render {
@@ -50,8 +49,5 @@ struct SequenceSummary {
 // writer never leaves a partial or temporary file.
 SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
                                 std::span<const int> frame_indices, const SequenceOptions& options);
-
-// The renderer's callers knew it here first; it lives in kinema/cpu.h, needing no OpenGL.
-using kinema::usable_cpu_count;
 
 }  // namespace kinema::render

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "kinema/motion.h"
-#include "kinema/render/clip.h"
+#include "kinema/mocap/motion.h"
+#include "kinema/mocap/skeleton.h"
+#include "kinema/mocap/timewarp.h"
+#include "kinema/render/clip_view.h"
 #include "kinema/render/renderer.h"
-#include "kinema/skeleton.h"
-#include "kinema/timewarp.h"
 
 namespace kinema::render {
 

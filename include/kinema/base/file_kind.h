@@ -1,0 +1,52 @@
+// What a file looks like from its first bytes, so that a reader given the wrong kind of file
+// says what it was given ("this looks like a PNG image") instead of failing on its first line
+// with a message about that line. Every reader and read_clip ask here, once per file.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace kinema {
+
+enum class FileKind {
+  unknown,  // text that is none of the kinds below (perhaps a damaged one of them)
+  asf,      // first keyword an ASF section (:version, :bonedata, ...)
+  amc,      // first keyword an AMC one (:FULLY-SPECIFIED, :DEGREES, ...) or a frame number
+  bvh,      // HIERARCHY
+  png,
+  jpeg,
+  gif,
+  tiff,
+  exr,
+  hdr,  // Radiance RGBE
+  bmp,
+  tga,
+  ppm,
+  mp4,
+  mkv,
+  webm,
+  gzip,
+  zip,
+  pdf,
+  elf,
+  binary,  // a NUL byte among the first 4096: not a text file of any kind
+};
+
+// From the signature bytes of the binary formats kinema might be handed by mistake (images it
+// writes, compressed archives of the CMU database), else from the first keyword after any
+// UTF-8 byte order mark, white space and `#` comment lines.
+FileKind sniff_file_kind(std::string_view text);
+
+// The kind a path's extension names, in any case (".png", ".JPG", ".tiff", ".mp4", ...), or
+// unknown: the one place where a file name says which format to read or write.
+FileKind file_kind_for_path(std::string_view path);
+
+// "an ASF skeleton", "an AMC motion", "a BVH file", "a PNG image", ...; "" for unknown.
+std::string_view file_kind_name(FileKind kind);
+
+// InputError "path: this looks like <kind>, not <expected>" when `text` sniffs as a kind
+// other than `expected` (and not unknown), with what to do instead where that is clear ("this
+// looks like an AMC motion; the skeleton comes first").
+void check_file_kind(std::string_view text, const std::string& path, FileKind expected);
+
+}  // namespace kinema

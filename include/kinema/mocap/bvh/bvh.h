@@ -1,0 +1,60 @@
+// Reading BVH (Biovision hierarchy) files: a skeleton and its motion in one file.
+//
+// The hierarchy becomes the same Skeleton as an ASF does (skeleton_builder.h). A ROOT or
+// JOINT is a bone of length 0 whose `offset` is its OFFSET, with its CHANNELS as DOFs in the
+// file's order (Xposition → tx, …, Zrotation → rz) and rotations_about_own_axes set: the
+// channel list A1 A2 A3 means R = R_A1 · R_A2 · R_A3 (rotation.h). An End Site is a bone
+// named `<parent>_end` with its OFFSET and no channels. So a joint's world position is its
+// bone's start (= tip), and forward kinematics (kinematics.h) is the one for ASF bones.
+// Several ROOTs are several bones with parent -1.
+//
+// The motion's columns are the file's: bone by bone in file order, each bone's channels as
+// listed. Angles are read in degrees (stored in radians); frames are counted from 0
+// (Motion::first_frame = 0: the file numbers none); frames_per_second is 1 / Frame Time,
+// the nearest whole number when within 0.01% of one (`.0083333` is 120).
+//
+// As found in the wild: tabs, CRLF line ends, a UTF-8 byte order mark, trailing spaces,
+// scientific notation, position channels on any joint and in any place among the rotation
+// channels, a different rotation order per joint. Every error is an InputError reading
+// "path:line: what is wrong".
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kinema/base/number_format.h"
+#include "kinema/mocap/clip.h"
+
+namespace kinema {
+
+// `path` is used in messages only. Warnings (leniency's, "path:line: ...") are appended to
+// `warnings` when given; the library prints nothing.
+Clip parse_bvh(std::string_view text, const std::string& path,
+               const MotionReadOptions& options = {}, std::vector<std::string>* warnings = nullptr);
+Clip read_bvh(const std::string& path, const MotionReadOptions& options = {},
+              std::vector<std::string>* warnings = nullptr);
+
+// Writing BVH, for a skeleton of BVH shape (as read from BVH, or made by bvh_from_acclaim):
+// every bone of length 0 with the identity axis, no `l` channel, and its rotations either in
+// BVH's convention or at most one. Joints are written with their channels in DOF order (the
+// file's, when read from BVH); a bone without channels or children is an End Site (its name
+// is then `<parent>_end` on reading back). Numbers are the shortest that read back as the
+// same value (angles in degrees: number_format.h). std::invalid_argument for a skeleton of
+// another shape; InputError from writing.
+// `digits`: Digits::computed for a warp's output.
+std::string format_bvh(const Skeleton& skeleton, const Motion& motion,
+                       Digits digits = Digits::exact);
+void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               Digits digits = Digits::exact);
+
+// An Acclaim clip as a BVH-shaped one whose joints land where the Acclaim bones start
+// (kinematics.h): each bone i becomes a joint at start_i whose rotation relative to its parent
+// is R_i = C_i · M_i · C_i⁻¹ (for the root, G_0 = C_0 · M_0), written as Zrotation Yrotation
+// Xrotation (continuous from frame to frame); its children sit at OFFSET direction_i ·
+// length_i, and a bone without children ends in an End Site at that offset. Translation
+// channels become Xposition Yposition Zposition (C_i · t_i). Frames count from 0. InputError
+// for a bone with a length (`l`) channel, which BVH cannot express.
+Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion);
+
+}  // namespace kinema

@@ -1,0 +1,99 @@
+// A motion clip seen through the renderer: the camera path, the ground and the figure
+// style worked out once (ClipView::analyse), then a Scene for any frame. `kinema render`
+// and the golden tests both draw through this, and a strip combines the Scenes of one
+// view's frames (two figures in one Scene, one of them a ghost).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinema/mocap/kinematics.h"
+#include "kinema/mocap/motion.h"
+#include "kinema/mocap/skeleton.h"
+#include "kinema/render/camera.h"
+#include "kinema/render/figure.h"
+#include "kinema/render/renderer.h"
+#include "kinema/render/scene.h"
+
+namespace kinema::render {
+
+struct ClipOptions {
+  int width = 640;
+  int height = 480;
+  CameraOptions camera;
+  FigureStyle figure;
+  Color background = default_background;
+  bool transparent = false;
+  bool ground = true;
+  bool label = false;      // frame number and time in the lower-left corner
+  std::optional<Axis> up;  // default: detect_up_axis() (kinematics.h)
+  // The rate of the motion whose frame numbers the label shows, when the clip was resampled
+  // from it with fps_warp (a video at --fps-out): the label then shows that motion's frame
+  // nearest the instant, not the clip's own index. 0: the clip's own frames.
+  double label_frames_per_second = 0.0;
+};
+
+class ClipView {
+ public:
+  // The heavy step, done once: forward kinematics of every frame, in a few passes that
+  // keep no pose, for the floor under the feet and the camera path. What is kept is a
+  // small summary per frame (the floor's height, the camera's target); a frame's pose is
+  // worked out again when it is drawn. The view refers to `skeleton` and `motion`, which
+  // must outlive it.
+  static ClipView analyse(const Skeleton& skeleton, const Motion& motion,
+                          const ClipOptions& options);
+  static ClipView analyse(const Skeleton&, Motion&&, const ClipOptions&) = delete;
+  static ClipView analyse(Skeleton&&, const Motion&, const ClipOptions&) = delete;
+
+  int frame_count() const { return motion_->frame_count(); }
+  int frame_number(int frame_index) const { return motion_->frame_number(frame_index); }
+  const ClipOptions& options() const { return options_; }
+  // Forward kinematics of one frame.
+  Pose pose(int frame_index) const;
+  const Eigen::Vector3d& up() const { return up_; }
+  double bone_radius() const { return bone_radius_; }
+  // The floor's height along up() at a frame (constant for the fixed camera).
+  double ground_height(int frame_index) const { return ground_heights_[std::size_t(frame_index)]; }
+  double figure_height() const { return figure_height_; }
+  Camera camera(int frame_index) const { return camera_path_.camera(frame_index); }
+  // The memory the view keeps for its frames, in bytes: the per-frame summary.
+  std::size_t summary_bytes() const;
+
+  // The figure at `frame_index` drawn with `style` (its bone radius is ignored: the
+  // clip's is used, so that a ghost and a solid figure match).
+  Figure figure(int frame_index, const FigureStyle& style) const;
+  // Everything for one picture: background, camera, ground, the clip's figure.
+  Scene scene(int frame_index) const;
+  // "frame 123   1.017 s": the AMC frame number (see label_frames_per_second) and the time
+  // since the clip's start.
+  std::string label(int frame_index) const;
+
+ private:
+  ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
+  Figure figure(const Pose& pose, const FigureStyle& style) const;
+
+  const Skeleton* skeleton_;
+  const Motion* motion_;
+  ClipOptions options_;
+  std::vector<BodySide> sides_;
+  std::vector<bool> joints_;
+  std::vector<int> linked_;
+  Eigen::Vector3d up_{0, 1, 0};
+  double figure_height_ = 1.0;
+  double bone_radius_ = 0.02;
+  std::vector<double> ground_heights_;
+  Eigen::Vector3d fixed_ground_centre_ = Eigen::Vector3d::Zero();
+  double fixed_fade_radius_ = 1.0;
+  CameraPath camera_path_;
+};
+
+// Renders one frame of `clip` and burns in the label when the options ask for it. RGB,
+// or RGBA when the options ask for transparency; 8 bits per channel.
+Image render_frame(Renderer& renderer, const ClipView& clip, int frame_index);
+// The second half of render_frame, which needs no OpenGL and so runs on any thread: the
+// image of frame `frame_index` from the pixels the renderer drew for it, into `out`
+// (its memory reused, see to_image).
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, Image& out);
+
+}  // namespace kinema::render

@@ -1,0 +1,103 @@
+// The render job: a clip to one image per frame, or to one video file when the output's
+// extension names one (.mp4, .mkv, .webm, .gif). `kinema render` runs one from its command
+// line, `kinema batch` one per manifest line, the Python module one per call: each fills in
+// a RenderJob, calls validate() and run(). What the job decides has one owner here: which
+// frames, which file each is written to, trimming and resampling for video, the shard's
+// block, skipping existing files.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinema/base/frame_list.h"
+#include "kinema/base/shard.h"
+#include "kinema/image/png.h"
+#include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/timewarp.h"
+#include "kinema/render/clip_view.h"
+#include "kinema/render/renderer.h"
+#include "kinema/render/sequence.h"
+#include "kinema/render/video.h"
+
+namespace kinema::render {
+
+// Which frames are rendered, and the number in each one's file name.
+struct FrameSpec {
+  FrameList list;  // empty: every frame (kinema/base/frame_list.h)
+  // Files numbered start_number, start_number + 1, ... in the list's order (what ffmpeg's
+  // image2 reader expects), instead of by frame number.
+  bool number_by_index = false;
+  int start_number = 0;
+
+  // The frame numbers the list names of `motion`, in order. InputError (subject "frames")
+  // when the list reaches outside the motion or names a frame twice.
+  std::vector<int> resolve(const Motion& motion) const;
+  // The number in the file name of the frame at `position` of the resolved list.
+  int file_number(const std::vector<int>& frames, std::size_t position) const {
+    return number_by_index ? start_number + int(position) : frames[position];
+  }
+};
+
+// Where the run is and what it costs; the caller prints it.
+struct JobRun {
+  GlBackend gl = GlBackend::automatic;  // for the renderer made on first use
+  Shard shard;                          // of the job's frames; a video must be the whole run
+  int threads = 1;                      // encoder and writer threads
+  // Called once the frames to render are known (before the first is rendered).
+  std::function<void(int frames_to_render)> started;
+  std::function<void(const SequenceProgress&)> progress;  // see SequenceOptions
+  // Warnings of lenient reading ("path:line: ..."), one call each.
+  std::function<void(const std::string&)> warn;
+};
+
+struct JobSummary {
+  int frames_to_render = 0;  // this shard's frames, less those skipped
+  int skipped = 0;           // with skip_existing: frames whose file was there (a video: 1)
+  int frames_written = 0;
+  long long bytes_written = 0;
+  double seconds = 0.0;  // rendering and writing, not reading and analysing the clip
+};
+
+struct RenderJob {
+  std::string skeleton_path, motion_path;  // as read_clip takes them
+  std::string output_pattern = "out/frame_%05d.png";
+  ClipOptions clip;
+  FrameSpec frames;
+  WarpRequest warp;
+  MotionReadOptions reading;  // lenient reading
+  // With skip_existing, frames (a video) whose file exists are not made again.
+  bool skip_existing = false;
+  std::optional<int> png_level;  // frames only; default_png_level
+  // Video output only (the output names a video): its frame rate (default_frames_per_second
+  // of the format), quality and x264 preset.
+  std::optional<double> fps_out;
+  std::optional<int> crf;
+  std::string preset;
+
+  // Every check that needs no file: InputError with the subject of what is wrong ("frames",
+  // "start_number", "warp", "png_level", "fps_out", "crf", "preset", "size", "transparent",
+  // "output"), in the library's words.
+  void validate() const;
+  // The video the output names, checked; none for frames.
+  std::optional<VideoOptions> video() const;
+  // The clip as it is rendered: read, at its input rate, warped when asked (frames then
+  // count the warped motion's frames).
+  Clip read_clip(const JobRun& run = {}) const;
+  // Validates, reads the clip, checks what needs the motion (frames, the output pattern),
+  // works out the view and renders the shard's frames; for a video, the motion's frames
+  // resampled to its rate into one file. `renderer` is made on first use and kept, so that
+  // a caller running many jobs pays for one OpenGL context. InputError on bad input or a
+  // failed write; nothing is written before every check has passed.
+  JobSummary run(std::unique_ptr<Renderer>& renderer, const JobRun& run) const;
+};
+
+// The checks on an output pattern, given the frame number of the first file and how many
+// files it names: a %d field for more than one, a format kinema writes, alpha with
+// `transparent`. InputError (subject "output") otherwise.
+void check_output_pattern(const std::string& pattern, int first_frame_number, int file_count,
+                          bool transparent);
+
+}  // namespace kinema::render

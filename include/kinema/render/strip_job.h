@@ -1,0 +1,45 @@
+// The strip job: a before/after picture of a time warp, or of a motion against another
+// one, as one image (.png or any format kinema writes) or as a video of the comparison
+// (.mp4, .mkv, .webm, .gif). `kinema strip` and the Python module fill one in, call
+// validate() and run().
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "kinema/mocap/motion.h"
+#include "kinema/mocap/timewarp.h"
+#include "kinema/render/gl_backend.h"
+#include "kinema/render/strip.h"
+#include "kinema/render/video.h"
+
+namespace kinema::render {
+
+struct StripJob {
+  std::string skeleton_path, motion_path;  // as read_clip takes them: the original
+  // Either a warp of the original, or another motion of its skeleton to compare with
+  // (`after_path`, read at `fps_after` when given, else at what its file records).
+  WarpRequest warp;
+  std::string after_path;
+  std::optional<double> fps_after;
+  // How the warp is named in the title ("--map 130:190"); empty: in the library's words.
+  std::string warp_label;
+  MotionReadOptions reading;  // lenient reading
+  std::string output_path;
+  StripOptions strip;  // before_name, after_name and title are filled in by run()
+  // Video output only: its frame rate (default_frames_per_second of the format).
+  std::optional<double> fps_out;
+
+  // Every check that needs no file: InputError with the subject of what is wrong ("warp",
+  // "fps_after", "fps_out", "output", "columns", "cell").
+  void validate() const;
+  // The video the output names, checked (the size is checked when the strip is laid out);
+  // none for an image.
+  std::optional<VideoOptions> video() const;
+  // Reads the motions, lays out the strip and writes it (atomically). InputError on bad
+  // input or a failed write. Warnings of lenient reading go to `warn`.
+  void run(GlBackend gl, const std::function<void(const std::string&)>& warn = {}) const;
+};
+
+}  // namespace kinema::render

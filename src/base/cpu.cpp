@@ -1,0 +1,17 @@
+#include "kinema/base/cpu.h"
+
+#include <sched.h>
+
+#include <algorithm>
+#include <thread>
+
+namespace kinema {
+
+int usable_cpu_count() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace kinema

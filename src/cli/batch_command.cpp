@@ -1,0 +1,288 @@
+// kinema batch: many render jobs, one per line of a CSV manifest, in one process.
+//
+// A manifest is RFC 4180 CSV (kinema/csv.h) with a header row naming its columns:
+// skeleton, motion and output are required, and any other column is a render option by its
+// long name (size, frames, camera, speed, fps, label, png-level, ...), its cell the value
+// (for a flag: true/false, yes/no, 1/0). An empty cell keeps the default: the option as
+// given on batch's command line, or render's own. Relative paths are taken from the
+// manifest's directory, so a manifest moves with its data.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "gl_option.h"
+#include "interrupt.h"
+#include "kinema/base/csv.h"
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/text.h"
+#include "kinema/render/sequence.h"
+#include "render_options.h"
+#include "usage.h"
+
+namespace kinema::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The columns whose cells are paths rather than options.
+constexpr const char* skeleton_column = "skeleton";
+constexpr const char* motion_column = "motion";
+constexpr const char* output_column = "output";
+
+struct BatchJob {
+  int line = 0;  // in the manifest
+  render::RenderJob job;
+};
+
+// The options a manifest line may set: render's, each by its long name.
+std::vector<std::string> option_columns() {
+  CLI::App app;
+  RenderOptions options;
+  WarpOptions warp;
+  add_render_options(app, options, warp, /*with_output=*/true);
+  std::vector<std::string> names;
+  const auto add = [&](const CLI::App& options_of) {
+    for (const CLI::Option* option : options_of.get_options()) {
+      for (const std::string& name : option->get_lnames())
+        if (name != "help") names.push_back(name);
+    }
+  };
+  add(app);
+  // The warp options sit in their option group, which CLI11 keeps as a nameless subcommand.
+  for (const CLI::App* group : app.get_subcommands({})) add(*group);
+  return names;
+}
+
+// Every job of the manifest, each checked as far as it can be without reading its clip.
+// `defaults` and `warp` are the options of batch's command line. InputError
+// "manifest:line: what is wrong" at the first bad line.
+std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions& defaults,
+                                    const WarpRequest& warp) {
+  const std::vector<CsvRecord> records = parse_csv(read_file(path), path);
+  if (records.empty())
+    fail_at(path, 0, "no header row (skeleton,motion,output and options, e.g. size,camera)");
+
+  const std::vector<std::string> options = option_columns();
+  const CsvRecord& header = records.front();
+  std::set<std::string> seen;
+  for (const std::string& column : header.cells) {
+    if (column.empty()) fail_at(path, header.line, "a column without a name in the header");
+    const bool known = column == skeleton_column || column == motion_column ||
+                       std::find(options.begin(), options.end(), column) != options.end();
+    if (!known) {
+      std::string all = "skeleton, motion";
+      for (const std::string& name : options) all += ", " + name;
+      fail_at(path, header.line,
+              "unknown column " + quote(column) + " (the columns are " + all + ")");
+    }
+    if (!seen.insert(column).second)
+      fail_at(path, header.line, "column " + quote(column) + " appears twice");
+  }
+  for (const char* required : {skeleton_column, motion_column, output_column}) {
+    if (!seen.count(required)) {
+      fail_at(path, header.line,
+              std::string("the header has no '") + required +
+                  "' column (skeleton, motion and output are required)");
+    }
+  }
+
+  const fs::path directory = fs::path(path).parent_path();
+  const auto from_manifest = [&](const std::string& cell) {
+    return fs::path(cell).is_absolute() || directory.empty() ? cell : (directory / cell).string();
+  };
+  std::vector<BatchJob> jobs;
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const CsvRecord& record = records[r];
+    if (record.cells.size() != header.cells.size()) {
+      fail_at(path, record.line,
+              std::to_string(record.cells.size()) + " cells, but the header has " +
+                  std::to_string(header.cells.size()) + " columns");
+    }
+    RenderOptions job = defaults;
+    WarpOptions job_warp;
+    CLI::App app;
+    app.set_help_flag();
+    add_render_options(app, job, job_warp, /*with_output=*/true);
+    std::vector<std::string> arguments;
+    for (std::size_t c = 0; c < header.cells.size(); ++c) {
+      const std::string& column = header.cells[c];
+      const std::string& cell = record.cells[c];
+      if (column == skeleton_column || column == motion_column || column == output_column) {
+        if (cell.empty()) {
+          fail_at(path, record.line,
+                  "the '" + column + "' cell is empty (skeleton, motion and output are required)");
+        }
+      }
+      if (column == skeleton_column) {
+        job.skeleton_path = from_manifest(cell);
+      } else if (column == motion_column) {
+        job.motion_path = from_manifest(cell);
+      } else if (!cell.empty()) {
+        // The --name=value form: a value may start with '-' or hold spaces.
+        arguments.push_back("--" + column + "=" +
+                            (column == output_column ? from_manifest(cell) : cell));
+      }
+    }
+    try {
+      std::reverse(arguments.begin(), arguments.end());  // CLI11 takes them last first
+      app.parse(arguments);
+    } catch (const CLI::ParseError& e) {
+      fail_at(path, record.line, usage_message(app, e));
+    }
+    // The line's warp, when it names one, replaces the command line's.
+    WarpRequest choice = warp;
+    const WarpRequest own = warp_choice(job_warp);
+    if (own.requested()) {
+      choice.kind = own.kind;
+      choice.map = own.map;
+      choice.speed = own.speed;
+      choice.fps = own.fps;
+    }
+    if (own.fps_in) choice.fps_in = own.fps_in;
+    try {
+      BatchJob batch_job{int(record.line), make_render_job(job, choice)};
+      // The format and alpha checks on the first frame's name, before any job runs (the
+      // %d field is checked when the motion says how many frames there are). A video's
+      // options were checked by make_render_job.
+      if (!batch_job.job.video())
+        render::check_output_pattern(batch_job.job.output_pattern, 1, 1,
+                                     batch_job.job.clip.transparent);
+      jobs.push_back(std::move(batch_job));
+    } catch (const InputError& e) {
+      fail_at(path, record.line, e.what());
+    }
+  }
+  return jobs;
+}
+
+}  // namespace
+
+void add_batch_command(CLI::App& app) {
+  struct Options {
+    std::string manifest_path;
+    RenderOptions defaults;
+    WarpOptions warp;
+    RunOptions run;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch",
+      "Render every job of a manifest: CSV with a header row, columns skeleton,motion,output "
+      "and any render option by its long name (size,camera,frames,speed,label,...); relative "
+      "paths from the manifest's directory. The options below are every job's defaults");
+  cmd->add_option("MANIFEST", o->manifest_path, "The jobs (.csv)")->required();
+  add_render_options(*cmd, o->defaults, o->warp, /*with_output=*/false);
+  add_lenient_flag(*cmd);  // how every job's motion is read; not a manifest column
+  add_run_options(*cmd, o->run,
+                  "Run only shard I of N (from 0) of the jobs: job k (from 0, in manifest order) "
+                  "goes to shard k mod N");
+
+  cmd->callback([o] {
+    // The whole manifest is checked before the first job runs: a typing error on line 900
+    // fails now, not after hours of rendering.
+    const Shard shard = resolve_shard(o->run.shard, o->run.shard_count);
+    const std::vector<BatchJob> all =
+        read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
+    // Jobs in turn rather than in blocks (frames go in blocks, shard.h): neighbouring lines
+    // of a manifest tend to be alike (one subject's clips, one long take split up), so
+    // taking every N-th spreads the long ones over the shards; and a line appended to the
+    // manifest leaves every other job in its shard, so re-submitting resumes.
+    std::vector<const BatchJob*> mine;
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (int(k % std::size_t(shard.count)) == shard.index) mine.push_back(&all[k]);
+    const int job_count = int(mine.size());
+    jobs_total = job_count;
+
+    const std::string manifest = escape_for_terminal(o->manifest_path);
+    const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
+    const auto started = std::chrono::steady_clock::now();
+    auto last_report = started;
+    const auto seconds_since = [](auto t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    const auto clear_progress = [&] {
+      if (progress) std::fprintf(stderr, "\r%*s\r", 72, "");
+    };
+    long long frames_before = 0, bytes = 0, skipped = 0;  // of the jobs finished
+    int failed = 0, job_frames = 0;
+    // One renderer, so one OpenGL context, for every job: its framebuffers are made again
+    // only when the size changes. 20 jobs of 5 frames at 320x240 took 4.3 s so against 6.1 s
+    // with a renderer per job (medians of 5 interleaved runs on the loaded 2-core machine):
+    // some 90 ms a job, 23 ms of it CPU. 20 `kinema render` processes took 46 s
+    // (bench/RESULTS.md).
+    std::unique_ptr<render::Renderer> renderer;
+    for (int j = 0; j < job_count; ++j) {
+      const BatchJob& job = *mine[std::size_t(j)];
+      render::JobRun run;
+      run.warn = [](const std::string& warning) { print_warnings({warning}); };
+      run.gl = to_gl_backend(o->run.gl);
+      run.threads = o->run.threads;
+      run.started = [&](int frames_to_render) { job_frames = frames_to_render; };
+      if (progress) {
+        run.progress = [&](const render::SequenceProgress& now) {
+          if (seconds_since(last_report) <= 0.25) return;
+          last_report = std::chrono::steady_clock::now();
+          const long long frames = frames_before + now.frames_written;
+          std::fprintf(stderr, "\rkinema: job %d/%d  frame %d/%d  %lld frames  %.1f frames/s   ",
+                       j + 1, job_count, now.frames_written, job_frames, frames,
+                       frames / std::max(seconds_since(started), 1e-9));
+          std::fflush(stderr);
+        };
+      }
+      try {
+        const render::JobSummary summary = job.job.run(renderer, run);
+        frames_before += summary.frames_written;
+        bytes += summary.bytes_written;
+        skipped += summary.skipped;
+        if (!o->run.quiet) {
+          clear_progress();
+          const std::string part =
+              job.job.skip_existing
+                  ? ", skipped " + std::to_string(summary.skipped) + " that existed"
+                  : "";
+          std::fprintf(stderr, "kinema: %s:%d: wrote %d frame%s (%dx%d) to %s in %.1f s%s\n",
+                       manifest.c_str(), job.line, summary.frames_written,
+                       summary.frames_written == 1 ? "" : "s", job.job.clip.width,
+                       job.job.clip.height, escape_for_terminal(job.job.output_pattern).c_str(),
+                       summary.seconds, part.c_str());
+        }
+      } catch (const std::exception& e) {
+        // Anything one job's input or output can do to it; the next job starts afresh.
+        clear_progress();
+        const auto* input_error = dynamic_cast<const InputError*>(&e);
+        const std::string message = input_error ? message_naming_option(*input_error) : e.what();
+        std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest.c_str(), job.line,
+                     escape_for_terminal(with_option_hint(message)).c_str());
+        ++failed;
+      }
+      ++jobs_finished;
+    }
+    clear_progress();
+    if (!o->run.quiet) {
+      const double elapsed = seconds_since(started);
+      std::string part;
+      if (failed) part += ", " + std::to_string(failed) + " failed";
+      if (!o->run.shard.empty())
+        part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+      if (skipped) part += ", skipped " + std::to_string(skipped) + " frames that existed";
+      std::fprintf(stderr,
+                   "kinema: batch: %d of %d job%s done, %lld frames in %.1f s, %.1f frames/s, "
+                   "%.1f KB/frame%s\n",
+                   job_count - failed, job_count, job_count == 1 ? "" : "s", frames_before, elapsed,
+                   frames_before / std::max(elapsed, 1e-9),
+                   double(bytes) / 1000.0 / std::max(frames_before, 1LL), part.c_str());
+    }
+    if (failed) exit_status = 1;
+  });
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,118 @@
+// kinema render: a skeleton and a motion to one image per frame, with no display.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "gl_option.h"
+#include "interrupt.h"
+#include "kinema/base/error.h"
+#include "kinema/base/text.h"
+#include "kinema/render/sequence.h"
+#include "kinema/render/video.h"
+#include "render_options.h"
+#include "validators.h"
+
+namespace kinema::cli {
+namespace {
+
+// What `kinema render` was asked for: one job, and how to run it.
+struct Options {
+  RenderOptions job;
+  WarpOptions warp;
+  RunOptions run;
+};
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
+  add_clip_arguments(*cmd, o->job.skeleton_path, o->job.motion_path);
+  add_render_options(*cmd, o->job, o->warp, /*with_output=*/true);
+  add_run_options(*cmd, o->run,
+                  "Render only shard I of N (from 0) of the frames: a contiguous block of the "
+                  "--frames list, the same pixels as in a single run");
+  cmd->callback([o] {
+    const render::RenderJob job = make_render_job(o->job, warp_choice(o->warp));
+    const std::optional<render::VideoOptions> video = job.video();
+    render::JobRun run;
+    run.warn = [](const std::string& warning) { print_warnings({warning}); };
+    run.gl = to_gl_backend(o->run.gl);
+    run.shard = resolve_shard(o->run.shard, o->run.shard_count);
+    run.threads = o->run.threads;
+
+    const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
+    const auto seconds_since = [](auto t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    auto started = std::chrono::steady_clock::now();
+    auto last_report = started;
+    int todo = 0;
+    run.started = [&](int frames_to_render) {
+      todo = frames_to_render;
+      frames_total = todo;
+      started = last_report = std::chrono::steady_clock::now();
+    };
+    if (progress) {
+      run.progress = [&](const render::SequenceProgress& now) {
+        if (seconds_since(last_report) <= 0.25) return;
+        last_report = std::chrono::steady_clock::now();
+        const int done = now.frames_written;
+        const double rate = done / std::max(seconds_since(started), 1e-9);
+        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, todo, rate,
+                     rate > 0 ? clock_text((todo - done) / rate).c_str() : "?:??");
+        std::fflush(stderr);
+      };
+    }
+    std::unique_ptr<render::Renderer> renderer;
+    render::JobSummary summary;
+    try {
+      summary = job.run(renderer, run);
+    } catch (const InputError& e) {
+      rethrow_naming_option(e);
+    }
+    const int done = summary.frames_written;
+    const long long bytes = summary.bytes_written;
+    if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
+    if (!o->run.quiet && video) {
+      if (summary.skipped) {
+        std::fprintf(stderr, "kinema: %s exists; skipped it (--skip-existing)\n",
+                     escape_for_terminal(video->path).c_str());
+        return;
+      }
+      const double rate = video->frames_per_second;
+      std::fprintf(stderr,
+                   "kinema: wrote %s (%s, %dx%d, %d frames at %g frames/s, %.3f s) in %.1f s, %.1f "
+                   "frames/s, %.1f KB\n",
+                   escape_for_terminal(video->path).c_str(),
+                   render::video_format_name(video->format), job.clip.width, job.clip.height, done,
+                   rate, done / rate, summary.seconds, done / std::max(summary.seconds, 1e-9),
+                   double(bytes) / 1000.0);
+    } else if (!o->run.quiet) {
+      const double elapsed = summary.seconds;
+      std::string part;
+      if (!o->run.shard.empty()) {
+        part +=
+            ", shard " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count);
+      }
+      if (job.skip_existing)
+        part += ", skipped " + std::to_string(summary.skipped) + " that existed";
+      std::fprintf(stderr,
+                   "kinema: wrote %d frame%s (%dx%d) to %s in %.1f s, %.1f frames/s, "
+                   "%.1f KB/frame%s\n",
+                   done, done == 1 ? "" : "s", job.clip.width, job.clip.height,
+                   escape_for_terminal(job.output_pattern).c_str(), elapsed,
+                   done / std::max(elapsed, 1e-9), double(bytes) / 1000.0 / std::max(done, 1),
+                   part.c_str());
+    }
+  });
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,83 @@
+// The options of one render as the command line and a manifest line give them, turned into
+// the library's render job (kinema/render/render_job.h). `kinema render` takes one from its
+// command line, `kinema batch` one per manifest line; both declare the options through
+// add_render_options and make the job through make_render_job, so the two cannot drift
+// apart.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "kinema/base/cpu.h"
+#include "kinema/base/shard.h"
+#include "kinema/render/render_job.h"
+#include "warp_options.h"
+
+namespace kinema::cli {
+
+// The options of one render, as given (text where the check needs the motion or the
+// library): what a manifest line may set. The warp options live in a WarpOptions beside
+// it, since CLI11 keeps them as options of one parse (see warp_choice).
+struct RenderOptions {
+  std::string skeleton_path, motion_path;
+  std::string output_pattern = render::RenderJob{}.output_pattern;
+  std::string size = std::to_string(render::ClipOptions{}.width) + "x" +
+                     std::to_string(render::ClipOptions{}.height);
+  std::string frames;
+  std::string camera = render::to_string(render::CameraOptions{}.mode);
+  std::string view = render::to_string(render::CameraOptions{}.view);
+  std::optional<double> azimuth, elevation, distance, bone_radius;
+  double fov = render::CameraOptions{}.fov_deg;
+  bool ortho = false;
+  std::string background = render::to_hex(render::ClipOptions{}.background);
+  std::string up;
+  bool label = false, transparent = false, no_ground = false, skip_existing = false;
+  std::string number = "frame";     // --number: what the %d field counts
+  std::optional<int> start_number;  // --start-number, with --number index
+  std::optional<int> png_level;     // default_png_level; frames only
+  // Video output only: the video's frame rate (default_frames_per_second), quality, x264
+  // preset.
+  std::optional<double> fps_out;
+  std::optional<int> crf;
+  std::string preset;
+};
+
+// Adds the options of one render to `command` (-o,--output only `with_output`; not the
+// SKELETON and MOTION arguments, nor the options of a whole run: --threads, -q, --shard).
+void add_render_options(CLI::App& command, RenderOptions& options, WarpOptions& warp,
+                        bool with_output);
+
+// The options of a whole run rather than of one job, which `kinema render` and `kinema
+// batch` both take: --threads, -q/--quiet, --gl, --shard, --shard-count. What a shard holds
+// differs (render splits frames into blocks, batch deals out jobs in turn), so each command
+// says it in `shard_help`.
+struct RunOptions {
+  // One encoder per core, beside llvmpipe's one rasteriser thread per core
+  // (bench/RESULTS.md, "Encoder threads").
+  int threads = usable_cpu_count();
+  bool quiet = false;
+  std::string shard, shard_count;
+  std::string gl = "auto";
+};
+void add_run_options(CLI::App& command, RunOptions& options, const std::string& shard_help);
+
+// The job `options` and `warp` describe, with every option checked that can be checked
+// without reading a file. UsageError or InputError naming the option (e.g. "--size 'abc':
+// expected WIDTHxHEIGHT, e.g. 640x480"), also for options that do not go with the output.
+render::RenderJob make_render_job(const RenderOptions& options, const WarpRequest& warp);
+
+// The library's error with the option that fixes it, from its subject (kinema/base/error.h):
+// "--frames: ...", or its own words when no option fixes it. rethrow_naming_option throws
+// that as a UsageError, or rethrows the error as it is (so: call it in a catch block).
+std::string message_naming_option(const InputError& error);
+[[noreturn]] void rethrow_naming_option(const InputError& error);
+
+// The shard that --shard (and --shard-count) name; the whole run without --shard.
+// UsageError naming the option.
+Shard resolve_shard(const std::string& text, const std::string& count_text);
+
+// "1:05": seconds as minutes and seconds, for progress lines.
+std::string clock_text(double seconds);
+
+}  // namespace kinema::cli

@@ -1,0 +1,153 @@
+#include "kinema/image/png.h"
+
+#include <libdeflate.h>
+#include <spng.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace kinema {
+namespace {
+
+// What each thread keeps between frames. A fresh megabyte costs about 4 ms on this machine
+// in page faults (glibc serves blocks that large by mmap and unmaps them on free): with
+// buffers made per call, level 0 took 12.9 ms a frame instead of 0.45 ms. libdeflate's
+// compressors are not thread-safe, hence one set per thread. The buffers stay as large as
+// the largest frame the thread has encoded (3.7 MB each at 1280x720 RGBA).
+struct Scratch {
+  std::vector<std::uint8_t> rows;        // each row: its filter byte (0, None), then pixels
+  std::vector<std::uint8_t> compressed;  // the zlib stream that becomes the IDAT data
+  std::array<libdeflate_compressor*, max_png_level + 1> compressors{};
+
+  Scratch() = default;
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  ~Scratch() {
+    for (libdeflate_compressor* c : compressors) libdeflate_free_compressor(c);
+  }
+
+  libdeflate_compressor* compressor(int level) {
+    if (!compressors[level]) {
+      compressors[level] = libdeflate_alloc_compressor(level);
+      if (!compressors[level]) throw std::bad_alloc();
+    }
+    return compressors[level];
+  }
+};
+
+void append_u32(std::string& out, std::uint32_t value) {
+  const char bytes[4] = {char(value >> 24), char(value >> 16), char(value >> 8), char(value)};
+  out.append(bytes, 4);
+}
+
+// One chunk: length, type, data, and the CRC-32 of type and data (PNG spec, section 5.3).
+void append_chunk(std::string& out, const char (&type)[5], const std::uint8_t* data,
+                  std::size_t size) {
+  append_u32(out, std::uint32_t(size));
+  const std::size_t start = out.size();
+  out.append(type, 4);
+  if (size > 0) out.append(reinterpret_cast<const char*>(data), size);
+  append_u32(out, libdeflate_crc32(0, out.data() + start, size + 4));
+}
+
+}  // namespace
+
+std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels,
+                       std::ptrdiff_t row_stride_bytes, int level) {
+  if (width < 1 || height < 1) throw std::invalid_argument("PNG width and height must be >= 1");
+  if (channels != 3 && channels != 4) throw std::invalid_argument("PNG channels must be 3 or 4");
+  const std::size_t row_bytes = std::size_t(width) * channels;
+  if (row_stride_bytes < std::ptrdiff_t(row_bytes)) {
+    throw std::invalid_argument("PNG row stride must be at least width * channels bytes");
+  }
+  if (level < min_png_level || level > max_png_level) {
+    throw std::invalid_argument("PNG level must be 0 to 9");
+  }
+
+  thread_local Scratch scratch;
+  scratch.rows.resize(std::size_t(height) * (1 + row_bytes));
+  for (int y = 0; y < height; ++y) {
+    std::uint8_t* row = scratch.rows.data() + std::size_t(y) * (1 + row_bytes);
+    row[0] = 0;  // filter None: measured best for these frames, see png.h
+    std::memcpy(row + 1, pixels + std::ptrdiff_t(y) * row_stride_bytes, row_bytes);
+  }
+  libdeflate_compressor* compressor = scratch.compressor(level);
+  scratch.compressed.resize(libdeflate_zlib_compress_bound(compressor, scratch.rows.size()));
+  const std::size_t compressed_size =
+      libdeflate_zlib_compress(compressor, scratch.rows.data(), scratch.rows.size(),
+                               scratch.compressed.data(), scratch.compressed.size());
+  if (compressed_size == 0) throw std::logic_error("libdeflate: output exceeded its own bound");
+
+  // A chunk holds at most 2^31 - 1 bytes; only a picture of gigabytes needs more than one.
+  constexpr std::size_t max_chunk = std::numeric_limits<std::int32_t>::max();
+  std::string png;
+  png.reserve(8 + 25 + 13 + compressed_size + 12 * (1 + compressed_size / max_chunk) + 12);
+  png.append("\x89PNG\r\n\x1a\n", 8);
+  std::uint8_t header[13] = {};
+  for (int i = 0; i < 4; ++i) {
+    header[i] = std::uint8_t(std::uint32_t(width) >> (24 - 8 * i));
+    header[4 + i] = std::uint8_t(std::uint32_t(height) >> (24 - 8 * i));
+  }
+  header[8] = 8;                      // bits per channel
+  header[9] = channels == 4 ? 6 : 2;  // colour type: 6 RGBA, 2 RGB
+  // header[10..12]: deflate compression, adaptive filtering (method 0), no interlace.
+  append_chunk(png, "IHDR", header, sizeof header);
+  // The renderer's framebuffer encodes to sRGB; rendering intent 0 (perceptual).
+  const std::uint8_t intent = 0;
+  append_chunk(png, "sRGB", &intent, 1);
+  for (std::size_t offset = 0; offset < compressed_size; offset += max_chunk) {
+    append_chunk(png, "IDAT", scratch.compressed.data() + offset,
+                 std::min(max_chunk, compressed_size - offset));
+  }
+  append_chunk(png, "IEND", nullptr, 0);
+  return png;
+}
+
+namespace {
+
+using SpngContext = std::unique_ptr<spng_ctx, void (*)(spng_ctx*)>;
+
+void check_spng(int error) {
+  if (error) throw std::runtime_error(std::string("PNG: ") + spng_strerror(error));
+}
+
+SpngContext open_png(std::string_view png, int max_side) {
+  SpngContext context(spng_ctx_new(0), spng_ctx_free);
+  if (!context) throw std::bad_alloc();
+  // Bounded before anything is allocated: a 20-byte header can claim 2^31 x 2^31 pixels.
+  check_spng(
+      spng_set_image_limits(context.get(), std::uint32_t(max_side), std::uint32_t(max_side)));
+  check_spng(spng_set_png_buffer(context.get(), png.data(), png.size()));
+  return context;
+}
+
+spng_format format_for(int channels) { return channels == 4 ? SPNG_FMT_RGBA8 : SPNG_FMT_RGB8; }
+
+}  // namespace
+
+bool png_layout(std::string_view png, PngLayout& layout, int max_side) {
+  const SpngContext context = open_png(png, max_side);
+  spng_ihdr header{};
+  check_spng(spng_get_ihdr(context.get(), &header));
+  int channels = 0;
+  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR) channels = 3;
+  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR_ALPHA) channels = 4;
+  if (channels == 0) return false;
+  std::size_t size = 0;
+  check_spng(spng_decoded_image_size(context.get(), format_for(channels), &size));
+  layout = {int(header.width), int(header.height), channels, size};
+  return true;
+}
+
+void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels) {
+  const SpngContext context = open_png(png, std::max(layout.width, layout.height));
+  check_spng(
+      spng_decode_image(context.get(), pixels, layout.size_bytes, format_for(layout.channels), 0));
+}
+
+}  // namespace kinema

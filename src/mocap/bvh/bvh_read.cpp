@@ -1,0 +1,356 @@
+// Reading BVH. The hierarchy is read token by token (a joint's braces and keywords may sit
+// on one line or several), the motion line by line (a frame is one line).
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/file_kind.h"
+#include "kinema/base/text.h"
+#include "kinema/mocap/bvh/bvh.h"
+#include "kinema/mocap/skeleton_builder.h"
+
+namespace kinema {
+namespace {
+
+constexpr double deg_to_rad = std::numbers::pi / 180.0;
+
+// As the ASF/AMC reader's limits (acclaim_read.cpp): values beyond 1e12 are not
+// measurements, and a motion holds at most 2^27 values (1 GiB).
+constexpr double max_magnitude = 1e12;
+constexpr std::size_t max_motion_values = std::size_t(1) << 27;
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// The text's lines without their line ends, after any UTF-8 byte order mark.
+std::vector<std::string_view> split_lines(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::vector<std::string_view> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return lines;
+}
+
+// A line's white-space separated tokens, into `tokens` (reused from line to line).
+void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  while (true) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    if (i == line.size()) return;
+    std::size_t j = i;
+    while (j < line.size() && !is_space(line[j])) ++j;
+    tokens.push_back(line.substr(i, j - i));
+    i = j;
+  }
+}
+
+bool parse_channel(std::string_view token, Dof& dof) {
+  static constexpr std::string_view names[] = {"Xrotation", "Yrotation", "Zrotation",
+                                               "Xposition", "Yposition", "Zposition"};
+  for (int i = 0; i < 6; ++i)
+    if (equal_ignoring_case(token, names[i])) {
+      dof = Dof(i);
+      return true;
+    }
+  return false;
+}
+
+class BvhReader {
+ public:
+  BvhReader(std::string_view text, const std::string& path, const MotionReadOptions& options,
+            std::vector<std::string>* warnings)
+      : path_(path),
+        options_(options),
+        warnings_(warnings),
+        text_size_(text.size()),
+        lines_(split_lines(text)) {
+    document_.path = path;
+    document_.angles_in_degrees = true;
+  }
+
+  Clip read() {
+    hierarchy();
+    Clip clip;
+    clip.skeleton = build_skeleton(std::move(document_));
+    clip.motion = motion(clip.skeleton);
+    return clip;
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    fail_at(path_, line, message);
+  }
+
+  // Moves to the next line holding a token; false at the end of the text.
+  bool next_line() {
+    while (++line_index_ < lines_.size()) {
+      split_tokens(lines_[line_index_], tokens_);
+      token_ = 0;
+      if (!tokens_.empty()) return true;
+    }
+    tokens_.clear();
+    token_ = 0;
+    return false;
+  }
+  int line_number() const { return int(line_index_) + 1; }
+  // The next token, on this line or a later one; "" at the end of the text.
+  std::string_view next_token() {
+    if (token_ == tokens_.size() && !next_line()) return {};
+    return tokens_[token_++];
+  }
+  std::size_t tokens_left_on_line() const { return tokens_.size() - token_; }
+
+  double number(std::string_view token, int line) const {
+    double value = 0;
+    if (!parse_number(token, value)) fail(line, quote(token) + " is not a number");
+    if (!std::isfinite(value)) fail(line, quote(token) + " is not a finite number");
+    if (std::abs(value) > max_magnitude)
+      fail(line, quote(token) + " is out of range: values are at most 1e12 either side of 0");
+    return value;
+  }
+
+  // What an open brace belongs to.
+  struct Open {
+    int bone;  // document index
+    bool end_site;
+    bool has_offset;
+    bool has_channels;
+    int line;
+  };
+
+  void hierarchy() {
+    if (!next_line() || !equal_ignoring_case(next_token(), "HIERARCHY"))
+      fail(lines_.empty() ? 0 : line_number(), "a BVH file starts with HIERARCHY");
+    std::vector<Open> open;
+    while (true) {
+      const std::string_view key = next_token();
+      const int line = line_number();
+      if (key.empty()) {
+        if (!open.empty())
+          fail(open.back().line,
+               "unbalanced braces: " +
+                   quote(document_.bones[std::size_t(open.back().bone)].bone.name) +
+                   " is not closed");
+        fail(int(lines_.size()), "missing MOTION section");
+      }
+      if (key == "MOTION") {
+        if (!open.empty())
+          fail(line, "MOTION inside " +
+                         quote(document_.bones[std::size_t(open.back().bone)].bone.name) +
+                         " (unbalanced braces: a '}' is missing)");
+        if (document_.bones.empty()) fail(line, "no ROOT in the hierarchy");
+        return;
+      }
+      if (key == "ROOT" || key == "JOINT" || key == "End") {
+        const bool end_site = key == "End";
+        if (key == "ROOT" && !open.empty()) fail(line, "ROOT inside a joint");
+        if (key != "ROOT" && open.empty())
+          fail(line, quote(key) + " outside any ROOT (unbalanced braces?)");
+        if (!open.empty() && open.back().end_site) fail(line, quote(key) + " inside an End Site");
+        open.push_back(begin_bone(key, end_site, open.empty() ? -1 : open.back().bone, line));
+        continue;
+      }
+      if (open.empty()) {
+        if (key == "}") fail(line, "unbalanced braces: '}' without '{'");
+        fail(line, "expected ROOT or MOTION, found " + quote(key));
+      }
+      Open& bone = open.back();
+      Bone& b = document_.bones[std::size_t(bone.bone)].bone;
+      if (key == "OFFSET") {
+        if (bone.has_offset) fail(line, "second OFFSET in " + quote(b.name));
+        if (tokens_left_on_line() < 3) fail(line, "too few values for OFFSET: expected 3");
+        if (tokens_left_on_line() > 3) fail(line, "too many values for OFFSET: expected 3");
+        for (int a = 0; a < 3; ++a) b.offset[a] = number(next_token(), line);
+        bone.has_offset = true;
+      } else if (key == "CHANNELS") {
+        if (bone.end_site) fail(line, "CHANNELS in an End Site");
+        if (bone.has_channels) fail(line, "second CHANNELS in " + quote(b.name));
+        channels(b, line);
+        bone.has_channels = true;
+      } else if (key == "}") {
+        if (!bone.has_offset) fail(bone.line, quote(b.name) + " has no OFFSET");
+        open.pop_back();
+      } else if (key == "{") {
+        fail(line, "unbalanced braces: a second '{' in " + quote(b.name));
+      } else {
+        fail(line, "unknown keyword " + quote(key) + " in " + quote(b.name));
+      }
+    }
+  }
+
+  Open begin_bone(std::string_view key, bool end_site, int parent, int line) {
+    DocumentBone bone;
+    bone.line = line;
+    bone.root = parent < 0;
+    bone.bone.rotations_about_own_axes = true;
+    if (end_site) {
+      const std::string_view site = next_token();
+      if (site != "Site") fail(line, "expected 'End Site', found 'End " + std::string(site) + "'");
+      bone.bone.name = document_.bones[std::size_t(parent)].bone.name + "_end";
+    } else {
+      // The name is the rest of the line: a few exporters write names with spaces.
+      std::string name;
+      while (tokens_left_on_line() > 0 && tokens_[token_] != "{") {
+        if (!name.empty()) name += ' ';
+        name += tokens_[token_++];
+      }
+      if (name.empty()) fail(line, std::string(key) + " without a name");
+      bone.bone.name = std::move(name);
+    }
+    if (next_token() != "{") fail(line, "expected '{' after " + quote(bone.bone.name));
+    if (document_.bones.size() >= std::size_t(max_skeleton_bones))
+      fail(line, "more than " + std::to_string(max_skeleton_bones) + " joints");
+    const int index = int(document_.bones.size());
+    if (parent >= 0) document_.links.push_back({parent, index, line});
+    document_.bones.push_back(std::move(bone));
+    return {index, end_site, false, false, line};
+  }
+
+  void channels(Bone& bone, int line) {
+    const std::string_view count_token = next_token();
+    int count = 0;
+    if (!parse_number(count_token, count) || count < 0 || count > 6)
+      fail(line, "CHANNELS needs a count from 0 to 6, not " + quote(count_token));
+    if (int(tokens_left_on_line()) != count)
+      fail(line, "CHANNELS " + std::to_string(count) + " lists " +
+                     std::to_string(tokens_left_on_line()) + " channels");
+    for (int c = 0; c < count; ++c) {
+      const std::string_view name = next_token();
+      Dof dof;
+      if (!parse_channel(name, dof)) fail(line, "unknown channel " + quote(name));
+      if (std::find(bone.dofs.begin(), bone.dofs.end(), dof) != bone.dofs.end())
+        fail(line, "channel " + quote(name) + " given twice");
+      bone.dofs.push_back(dof);
+    }
+  }
+
+  // The line after the hierarchy's MOTION: `Frames: N`, `Frame Time: T`, then N rows.
+  Motion motion(const Skeleton& skeleton) {
+    Motion motion;
+    motion.first_frame = 0;
+    motion.channel_count = skeleton.channel_count;
+    if (tokens_left_on_line() > 0) fail(line_number(), "MOTION stands alone on its line");
+
+    if (!next_line()) fail(line_number(), "missing 'Frames:' after MOTION");
+    const int frames_line = line_number();
+    long long frames = 0;
+    if (tokens_.size() != 2 || !equal_ignoring_case(tokens_[0], "Frames:"))
+      fail(frames_line, "expected 'Frames: N' after MOTION");
+    if (!parse_number(tokens_[1], frames) || frames < 0)
+      fail(frames_line, quote(tokens_[1]) + " is not a frame count");
+    if (frames == 0) fail(frames_line, "no frames in motion");
+    if (skeleton.channel_count == 0) fail(frames_line, "no CHANNELS in the hierarchy");
+    if (std::size_t(frames) > max_motion_values / std::size_t(skeleton.channel_count))
+      fail(frames_line, "the motion is too long: more than " +
+                            std::to_string(max_motion_values / skeleton.channel_count) +
+                            " frames of " + std::to_string(skeleton.channel_count) + " channels");
+
+    if (!next_line()) fail(line_number(), "missing 'Frame Time:' after 'Frames:'");
+    if (tokens_.size() != 3 || !equal_ignoring_case(tokens_[0], "Frame") ||
+        !equal_ignoring_case(tokens_[1], "Time:"))
+      fail(line_number(), "expected 'Frame Time: SECONDS' after 'Frames:'");
+    double frame_time = 0;
+    if (!parse_number(tokens_[2], frame_time) || !std::isfinite(frame_time) || !(frame_time > 1e-6))
+      fail(line_number(), quote(tokens_[2]) + " is not a frame time in seconds (above 1e-6)");
+    motion.frames_per_second = 1.0 / frame_time;
+    // `.0083333` means 120: a rate within 0.01% of a whole number is that number.
+    const double whole = std::round(motion.frames_per_second);
+    if (std::abs(motion.frames_per_second - whole) <= 1e-4 * whole)
+      motion.frames_per_second = whole;
+
+    std::vector<char> is_angle(std::size_t(skeleton.channel_count), 0);
+    for (const Bone& bone : skeleton.bones)
+      for (std::size_t d = 0; d < bone.dofs.size(); ++d)
+        is_angle[std::size_t(bone.channel_offset) + d] = is_rotation(bone.dofs[d]);
+
+    // Grown row by row: a `Frames:` line is not a reason to allocate more than the text
+    // can hold (a value takes at least two bytes).
+    motion.channels.reserve(
+        std::min(std::size_t(frames) * std::size_t(skeleton.channel_count), text_size_ / 2 + 1));
+    long long row = 0;
+    while (next_line()) {
+      const int line = line_number();
+      if (row == frames)
+        fail(line, "more frame rows than the " + std::to_string(frames) +
+                       " 'Frames:' gives (line " + std::to_string(frames_line) + ")");
+      const int values = int(tokens_.size());
+      if (values != skeleton.channel_count) {
+        const std::string why =
+            std::string(values < skeleton.channel_count ? "too few" : "too many") +
+            " values in frame " + std::to_string(row) + ": expected " +
+            std::to_string(skeleton.channel_count) + ", found " + std::to_string(values);
+        // A file cut in its last row (a copy or a capture stopped early) loses that row.
+        if (options_.lenient && values < skeleton.channel_count && !next_line()) {
+          warn(line, "the last frame row, cut short, is left out (" + why + ")");
+          break;
+        }
+        fail(line, why);
+      }
+      motion.channels.resize(motion.channels.size() + std::size_t(values));
+      double* out = motion.channels.data() + std::size_t(row) * std::size_t(values);
+      for (int v = 0; v < values; ++v) {
+        const double value = number(tokens_[std::size_t(v)], line);
+        out[v] = is_angle[std::size_t(v)] ? value * deg_to_rad : value;
+      }
+      ++row;
+    }
+    if (row != frames) {
+      const std::string rows = "'Frames: " + std::to_string(frames) + "' but " +
+                               std::to_string(row) + " frame row" + (row == 1 ? "" : "s") +
+                               " follow";
+      if (!options_.lenient || row == 0) fail(frames_line, rows);
+      const std::string missing = row + 1 == frames ? "frame " + std::to_string(row) + " is"
+                                                    : "frames " + std::to_string(row) + "-" +
+                                                          std::to_string(frames - 1) + " are";
+      warn(frames_line,
+           rows + ": " + missing + " missing, the motion ends at frame " + std::to_string(row - 1));
+    }
+    return motion;
+  }
+
+  // A warning at `line` (0: none), when they are collected.
+  void warn(int line, const std::string& message) const {
+    if (warnings_)
+      warnings_->push_back(path_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
+  }
+
+  const std::string& path_;
+  const MotionReadOptions& options_;
+  std::vector<std::string>* warnings_;
+  std::size_t text_size_;
+  std::vector<std::string_view> lines_;
+  std::size_t line_index_ = std::size_t(-1);
+  std::vector<std::string_view> tokens_;
+  std::size_t token_ = 0;
+  SkeletonDocument document_;
+};
+
+}  // namespace
+
+Clip parse_bvh(std::string_view text, const std::string& path, const MotionReadOptions& options,
+               std::vector<std::string>* warnings) {
+  check_file_kind(text, path, FileKind::bvh);
+  return BvhReader(text, path, options, warnings).read();
+}
+
+Clip read_bvh(const std::string& path, const MotionReadOptions& options,
+              std::vector<std::string>* warnings) {
+  return parse_bvh(read_file(path), path, options, warnings);
+}
+
+bool is_bvh(const std::string& path, std::string_view text) {
+  if (path.size() >= 4 &&
+      equal_ignoring_case(std::string_view(path).substr(path.size() - 4), ".bvh"))
+    return true;
+  return sniff_file_kind(text) == FileKind::bvh;
+}
+
+}  // namespace kinema

@@ -1,0 +1,242 @@
+// Writing BVH (bvh.h), and turning an Acclaim clip into a BVH-shaped one.
+#include <stdexcept>
+#include <unordered_map>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/number_format.h"
+#include "kinema/base/text.h"
+#include "kinema/mocap/bvh/bvh.h"
+#include "kinema/mocap/kinematics.h"
+#include "kinema/mocap/skeleton_builder.h"
+
+namespace kinema {
+namespace {
+
+const char* channel_name(Dof dof) {
+  static constexpr const char* names[] = {"Xrotation", "Yrotation", "Zrotation",
+                                          "Xposition", "Yposition", "Zposition"};
+  return names[int(dof)];
+}
+
+void check_shape(const Skeleton& skeleton, const Motion& motion) {
+  if (motion.channel_count != skeleton.channel_count)
+    throw std::invalid_argument(
+        "format_bvh: the motion has " + std::to_string(motion.channel_count) +
+        " channels per frame but the skeleton " + std::to_string(skeleton.channel_count));
+  for (const Bone& bone : skeleton.bones) {
+    const bool shaped = bone.length == 0 && bone.axis.isIdentity(0) && bone.channels.length < 0 &&
+                        (bone.rotations_about_own_axes || bone.channels.rotation_count <= 1);
+    if (!shaped)
+      throw std::invalid_argument("format_bvh: bone " + bone.name +
+                                  " is not of BVH shape (convert with bvh_from_acclaim)");
+  }
+}
+
+void indent(std::string& out, int depth) { out.append(std::size_t(depth), '\t'); }
+
+void append_offset(std::string& out, const Eigen::Vector3d& offset, int depth) {
+  indent(out, depth);
+  out += "OFFSET";
+  for (int a = 0; a < 3; ++a) {
+    out += ' ';
+    append_number(out, offset[a]);
+  }
+  out += '\n';
+}
+
+}  // namespace
+
+std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits digits) {
+  check_shape(skeleton, motion);
+  const std::size_t n = skeleton.bones.size();
+  std::vector<int> child_count(n, 0);
+  for (const Bone& bone : skeleton.bones)
+    if (bone.parent >= 0) ++child_count[std::size_t(bone.parent)];
+  std::string out = "HIERARCHY\n";
+  // Parents come before children, depth first: a bone's braces close when the next bone is
+  // not below it.
+  std::vector<int> open;  // bone indices whose braces are open
+  const auto close_to = [&](int parent) {
+    while (!open.empty() && open.back() != parent) {
+      open.pop_back();
+      indent(out, int(open.size()));
+      out += "}\n";
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Bone& bone = skeleton.bones[i];
+    close_to(bone.parent);
+    const int depth = int(open.size());
+    indent(out, depth);
+    const bool end_site = bone.parent >= 0 && bone.dofs.empty() && child_count[i] == 0;
+    if (end_site) {
+      out += "End Site\n";
+    } else {
+      out += (bone.parent < 0 ? "ROOT " : "JOINT ") + bone.name + "\n";
+    }
+    indent(out, depth);
+    out += "{\n";
+    append_offset(out, bone.offset, depth + 1);
+    if (!end_site) {
+      indent(out, depth + 1);
+      out += "CHANNELS " + std::to_string(bone.dofs.size());
+      for (Dof dof : bone.dofs) out += std::string(" ") + channel_name(dof);
+      out += '\n';
+    }
+    open.push_back(int(i));
+  }
+  close_to(-1);
+
+  out += "MOTION\nFrames: " + std::to_string(motion.frame_count()) + "\nFrame Time: ";
+  append_number(out, 1.0 / motion.frames_per_second);
+  out += '\n';
+  std::vector<char> is_angle(std::size_t(skeleton.channel_count), 0);
+  for (const Bone& bone : skeleton.bones)
+    for (std::size_t d = 0; d < bone.dofs.size(); ++d)
+      is_angle[std::size_t(bone.channel_offset) + d] = is_rotation(bone.dofs[d]);
+  out.reserve(out.size() + std::size_t(motion.frame_count()) * motion.channel_count * 12);
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const std::span<const double> row = motion.frame(f);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out += ' ';
+      if (is_angle[c]) {
+        append_degrees(out, row[c], digits);
+      } else {
+        append_number(out, row[c], digits);
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_bvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               Digits digits) {
+  write_file_atomic(path, format_bvh(skeleton, motion, digits));
+}
+
+Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
+  const std::size_t n = skeleton.bones.size();
+  std::vector<int> child_count(n, 0);
+  for (const Bone& bone : skeleton.bones) {
+    if (bone.channels.length >= 0)
+      fail_at(skeleton.path, 0,
+              "bone " + quote(bone.name) + " has a length channel (l), which BVH cannot express");
+    if (bone.parent >= 0) ++child_count[std::size_t(bone.parent)];
+  }
+
+  // Listed Z Y X about the joint's own axes: R = Rz·Ry·Rx, applied x, y, z (rotation.h).
+  const std::vector<Dof> rotation_list{Dof::rz, Dof::ry, Dof::rx};
+  const std::array<Axis, 3> applied{Axis::x, Axis::y, Axis::z};
+  SkeletonDocument document;
+  document.path = skeleton.path;
+  document.name = skeleton.name;
+  document.length_unit = skeleton.length_unit;
+  document.mass_unit = skeleton.mass_unit;
+  document.angles_in_degrees = false;
+  std::vector<int> document_index(n, -1);  // bone → its joint in the document
+  std::vector<bool> translates(n), rotates(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Bone& bone = skeleton.bones[i];
+    DocumentBone joint;
+    joint.bone.name = bone.name;
+    joint.bone.rotations_about_own_axes = true;
+    joint.root = bone.parent < 0;
+    if (bone.parent < 0) {
+      joint.bone.offset = bone.offset;
+    } else {
+      const Bone& parent = skeleton.bones[std::size_t(bone.parent)];
+      joint.bone.offset = bone.offset + parent.direction * parent.length;
+    }
+    translates[i] = bone.channels.translation != std::array<int, 3>{-1, -1, -1};
+    // The root turns by C·M even without rotation DOFs (its orientation); another bone by
+    // C·M·C⁻¹, the identity without them.
+    rotates[i] = bone.channels.rotation_count > 0 || (bone.parent < 0 && !bone.axis.isIdentity(0));
+    if (translates[i]) joint.bone.dofs.insert(joint.bone.dofs.end(), {Dof::tx, Dof::ty, Dof::tz});
+    if (rotates[i])
+      joint.bone.dofs.insert(joint.bone.dofs.end(), rotation_list.begin(), rotation_list.end());
+    document_index[i] = int(document.bones.size());
+    if (bone.parent >= 0)
+      document.links.push_back({document_index[std::size_t(bone.parent)], document_index[i], 0});
+    document.bones.push_back(std::move(joint));
+    if (child_count[i] == 0 && bone.parent >= 0) {
+      DocumentBone site;
+      site.bone.name = bone.name + "_end";
+      site.bone.rotations_about_own_axes = true;
+      site.bone.offset = bone.direction * bone.length;
+      document.links.push_back({document_index[i], int(document.bones.size()), 0});
+      document.bones.push_back(std::move(site));
+    }
+  }
+  Clip clip;
+  clip.format = ClipFormat::bvh;
+  clip.skeleton = build_skeleton(std::move(document));
+  // Each Acclaim bone's columns in the new motion: its positions, then its rotations.
+  std::unordered_map<std::string_view, int> joint_of;
+  for (std::size_t k = 0; k < clip.skeleton.bones.size(); ++k)
+    joint_of.emplace(clip.skeleton.bones[k].name, int(k));
+  struct Columns {
+    int translation = -1, rotation = -1;
+  };
+  std::vector<Columns> columns(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int first =
+        clip.skeleton.bones[std::size_t(joint_of.at(skeleton.bones[i].name))].channel_offset;
+    if (translates[i]) columns[i].translation = first;
+    if (rotates[i]) columns[i].rotation = first + (translates[i] ? 3 : 0);
+  }
+
+  Motion& out = clip.motion;
+  out.first_frame = 0;
+  out.frames_per_second = motion.frames_per_second;
+  out.channel_count = clip.skeleton.channel_count;
+  out.channels.assign(std::size_t(motion.frame_count()) * std::size_t(out.channel_count), 0.0);
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const std::span<const double> in = motion.frame(f);
+    const std::span<double> row = out.frame(f);
+    const std::span<const double> previous =
+        f > 0 ? std::span<const double>(out.frame(f - 1)) : std::span<const double>();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Bone& bone = skeleton.bones[i];
+      const BoneChannels& kind = bone.channels;
+      const double* channels = in.data() + bone.channel_offset;
+      if (columns[i].translation >= 0) {
+        Eigen::Vector3d t = Eigen::Vector3d::Zero();
+        for (int a = 0; a < 3; ++a)
+          if (kind.translation[a] >= 0) t[a] = channels[kind.translation[a]];
+        // kinematics.h: a root moves by t, another bone by G_p · C · t.
+        const Eigen::Vector3d moved = bone.parent < 0 ? t : Eigen::Vector3d(bone.axis * t);
+        for (int a = 0; a < 3; ++a) row[std::size_t(columns[i].translation + a)] = moved[a];
+      }
+      if (columns[i].rotation < 0) continue;
+      double angles[3];
+      for (int k = 0; k < kind.rotation_count; ++k) angles[k] = channels[kind.rotation[k]];
+      const int c = columns[i].rotation;
+      if (bone.axis.isIdentity(0) && kind.rotation_count == 3 && kind.rotation_axes == applied) {
+        // Already x, y, z about fixed axes (CMU's root): the angles as they are, digit for digit.
+        row[std::size_t(c)] = angles[2];
+        row[std::size_t(c + 1)] = angles[1];
+        row[std::size_t(c + 2)] = angles[0];
+        continue;
+      }
+      const Eigen::Matrix3d m = euler_to_matrix(
+          std::span<const double>(angles, std::size_t(kind.rotation_count)), kind.axes());
+      const Eigen::Matrix3d local = bone.parent < 0
+                                        ? Eigen::Matrix3d(bone.axis * m)
+                                        : Eigen::Matrix3d(bone.axis * m * bone.axis_inverse);
+      // Listed z y x: column c + 0 is z (applied third), c + 2 is x (applied first).
+      std::array<double, 3> near{0, 0, 0};
+      if (!previous.empty())
+        near = {previous[std::size_t(c + 2)], previous[std::size_t(c + 1)],
+                previous[std::size_t(c)]};
+      const std::array<double, 3> e = matrix_to_euler(local, applied, near);
+      row[std::size_t(c)] = e[2];
+      row[std::size_t(c + 1)] = e[1];
+      row[std::size_t(c + 2)] = e[0];
+    }
+  }
+  return clip;
+}
+
+}  // namespace kinema

@@ -1,0 +1,209 @@
+#include "kinema/oiio/compare.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <system_error>
+#include <thread>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/file_kind.h"
+
+namespace kinema {
+namespace fs = std::filesystem;
+namespace {
+
+std::string size_text(const OIIO::ImageSpec& spec) {
+  return std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
+         std::to_string(spec.nchannels) + " channels";
+}
+
+// Decides one pair present on both sides.
+// A worker's pixel memory, reused from pair to pair.
+struct Storage {
+  std::vector<std::uint8_t> expected, actual;
+};
+
+void compare_pair(const std::string& expected_path, const std::string& actual_path,
+                  const CompareThresholds& thresholds, PairResult& pair,
+                  std::optional<OIIO::ImageBuf>& expected, std::optional<OIIO::ImageBuf>& actual,
+                  Storage& storage) {
+  const std::string expected_bytes = read_file(expected_path);
+  const std::string actual_bytes = read_file(actual_path);
+  if (expected_bytes == actual_bytes) {
+    pair.identical_bytes = true;
+    return;
+  }
+  expected = decode_image(expected_path, expected_bytes, &storage.expected);
+  actual = decode_image(actual_path, actual_bytes, &storage.actual);
+  const OIIO::ImageSpec &e = expected->spec(), &a = actual->spec();
+  if (compared_channels(e, a) == 0) {
+    pair.status = PairStatus::failed;
+    pair.problem = "expected " + size_text(e) + ", got " + size_text(a);
+    return;
+  }
+  // One thread per comparison: the pool runs as many comparisons as there are cores.
+  pair.comparison = compare_images(*expected, *actual, thresholds, pair.relative_path, 1);
+  pair.compared = true;
+  if (!pair.comparison.passed) pair.status = PairStatus::failed;
+}
+
+}  // namespace
+
+bool is_image_path(std::string_view path) {
+  switch (file_kind_for_path(path)) {
+    case FileKind::png:
+    case FileKind::jpeg:
+    case FileKind::tiff:
+    case FileKind::exr:
+    case FileKind::hdr:
+    case FileKind::bmp:
+    case FileKind::tga:
+    case FileKind::ppm:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::vector<std::string> list_images(const std::string& directory) {
+  std::error_code error;
+  if (!fs::is_directory(directory, error)) fail_at(directory, 0, "not a directory");
+  std::vector<std::string> paths;
+  fs::recursive_directory_iterator it(directory, error), end;
+  if (error) fail_at(directory, 0, "cannot read directory: " + error.message());
+  for (; it != end; it.increment(error)) {
+    if (error) fail_at(directory, 0, "cannot read directory: " + error.message());
+    const fs::path& path = it->path();
+    if (path.filename().string().starts_with(".")) {
+      if (it->is_directory(error)) it.disable_recursion_pending();
+      continue;
+    }
+    if (!it->is_regular_file(error) || !is_image_path(path.string())) continue;
+    paths.push_back(path.lexically_relative(directory).generic_string());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+DirectoryComparison compare_directories(const std::string& expected_dir,
+                                        const std::string& actual_dir,
+                                        const DirectoryCompareOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  DirectoryComparison result;
+  result.expected_dir = expected_dir;
+  result.actual_dir = actual_dir;
+  result.thresholds = options.thresholds;
+  // Every path of either side, in order, with where it was found.
+  std::map<std::string, int> sides;  // 1: expected, 2: actual, 3: both
+  for (const std::string& path : list_images(expected_dir)) sides[path] |= 1;
+  for (const std::string& path : list_images(actual_dir)) sides[path] |= 2;
+  for (const auto& [path, side] : sides) {
+    PairResult pair;
+    pair.relative_path = path;
+    if (side == 1) pair.status = PairStatus::missing;
+    if (side == 2) pair.status = PairStatus::added;
+    result.pairs.push_back(std::move(pair));
+  }
+
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    Storage storage;
+    for (std::size_t i = next++; i < result.pairs.size(); i = next++) {
+      PairResult& pair = result.pairs[i];
+      std::optional<OIIO::ImageBuf> expected, actual;
+      const auto pair_started = std::chrono::steady_clock::now();
+      if (pair.status == PairStatus::passed) {
+        const std::string expected_path = (fs::path(expected_dir) / pair.relative_path).string();
+        const std::string actual_path = (fs::path(actual_dir) / pair.relative_path).string();
+        // Whatever goes wrong with one pair is that pair's failure; the others go on.
+        try {
+          compare_pair(expected_path, actual_path, options.thresholds, pair, expected, actual,
+                       storage);
+        } catch (const std::exception& e) {
+          pair.status = PairStatus::failed;
+          pair.problem = e.what();
+        }
+      }
+      pair.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_started).count();
+      if (options.on_pair) {
+        options.on_pair(i, pair, expected ? &*expected : nullptr, actual ? &*actual : nullptr);
+      }
+    }
+  };
+  const int threads = int(std::clamp<std::size_t>(std::size_t(std::max(options.threads, 1)), 1,
+                                                  std::max<std::size_t>(result.pairs.size(), 1)));
+  {
+    std::vector<std::jthread> workers;
+    for (int t = 1; t < threads; ++t) workers.emplace_back(work);
+    work();
+  }  // joined here
+
+  for (const PairResult& pair : result.pairs) {
+    switch (pair.status) {
+      case PairStatus::passed:
+        ++result.passed;
+        if (pair.compared && pair.comparison.warned) ++result.warned;
+        break;
+      case PairStatus::failed:
+        ++result.failed;
+        break;
+      case PairStatus::missing:
+        ++result.missing;
+        break;
+      case PairStatus::added:
+        ++result.added;
+        break;
+    }
+  }
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+std::string format_pair(const PairResult& pair, const CompareThresholds& thresholds) {
+  static const char* channel_names[] = {"R", "G", "B", "A"};
+  switch (pair.status) {
+    case PairStatus::missing:
+      return "MISSING " + pair.relative_path;
+    case PairStatus::added:
+      return "NEW " + pair.relative_path;
+    default:
+      break;
+  }
+  const char* verdict = pair.status == PairStatus::failed ? "FAIL"
+                        : pair.comparison.warned          ? "WARN"
+                                                          : "PASS";
+  std::string line = std::string(verdict) + " " + pair.relative_path;
+  if (!pair.problem.empty()) return line + ": " + pair.problem;
+  if (pair.identical_bytes) return line + ": identical files";
+  const CompareResult& r = pair.comparison;
+  const bool warning = pair.status != PairStatus::failed && r.warned;
+  char figures[256];
+  std::snprintf(figures, sizeof figures,
+                ": %lld pixels (%.3g%%) over %g, max error %.6g at (%d, %d, %s), RMS %.6g, "
+                "PSNR %.4g dB",
+                warning ? r.pixels_over_warn : r.pixels_over,
+                r.pixel_count ? 100.0 * double(warning ? r.pixels_over_warn : r.pixels_over) /
+                                    double(r.pixel_count)
+                              : 0.0,
+                warning ? thresholds.warn : thresholds.fail, r.max_error, r.max_x, r.max_y,
+                r.max_channel >= 0 && r.max_channel < 4 ? channel_names[r.max_channel] : "?",
+                r.rms_error, r.peak_snr_db);
+  return line + figures;
+}
+
+std::string format_summary(const DirectoryComparison& c) {
+  return std::to_string(c.passed) + " passed, " + std::to_string(c.failed) + " failed, " +
+         std::to_string(c.missing) + " missing, " + std::to_string(c.added) + " new";
+}
+
+}  // namespace kinema

@@ -1,0 +1,442 @@
+#include "kinema/oiio/compare_report.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/text.h"
+
+namespace kinema {
+namespace fs = std::filesystem;
+namespace {
+
+std::string number(double value, const char* format = "%.6g") {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+// What a failing, missing or new pair says in a report, after its verdict.
+std::string pair_message(const PairResult& pair, const CompareThresholds& thresholds,
+                         const DirectoryComparison& c) {
+  switch (pair.status) {
+    case PairStatus::missing:
+      return "missing: in " + c.expected_dir + " but not in " + c.actual_dir;
+    case PairStatus::added:
+      return "new: in " + c.actual_dir + " but not in " + c.expected_dir;
+    default:
+      break;
+  }
+  // format_pair's line without its verdict and path.
+  const std::string line = format_pair(pair, thresholds);
+  const std::size_t colon = line.find(": ", line.find(' ') + 1 + pair.relative_path.size());
+  return colon == std::string::npos ? std::string() : line.substr(colon + 2);
+}
+
+std::string thresholds_text(const CompareThresholds& t) {
+  return "fail " + number(t.fail) + ", failpercent " + number(t.fail_percent) + ", hardfail " +
+         number(t.hard_fail) + ", warn " + number(t.warn) + ", warnpercent " +
+         number(t.warn_percent) + ", hardwarn " + number(t.hard_warn);
+}
+
+}  // namespace
+
+std::string escape_xml(std::string_view text) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    for (char c : escape_for_terminal(text.substr(start, end - start))) {
+      switch (c) {
+        case '&':
+          out += "&amp;";
+          break;
+        case '<':
+          out += "&lt;";
+          break;
+        case '>':
+          out += "&gt;";
+          break;
+        case '"':
+          out += "&quot;";
+          break;
+        case '\'':
+          out += "&#39;";
+          break;
+        default:
+          out += c;
+      }
+    }
+    if (end < text.size()) out += '\n';
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string junit_report(const DirectoryComparison& c, bool allow_new) {
+  int failures = 0, skipped = 0;
+  for (const PairResult& pair : c.pairs) {
+    if (pair.status == PairStatus::failed || pair.status == PairStatus::missing) ++failures;
+    if (pair.status == PairStatus::added) ++(allow_new ? skipped : failures);
+  }
+  char host[256] = "localhost";
+  if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "localhost");
+  host[sizeof host - 1] = '\0';
+  char timestamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  ::gmtime_r(&now, &utc);
+  std::strftime(timestamp, sizeof timestamp, "%Y-%m-%dT%H:%M:%S", &utc);
+
+  const std::string suite = "kinema diff " + c.expected_dir + " " + c.actual_dir;
+  const std::string counts = " tests=\"" + std::to_string(c.pairs.size()) + "\" failures=\"" +
+                             std::to_string(failures) + "\" errors=\"0\"";
+  const std::string time = " time=\"" + number(c.seconds, "%.3f") + "\"";
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  xml += "<testsuites name=\"kinema diff\"" + counts + time + ">\n";
+  xml += "  <testsuite name=\"" + escape_xml(suite) + "\"" + counts + " skipped=\"" +
+         std::to_string(skipped) + "\"" + time + " timestamp=\"" + timestamp + "\" hostname=\"" +
+         escape_xml(host) + "\">\n";
+  xml += "    <properties>\n";
+  const auto property = [&](const std::string& name, const std::string& value) {
+    xml += "      <property name=\"" + name + "\" value=\"" + escape_xml(value) + "\"/>\n";
+  };
+  property("expected", c.expected_dir);
+  property("actual", c.actual_dir);
+  property("thresholds", thresholds_text(c.thresholds));
+  xml += "    </properties>\n";
+  for (const PairResult& pair : c.pairs) {
+    // Jenkins groups test cases by class name: the pair's directory, dotted.
+    std::string group = fs::path(pair.relative_path).parent_path().generic_string();
+    std::replace(group.begin(), group.end(), '/', '.');
+    xml += "    <testcase name=\"" + escape_xml(pair.relative_path) + "\" classname=\"" +
+           escape_xml(group.empty() ? "images" : "images." + group) + "\" time=\"" +
+           number(pair.seconds, "%.3f") + "\"";
+    const std::string message = escape_xml(pair_message(pair, c.thresholds, c));
+    if (pair.status == PairStatus::passed && !(pair.compared && pair.comparison.warned)) {
+      xml += "/>\n";
+      continue;
+    }
+    xml += ">\n";
+    if (pair.status == PairStatus::passed) {
+      xml += "      <system-out>WARN " + message + "</system-out>\n";
+    } else if (pair.status == PairStatus::added && allow_new) {
+      xml += "      <skipped message=\"" + message + "\"/>\n";
+    } else {
+      const char* type = pair.status == PairStatus::missing ? "MissingImage"
+                         : pair.status == PairStatus::added ? "NewImage"
+                         : pair.compared                    ? "ImageDiffers"
+                                                            : "ImageUnreadableOrResized";
+      std::string body = message + "\n";
+      if (pair.status == PairStatus::failed) {
+        body = escape_xml(c.expected_dir + "/" + pair.relative_path) + " against " +
+               escape_xml(c.actual_dir + "/" + pair.relative_path) + "\n";
+        body += pair.compared ? escape_xml(format_comparison(pair.comparison, c.thresholds))
+                              : message + "\n";
+      }
+      xml += "      <failure type=\"" + std::string(type) + "\" message=\"" + message + "\">" +
+             body + "</failure>\n";
+    }
+    xml += "    </testcase>\n";
+  }
+  xml += "  </testsuite>\n</testsuites>\n";
+  return xml;
+}
+
+// ---------------------------------------------------------------------------------------
+// The HTML report.
+
+struct HtmlReport::State {
+  std::string directory;
+  CompareThresholds thresholds;
+  std::mutex mutex;
+  struct Images {
+    std::string expected, actual, difference, thumbnail;  // relative to the directory
+    int width = 0, height = 0, thumbnail_width = 0, thumbnail_height = 0;
+    std::string problem;  // an image that could not be written
+  };
+  std::vector<std::pair<std::size_t, Images>> images;  // by pair index, in any order
+};
+
+HtmlReport::HtmlReport(std::string directory, const CompareThresholds& thresholds)
+    : state_(std::make_unique<State>()) {
+  state_->directory = std::move(directory);
+  state_->thresholds = thresholds;
+  ensure_writable_directory(state_->directory);
+  ensure_writable_directory((fs::path(state_->directory) / "images").string());
+}
+
+HtmlReport::~HtmlReport() = default;
+
+namespace {
+
+// An 8-bit copy (kinema's PNG encoder's input) of an image of any type.
+OIIO::ImageBuf as_uint8(const OIIO::ImageBuf& image) {
+  if (image.spec().format == OIIO::TypeDesc::UINT8 && image.localpixels()) return image;
+  OIIO::ImageBuf out;
+  out.copy(image, OIIO::TypeDesc::UINT8);
+  return out;
+}
+
+}  // namespace
+
+void HtmlReport::add_pair(std::size_t index, const PairResult& pair,
+                          const std::string& expected_dir, const std::string& actual_dir,
+                          const OIIO::ImageBuf* expected, const OIIO::ImageBuf* actual) {
+  State::Images images;
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "images/%05zu-", index);
+  const auto write = [&](const char* what, const OIIO::ImageBuf& image) {
+    const std::string relative = std::string(stem) + what + ".png";
+    write_image_atomic((fs::path(state_->directory) / relative).string(), as_uint8(image));
+    return relative;
+  };
+  const auto load = [](const std::string& path) { return decode_image(path, read_file(path)); };
+  try {
+    std::optional<OIIO::ImageBuf> loaded_expected, loaded_actual;
+    const std::string expected_path = (fs::path(expected_dir) / pair.relative_path).string();
+    const std::string actual_path = (fs::path(actual_dir) / pair.relative_path).string();
+    if (pair.status == PairStatus::passed) {
+      // A thumbnail of what was made now; identical files were not decoded.
+      if (!actual) actual = &loaded_actual.emplace(load(actual_path));
+      const int w = actual->spec().width, h = actual->spec().height;
+      const double scale = std::min(1.0, double(thumbnail_side_px) / std::max(w, h));
+      images.thumbnail_width = std::max(1, int(w * scale + 0.5));
+      images.thumbnail_height = std::max(1, int(h * scale + 0.5));
+      // A box filter: each thumbnail pixel the average of the pixels it covers, so that
+      // thin bones stay visible rather than falling between samples.
+      OIIO::ImageBuf small = OIIO::ImageBufAlgo::resize(
+          *actual, "box", 0.0f,
+          OIIO::ROI(0, images.thumbnail_width, 0, images.thumbnail_height, 0, 1, 0,
+                    actual->nchannels()),
+          1);
+      if (small.has_error()) throw InputError(actual_path + ": " + small.geterror());
+      images.thumbnail = write("thumbnail", small);
+    } else {
+      if (!expected && pair.status != PairStatus::added && fs::exists(expected_path))
+        expected = &loaded_expected.emplace(load(expected_path));
+      if (!actual && pair.status != PairStatus::missing && fs::exists(actual_path))
+        actual = &loaded_actual.emplace(load(actual_path));
+      if (expected) images.expected = write("expected", *expected);
+      if (actual) images.actual = write("actual", *actual);
+      const OIIO::ImageBuf* shown = actual ? actual : expected;
+      if (shown) images.width = shown->spec().width, images.height = shown->spec().height;
+      if (pair.compared) {
+        images.difference = write("difference", highlighted_difference_image(
+                                                    *expected, *actual, state_->thresholds.fail));
+      }
+    }
+  } catch (const std::exception& e) {
+    images.problem = e.what();
+  }
+  std::lock_guard lock(state_->mutex);
+  state_->images.emplace_back(index, std::move(images));
+}
+
+namespace {
+
+// The page's style and script, inline so that the report is one page and a folder of
+// images that opens from a CI artifact with no network.
+constexpr const char* page_style = R"(
+body { font: 14px/1.4 system-ui, sans-serif; margin: 1.5em; color: #222; background: #fafaf8; }
+h1 { font-size: 1.4em; margin: 0 0 .3em; }
+.summary { font-size: 1.15em; font-weight: 600; }
+.summary .bad { color: #b00020; }
+code { background: #eee; padding: 0 .25em; }
+.pair { background: #fff; border: 1px solid #ddd; border-left: 6px solid #b00020; margin: 1em 0;
+        padding: .6em 1em; }
+.pair.missing, .pair.added { border-left-color: #c77700; }
+.pair h2 { font-size: 1.05em; margin: .2em 0; word-break: break-all; }
+.verdict { color: #b00020; }
+.figures { font-family: ui-monospace, monospace; font-size: .9em; margin: .2em 0 .6em; }
+.images { display: flex; flex-wrap: wrap; gap: .8em; align-items: flex-start; }
+figure { margin: 0; }
+figcaption { font-size: .85em; color: #555; }
+.images img { max-width: 320px; height: auto; border: 1px solid #ccc; display: block;
+              image-rendering: pixelated; }
+.compare .stack { position: relative; display: inline-block; max-width: 100%; line-height: 0; }
+.compare .stack img { max-width: none; width: auto; border: 1px solid #ccc; }
+.compare .stack .over { position: absolute; left: 0; top: 0;
+                        clip-path: inset(0 0 0 var(--split, 50%)); }
+.compare.flipped .stack .over { clip-path: none; }
+.compare .stack .line { position: absolute; top: 0; bottom: 0; left: var(--split, 50%);
+                        border-left: 1px solid #ff00ff; pointer-events: none; }
+.compare.flipped .stack .line { display: none; }
+.compare .controls { display: flex; gap: .6em; align-items: center; margin: .3em 0; }
+.compare input[type=range] { width: 240px; }
+details { margin: 1.5em 0; }
+summary { cursor: pointer; font-weight: 600; }
+.thumbs { display: flex; flex-wrap: wrap; gap: .5em; margin-top: .6em; }
+.thumbs figure { width: 164px; }
+.thumbs img { border: 1px solid #ddd; display: block; }
+.thumbs figcaption { word-break: break-all; }
+.warn { color: #8a5a00; }
+.problem { color: #b00020; }
+)";
+
+// The slider shows expected left of the line and actual right of it; "flip" shows one
+// whole image, then the other (as does a click on the picture, or the space bar on it).
+constexpr const char* page_script = R"(
+window.addEventListener('error', function (event) {
+  document.documentElement.dataset.errors =
+      (document.documentElement.dataset.errors || '') + event.message + '\n';
+});
+document.querySelectorAll('.compare').forEach(function (compare) {
+  var stack = compare.querySelector('.stack');
+  var range = compare.querySelector('input[type=range]');
+  var flip = compare.querySelector('button');
+  var label = compare.querySelector('.showing');
+  var showing = 'actual';
+  function setSplit() { stack.style.setProperty('--split', range.value + '%'); }
+  function toggle() {
+    if (!compare.classList.contains('flipped')) {
+      compare.classList.add('flipped');
+      showing = 'actual';
+    } else {
+      showing = showing === 'actual' ? 'expected' : 'actual';
+    }
+    compare.querySelector('.over').style.visibility = showing === 'actual' ? 'visible' : 'hidden';
+    label.textContent = 'showing ' + showing;
+  }
+  range.addEventListener('input', function () {
+    compare.classList.remove('flipped');
+    compare.querySelector('.over').style.visibility = 'visible';
+    label.textContent = 'expected | actual';
+    setSplit();
+  });
+  flip.addEventListener('click', toggle);
+  stack.addEventListener('click', toggle);
+  setSplit();
+});
+document.documentElement.dataset.ready = '1';
+)";
+
+// The first failing pairs' images load at once, as the page opens (lazily loaded, they were
+// still blank in a headless browser's screenshot); everything further down loads when
+// scrolled to, so that a page of thousands of frames opens fast.
+constexpr std::size_t eager_failures = 10;
+
+std::string image_tag(const std::string& src, const std::string& alt, int width, int height,
+                      bool lazy, const std::string& extra = "") {
+  std::string tag = "<img src=\"" + escape_xml(src) + "\" alt=\"" + escape_xml(alt) + "\"";
+  if (width > 0)
+    tag += " width=\"" + std::to_string(width) + "\" height=\"" + std::to_string(height) + "\"";
+  return tag + (lazy ? " loading=\"lazy\"" : "") + extra + ">";
+}
+
+std::string figure(const std::string& src, const std::string& caption, int width, int height,
+                   bool lazy) {
+  if (src.empty()) return "";
+  return "<figure><a href=\"" + escape_xml(src) + "\">" +
+         image_tag(src, caption, width, height, lazy) + "</a><figcaption>" + caption +
+         "</figcaption></figure>";
+}
+
+}  // namespace
+
+std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new) {
+  std::vector<const State::Images*> by_index(c.pairs.size(), nullptr);
+  {
+    std::lock_guard lock(state_->mutex);
+    for (const auto& [index, images] : state_->images)
+      if (index < by_index.size()) by_index[index] = &images;
+  }
+  const State::Images none;
+  const auto images_of = [&](std::size_t i) { return by_index[i] ? *by_index[i] : none; };
+
+  // Failing pairs first, then missing and new files, each in path order.
+  std::vector<std::size_t> failing, passing;
+  for (const PairStatus status : {PairStatus::failed, PairStatus::missing, PairStatus::added}) {
+    for (std::size_t i = 0; i < c.pairs.size(); ++i)
+      if (c.pairs[i].status == status) failing.push_back(i);
+  }
+  for (std::size_t i = 0; i < c.pairs.size(); ++i)
+    if (c.pairs[i].status == PairStatus::passed) passing.push_back(i);
+
+  const bool ok = c.ok(allow_new);
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  html += "<title>" + std::string(ok ? "PASS" : "FAIL") + ": kinema diff " +
+          escape_xml(c.expected_dir) + " " + escape_xml(c.actual_dir) + "</title>\n";
+  html += "<style>" + std::string(page_style) + "</style>\n</head>\n<body>\n";
+  html += "<h1>kinema diff</h1>\n";
+  html += "<p class=\"summary\"><span class=\"" + std::string(ok ? "" : "bad") + "\">" +
+          escape_xml(format_summary(c)) + "</span>";
+  if (c.warned) html += " <span class=\"warn\">(" + std::to_string(c.warned) + " warned)</span>";
+  html += "</p>\n<p>expected: <code>" + escape_xml(c.expected_dir) + "</code>, actual: <code>" +
+          escape_xml(c.actual_dir) +
+          "</code>; thresholds: " + escape_xml(thresholds_text(c.thresholds)) +
+          ". Difference images: differing pixels red to yellow (a change of one level in 255 "
+          "shows), over <code>--fail</code> magenta.</p>\n";
+
+  html += "<main id=\"failures\">\n";
+  for (std::size_t k = 0; k < failing.size(); ++k) {
+    const std::size_t i = failing[k];
+    const bool lazy = k >= eager_failures;
+    const PairResult& pair = c.pairs[i];
+    const State::Images images = images_of(i);
+    const char* verdict = pair.status == PairStatus::failed    ? "FAIL"
+                          : pair.status == PairStatus::missing ? "MISSING"
+                          : allow_new                          ? "NEW (allowed)"
+                                                               : "NEW";
+    const char* kind = pair.status == PairStatus::failed    ? "failed"
+                       : pair.status == PairStatus::missing ? "missing"
+                                                            : "added";
+    html += "<article class=\"pair " + std::string(kind) + "\" id=\"pair-" + std::to_string(i) +
+            "\">\n<h2><span class=\"verdict\">" + verdict + "</span> " +
+            escape_xml(pair.relative_path) + "</h2>\n";
+    html += "<p class=\"figures\">" + escape_xml(pair_message(pair, c.thresholds, c)) + "</p>\n";
+    if (!images.problem.empty())
+      html += "<p class=\"problem\">" + escape_xml(images.problem) + "</p>\n";
+    html += "<div class=\"images\">\n";
+    html += figure(images.expected, "expected", images.width, images.height, lazy);
+    html += figure(images.actual, "actual", images.width, images.height, lazy);
+    html += figure(images.difference, "difference", images.width, images.height, lazy);
+    if (!images.expected.empty() && !images.actual.empty() && pair.compared) {
+      html +=
+          "<figure class=\"compare\"><div class=\"stack\">" +
+          image_tag(images.expected, "expected", images.width, images.height, lazy) +
+          image_tag(images.actual, "actual", images.width, images.height, lazy, " class=\"over\"") +
+          "<div class=\"line\"></div></div>"
+          "<div class=\"controls\"><input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
+          "aria-label=\"split between expected and actual\"><button "
+          "type=\"button\">flip</button><span class=\"showing\">expected | "
+          "actual</span></div><figcaption>expected left of the line, actual right; flip "
+          "(or click the picture) to switch between them whole</figcaption></figure>\n";
+    }
+    html += "</div>\n</article>\n";
+  }
+  html += "</main>\n";
+
+  html += "<details id=\"passed\"><summary>" + std::to_string(passing.size()) +
+          " passed</summary>\n<div class=\"thumbs\">\n";
+  for (const std::size_t i : passing) {
+    const PairResult& pair = c.pairs[i];
+    const State::Images images = images_of(i);
+    const bool warned = pair.compared && pair.comparison.warned;
+    html += "<figure" + std::string(warned ? " class=\"warn\"" : "") + ">";
+    if (!images.thumbnail.empty()) {
+      html += image_tag(images.thumbnail, pair.relative_path, images.thumbnail_width,
+                        images.thumbnail_height, true);
+    }
+    html += "<figcaption>" + std::string(warned ? "WARN " : "") + escape_xml(pair.relative_path) +
+            "</figcaption></figure>\n";
+  }
+  html += "</div>\n</details>\n";
+  html += "<script>" + std::string(page_script) + "</script>\n</body>\n</html>\n";
+
+  const std::string path = (fs::path(state_->directory) / "index.html").string();
+  write_file_atomic(path, html);
+  return path;
+}
+
+}  // namespace kinema

@@ -1,0 +1,103 @@
+// kinema diff's comparing, in the OpenImageIO module (oiio_module.h): two images, or two
+// directories of images pair by pair, with idiff's thresholds.
+#include "kinema/oiio/diff_job.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/text.h"
+#include "kinema/oiio/compare.h"
+#include "kinema/oiio/compare_report.h"
+#include "kinema/oiio/image_oiio.h"
+
+namespace kinema {
+namespace {
+namespace fs = std::filesystem;
+
+int diff_files(const DiffJob& o) {
+  const OIIO::ImageBuf a = read_image(o.a_path);
+  const OIIO::ImageBuf b = read_image(o.b_path);
+  const CompareResult result =
+      compare_images(a, b, o.thresholds, "'" + o.a_path + "' and '" + o.b_path + "'");
+  std::printf("Comparing \"%s\" and \"%s\"\n%s", o.a_path.c_str(), o.b_path.c_str(),
+              format_comparison(result, o.thresholds).c_str());
+  std::fflush(stdout);
+  if (!o.output_path.empty()) {
+    check_oiio_writable_format(o.output_path);
+    write_image_atomic(o.output_path, difference_image(a, b, o.thresholds.fail));
+  }
+  return result.passed ? 0 : 1;
+}
+
+// Copies B's file over A's for each failed pair and new file; returns how many it copied.
+int update_expected(const DirectoryComparison& c) {
+  int copied = 0;
+  for (const PairResult& pair : c.pairs) {
+    if (pair.status != PairStatus::failed && pair.status != PairStatus::added) continue;
+    const std::string from = (fs::path(c.actual_dir) / pair.relative_path).string();
+    const std::string to = (fs::path(c.expected_dir) / pair.relative_path).string();
+    write_file_atomic(to, read_file(from));
+    std::printf("updated %s (%s)\n", escape_for_terminal(to).c_str(),
+                pair.status == PairStatus::added ? "new" : "differed");
+    ++copied;
+  }
+  return copied;
+}
+
+int diff_directories(const DiffJob& o) {
+  if (!o.junit_path.empty()) ensure_writable_directory(fs::path(o.junit_path).parent_path());
+  std::optional<HtmlReport> html;
+  if (!o.html_dir.empty()) html.emplace(o.html_dir, o.thresholds);
+
+  DirectoryCompareOptions options;
+  options.thresholds = o.thresholds;
+  options.threads = o.threads;
+  if (html) {
+    options.on_pair = [&](std::size_t index, const PairResult& pair, const OIIO::ImageBuf* a,
+                          const OIIO::ImageBuf* b) {
+      html->add_pair(index, pair, o.a_path, o.b_path, a, b);
+    };
+  }
+  const DirectoryComparison c = compare_directories(o.a_path, o.b_path, options);
+
+  std::printf("Comparing directories \"%s\" and \"%s\"\n", escape_for_terminal(o.a_path).c_str(),
+              escape_for_terminal(o.b_path).c_str());
+  for (const PairResult& pair : c.pairs) {
+    const bool quiet_pass =
+        pair.status == PairStatus::passed && !(pair.compared && pair.comparison.warned);
+    if (o.verbose || !quiet_pass)
+      std::printf("%s\n", escape_for_terminal(format_pair(pair, o.thresholds)).c_str());
+  }
+  if (c.warned) std::printf("%d of the passed pairs warned\n", c.warned);
+  std::printf("%s\n", format_summary(c).c_str());
+  std::fflush(stdout);
+
+  if (!o.junit_path.empty()) {
+    write_file_atomic(o.junit_path, junit_report(c, o.allow_new));
+    std::printf("JUnit report: %s\n", escape_for_terminal(o.junit_path).c_str());
+  }
+  if (html) {
+    std::printf("HTML report: %s\n",
+                escape_for_terminal(html->write_index(c, o.allow_new)).c_str());
+  }
+  if (o.update) {
+    const int copied = update_expected(c);
+    std::printf("updated %d file%s in %s\n", copied, copied == 1 ? "" : "s",
+                escape_for_terminal(o.a_path).c_str());
+    // What a comparison would find now: the failures and new files are gone.
+    std::fflush(stdout);
+    return c.missing ? 1 : 0;
+  }
+  std::fflush(stdout);
+  return c.ok(o.allow_new) ? 0 : 1;
+}
+
+}  // namespace
+
+int run_diff(const DiffJob& o) { return o.directories ? diff_directories(o) : diff_files(o); }
+
+}  // namespace kinema

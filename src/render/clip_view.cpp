@@ -1,0 +1,184 @@
+#include "kinema/render/clip_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "kinema/base/error.h"
+#include "kinema/image/image.h"
+#include "nice_step.h"
+#include "smoothing.h"
+
+namespace kinema::render {
+namespace {
+
+// How far from the origin, in figure heights, a figure may reach and still be drawn
+// (analyse() says why).
+constexpr double max_distance_in_heights = 1e4;
+
+}  // namespace
+
+ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options)
+    : skeleton_(&skeleton),
+      motion_(&motion),
+      options_(options),
+      sides_(body_sides(skeleton)),
+      joints_(joint_at_tip(skeleton)),
+      linked_(offset_parents(skeleton)) {}
+
+ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
+                           const ClipOptions& options) {
+  ClipView view(skeleton, motion, options);
+  const int n = view.frame_count();
+  Pose scratch;
+  const PoseAt pose_at = [&](int f) -> const Pose& {
+    forward_kinematics(skeleton, motion.frame(f), scratch);
+    return scratch;
+  };
+  const auto extend = [](Bounds& box, const Pose& pose) {
+    for (const auto& p : pose.tip) box.extend(p);
+    for (const auto& p : pose.start) box.extend(p);
+  };
+
+  const Axis up_axis = options.up ? *options.up : detect_up_axis(skeleton);
+  const Eigen::Vector3d up = view.up_ = Eigen::Vector3d::Unit(int(up_axis));
+
+  view.figure_height_ = rest_height(skeleton, up);
+  if (!(view.figure_height_ > 1e-9)) {  // no rest pose to measure: one more pass
+    Bounds all;
+    for (int f = 0; f < n; ++f) extend(all, pose_at(f));
+    view.figure_height_ = std::max(up.dot(all.max - all.min), 1.0);
+  }
+  view.bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
+                                                     : default_bone_radius(view.figure_height_);
+
+  // The floor: under the lowest surface of any body, so that the feet touch it. Some
+  // captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so
+  // the follow camera, which sees a second or two at a time, keeps the floor under the
+  // nearby footfalls: the lowest point within 0.6 s either side (a foot is planted in
+  // every half gait cycle), smoothed. The fixed camera uses the lowest point of all.
+  std::vector<double> lowest(static_cast<std::size_t>(n), 1e300);
+  Bounds all;
+  const Eigen::Vector3f up_f = up.cast<float>();
+  for (int f = 0; f < n; ++f) {
+    const Pose& pose = pose_at(f);
+    extend(all, pose);
+    double& low = lowest[std::size_t(f)];
+    for (const Capsule& c : view.figure(pose, options.figure).capsules) {
+      low =
+          std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
+    }
+  }
+  // The renderer draws in single precision: a figure far from the origin compared with its
+  // own size loses its shape, or vanishes (a figure 1e12 units out rendered blank frames
+  // with exit 0). At 10^4 heights out, float's step is 6e-4 of the height, under a pixel at
+  // 720 rows. Refused rather than drawn wrong.
+  const double farthest = std::max(all.max.cwiseAbs().maxCoeff(), all.min.cwiseAbs().maxCoeff());
+  if (n > 0 && farthest > max_distance_in_heights * view.figure_height_) {
+    char message[200];
+    std::snprintf(message, sizeof message,
+                  "the figure (%.3g high) reaches %.3g length units from the origin, more than "
+                  "%.0f times its height: too far to draw in single precision",
+                  view.figure_height_, farthest, max_distance_in_heights);
+    throw InputError(message);
+  }
+  const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
+  const double frames_per_second = motion.frames_per_second;
+  view.ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
+  if (options.camera.mode == CameraMode::follow && n > 0) {
+    // Clamped before conversion: a window wider than the clip is the whole clip.
+    const double reach = std::clamp(std::round(0.6 * frames_per_second), 1.0, double(n));
+    const std::vector<double> envelope = sliding_minimum(lowest, int(reach));
+    view.ground_heights_ = gaussian_smooth(std::span<const double>(envelope),
+                                           0.25 * frames_per_second, SmoothEnds::renormalise);
+  }
+  lowest = {};
+
+  const Eigen::Vector3d centre = 0.5 * (all.min + all.max);
+  view.fixed_ground_centre_ = centre - up * up.dot(centre) + up * global_lowest;
+  const Eigen::Vector3d half = 0.5 * (all.max - all.min);
+  const double half_diagonal = (half - up * up.dot(half)).norm();
+  view.fixed_fade_radius_ =
+      std::max(3.0 * view.figure_height_, half_diagonal + 1.5 * view.figure_height_);
+
+  view.camera_path_ =
+      camera_path(n, pose_at, up, view.ground_heights_, view.figure_height_, frames_per_second,
+                  double(options.width) / options.height,
+                  view.bone_radius_ * options.figure.joint_radius_scale, options.camera);
+  return view;
+}
+
+Pose ClipView::pose(int frame_index) const {
+  Pose pose;
+  forward_kinematics(*skeleton_, motion_->frame(frame_index), pose);
+  return pose;
+}
+
+std::size_t ClipView::summary_bytes() const {
+  return ground_heights_.capacity() * sizeof(double) +
+         camera_path_.targets.capacity() * sizeof(Eigen::Vector3d);
+}
+
+Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
+  return make_figure(pose.start, pose.tip, sides_, joints_, linked_, style, bone_radius_);
+}
+
+Figure ClipView::figure(int frame_index, const FigureStyle& style) const {
+  return figure(pose(frame_index), style);
+}
+
+Scene ClipView::scene(int frame_index) const {
+  Scene scene;
+  scene.width = options_.width;
+  scene.height = options_.height;
+  scene.background = options_.background;
+  scene.transparent = options_.transparent;
+  scene.camera = camera(frame_index);
+  // Seen from below, the floor would lie over the figure and its shadow darken it: left out.
+  const bool from_below = up_.dot(scene.camera.eye) < ground_height(frame_index);
+  if (options_.ground && !from_below) {
+    Ground ground;
+    ground.up = up_;
+    if (options_.camera.mode == CameraMode::follow) {
+      // The floor's visible patch travels with the camera; its lines stay put.
+      const Eigen::Vector3d& target = scene.camera.target;
+      ground.centre = target - up_ * up_.dot(target) + up_ * ground_height(frame_index);
+      ground.fade_radius = 3.0 * figure_height_;
+    } else {
+      ground.centre = fixed_ground_centre_;
+      ground.fade_radius = fixed_fade_radius_;
+    }
+    ground.grid_spacing = nice_step(figure_height_ / 3.0);
+    scene.ground = ground;
+  }
+  scene.figures.push_back(figure(frame_index, options_.figure));
+  return scene;
+}
+
+std::string ClipView::label(int frame_index) const {
+  char text[64];
+  const double seconds = frame_index / motion_->frames_per_second;
+  // Resampled (a video): the source's frame shown nearest this instant. fps_warp keeps the
+  // first frame's number and the duration, so the instant is the same in both.
+  const double source_rate = options_.label_frames_per_second;
+  const int number = source_rate > 0
+                         ? motion_->first_frame + int(std::lround(seconds * source_rate))
+                         : frame_number(frame_index);
+  std::snprintf(text, sizeof text, "frame %d   %.3f s", number, seconds);
+  return text;
+}
+
+Image render_frame(Renderer& renderer, const ClipView& clip, int frame_index) {
+  Image image;
+  finish_frame(clip, frame_index, renderer.render(clip.scene(frame_index)), image);
+  return image;
+}
+
+void finish_frame(const ClipView& clip, int frame_index, const Pixels& pixels, Image& out) {
+  to_image(pixels, clip.options().transparent ? 4 : 3, out);
+  if (clip.options().label) {
+    draw_label(out, clip.label(frame_index), luminance(clip.options().background));
+  }
+}
+
+}  // namespace kinema::render

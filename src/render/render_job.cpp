@@ -1,0 +1,220 @@
+#include "kinema/render/render_job.h"
+
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/file_kind.h"
+#include "kinema/base/text.h"
+#include "kinema/image/image.h"
+#include "kinema/video/video_module.h"
+
+namespace kinema::render {
+namespace {
+
+// The frames of `motion` from number `first` to `last`, inclusive.
+Motion trim_motion(const Motion& motion, long long first, long long last) {
+  Motion trimmed = motion;
+  const std::size_t begin = std::size_t(first - motion.first_frame) * motion.channel_count;
+  const std::size_t end = std::size_t(last - motion.first_frame + 1) * motion.channel_count;
+  trimmed.channels.assign(motion.channels.begin() + std::ptrdiff_t(begin),
+                          motion.channels.begin() + std::ptrdiff_t(end));
+  trimmed.first_frame = int(first);
+  return trimmed;
+}
+
+// Only a regular file is one kinema wrote (a symlink there would be replaced); what cannot
+// be looked at counts as missing, and writing it then reports the problem.
+bool exists_as_written(const std::string& path) {
+  std::error_code unreadable;
+  return std::filesystem::is_regular_file(std::filesystem::symlink_status(path, unreadable));
+}
+
+// The video's frames are the motion's instants 0, 1/fps, 2/fps, ...: resampled as a warp
+// to another rate resamples (slerp), so that the video lasts as long as the motion. The
+// labels still count the motion's own frames.
+Motion resample_for_video(const Clip& input, const std::vector<int>& frames, double fps,
+                          ClipOptions& clip) {
+  Motion shown = trim_motion(input.motion, frames.front(), frames.back());
+  if (shown.frames_per_second != fps) {
+    clip.label_frames_per_second = shown.frames_per_second;
+    shown = warp_motion(input.skeleton, shown, fps_warp(shown, fps));
+  }
+  return shown;
+}
+
+JobSummary summary_of(JobSummary summary, const SequenceSummary& done) {
+  summary.frames_written = done.frames_written;
+  summary.bytes_written = done.bytes_written;
+  summary.seconds = done.seconds;
+  return summary;
+}
+
+JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<Renderer>& renderer,
+                     const JobRun& run) {
+  if (run.shard.count > 1)
+    throw InputError(
+        "a video is one file, so it is not split into shards (" + quote(video.path) + ")", "shard");
+  const Clip input = job.read_clip(run);
+  const std::vector<int> frames = job.frames.resolve(input.motion);
+  if (!is_contiguous(frames))
+    throw InputError(
+        "a step or gaps do not go with video output (a video has every frame; its frame "
+        "rate sets how many)",
+        "frames");
+  JobSummary summary;
+  if (job.skip_existing && exists_as_written(video.path)) {
+    summary.skipped = 1;  // written whole or not at all (an AtomicFile): nothing to resume
+    if (run.started) run.started(0);
+    return summary;
+  }
+  ClipOptions clip = job.clip;
+  const Motion shown = resample_for_video(input, frames, video.frames_per_second, clip);
+  ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
+  const ClipView view = ClipView::analyse(input.skeleton, shown, clip);
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+  video.threads = run.threads;
+  video.progress = run.progress;
+  summary.frames_to_render = view.frame_count();
+  if (run.started) run.started(summary.frames_to_render);
+  return summary_of(summary, video_module().render_video(view, *renderer, video));
+}
+
+}  // namespace
+
+std::vector<int> FrameSpec::resolve(const Motion& motion) const {
+  try {
+    return resolve_frame_list(list, motion.first_frame,
+                              motion.frame_number(motion.frame_count() - 1));
+  } catch (const InputError& e) {
+    throw InputError(e.what(), "frames");
+  }
+}
+
+std::optional<VideoOptions> RenderJob::video() const {
+  const std::optional<VideoFormat> format = video_format_for_path(output_pattern);
+  if (!format) {
+    if (fps_out || crf || !preset.empty())
+      throw InputError(
+          "a frame rate, crf and preset are for video output (NAME.mp4, .mkv, .webm, .gif); "
+          "frames are resampled by a warp to another rate",
+          fps_out ? "fps_out"
+          : crf   ? "crf"
+                  : "preset");
+    return std::nullopt;
+  }
+  const auto refuse = [&](const std::string& what, const char* subject) {
+    throw InputError(what + " does not go with video output (" + quote(output_pattern) + ")",
+                     subject);
+  };
+  if (png_level) refuse("a PNG compression level", "png_level");
+  if (frames.number_by_index)
+    refuse("index (numbering files in order; a video is one file)", "number");
+  if (has_frame_field(output_pattern))
+    throw InputError(
+        "output " + quote(output_pattern) + ": a video is one file, so its name has no %d field",
+        "output");
+  const bool h264 = *format == VideoFormat::mp4 || *format == VideoFormat::mkv;
+  if (!preset.empty() && !h264)
+    throw InputError("the preset is x264's, for .mp4 and .mkv", "preset");
+  if (crf && *format == VideoFormat::gif) throw InputError("a crf does not apply to a GIF", "crf");
+  VideoOptions video;
+  video.path = format_frame_path(output_pattern, 0);  // "%%" is "%"
+  video.format = *format;
+  video.frames_per_second = fps_out.value_or(default_frames_per_second(*format));
+  video.crf = crf.value_or(-1);
+  video.preset = preset;
+  check_video_options(video, clip.width, clip.height, clip.transparent);
+  return video;
+}
+
+void RenderJob::validate() const {
+  if (clip.width < 1 || clip.height < 1 || clip.width > Renderer::max_size ||
+      clip.height > Renderer::max_size)
+    throw InputError("the image size must be 1 to " + std::to_string(Renderer::max_size) +
+                         " a side, not " + std::to_string(clip.width) + "x" +
+                         std::to_string(clip.height),
+                     "size");
+  if (png_level && (*png_level < min_png_level || *png_level > max_png_level))
+    throw InputError("the PNG compression level must be " + std::to_string(min_png_level) + " to " +
+                         std::to_string(max_png_level),
+                     "png_level");
+  // The pins' form needs no motion: a typing error fails before any clip is read.
+  if (warp.kind == WarpRequest::Kind::map) parse_warp_pins(warp.map);
+  video();
+}
+
+Clip RenderJob::read_clip(const JobRun& run) const {
+  ReadOptions options;
+  options.frames_per_second = warp.fps_in;
+  options.motion = reading;
+  Clip clip = kinema::read_clip(skeleton_path, motion_path, options);
+  if (run.warn)
+    for (const std::string& warning : clip.warnings) run.warn(warning);
+  if (warp.requested())
+    clip.motion = warp_motion(clip.skeleton, clip.motion, make_warp_curve(clip.motion, warp));
+  return clip;
+}
+
+JobSummary RenderJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run) const {
+  validate();
+  if (const std::optional<VideoOptions> video_options = video())
+    return run_video(*this, *video_options, renderer, run);
+  // Every check that can fail comes before the first file is written.
+  const Clip input = read_clip(run);
+  const Motion& motion = input.motion;
+  const std::vector<int> resolved = frames.resolve(motion);
+  const int total = int(resolved.size());  // at most the motion's frames
+  if (total == 0) throw InputError("the motion has no frames to render", "frames");
+  const int first_number = frames.file_number(resolved, 0);
+  check_output_pattern(output_pattern, first_number, total, clip.transparent);
+
+  // This process's frames: its shard's block of the run, less the files already there
+  // with skip_existing. The view below still sees the whole motion (framing, floor and
+  // camera path come from all of it), so every shard's files match a single run's.
+  const ShardBlock block = shard_block(run.shard, total);
+  std::vector<int> frame_indices, file_numbers;
+  JobSummary summary;
+  for (int k = block.begin; k < block.end; ++k) {
+    const int number = frames.file_number(resolved, std::size_t(k));
+    if (skip_existing && exists_as_written(format_frame_path(output_pattern, number))) {
+      ++summary.skipped;
+    } else {
+      frame_indices.push_back(resolved[std::size_t(k)] - motion.first_frame);
+      file_numbers.push_back(number);
+    }
+  }
+  summary.frames_to_render = int(frame_indices.size());
+
+  const std::string first_path = format_frame_path(output_pattern, first_number);
+  ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
+  const ClipView view = ClipView::analyse(input.skeleton, motion, clip);
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+
+  SequenceOptions sequence;
+  sequence.output_pattern = output_pattern;
+  sequence.file_numbers = file_numbers;
+  sequence.png_level = png_level.value_or(default_png_level);
+  sequence.threads = run.threads;
+  sequence.progress = run.progress;
+  if (run.started) run.started(summary.frames_to_render);
+  return summary_of(summary, render_sequence(view, *renderer, frame_indices, sequence));
+}
+
+void check_output_pattern(const std::string& pattern, int first_frame_number, int file_count,
+                          bool transparent) {
+  if (file_count > 1 && !has_frame_field(pattern)) {
+    throw InputError("output pattern " + quote(pattern) + " has no %d field for " +
+                         std::to_string(file_count) + " frames (e.g. out/walk_%05d.png)",
+                     "output");
+  }
+  const std::string first_path = format_frame_path(pattern, first_frame_number);
+  check_writable_format(first_path);
+  if (transparent && file_kind_for_path(first_path) == FileKind::jpeg)
+    throw InputError(first_path + ": JPEG has no alpha channel; use .png for transparency",
+                     "transparent");
+}
+
+}  // namespace kinema::render

@@ -1,0 +1,112 @@
+#include "kinema/render/strip_job.h"
+
+#include <filesystem>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/base/number_format.h"
+#include "kinema/image/image.h"
+#include "kinema/mocap/io/read_clip.h"
+#include "kinema/render/renderer.h"
+#include "kinema/video/video_module.h"
+
+namespace kinema::render {
+namespace {
+
+std::string number_text(double value) {
+  std::string text;
+  append_number(text, value, Digits::exact);
+  return text;
+}
+
+// The warp in the library's words, for a title: "map 130:190", "speed 2", "fps 30".
+std::string describe(const WarpRequest& warp) {
+  switch (warp.kind) {
+    case WarpRequest::Kind::map:
+      return "map " + warp.map;
+    case WarpRequest::Kind::speed:
+      return "speed " + number_text(warp.speed);
+    case WarpRequest::Kind::fps:
+      return "fps " + number_text(warp.fps);
+    case WarpRequest::Kind::none:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::optional<VideoOptions> StripJob::video() const {
+  const std::optional<VideoFormat> format = video_format_for_path(output_path);
+  if (!format) {
+    if (fps_out)
+      throw InputError("a frame rate is for video output (NAME.mp4, .mkv, .webm, .gif)", "fps_out");
+    return std::nullopt;
+  }
+  VideoOptions video;
+  video.path = output_path;
+  video.format = *format;
+  video.frames_per_second = fps_out.value_or(default_frames_per_second(*format));
+  return video;
+}
+
+void StripJob::validate() const {
+  if (warp.requested() == !after_path.empty())
+    throw InputError("a strip shows either a warp of the motion or another motion, one of them",
+                     "warp");
+  if (fps_after && after_path.empty())
+    throw InputError("the rate of the other motion goes with another motion", "fps_after");
+  if (strip.columns < 1 || strip.columns > 64)
+    throw InputError("columns must be 1 to 64, not " + std::to_string(strip.columns), "columns");
+  if (strip.cell_width < 1 || strip.cell_height < 1 || strip.cell_width > Renderer::max_size ||
+      strip.cell_height > Renderer::max_size)
+    throw InputError("a cell must be 1 to " + std::to_string(Renderer::max_size) + " a side",
+                     "cell");
+  if (warp.kind == WarpRequest::Kind::map) parse_warp_pins(warp.map);
+  if (!video()) check_writable_format(output_path);
+}
+
+void StripJob::run(GlBackend gl, const std::function<void(const std::string&)>& warn) const {
+  validate();
+  const std::optional<VideoOptions> video_options = video();
+  ReadOptions reading_options;
+  reading_options.frames_per_second = warp.fps_in;
+  reading_options.motion = reading;
+  const Clip clip = read_clip(skeleton_path, motion_path, reading_options);
+  std::vector<std::string> warnings = clip.warnings;
+  const Skeleton& skeleton = clip.skeleton;
+  const Motion& before = clip.motion;
+  const std::string name =
+      std::filesystem::path(clip.format == ClipFormat::bvh ? skeleton_path : motion_path)
+          .filename()
+          .string();
+  StripOptions options = strip;
+  Motion after;
+  std::optional<WarpCurve> curve;
+  if (!after_path.empty()) {
+    after = read_other_motion(clip, after_path, fps_after, reading, &warnings);
+    options.before_name = name;
+    options.after_name = std::filesystem::path(after_path).filename().string();
+    options.title = options.before_name + " against " + options.after_name;
+  } else {
+    curve = make_warp_curve(before, warp);
+    after = warp_motion(skeleton, before, *curve);
+    options.title = name + ", warped with " + (warp_label.empty() ? describe(warp) : warp_label);
+  }
+  if (warn)
+    for (const std::string& warning : warnings) warn(warning);
+  ensure_writable_directory(std::filesystem::path(output_path).parent_path().string());
+  Renderer renderer(gl);
+  const WarpCurve* shown_curve = curve ? &*curve : nullptr;
+  if (video_options) {
+    const StripAnimation animation(renderer, skeleton, before, after, shown_curve, options,
+                                   video_options->frames_per_second);
+    video_module().write_video(*video_options, animation.width(), animation.height(),
+                               animation.frame_count(), [&](int i) { return animation.frame(i); });
+    return;
+  }
+  write_image_atomic(output_path,
+                     render_strip(renderer, skeleton, before, after, shown_curve, options));
+}
+
+}  // namespace kinema::render

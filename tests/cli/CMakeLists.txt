@@ -1,0 +1,6 @@
+# The program, run as a user runs it: every command, batch manifests, shards, the modules
+# loaded on demand.
+kinema_add_tests(kinema_cli_tests
+  SOURCES cli_test.cpp dialects_cli_test.cpp warp_cli_test.cpp frames_cli_test.cpp
+          shard_cli_test.cpp batch_test.cpp lazy_modules_test.cpp
+  LIBRARIES kinema_mocap_io)

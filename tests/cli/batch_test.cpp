@@ -1,0 +1,403 @@
+// kinema batch: a manifest's jobs write exactly the files of separate `kinema render` runs;
+// per-job options, relative paths and quoting; bad manifests fail before anything is
+// written; a failing job does not stop the others; shards over jobs; --skip-existing.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "support/test_support.h"
+
+namespace kinema {
+namespace {
+namespace fs = std::filesystem;
+
+using test::sample_amc;
+using test::sample_asf;
+
+using Files = std::map<std::string, std::string>;  // relative name -> bytes
+
+using test::files_with_bytes;
+using test::names_of;
+
+// Both hold the same files with the same bytes (names listed on failure, not bytes).
+void expect_same_files(const Files& actual, const Files& expected, const std::string& what) {
+  ASSERT_FALSE(expected.empty()) << what;
+  EXPECT_EQ(names_of(actual), names_of(expected)) << what;
+  for (const auto& [name, bytes] : expected) {
+    const auto it = actual.find(name);
+    if (it != actual.end()) {
+      EXPECT_TRUE(it->second == bytes) << what << ": " << name << " differs";
+    }
+  }
+}
+
+class BatchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::unset_scheduler_variables();
+    dir_ = test::make_temp_dir();
+  }
+  void TearDown() override {
+    test::unset_scheduler_variables();
+    fs::remove_all(dir_);
+  }
+  // Writes `text` as dir_/NAME and runs `kinema batch` on it from dir_.
+  test::RunResult batch(const std::string& name, const std::string& text,
+                        const std::string& options = "") {
+    fs::create_directories(fs::path(dir_ + "/" + name).parent_path());
+    test::write_text(dir_ + "/" + name, text);
+    return test::run_kinema("batch '" + name + "' " + options, dir_);
+  }
+  test::RunResult render(const std::string& arguments) {
+    return test::run_kinema("render -q '" + sample_asf + "' '" + sample_amc + "' " + arguments,
+                            dir_);
+  }
+  std::string dir_;
+};
+
+// The three jobs of the tests below, as manifest lines and as render options; OUT is the
+// directory all three write into.
+struct Job {
+  std::string cells;    // after skeleton,motion: output,size,frames,camera,speed,label
+  std::string options;  // the same for kinema render
+};
+const std::string header = "skeleton,motion,output,size,frames,camera,speed,label\n";
+std::vector<Job> three_jobs(const std::string& out) {
+  return {
+      {out + "/a/f_%05d.png,64x48,10:14,,,",
+       "--size 64x48 --frames 10:14 -o '" + out + "/a/f_%05d.png'"},
+      {out + "/b/f_%05d.png,48x48,20:22,fixed,,true",
+       "--size 48x48 --frames 20:22 --camera fixed --label -o '" + out + "/b/f_%05d.png'"},
+      {out + "/c/g_%03d.png,40x30,1:4,,2,",
+       "--size 40x30 --frames 1:4 --speed 2 -o '" + out + "/c/g_%03d.png'"},
+  };
+}
+std::string manifest_of(const std::vector<Job>& jobs) {
+  std::string text = header;
+  for (const Job& job : jobs) text += sample_asf + "," + sample_amc + "," + job.cells + "\n";
+  return text;
+}
+
+TEST_F(BatchCli, ThreeJobsWriteExactlyTheFilesOfThreeRenders) {
+  const auto jobs = three_jobs("batch");
+  const auto r = batch("jobs.csv", manifest_of(jobs));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:2: wrote 5 frames (64x48)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:4: wrote 4 frames (40x30)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("batch: 3 of 3 jobs done, 12 frames"), std::string::npos) << r.err;
+  for (const Job& job : three_jobs("single")) ASSERT_EQ(render(job.options).status, 0);
+  const Files single = files_with_bytes(dir_ + "/single");
+  EXPECT_EQ(single.size(), 12u);
+  expect_same_files(files_with_bytes(dir_ + "/batch"), single, "batch against render");
+}
+
+TEST_F(BatchCli, ManifestCellsOverrideTheCommandLine) {
+  // The command line sets every job's size and label; the second line sets its own.
+  const std::string manifest = "skeleton,motion,output,size,label,frames\n" + sample_asf + "," +
+                               sample_amc + ",b/one/f_%05d.png,,,5:6\n" + sample_asf + "," +
+                               sample_amc + ",b/two/f_%05d.png,40x30,no,5:6\n";
+  const auto r = batch("jobs.csv", manifest, "--size 32x24 --label --camera fixed");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(render("--frames 5:6 --size 32x24 --label --camera fixed -o 'r/one/f_%05d.png'").status,
+            0);
+  ASSERT_EQ(render("--frames 5:6 --size 40x30 --camera fixed -o 'r/two/f_%05d.png'").status, 0);
+  expect_same_files(files_with_bytes(dir_ + "/b"), files_with_bytes(dir_ + "/r"), "overrides");
+  // And the override really changes the picture: the two jobs differ.
+  EXPECT_NE(test::read_text(dir_ + "/b/one/f_00005.png"),
+            test::read_text(dir_ + "/b/two/f_00005.png"));
+}
+
+TEST_F(BatchCli, PathsAreRelativeToTheManifestsDirectory) {
+  fs::create_directories(dir_ + "/project/clips");
+  fs::copy_file(sample_asf, dir_ + "/project/clips/walk.asf");
+  fs::copy_file(sample_amc, dir_ + "/project/clips/walk.amc");
+  const auto r = batch("project/jobs.csv",
+                       "skeleton,motion,output,frames,size\n"
+                       "clips/walk.asf,clips/walk.amc,out/f_%05d.png,3:4,32x24\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/project/out")),
+            (std::set<std::string>{"f_00003.png", "f_00004.png"}));
+  EXPECT_FALSE(fs::exists(dir_ + "/out")) << "not relative to the working directory";
+}
+
+TEST_F(BatchCli, QuotedCellsCommentsBlankLinesAndCrLf) {
+  // Commas and quotes in paths, a quoted option value, a comment and a blank line.
+  const std::string odd = "clips, \"odd\"";
+  fs::create_directories(dir_ + "/" + odd);
+  fs::copy_file(sample_asf, dir_ + "/" + odd + "/walk.asf");
+  fs::copy_file(sample_amc, dir_ + "/" + odd + "/walk.amc");
+  const auto r = batch("jobs.csv",
+                       "# jobs for the test\r\n"
+                       "skeleton,motion,output,frames,size\r\n"
+                       "\r\n"
+                       "\"clips, \"\"odd\"\"/walk.asf\",\"clips, \"\"odd\"\"/walk.amc\","
+                       "\"out, \"\"q\"\"/f_%05d.png\",\"3:4\",32x24\r\n"
+                       "# done\r\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/out, \"q\"")),
+            (std::set<std::string>{"f_00003.png", "f_00004.png"}));
+}
+
+TEST_F(BatchCli, BadManifestsExitTwoWithPathAndLineAndWriteNothing) {
+  const std::string good = sample_asf + "," + sample_amc + ",out/a/f_%05d.png,32x24\n";
+  const std::string head = "skeleton,motion,output,size\n";
+  struct Case {
+    std::string text, message;  // the message after "kinema: "
+  };
+  const std::vector<Case> cases = {
+      {"skeleton,motion,output,sise\n" + good, "jobs.csv:1: unknown column 'sise'"},
+      {"skeleton,motion,threads\n", "jobs.csv:1: unknown column 'threads'"},
+      {"skeleton,motion,size\n", "jobs.csv:1: the header has no 'output' column"},
+      {"skeleton,motion,output,size,size\n", "jobs.csv:1: column 'size' appears twice"},
+      {head + good + sample_asf + ",," + "out/b/f_%05d.png,\n",
+       "jobs.csv:3: the 'motion' cell is empty"},
+      {head + good + good + sample_asf + "," + sample_amc + ",out/c/f_%05d.png,abc\n",
+       "jobs.csv:4: --size: expected WIDTHxHEIGHT (e.g. 640x480), got 'abc'"},
+      {"skeleton,motion,output,camera\n" + sample_asf + "," + sample_amc + ",o/f_%05d.png,fixd\n",
+       "jobs.csv:2: --camera: expected follow or fixed, got 'fixd'"},
+      {"skeleton,motion,output,speed\n" + sample_asf + "," + sample_amc + ",o/f_%05d.png,0\n",
+       "jobs.csv:2: --speed: expected a number from 0.001 to 1000, got '0'"},
+      {"skeleton,motion,output,frames\n" + sample_asf + "," + sample_amc + ",o/f_%05d.png,1:x\n",
+       "jobs.csv:2: --frames: '1:x': expected a frame N, a range A-B or A:B[:STEP]"},
+      {"skeleton,motion,output,speed,fps\n" + sample_asf + "," + sample_amc +
+           ",o/f_%05d.png,2,30\n",
+       "jobs.csv:2: "},
+      {"skeleton,motion,output,label\n" + sample_asf + "," + sample_amc + ",o/f_%05d.png,maybe\n",
+       "jobs.csv:2: "},
+      {"skeleton,motion,output\n" + sample_asf + "," + sample_amc + ",o/f_%05d.bmpx\n",
+       "jobs.csv:2: o/f_00001.bmpx: unknown image format"},
+      {head + good + sample_asf + "," + sample_amc + ",out/b.png\n",
+       "jobs.csv:3: 3 cells, but the header has 4 columns"},
+      {head + good + "\"" + sample_asf + "\"x," + sample_amc + ",o/f.png,\n",
+       "jobs.csv:3: a quote inside an unquoted cell"},
+      {head + good + "\"" + sample_asf + "," + sample_amc + ",o/f.png,\n",
+       "jobs.csv:3: a quoted cell that starts on this line is never closed"},
+      {"# nothing but a comment\n", "jobs.csv: no header row"},
+  };
+  for (const Case& c : cases) {
+    const auto r = batch("jobs.csv", c.text);
+    EXPECT_EQ(r.status, 2) << c.text << r.err;
+    EXPECT_EQ(r.err.rfind("kinema: " + c.message, 0), 0u) << c.text << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ + "/out")) << c.text;
+    EXPECT_FALSE(fs::exists(dir_ + "/o")) << c.text;
+  }
+  const auto missing = test::run_kinema("batch no/such.csv", dir_);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err, "kinema: no/such.csv: cannot open file: No such file or directory\n");
+  const auto directory = test::run_kinema("batch .", dir_);
+  EXPECT_EQ(directory.status, 2) << directory.err;
+}
+
+TEST_F(BatchCli, AFailingJobIsReportedAndTheOthersComplete) {
+  test::write_text(dir_ + "/bad.amc",
+                   ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1\n");
+  fs::create_directories(dir_ + "/blocked");
+  test::write_text(dir_ + "/blocked/c", "a file where a directory should be");
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  const auto r = batch("jobs.csv",
+                       "skeleton,motion,output,frames,size\n" +    //
+                           row + "out/a/f_%05d.png,3:5,32x24\n" +  // line 2
+                           sample_asf + ",missing.amc,out/b/f_%05d.png,,32x24\n" + row +
+                           "blocked/c/f_%05d.png,1:2,32x24\n" +  // line 4: cannot write
+                           sample_asf + ",bad.amc,out/d/f_%05d.png,,32x24\n" +  // line 5
+                           row + "out/e/f_%05d.png,7:8,32x24\n");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("kinema: jobs.csv:3: job failed: missing.amc: cannot open file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("kinema: jobs.csv:4: job failed: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kinema: jobs.csv:5: job failed: bad.amc:5: bone 'nosuchbone'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("batch: 2 of 5 jobs done, 5 frames"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", 3 failed"), std::string::npos) << r.err;
+  ASSERT_EQ(render("--size 32x24 --frames 3:5 -o 'single/a/f_%05d.png'").status, 0);
+  ASSERT_EQ(render("--size 32x24 --frames 7:8 -o 'single/e/f_%05d.png'").status, 0);
+  expect_same_files(files_with_bytes(dir_ + "/out"), files_with_bytes(dir_ + "/single"),
+                    "the jobs that succeeded");
+}
+
+TEST_F(BatchCli, ShardsSplitTheJobsAndTogetherEqualOneRun) {
+  std::string manifest = "skeleton,motion,output,frames,size\n";
+  for (int k = 0; k < 5; ++k) {
+    manifest += sample_asf + "," + sample_amc + ",OUT/j" + std::to_string(k) + "/f_%05d.png," +
+                std::to_string(10 + k) + ":" + std::to_string(11 + k) + ",32x24\n";
+  }
+  auto with_out = [&](const std::string& out) {
+    std::string text = manifest;
+    for (std::size_t at; (at = text.find("OUT/")) != std::string::npos;) text.replace(at, 3, out);
+    return text;
+  };
+  ASSERT_EQ(batch("one.csv", with_out("one"), "-q").status, 0);
+  const Files single = files_with_bytes(dir_ + "/one");
+  ASSERT_EQ(single.size(), 10u);
+  for (int count : {2, 7}) {  // 7: more shards than jobs, two of them empty
+    const std::string out = "sharded" + std::to_string(count);
+    for (int index = 0; index < count; ++index) {
+      const std::string shard = std::to_string(index) + "/" + std::to_string(count);
+      const auto r = batch("s.csv", with_out(out), "--shard " + shard);
+      ASSERT_EQ(r.status, 0) << shard << ": " << r.err;
+      EXPECT_NE(r.err.find(", shard " + shard), std::string::npos) << r.err;
+    }
+    expect_same_files(files_with_bytes(dir_ + "/" + out), single, out);
+  }
+  // Job k goes to shard k mod N: shard 1 of 2 runs the second and the fourth.
+  ASSERT_EQ(batch("s.csv", with_out("alone"), "--shard 1/2").status, 0);
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/alone")),
+            (std::set<std::string>{"j1/f_00011.png", "j1/f_00012.png", "j3/f_00013.png",
+                                   "j3/f_00014.png"}));
+  // --shard auto reads a Slurm array's task.
+  setenv("SLURM_ARRAY_TASK_ID", "0", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  const auto automatic = batch("s.csv", with_out("auto"), "--shard auto");
+  ASSERT_EQ(automatic.status, 0) << automatic.err;
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/auto")),
+            (std::set<std::string>{"j0/f_00010.png", "j0/f_00011.png", "j4/f_00014.png",
+                                   "j4/f_00015.png"}));
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  const auto unset = batch("s.csv", with_out("none"), "--shard auto");
+  EXPECT_EQ(unset.status, 2) << unset.err;
+}
+
+TEST_F(BatchCli, SkipExistingResumesFrameByFrame) {
+  const auto jobs = three_jobs("out");
+  ASSERT_EQ(batch("jobs.csv", manifest_of(jobs), "-q").status, 0);
+  const Files first = files_with_bytes(dir_ + "/out");
+  ASSERT_EQ(first.size(), 12u);
+  // As a pre-empted run leaves it: some frames of two jobs missing. The files that remain
+  // are marked, to show they are not written again.
+  fs::remove(dir_ + "/out/a/f_00012.png");
+  fs::remove(dir_ + "/out/c/g_003.png");
+  fs::remove(dir_ + "/out/c/g_004.png");
+  const auto old = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  for (const auto& [name, bytes] : first)
+    if (fs::exists(dir_ + "/out/" + name)) fs::last_write_time(dir_ + "/out/" + name, old);
+  const auto r = batch("jobs.csv", manifest_of(jobs), "--skip-existing");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("3 frames in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("skipped 9 frames that existed"), std::string::npos) << r.err;
+  expect_same_files(files_with_bytes(dir_ + "/out"), first, "resumed");
+  for (const auto& [name, bytes] : first) {
+    const bool rewritten =
+        name == "a/f_00012.png" || name == "c/g_003.png" || name == "c/g_004.png";
+    EXPECT_EQ(fs::last_write_time(dir_ + "/out/" + name) == old, !rewritten) << name;
+  }
+  const auto again = batch("jobs.csv", manifest_of(jobs), "--skip-existing");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.err.find(" 0 frames in"), std::string::npos) << again.err;
+}
+
+// An output ending in .mp4, .mkv, .webm or .gif makes one video, as kinema render does, with
+// the video options as columns; --skip-existing leaves out a video whose file exists.
+TEST_F(BatchCli, VideoOutputsWriteTheVideosOfRender) {
+  const std::string manifest = "skeleton,motion,output,size,frames,fps-out,crf\n" + sample_asf +
+                               "," + sample_amc + ",b/walk.mp4,64x48,1:80,,30\n" + sample_asf +
+                               "," + sample_amc + ",b/walk.gif,48x36,1:80,20,\n" + sample_asf +
+                               "," + sample_amc + ",b/f_%05d.png,32x24,5:6,,\n";
+  const auto r = batch("jobs.csv", manifest);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:2: wrote 20 frames (64x48) to b/walk.mp4"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("jobs.csv:3: wrote 14 frames (48x36) to b/walk.gif"), std::string::npos)
+      << r.err;
+  ASSERT_EQ(render("--size 64x48 --frames 1:80 --crf 30 -o r/walk.mp4").status, 0);
+  ASSERT_EQ(render("--size 48x36 --frames 1:80 --fps-out 20 -o r/walk.gif").status, 0);
+  ASSERT_EQ(render("--size 32x24 --frames 5:6 -o 'r/f_%05d.png'").status, 0);
+  const Files single = files_with_bytes(dir_ + "/r");
+  ASSERT_EQ(single.size(), 4u);
+  expect_same_files(files_with_bytes(dir_ + "/b"), single, "batch against render");
+
+  const auto old = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  fs::last_write_time(dir_ + "/b/walk.mp4", old);
+  fs::remove(dir_ + "/b/walk.gif");
+  const auto again = batch("jobs.csv", manifest, "--skip-existing");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.err.find("jobs.csv:2: wrote 0 frames"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("jobs.csv:3: wrote 14 frames"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(dir_ + "/b/walk.mp4"), old);
+  expect_same_files(files_with_bytes(dir_ + "/b"), single, "resumed");
+
+  // What a video cannot hold fails the manifest at its line, before any job runs.
+  fs::remove_all(dir_ + "/b");
+  const auto odd = batch("odd.csv", "skeleton,motion,output,size\n" + sample_asf + "," +
+                                        sample_amc + ",b/a.gif,40x30\n" + sample_asf + "," +
+                                        sample_amc + ",b/odd.mp4,41x30\n");
+  EXPECT_EQ(odd.status, 2);
+  EXPECT_NE(odd.err.find("odd.csv:3: "), std::string::npos) << odd.err;
+  EXPECT_NE(odd.err.find("needs an even width and height"), std::string::npos) << odd.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/b"));
+}
+
+TEST_F(BatchCli, AnInterruptStopsTheWholeBatchCleanly) {
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  test::write_text(dir_ + "/jobs.csv", "skeleton,motion,output,frames\n" + row +
+                                           "out/a/f_%05d.png,1:10\n" + row + "out/b/f_%05d.png,\n" +
+                                           row + "out/c/f_%05d.png,\n");
+  const std::string err = dir_ + "/err";
+  const std::string binary = KINEMA_BINARY;
+  // Started directly, not through a shell, which would make a background job ignore SIGINT.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir_.c_str()) != 0) ::_exit(126);
+    std::freopen(err.c_str(), "w", stderr);
+    ::unsetenv("DISPLAY");
+    ::execl(binary.c_str(), binary.c_str(), "batch", "jobs.csv", "--size", "160x120", "-q",
+            nullptr);
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Once the second job has written its first frame (all 396 of the sample take seconds).
+  for (int waited_ms = 0; waited_ms < 60000 && !fs::exists(dir_ + "/out/b/f_00001.png");
+       waited_ms += 5)
+    ::usleep(5000);
+  ::usleep(50000);
+  ::kill(pid, SIGTERM);
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 128 + SIGTERM);
+  int frames = 0, others = 0;
+  for (const auto& [name, bytes] : files_with_bytes(dir_ + "/out"))
+    (name.ends_with(".png") && name.find("/.") == std::string::npos ? frames : others)++;
+  EXPECT_EQ(others, 0) << "no temporary file left";
+  EXPECT_GT(frames, 10);
+  EXPECT_LT(frames, 10 + 396) << "stopped during the second job";
+  EXPECT_EQ(test::read_text(err),
+            "kinema: interrupted after 1 of 3 jobs and " + std::to_string(frames) + " frames\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/out/c")) << "the third job never started";
+}
+
+TEST_F(BatchCli, RealClipsMatchRender) {
+  KINEMA_REQUIRE_SHARED();
+  const std::string walk_asf = test::shared_path("mocap/cmu/07-walk.asf");
+  const std::string walk_amc = test::shared_path("mocap/cmu/07_05-walk.amc");
+  const std::string run_asf = test::shared_path("mocap/cmu/09-run.asf");
+  const std::string run_amc = test::shared_path("mocap/cmu/09_06-run.amc");
+  const auto r = batch("jobs.csv", "skeleton,motion,output,frames,size,fps\n" + walk_asf + "," +
+                                       walk_amc + ",b/walk/f_%05d.png,100:102,80x60,\n" + run_asf +
+                                       "," + run_amc + ",b/run/f_%05d.png,1:3,80x60,30\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(test::run_kinema("render -q '" + walk_asf + "' '" + walk_amc +
+                                 "' --frames 100:102 --size 80x60 -o r/walk/f_%05d.png",
+                             dir_)
+                .status,
+            0);
+  ASSERT_EQ(test::run_kinema("render -q '" + run_asf + "' '" + run_amc +
+                                 "' --frames 1:3 --size 80x60 --fps 30 -o r/run/f_%05d.png",
+                             dir_)
+                .status,
+            0);
+  expect_same_files(files_with_bytes(dir_ + "/b"), files_with_bytes(dir_ + "/r"), "CMU clips");
+}
+
+}  // namespace
+}  // namespace kinema

@@ -1,0 +1,292 @@
+// The kinema binary: info, positions, usage errors and input errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/kinematics.h"
+#include "support/test_support.h"
+
+namespace kinema {
+namespace {
+
+using test::sample_amc;
+using test::sample_asf;
+
+TEST(Cli, HelpListsCommands) {
+  const auto r = test::run_kinema("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  EXPECT_NE(r.out.find("positions"), std::string::npos);
+  const auto p = test::run_kinema("positions --help");
+  EXPECT_EQ(p.status, 0);
+  EXPECT_NE(p.out.find("--output"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+  for (const char* args : {"", "frobnicate", "positions --bogus a b", "info"}) {
+    const auto r = test::run_kinema(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("--help"), std::string::npos) << args;
+  }
+}
+
+TEST(Cli, VersionIsTheProjectsWithItsBackends) {
+  const auto r = test::run_kinema("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("kinema " KINEMA_VERSION " (OpenGL backends: ", 0), 0u) << r.out;
+  EXPECT_TRUE(r.out.find("egl") != std::string::npos || r.out.find("osmesa") != std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, HelpCommandAndUsageLinesSayKinema) {
+  const auto all = test::run_kinema("help");
+  EXPECT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(all.out, test::run_kinema("--help").out);
+  EXPECT_NE(all.out.find("Usage: kinema [OPTIONS] SUBCOMMAND"), std::string::npos) << all.out;
+  const auto render = test::run_kinema("help render");
+  EXPECT_EQ(render.status, 0) << render.err;
+  EXPECT_EQ(render.out, test::run_kinema("render --help").out);
+  EXPECT_NE(render.out.find("Usage: kinema render [OPTIONS] SKELETON [MOTION]"), std::string::npos)
+      << render.out;
+  // Not the path the binary was started by.
+  EXPECT_EQ(render.out.find(KINEMA_BINARY), std::string::npos);
+  const auto typo = test::run_kinema("help rendr");
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_EQ(typo.err,
+            "kinema help: unknown command 'rendr'; did you mean 'render'? (see "
+            "'kinema help --help')\n");
+}
+
+// CLI11's own texts ("A subcommand is required", "Could not convert", "The following
+// arguments were not expected: fixed --cam") become one line in kinema's words.
+TEST(Cli, UsageErrorsInKinemasWords) {
+  const std::string clip = "'" + sample_asf + "' '" + sample_amc + "' ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"rende", "kinema: unknown command 'rende'; did you mean 'render'? (see 'kinema --help')"},
+      {"postions " + clip, "kinema: unknown command 'postions'; did you mean 'positions'?"},
+      {"frobnicate",
+       "kinema: unknown command 'frobnicate' (the commands are help, info, "
+       "positions, render, batch, diff, warp, strip and convert)"},
+      {"", "kinema: no command given (the commands are help, info, positions"},
+      {"render " + clip + "--sise 64x48",
+       "kinema render: unknown option '--sise'; did you mean '--size'? (see 'kinema render "
+       "--help')"},
+      {"render " + clip + "--cam fixed",
+       "kinema render: unknown option '--cam'; did you mean '--camera'?"},
+      {"render " + clip + "--sizes=64x48",
+       "kinema render: unknown option '--sizes'; did you mean '--size'?"},
+      {"render " + clip + "--frobnicate", "kinema render: unknown option '--frobnicate' (see"},
+      {"render " + clip + "--size abc",
+       "kinema render: --size: expected WIDTHxHEIGHT (e.g. 640x480), got 'abc'"},
+      {"render " + clip + "--size 0x48",
+       "kinema render: --size: expected a width and height from 1 to 16384, got '0x48'"},
+      {"render " + clip + "--threads 1.5",
+       "kinema render: --threads: expected a whole number from 1 to 256, got '1.5'"},
+      {"render " + clip + "--camera fixd",
+       "kinema render: --camera: expected follow or fixed, got 'fixd'"},
+      {"render " + clip + "--elevation 100",
+       "kinema render: --elevation: expected a number from -90 to 90, got '100'"},
+      {"render " + clip + "--fov nan", "kinema render: --fov: expected a finite number, got 'nan'"},
+      {"render " + clip + "--size", "kinema render: --size: needs a value"},
+      {"render", "kinema render: missing SKELETON (see 'kinema render --help')"},
+      {"warp " + clip, "kinema warp: missing --output"},
+      {"warp " + clip + "-o w.amc", "kinema warp: give one of --map, --speed or --fps"},
+      {"warp " + clip + "-o w.amc --speed 2 --fps 30",
+       "kinema warp: give only one of --map, --speed or --fps"},
+      {"positions " + clip + "extra", "kinema positions: unexpected argument 'extra'"},
+      {"info", "kinema info: missing SKELETON (or --gl)"},
+      {"--max-input-size 10Q info " + clip,
+       "kinema info: --max-input-size: '10Q' is not a size such as 4096, 500M or 4G"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = test::run_kinema(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    for (const char* raw : {"Could not convert", "not expected", "is required", "Excludes",
+                            "A subcommand", "not in range", "not in {"})
+      EXPECT_EQ(r.err.find(raw), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+// The library says the quantity ("larger than the input limit of 999 bytes"); the command
+// line adds the option that changes it.
+TEST(Cli, TheOptionThatFixesALibraryErrorIsNamedByTheCli) {
+  const auto r = test::run_kinema("--max-input-size 999 info '" + sample_asf + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "kinema: " + sample_asf +
+                       ": larger than the input limit of 999 bytes (--max-input-size raises it)\n");
+}
+
+// '-' reads the motion (AMC) or the clip (BVH) from standard input; positions, warp and
+// convert write to standard output with -o - (positions also without -o), and an error
+// writes nothing there.
+TEST(Cli, StandardInputAndOutput) {
+  const std::string dir = test::make_temp_dir();
+  const std::string expected =
+      test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "'").out;
+  ASSERT_GT(expected.size(), 1000u);
+  const auto piped =
+      test::run_kinema("positions '" + sample_asf + "' - -o - < '" + sample_amc + "'");
+  EXPECT_EQ(piped.status, 0) << piped.err;
+  EXPECT_EQ(piped.out, expected);
+
+  const auto warped =
+      test::run_kinema("warp '" + sample_asf + "' - --speed 2 -o - < '" + sample_amc + "'");
+  ASSERT_EQ(warped.status, 0) << warped.err;
+  ASSERT_EQ(test::run_kinema("warp '" + sample_asf + "' '" + sample_amc + "' --speed 2 -o '" + dir +
+                             "/w.amc'")
+                .status,
+            0);
+  EXPECT_EQ(warped.out, test::read_text(dir + "/w.amc"));
+  EXPECT_NE(warped.out.find(":FULLY-SPECIFIED"), std::string::npos);
+
+  // A BVH through both ends: convert writes it to stdout, warp and info read it from stdin.
+  const auto bvh = test::run_kinema("convert '" + sample_asf + "' '" + sample_amc + "' -o -");
+  ASSERT_EQ(bvh.status, 0) << bvh.err;
+  EXPECT_EQ(bvh.out.rfind("HIERARCHY", 0), 0u);
+  test::write_text(dir + "/c.bvh", bvh.out);
+  const auto bvh_warped = test::run_kinema("warp - --speed 2 -o - < '" + dir + "/c.bvh'");
+  ASSERT_EQ(bvh_warped.status, 0) << bvh_warped.err;
+  EXPECT_EQ(bvh_warped.out.rfind("HIERARCHY", 0), 0u);
+  const auto info = test::run_kinema("info - < '" + dir + "/c.bvh'");
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("frames   396"), std::string::npos) << info.out;
+
+  // Errors name standard input and write nothing to standard output.
+  test::write_text(dir + "/bad.amc",
+                   ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1 2 3\n");
+  for (const std::string command : {"positions", "warp --speed 2 -o -", "convert -o -"}) {
+    const auto bad = test::run_kinema(command + " '" + sample_asf + "' - < '" + dir + "/bad.amc'");
+    EXPECT_EQ(bad.status, 2) << command;
+    EXPECT_EQ(bad.out, "") << command;
+    EXPECT_EQ(bad.err.rfind("kinema: <stdin>:5: bone 'nosuchbone'", 0), 0u) << command << bad.err;
+  }
+  const auto twice = test::run_kinema("positions - - < '" + sample_amc + "'");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("standard input can be read once"), std::string::npos) << twice.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, InfoDescribesSampleSkeletonAndMotion) {
+  const auto r = test::run_kinema("info '" + sample_asf + "' '" + sample_amc + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("lfemur"), std::string::npos);
+  EXPECT_NE(r.out.find("fps      120"), std::string::npos);
+  // From the first frame to the last (Motion::duration_seconds): 395 / 120, not 396 / 120.
+  EXPECT_NE(r.out.find("duration 3.292 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bounds"), std::string::npos);
+}
+
+TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/bad.amc",
+                   ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\nnosuchbone 1 2 3\n");
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + dir + "/bad.amc' -o '" +
+                                  dir + "/out.csv'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("kinema: " + dir + "/bad.amc:5: bone 'nosuchbone'", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "only bad.amc";
+  const auto missing = test::run_kinema("info /nonexistent.asf");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err, "kinema: /nonexistent.asf: cannot open file: No such file or directory\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, OutputThroughSymlinksAndDevices) {
+  const std::string dir = test::make_temp_dir();
+  const std::string args = "positions '" + sample_asf + "' '" + sample_amc + "' -o ";
+  // A symlink at the output name is replaced, never followed: whoever planted it cannot
+  // make kinema overwrite the file it points to.
+  test::write_text(dir + "/real.csv", "old");
+  std::filesystem::create_symlink(dir + "/real.csv", dir + "/link.csv");
+  ASSERT_EQ(test::run_kinema(args + "'" + dir + "/link.csv'").status, 0);
+  EXPECT_FALSE(std::filesystem::is_symlink(dir + "/link.csv"));
+  EXPECT_GT(std::filesystem::file_size(dir + "/link.csv"), 1000u);
+  EXPECT_EQ(test::read_text(dir + "/real.csv"), "old");
+  // A device is written to, not replaced (a copy of /dev/null, where mknod is allowed).
+  const std::string device = dir + "/null";
+  if (std::system(("mknod -m 666 '" + device + "' c 1 3 2>/dev/null").c_str()) == 0) {
+    ASSERT_EQ(test::run_kinema(args + "'" + device + "'").status, 0);
+    EXPECT_TRUE(std::filesystem::is_character_file(device));
+  }
+  const auto out = test::run_kinema(args + "/dev/stdout");
+  EXPECT_EQ(out.status, 0);
+  EXPECT_EQ(out.out.rfind("frame,bone,x,y,z\n1,root,", 0), 0u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, PositionsCsvShape) {
+  const std::string dir = test::make_temp_dir();
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "' -o '" + dir +
+                                  "/p.csv'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir + "/p.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "frame,bone,x,y,z");
+  EXPECT_EQ(first.rfind("1,root,", 0), 0u) << first;
+  std::filesystem::remove_all(dir);
+}
+
+// Every coordinate, root rows and bone rows alike, reads back as the double forward
+// kinematics computed (before: %.9g, 9 significant digits, so 1e-6 was lost beyond 1000
+// length units, and the root's rows looked shorter than the bones').
+TEST(Cli, PositionsAreWrittenExactly) {
+  const auto r = test::run_kinema("positions '" + sample_asf + "' '" + sample_amc + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Clip clip = read_clip(sample_asf, sample_amc);
+  const Poses poses = forward_kinematics(clip.skeleton, clip.motion);
+  const auto rows = test::parse_positions_csv(r.out);
+  const std::size_t bones = clip.skeleton.bones.size();
+  ASSERT_EQ(rows.size(), std::size_t(poses.frame_count()) * bones);
+  int inexact = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Eigen::Vector3d& tip = poses.tips(int(i / bones))[i % bones];
+    inexact += rows[i].x != tip.x() || rows[i].y != tip.y() || rows[i].z != tip.z();
+  }
+  EXPECT_EQ(inexact, 0) << "of " << rows.size() << " rows";
+}
+
+// `kinema positions` against the independent implementation, every frame and bone.
+void expect_cli_matches_reference(const std::string& asf, const std::string& amc,
+                                  const std::string& reference) {
+  const auto r = test::run_kinema("positions '" + test::shared_path("mocap/cmu/" + asf) + "' '" +
+                                  test::shared_path("mocap/cmu/" + amc) + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto expected =
+      test::parse_positions_csv(test::read_text(test::shared_path("mocap/reference/" + reference)));
+  const auto actual = test::parse_positions_csv(r.out);
+  ASSERT_EQ(actual.size(), expected.size());
+  ASSERT_GT(actual.size(), 1000u);
+  // Same frames and bones in the same order; coordinates within 1e-4.
+  double worst = 0;
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    ASSERT_EQ(actual[i].frame, expected[i].frame) << "row " << i;
+    ASSERT_EQ(actual[i].bone, expected[i].bone) << "row " << i;
+    worst =
+        std::max({worst, std::abs(actual[i].x - expected[i].x),
+                  std::abs(actual[i].y - expected[i].y), std::abs(actual[i].z - expected[i].z)});
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(CliCmu, PositionsWalk) {
+  KINEMA_REQUIRE_SHARED();
+  expect_cli_matches_reference("07-walk.asf", "07_05-walk.amc", "07_05-walk.positions.csv");
+}
+
+TEST(CliCmu, PositionsRun) {
+  KINEMA_REQUIRE_SHARED();
+  expect_cli_matches_reference("09-run.asf", "09_06-run.amc", "09_06-run.positions.csv");
+}
+
+}  // namespace
+}  // namespace kinema

@@ -1,0 +1,124 @@
+// BVH figures through the renderer: a joint's bone is the segment from its parent, the
+// sides come from the names, and the framing does not depend on the length unit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "kinema/mocap/bvh/bvh.h"
+#include "kinema/render/clip_view.h"
+#include "kinema/render/figure.h"
+#include "kinema/render/renderer.h"
+#include "support/render_support.h"
+#include "support/test_support.h"
+
+namespace kinema::render {
+namespace {
+
+using test::Box;
+using test::figure_box;
+
+const char* const leg_bvh =
+    "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
+    " JOINT LeftKnee\n {\n  OFFSET 1 -4 0\n  CHANNELS 1 Xrotation\n  End Site\n  {\n"
+    "   OFFSET 0 -4 0\n  }\n }\n JOINT RightKnee\n {\n  OFFSET -1 -4 0\n  CHANNELS 1 Xrotation\n"
+    "  End Site\n  {\n   OFFSET 0 -4 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 8 0 0 "
+    "0\n";
+
+TEST(BvhFigure, SegmentsRunFromEachJointToItsChildren) {
+  const Clip clip = parse_bvh(leg_bvh, "leg.bvh");
+  const std::vector<int> linked = offset_parents(clip.skeleton);
+  EXPECT_EQ(linked, (std::vector<int>{-1, 0, 1, 0, 3}));
+  Pose pose;
+  forward_kinematics(clip.skeleton, clip.motion.frame(0), pose);
+  const std::vector<BodySide> sides = body_sides(clip.skeleton);
+  const Figure figure = make_figure(pose.start, pose.tip, sides, joint_at_tip(clip.skeleton),
+                                    linked, FigureStyle{}, 0.1);
+  int segments = 0;
+  for (const Capsule& c : figure.capsules) {
+    if ((c.end - c.start).norm() < 1e-6) continue;  // a joint's sphere
+    ++segments;
+  }
+  EXPECT_EQ(segments, 4);  // hip to each knee, each knee to its foot
+  // The hip-to-knee segment on the left is drawn in the left colour.
+  const Eigen::Vector3f hip(0, 8, 0), left_knee(1, 4, 0);
+  bool found = false;
+  for (const Capsule& c : figure.capsules)
+    if ((c.start - hip).norm() < 1e-6 && (c.end - left_knee).norm() < 1e-6) {
+      found = true;
+      EXPECT_EQ(c.color.b, FigureStyle{}.left.b);
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(BvhFigure, SidesFromTheUsualNames) {
+  Skeleton s;
+  for (const char* name : {"Hips", "LeftArm", "RightArm", "thigh_l", "thigh_r", "l_hand", "r_hand",
+                           "LHipJoint", "RHipJoint", "LowerBack", "thigh_l_end"}) {
+    Bone bone;
+    bone.name = name;
+    s.bones.push_back(bone);
+  }
+  using enum BodySide;
+  EXPECT_EQ(body_sides(s), (std::vector<BodySide>{centre, left, right, left, right, left, right,
+                                                  left, right, centre, left}));
+}
+
+// The CMU walk's OFFSETs and root positions times `scale` (inches to metres, say).
+std::string scaled_walk(double scale) {
+  std::istringstream in(test::read_text(test::shared_path("mocap/bvh/cmu_12_01-walk.bvh")));
+  std::string out, line;
+  bool rows = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    if (first == "OFFSET" || rows) {
+      std::vector<double> v;
+      for (double x; words >> x;) v.push_back(x);
+      if (rows) v.insert(v.begin(), std::stod(first));
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!rows || i < 3) v[i] *= scale;
+      out += rows ? "" : "OFFSET ";
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) out += ' ';
+        out += std::to_string(v[i]);
+      }
+      out += "\n";
+      continue;
+    }
+    out += line + "\n";
+    if (first == "Frame") rows = true;
+  }
+  return out;
+}
+
+TEST(BvhFigure, CmuWalkIsFramedAlikeInAnyUnit) {
+  KINEMA_REQUIRE_SHARED();
+  ClipOptions options;
+  options.width = 320;
+  options.height = 240;
+  options.ground = false;  // the grid's lines fall at round numbers of the unit
+  Renderer renderer;
+  std::vector<Box> boxes;
+  for (double scale : {1.0, 0.0254, 100.0}) {
+    const Clip clip = parse_bvh(scaled_walk(scale), "walk.bvh");
+    const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, options);
+    EXPECT_EQ(view.up(), Eigen::Vector3d::UnitY());
+    boxes.push_back(figure_box(renderer.render(view.scene(200))));
+  }
+  const Box& a = boxes[0];
+  EXPECT_GT(a.count, 1500);                    // both sides drawn
+  EXPECT_GT(a.y1 - a.y0, options.height / 2);  // fills most of the height
+  EXPECT_GT(a.x0, 2);
+  EXPECT_LT(a.y1, options.height - 3);
+  for (const Box& b : boxes) {
+    EXPECT_LE(std::abs(b.x0 - a.x0) + std::abs(b.x1 - a.x1), 2);
+    EXPECT_LE(std::abs(b.y0 - a.y0) + std::abs(b.y1 - a.y1), 2);
+    EXPECT_NEAR(b.count, a.count, 0.02 * a.count);
+  }
+}
+
+}  // namespace
+}  // namespace kinema::render

@@ -1,0 +1,348 @@
+// Comparison strips: which instants and frames the columns show, the layout, and the
+// command line. The pictures themselves are in the golden suite.
+#include "kinema/render/strip.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "kinema/base/error.h"
+#include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/oiio/image_oiio.h"
+#include "support/render_support.h"
+#include "support/test_support.h"
+
+namespace kinema::render {
+namespace {
+
+using test::sample_amc;
+using test::sample_asf;
+
+Motion frames(int count, double fps) {
+  Motion m;
+  m.channel_count = 1;
+  m.channels.assign(std::size_t(count), 0.0);
+  m.frames_per_second = fps;
+  return m;
+}
+
+TEST(Strip, InstantsSpanTheLongerMotion) {
+  const auto t = strip_instants(frames(121, 120), frames(241, 120), 5);  // 1 s and 2 s
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_DOUBLE_EQ(t[2], 1.0);
+  EXPECT_DOUBLE_EQ(t.back(), 2.0);
+  EXPECT_EQ(strip_instants(frames(10, 120), frames(10, 120), 1), std::vector<double>{0.0});
+}
+
+TEST(Strip, FrameAtAnInstantIsTheNearestClamped) {
+  const Motion m = frames(121, 120);
+  EXPECT_EQ(frame_index_at(m, 0.0), 0);
+  EXPECT_EQ(frame_index_at(m, 0.5), 60);
+  EXPECT_EQ(frame_index_at(m, 0.504), 60);
+  EXPECT_EQ(frame_index_at(m, 0.505), 61);
+  EXPECT_EQ(frame_index_at(m, 5.0), 120);              // past the end: the last frame
+  EXPECT_EQ(frame_index_at(frames(31, 30), 0.5), 15);  // at its own rate
+}
+
+class StripRender : public testing::Test {
+ protected:
+  static render::Renderer& renderer() {
+    static render::Renderer instance(test::gl_backend());
+    return instance;
+  }
+  Skeleton skeleton = read_asf(sample_asf);
+  Motion motion = read_amc(sample_amc, skeleton);
+};
+
+TEST_F(StripRender, LayoutOfRowsOverlayAndNoCurve) {
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 120;
+  options.cell_height = 90;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const OIIO::ImageBuf rows =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
+  options.overlay = true;
+  const OIIO::ImageBuf overlay =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
+  options.overlay = false;
+  const OIIO::ImageBuf plain =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
+  // Same width; the overlay has one row fewer, the strip without a curve no plot.
+  EXPECT_EQ(rows.spec().width, overlay.spec().width);
+  EXPECT_GT(rows.spec().width, 3 * 120);
+  EXPECT_EQ(rows.spec().height - overlay.spec().height, 90 + 4);
+  EXPECT_LT(plain.spec().height, rows.spec().height);
+  EXPECT_EQ(rows.spec().nchannels, 3);
+}
+
+// The pixels of `image` in `roi` with a saturated colour (the figure's orange and blue, the
+// curve's red): max - min channel over 0.25.
+OIIO::ROI saturated_box(const OIIO::ImageBuf& image, OIIO::ROI roi) {
+  OIIO::ROI box;
+  box.xbegin = box.ybegin = 1 << 30;
+  box.xend = box.yend = -1;
+  float p[3];
+  for (int y = roi.ybegin; y < roi.yend; ++y)
+    for (int x = roi.xbegin; x < roi.xend; ++x) {
+      image.getpixel(x, y, p, 3);
+      if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 0.25f) {
+        box.xbegin = std::min(box.xbegin, x), box.xend = std::max(box.xend, x + 1);
+        box.ybegin = std::min(box.ybegin, y), box.yend = std::max(box.yend, y + 1);
+      }
+    }
+  if (box.xend < 0) return {};
+  box.zbegin = 0, box.zend = 1, box.chbegin = 0, box.chend = 3;
+  return box;
+}
+
+// Whether every pixel of `roi` has the colour of pixel (x, y).
+bool uniform(const OIIO::ImageBuf& image, OIIO::ROI roi) {
+  const auto stats = OIIO::ImageBufAlgo::computePixelStats(image, roi);
+  for (int c = 0; c < 3; ++c)
+    if (stats.max[std::size_t(c)] != stats.min[std::size_t(c)]) return false;
+  return true;
+}
+
+constexpr int font_at_small_cells = 12, margin_at_small_cells = 12 * 9;
+
+TEST_F(StripRender, OneColumnKeepsThePlotAsWideAsTheCellAndTheTitleInside) {
+  StripOptions options;
+  options.columns = 1;
+  options.cell_width = 320;
+  options.cell_height = 240;
+  options.title = "a title far wider than one narrow column of the strip, and then some more";
+  const WarpCurve curve = speed_warp(motion, 2);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
+  // Before: the plot was at least 48 text heights wide, and the title widened the strip.
+  const int font = 240 / 15;
+  EXPECT_EQ(strip.spec().width, font * 9 + 320 + 4);
+  // The title ends before the right edge: the last columns of its line are untouched.
+  const int w = strip.spec().width;
+  EXPECT_TRUE(uniform(strip, OIIO::ROI(w - 4, w, 0, font * 2)));
+}
+
+TEST_F(StripRender, SmallCellsKeepLabelsInsideAndThePlotAsWideAsTheCells) {
+  StripOptions options;
+  options.cell_width = 80;
+  options.cell_height = 60;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
+  // 6 cells of 80 and 5 gaps; before, the plot made it 576 + 112 wide.
+  EXPECT_EQ(strip.spec().width, margin_at_small_cells + 6 * 80 + 5 * 4 + 4);
+  // Each cell's label ends inside its cell: no dark text in the last 3 columns of its label
+  // band (before, "0.00 s  frame 1" at 11 px ran on past the cell's edge and was cut).
+  for (int c = 0; c < 6; ++c) {
+    const int right = margin_at_small_cells + c * 84 + 80;
+    const auto stats =
+        OIIO::ImageBufAlgo::computePixelStats(strip, OIIO::ROI(right - 3, right, 60 - 16, 60));
+    EXPECT_GT(*std::min_element(stats.min.begin(), stats.min.end()), 0.3f) << "column " << c;
+  }
+}
+
+// One 80 px cell: the legend beneath the plot in one column, the plotting area between
+// narrower margins. Before, two columns of 40 px ran into each other and the margins left
+// the area no width at all.
+TEST_F(StripRender, OneSmallColumnStacksTheLegendAndKeepsAPlottingArea) {
+  StripOptions options;
+  options.columns = 1;
+  options.cell_width = 80;
+  options.cell_height = 60;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), &curve, options));
+  const int plot_top = 2 * (60 + 4), height = strip.spec().height;
+  // The legend's swatches of the curve's red (its first and last entry) in the left column,
+  // one above the other: two runs of red rows at x = margin + font.
+  const int x = margin_at_small_cells + font_at_small_cells;
+  int runs = 0;
+  bool in_run = false;
+  for (int y = plot_top; y < height; ++y) {
+    float p[3];
+    strip.getpixel(x, y, p, 3);
+    const bool red = std::abs(p[0] - 0.80f) < 0.02f && std::abs(p[1] - 0.16f) < 0.02f &&
+                     std::abs(p[2] - 0.30f) < 0.02f;
+    runs += red && !in_run;
+    in_run = red;
+  }
+  EXPECT_EQ(runs, 2);
+  // The curve itself: red (saturated) pixels within the plot's top part, right of the
+  // ticks' numbers, a plotting area some 30 px wide.
+  const OIIO::ROI curve_box =
+      saturated_box(strip, OIIO::ROI(margin_at_small_cells + 30, margin_at_small_cells + 80,
+                                     plot_top, plot_top + 12 * 14));
+  ASSERT_TRUE(curve_box.defined());
+  EXPECT_GE(curve_box.width(), 20);
+  EXPECT_GE(curve_box.height(), 40);
+}
+
+TEST_F(StripRender, LongNamesAreShortenedInTheMiddleNotCutAtTheLeft) {
+  StripOptions options;
+  options.columns = 2;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  options.before_name = "an_extremely_long_motion_capture_file_name_that_goes_on_and_on.amc";
+  options.after_name = options.before_name;
+  const WarpCurve curve = speed_warp(motion, 1.5);
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(
+      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), nullptr, options));
+  // The left edge of the margin is page colour in every row: no text runs off it.
+  EXPECT_TRUE(uniform(strip, OIIO::ROI(0, 4, 0, strip.spec().height)));
+}
+
+TEST_F(StripRender, ColumnCameraMakesTheFigureFillItsCell) {
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 320;
+  options.cell_height = 240;
+  const WarpCurve curve = speed_warp(motion, 1.25);
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const int margin = 16 * 9;
+  const OIIO::ROI first_cell(margin, margin + 320, 0, 240);
+  const OIIO::ImageBuf column =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
+  options.camera = StripCamera::fixed;
+  const OIIO::ImageBuf fixed =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, nullptr, options));
+  const int column_height = saturated_box(column, first_cell).height();
+  const int fixed_height = saturated_box(fixed, first_cell).height();
+  RecordProperty("column_figure_px", column_height);
+  RecordProperty("fixed_figure_px", fixed_height);
+  EXPECT_GT(column_height, 240 * 6 / 10);  // was about 95 px
+  EXPECT_LT(fixed_height, 240 / 2);
+}
+
+TEST_F(StripRender, AnEndedMotionSaysSoOnceThenLeavesItsCellsEmpty) {
+  StripOptions options;
+  options.columns = 4;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  const WarpCurve curve = speed_warp(motion, 2);  // the warped motion lasts half as long
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const OIIO::ImageBuf strip =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
+  const int margin = 12 * 9, y = 120 + 4;
+  const auto cell = [&](int c) {
+    return OIIO::ROI(margin + c * 164, margin + c * 164 + 160, y, y + 120);
+  };
+  // Instants 0, 1.10, 2.19, 3.29 s; the warped motion ends at 1.64 s.
+  EXPECT_TRUE(saturated_box(strip, cell(1)).defined());   // a figure
+  EXPECT_FALSE(saturated_box(strip, cell(2)).defined());  // no figure: "ended at 1.65 s"
+  EXPECT_FALSE(uniform(strip, cell(2)));                  // but the text
+  EXPECT_TRUE(uniform(strip, cell(3)));                   // said once
+}
+
+TEST_F(StripRender, PlotOfAnFpsWarpIsInSecondsAndShowsTheIdentity) {
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  const WarpCurve curve = fps_warp(motion, 30);
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const OIIO::ImageBuf strip =
+      to_image_buf(render_strip(renderer(), skeleton, motion, warped, &curve, options));
+  const int font = 12, margin = font * 9, plot_top = 2 * (120 + 4);
+  const int plot_height = strip.spec().height - plot_top;
+  // The curve's red inside the plotting area (left of the legend): in seconds it runs from
+  // the bottom-left corner to the top-right one, as tall as the area. In frames (120 fps
+  // against 30) it rose to a quarter of it.
+  const int grid_width = 3 * 160 + 2 * 4, area_width = grid_width - font * 5 - font * 14;
+  const OIIO::ROI area(margin + font * 5 + 4, margin + font * 5 + area_width - 4, plot_top,
+                       plot_top + plot_height);
+  const OIIO::ROI red = saturated_box(strip, area);
+  ASSERT_TRUE(red.defined());
+  EXPECT_GT(red.height(), 0.8 * (plot_height - font * 5));
+}
+
+TEST_F(StripRender, TooLargeIsAnInputError) {
+  StripOptions options;
+  options.columns = 64;
+  options.cell_width = 1000;
+  const WarpCurve curve = speed_warp(motion, 2);
+  EXPECT_THROW(render_strip(renderer(), skeleton, motion, motion, &curve, options), InputError);
+}
+
+TEST(StripCli, WritesOnePngOfTheExpectedSize) {
+  const std::string dir = test::make_temp_dir();
+  const auto r =
+      test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                       "' --map 100:150 --columns 4 --cell 160x120 -o '" + dir + "/sub/strip.png'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const OIIO::ImageBuf strip = read_image(dir + "/sub/strip.png");
+  EXPECT_GT(strip.spec().width, 4 * 160);
+  EXPECT_GT(strip.spec().height, 2 * 120);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir + "/sub"), {}), 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StripCli, AfterAnotherMotion) {
+  const std::string dir = test::make_temp_dir();
+  ASSERT_EQ(test::run_kinema("warp '" + sample_asf + "' '" + sample_amc + "' --speed 0.8 -o '" +
+                             dir + "/slow.amc'")
+                .status,
+            0);
+  const auto r =
+      test::run_kinema("strip '" + sample_asf + "' '" + sample_amc + "' --after '" + dir +
+                       "/slow.amc' --columns 3 --cell 160x120 -o '" + dir + "/s.png'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s.png"));
+  std::filesystem::remove_all(dir);
+}
+
+// The --after motion plays at its own rate: what its file records (the comment kinema's
+// warp wrote), or --fps-after. Before, it took the first motion's rate (120).
+TEST(StripCli, AfterMotionAtItsOwnRate) {
+  const std::string dir = test::make_temp_dir();
+  ASSERT_EQ(test::run_kinema("warp '" + sample_asf + "' '" + sample_amc + "' --fps 30 -o '" + dir +
+                             "/w30.amc'")
+                .status,
+            0);
+  const auto strip = [&](const std::string& name, const std::string& rate) {
+    const auto r = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc + "' --after '" +
+                                    dir + "/w30.amc' " + rate + " --columns 3 --cell 80x60 -o '" +
+                                    dir + "/" + name + "'");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return test::read_text(dir + "/" + name);
+  };
+  const std::string own = strip("own.png", "");
+  EXPECT_FALSE(own.empty());
+  EXPECT_EQ(own, strip("at30.png", "--fps-after 30"));
+  EXPECT_NE(own, strip("at120.png", "--fps-after 120"));  // 99 frames at 120: ends early
+  const auto alone = test::run_kinema("strip '" + sample_asf + "' '" + sample_amc +
+                                      "' --speed 2 --fps-after 30 -o '" + dir + "/x.png'");
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("--fps-after"), std::string::npos) << alone.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
+  const std::string dir = test::make_temp_dir();
+  const std::string out = " -o '" + dir + "/s.png'";
+  const std::string base = "strip '" + sample_asf + "' '" + sample_amc + "' ";
+  for (const std::string& args :
+       std::vector<std::string>{base + out,                              // no warp
+                                base + "--map 100:150 --speed 2" + out,  // two warps
+                                base + "--map 150:100,120:130" + out,    // pins not increasing
+                                base + "--speed 0" + out,                // speed 0
+                                base + "--speed 2 --columns 0" + out,    // no columns
+                                base + "--speed 2 --cell 0x10" + out,    // empty cell
+                                base + "--speed 2 --after /nonexistent.amc" + out,  // two sources
+                                base + "--speed 2 -o '" + dir + "/s.xyz'",  // unknown format
+                                "strip '" + sample_asf + "' /nonexistent.amc --speed 2" + out}) {
+    const auto r = test::run_kinema(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace kinema::render

@@ -1,0 +1,76 @@
+// Shared by the renderer's tests: which OpenGL backend they draw with, the one renderer
+// they draw with, and the thresholds of the golden comparison.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+
+#include "kinema/oiio/image_oiio.h"
+#include "kinema/render/gl_backend.h"
+#include "kinema/render/renderer.h"
+
+namespace kinema::test {
+
+// The backend named by the environment variable KINEMA_GL (as `kinema --gl` reads it), or
+// auto. tests/CMakeLists.txt runs the render and golden tests once per backend built.
+inline render::GlBackend gl_backend() {
+  const char* name = std::getenv("KINEMA_GL");
+  return render::parse_gl_backend(name ? name : "auto").value_or(render::GlBackend::automatic);
+}
+
+// One renderer, on gl_backend(), for the whole test program, as the CLI has one.
+inline render::Renderer& renderer() {
+  static render::Renderer instance(gl_backend());
+  return instance;
+}
+
+// A channel fails when it is off by more than 0.02 (5 of 255); the image fails when more
+// than 0.05% of its pixels do (153 pixels at 640x480, 38 at 320x240). Turning a forearm by
+// 2° changes several times as many (golden_test.cpp, Perturbation); llvmpipe at SSE width
+// or on any thread count moves none (docs/regression-testing.md).
+inline CompareThresholds golden_thresholds() {
+  CompareThresholds t;
+  t.fail = 0.02;
+  t.fail_percent = 0.05;
+  return t;
+}
+
+// Classifies an RGBA pixel as one of the figure's three colours, by hue.
+enum class Hue { other, blue, orange, grey };
+inline Hue hue(const std::uint8_t* p) {
+  const int r = p[0], g = p[1], b = p[2];
+  if (b > r + 40 && b > g + 10) return Hue::blue;
+  if (r > b + 60 && r > g + 20) return Hue::orange;
+  if (std::max({r, g, b}) - std::min({r, g, b}) < 30 && r < 170) return Hue::grey;
+  return Hue::other;
+}
+
+// The bounding box of the figure's left and right pixels (blue and orange: not the centre
+// line, floor or grid) in a rendered frame.
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int count = 0;               // the blue and orange pixels
+  int hues[4] = {0, 0, 0, 0};  // every pixel's Hue
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+  int of(Hue h) const { return hues[int(h)]; }
+};
+
+inline Box figure_box(const Pixels& p) {
+  Box box;
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      const Hue h = hue(p.rgba.data() + (std::size_t(y) * p.width + x) * 4);
+      box.hues[int(h)]++;
+      if (h == Hue::blue || h == Hue::orange) {
+        ++box.count;
+        box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
+        box.x1 = std::max(box.x1, x), box.y1 = std::max(box.y1, y);
+      }
+    }
+  }
+  return box;
+}
+
+}  // namespace kinema::test

@@ -1,0 +1,108 @@
+#include "support/test_support.h"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace kinema::test {
+
+#ifdef KINEMA_OIIO_MODULE_PATH
+namespace {
+// The OpenImageIO module (oiio_module.h) of this build, for the tests that write other
+// formats in-process: a test program is not beside it, as the kinema program is.
+const bool oiio_module_named = [] {
+  return setenv("KINEMA_OIIO_MODULE", KINEMA_OIIO_MODULE_PATH, 0) == 0;
+}();
+}  // namespace
+#endif
+
+std::string shared_path(const std::string& relative) {
+  const std::filesystem::path root = KINEMA_SHARED_DIR;
+  if (!std::filesystem::is_directory(root / "mocap")) return "";
+  return (root / relative).string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<PositionRow> parse_positions_csv(const std::string& text) {
+  std::vector<PositionRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const bool known = line == "frame,bone,x,y,z" || line == "frame,joint,x,y,z";
+  EXPECT_TRUE(known) << "header " << line;
+  if (!known) return rows;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    PositionRow row;
+    fields >> row.frame >> row.bone >> row.x >> row.y >> row.z;
+    EXPECT_FALSE(fields.fail()) << "bad row: " << line;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string make_temp_dir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "kinema-test-XXXXXX").string();
+  if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+RunResult run_kinema(const std::string& arguments, const std::string& directory) {
+  const std::string dir = make_temp_dir();
+  const std::string out = dir + "/stdout", err = dir + "/stderr";
+  std::string command;
+  if (!directory.empty()) command += "cd '" + directory + "' && ";
+  // The program finds its modules (module.h) beside itself, as it does when installed.
+  command += "env -u DISPLAY -u KINEMA_OIIO_MODULE -u KINEMA_VIDEO_MODULE '" KINEMA_BINARY "' " +
+             arguments + " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  RunResult result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.out = read_text(out);
+  result.err = read_text(err);
+  std::filesystem::remove_all(dir);
+  return result;
+}
+
+void unset_scheduler_variables() {
+  for (const char* name : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
+                           "SLURM_ARRAY_TASK_MAX", "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX"})
+    unsetenv(name);
+}
+
+std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> files;
+  if (!fs::exists(dir)) return files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file())
+      files[fs::relative(entry.path(), dir).string()] = read_text(entry.path().string());
+  return files;
+}
+
+std::set<std::string> names_of(const std::map<std::string, std::string>& files) {
+  std::set<std::string> names;
+  for (const auto& [name, bytes] : files) names.insert(name);
+  return names;
+}
+
+}  // namespace kinema::test
