@@ -4,10 +4,12 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <system_error>
 #include <thread>
@@ -30,30 +32,101 @@ std::string size_text(const OIIO::ImageSpec& spec) {
          std::to_string(spec.nchannels) + " channels";
 }
 
-// Decides one pair present on both sides.
-// A worker's pixel memory, reused from pair to pair.
-struct Storage {
-  std::vector<std::uint8_t> expected, actual;
+// The bytes that the pairs in flight hold (DirectoryCompareOptions::max_memory_bytes),
+// shared by the workers. Each pair takes its share once, all at once, and gives it back
+// when it is done, so that no worker waits while holding memory.
+class MemoryBudget {
+ public:
+  explicit MemoryBudget(std::uint64_t total)
+      : total_(std::max<std::uint64_t>(total, 1)), free_(total_) {}
+  // Waits until `bytes` are free (at most the whole budget: a larger pair runs alone).
+  std::uint64_t take(std::uint64_t bytes) {
+    bytes = std::min(bytes, total_);
+    std::unique_lock lock(mutex_);
+    freed_.wait(lock, [&] { return free_ >= bytes; });
+    free_ -= bytes;
+    return bytes;
+  }
+  void give_back(std::uint64_t bytes) {
+    {
+      std::lock_guard lock(mutex_);
+      free_ += bytes;
+    }
+    freed_.notify_all();
+  }
+
+ private:
+  const std::uint64_t total_;
+  std::uint64_t free_;
+  std::mutex mutex_;
+  std::condition_variable freed_;
 };
 
+// One pair's share of the budget, given back when it goes.
+class Reservation {
+ public:
+  explicit Reservation(MemoryBudget& budget) : budget_(budget) {}
+  ~Reservation() {
+    if (bytes_) budget_.give_back(bytes_);
+  }
+  Reservation(const Reservation&) = delete;
+  Reservation& operator=(const Reservation&) = delete;
+  void take(std::uint64_t bytes) { bytes_ = budget_.take(bytes); }  // once
+
+ private:
+  MemoryBudget& budget_;
+  std::uint64_t bytes_ = 0;
+};
+
+// What a pair of images of these sizes holds while it is compared and reported: the
+// decoded pixels, and for reports floats of both and two 8-bit RGB difference images
+// (compare_report.cpp). `b` null: one image (identical bytes).
+std::uint64_t pair_bytes(const OIIO::ImageSpec& a, const OIIO::ImageSpec* b, bool reports) {
+  const std::uint64_t pixels = std::uint64_t(a.width) * std::uint64_t(a.height);
+  std::uint64_t bytes = a.image_bytes() + (b ? b->image_bytes() : 0);
+  if (reports) bytes += pixels * (4 * std::uint64_t(a.nchannels + (b ? b->nchannels : 0)) + 6);
+  return bytes;
+}
+
+// A worker's pixel memory, reused from pair to pair while it is small (fresh memory costs
+// page faults, png.h); the pixels of a large image are given back with its pair.
+struct Storage {
+  std::vector<std::uint8_t> expected, actual;
+  void trim() {
+    constexpr std::size_t kept_bytes = std::size_t(64) << 20;
+    for (auto* v : {&expected, &actual})
+      if (v->capacity() > kept_bytes) std::vector<std::uint8_t>().swap(*v);
+  }
+};
+
+// Decides one pair present on both sides.
 void compare_pair(const std::string& expected_path, const std::string& actual_path,
                   const CompareThresholds& thresholds, PairResult& pair,
                   std::optional<OIIO::ImageBuf>& expected, std::optional<OIIO::ImageBuf>& actual,
-                  Storage& storage) {
+                  Storage& storage, Reservation& reservation, bool reports) {
   const std::string expected_bytes = read_file(expected_path);
   const std::string actual_bytes = read_file(actual_path);
   if (expected_bytes == actual_bytes) {
+    // Passes without a comparison, but only as an image: the same bytes that do not
+    // decode (a file blessed by mistake, an empty one) are a failure, not a pass.
+    const ImageHeader header = read_image_header(actual_path, actual_bytes);
+    reservation.take(pair_bytes(header.spec, nullptr, reports));
+    actual = decode_image(actual_path, actual_bytes, header, &storage.actual);
     pair.identical_bytes = true;
     return;
   }
-  expected = decode_image(expected_path, expected_bytes, &storage.expected);
-  actual = decode_image(actual_path, actual_bytes, &storage.actual);
-  const OIIO::ImageSpec &e = expected->spec(), &a = actual->spec();
-  if (compared_channels(e, a) == 0) {
+  const ImageHeader e = read_image_header(expected_path, expected_bytes);
+  const ImageHeader a = read_image_header(actual_path, actual_bytes);
+  // Before decoding: sizes that differ are that pair's failure, whatever the pixels.
+  if (compared_channels(e.spec, a.spec) == 0) {
     pair.status = PairStatus::failed;
-    pair.problem = "expected " + size_text(e) + ", got " + size_text(a);
+    pair.problem = "expected " + size_text(e.spec) + ", got " + size_text(a.spec);
+    if (reports) reservation.take(pair_bytes(e.spec, &a.spec, false));  // reports decode them
     return;
   }
+  reservation.take(pair_bytes(e.spec, &a.spec, reports));
+  expected = decode_image(expected_path, expected_bytes, e, &storage.expected);
+  actual = decode_image(actual_path, actual_bytes, a, &storage.actual);
   // One thread per comparison: the pool runs as many comparisons as there are cores.
   pair.comparison = compare_images(*expected, *actual, thresholds, pair.relative_path, 1);
   pair.compared = true;
@@ -110,10 +183,12 @@ DirectoryComparison compare_directories(const std::string& expected_dir,
   }
 
   std::atomic<std::size_t> next{0};
+  MemoryBudget budget(options.max_memory_bytes);
   const auto work = [&] {
     Storage storage;
     for (std::size_t i = next++; i < result.pairs.size(); i = next++) {
       PairResult& pair = result.pairs[i];
+      Reservation reservation(budget);  // given back after on_pair, with the images
       std::optional<OIIO::ImageBuf> expected, actual;
       const auto pair_started = std::chrono::steady_clock::now();
       if (pair.status == PairStatus::passed) {
@@ -122,7 +197,7 @@ DirectoryComparison compare_directories(const std::string& expected_dir,
         // Whatever goes wrong with one pair is that pair's failure; the others go on.
         try {
           compare_pair(expected_path, actual_path, options.thresholds, pair, expected, actual,
-                       storage);
+                       storage, reservation, bool(options.on_pair));
         } catch (const std::exception& e) {
           pair.status = PairStatus::failed;
           pair.problem = e.what();
@@ -133,6 +208,9 @@ DirectoryComparison compare_directories(const std::string& expected_dir,
       if (options.on_pair) {
         options.on_pair(i, pair, expected ? &*expected : nullptr, actual ? &*actual : nullptr);
       }
+      expected.reset();
+      actual.reset();
+      storage.trim();
     }
   };
   const int threads = int(std::clamp<std::size_t>(std::size_t(std::max(options.threads, 1)), 1,

@@ -137,27 +137,115 @@ OIIO::ImageBuf read_image(const std::string& path) {
   return image;
 }
 
+namespace {
+
+// OpenImageIO's reader for the format `path`'s extension names, open on the file's bytes
+// in `memory` when the reader can read from memory (else on the file, which read_file has
+// checked), with
+// alpha left straight. InputError when there is no such reader or it cannot open them.
+std::unique_ptr<OIIO::ImageInput> open_oiio(const std::string& path,
+                                            OIIO::Filesystem::IOMemReader& memory) {
+  auto input = OIIO::ImageInput::create(path);
+  if (!input) {
+    OIIO::geterror();  // clear OIIO's pending message; ours says it better
+    throw InputError(path + ": cannot read image: unknown image format " +
+                     quote(fs::path(path).extension().string()));
+  }
+  if (input->supports("ioproxy")) input->set_ioproxy(&memory);
+  OIIO::ImageSpec spec, config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // straight, as stored (image_oiio.h)
+  if (!input->open(path, spec, config)) {
+    throw InputError(path + ": cannot read image: " + input->geterror());
+  }
+  return input;
+}
+
+void check_size(const std::string& path, int width, int height, int depth, int channels) {
+  if (width < 1 || height < 1 || depth != 1) {
+    throw InputError(path + ": cannot read image: " + std::to_string(width) + "x" +
+                     std::to_string(height) + (depth != 1 ? " volume" : "") +
+                     " images are not compared");
+  }
+  if (std::int64_t(width) * height > max_compared_pixels) {
+    throw InputError(path + ": " + std::to_string(width) + "x" + std::to_string(height) +
+                     " pixels is more than kinema compares (" +
+                     std::to_string(max_compared_pixels) + " pixels, 16384x16384)");
+  }
+  if (channels < 1 || channels > max_compared_channels) {
+    throw InputError(path + ": " + std::to_string(channels) +
+                     " channels: kinema compares 1 to 4 (grey, grey and alpha, RGB, RGBA)");
+  }
+}
+
+}  // namespace
+
+ImageHeader read_image_header(const std::string& path, const std::string& bytes) {
+  ImageHeader header;
+  if (is_png_path(path)) {
+    try {
+      png_layout(bytes, header.png_layout);
+    } catch (const std::runtime_error& e) {  // libspng's, or not a PNG
+      throw InputError(path + ": cannot read image: " + e.what() +
+                       (bytes.empty() ? " (the file is empty)" : ""));
+    }
+    const PngLayout& layout = header.png_layout;
+    header.png = true;
+    check_size(path, layout.width, layout.height, 1, layout.channels);
+    header.spec = OIIO::ImageSpec(
+        layout.width, layout.height, layout.channels,
+        layout.bytes_per_value == 2 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+    return header;
+  }
+  OIIO::Filesystem::IOMemReader memory(bytes.data(), bytes.size());
+  const auto input = open_oiio(path, memory);
+  const OIIO::ImageSpec& spec = input->spec();
+  check_size(path, spec.width, spec.height, spec.depth, spec.nchannels);
+  const bool integer =
+      spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
+  header.spec =
+      OIIO::ImageSpec(spec.width, spec.height, spec.nchannels,
+                      integer && spec.channelformats.empty() ? spec.format : OIIO::TypeDesc::FLOAT);
+  return header;
+}
+
 OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
-                            std::vector<std::uint8_t>* storage) {
+                            const ImageHeader& header, std::vector<std::uint8_t>* storage) {
+  const OIIO::ImageSpec& spec = header.spec;
+  if (!header.png) {
+    OIIO::Filesystem::IOMemReader memory(bytes.data(), bytes.size());
+    const auto input = open_oiio(path, memory);
+    const OIIO::ImageSpec& found = input->spec();
+    if (found.width != spec.width || found.height != spec.height ||
+        found.nchannels != spec.nchannels) {
+      throw InputError(path + ": cannot read image: its header changed while it was read");
+    }
+    OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
+    if (!input->read_image(0, 0, 0, spec.nchannels, spec.format, image.localpixels())) {
+      throw InputError(path + ": cannot read image: " + input->geterror());
+    }
+    return image;
+  }
   try {
-    PngLayout layout;
-    if (!png_layout(bytes, layout)) return read_image(path);
-    const OIIO::ImageSpec spec(layout.width, layout.height, layout.channels, OIIO::TypeDesc::UINT8);
     if (storage) {
-      storage->resize(layout.size_bytes);
-      decode_png(bytes, layout, storage->data());
+      storage->resize(header.png_layout.size_bytes);
+      decode_png(bytes, header.png_layout, storage->data());
       return OIIO::ImageBuf(spec, storage->data());
     }
     // Not zero-filled first: OpenImageIO does that through an iterator, which cost as much
     // as decoding.
     OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
-    decode_png(bytes, layout, static_cast<std::uint8_t*>(image.localpixels()));
+    decode_png(bytes, header.png_layout, static_cast<std::uint8_t*>(image.localpixels()));
     return image;
   } catch (const InputError&) {
     throw;
   } catch (const std::runtime_error& e) {  // libspng's
     throw InputError(path + ": cannot read image: " + e.what());
   }
+}
+
+OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
+                            std::vector<std::uint8_t>* storage) {
+  return decode_image(path, bytes, read_image_header(path, bytes), storage);
 }
 
 namespace {
@@ -239,6 +327,14 @@ int compared_channels(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b) {
   return (colour == 3 || colour == 1) && wider == colour + 1 ? colour : 0;
 }
 
+void check_comparable(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b, const std::string& what) {
+  if (compared_channels(a, b) > 0) return;
+  char sizes[160];
+  std::snprintf(sizes, sizeof sizes, "%dx%d with %d channels against %dx%d with %d channels",
+                a.width, a.height, a.nchannels, b.width, b.height, b.nchannels);
+  throw InputError(what + " differ in size: " + sizes);
+}
+
 CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                              const CompareThresholds& thresholds, const std::string& what,
                              int threads) {
@@ -255,14 +351,7 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
     result.alpha_ignored = true;
     return result;
   }
-  if (channels == 0) {
-    char message[256];
-    std::snprintf(message, sizeof message,
-                  "%s differ in size: %dx%d with %d channels against %dx%d with %d channels",
-                  what.c_str(), sa.width, sa.height, sa.nchannels, sb.width, sb.height,
-                  sb.nchannels);
-    throw InputError(message);
-  }
+  check_comparable(sa, sb, what);
   CompareResult result;
   if (!compare_8bit(a, b, thresholds, result)) {
     const auto oiio = OIIO::ImageBufAlgo::compare(a, b, float(thresholds.fail),

@@ -116,38 +116,63 @@ void check_spng(int error) {
   if (error) throw std::runtime_error(std::string("PNG: ") + spng_strerror(error));
 }
 
-SpngContext open_png(std::string_view png, int max_side) {
+SpngContext open_png(std::string_view png) {
+  if (!png.starts_with("\x89PNG\r\n\x1a\n")) throw std::runtime_error("not a PNG file");
   SpngContext context(spng_ctx_new(0), spng_ctx_free);
   if (!context) throw std::bad_alloc();
-  // Bounded before anything is allocated: a 20-byte header can claim 2^31 x 2^31 pixels.
-  check_spng(
-      spng_set_image_limits(context.get(), std::uint32_t(max_side), std::uint32_t(max_side)));
+  // PNG's own limit on a side (2^31 - 1): the callers bound the pixels from the header
+  // (image.h, max_compared_pixels) before anything the size of the image is allocated.
+  check_spng(spng_set_image_limits(context.get(), 0x7FFFFFFFu, 0x7FFFFFFFu));
   check_spng(spng_set_png_buffer(context.get(), png.data(), png.size()));
   return context;
 }
 
-spng_format format_for(int channels) { return channels == 4 ? SPNG_FMT_RGBA8 : SPNG_FMT_RGB8; }
-
 }  // namespace
 
-bool png_layout(std::string_view png, PngLayout& layout, int max_side) {
-  const SpngContext context = open_png(png, max_side);
+void png_layout(std::string_view png, PngLayout& layout) {
+  const SpngContext context = open_png(png);
   spng_ihdr header{};
   check_spng(spng_get_ihdr(context.get(), &header));
-  int channels = 0;
-  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR) channels = 3;
-  if (header.bit_depth == 8 && header.color_type == SPNG_COLOR_TYPE_TRUECOLOR_ALPHA) channels = 4;
-  if (channels == 0) return false;
+  spng_trns trns{};
+  const int trns_error = spng_get_trns(context.get(), &trns);
+  if (trns_error != 0 && trns_error != SPNG_ECHUNKAVAIL) check_spng(trns_error);
+  const bool transparency = trns_error == 0;
+  const bool sixteen = header.bit_depth == 16;
+  // SPNG_FMT_PNG: the file's own samples, 16-bit ones in host order (libspng's convention).
+  struct Choice {
+    int channels;
+    spng_format format;
+  } choice{};
+  switch (header.color_type) {
+    case SPNG_COLOR_TYPE_GRAYSCALE:
+      choice = transparency ? Choice{2, sixteen ? SPNG_FMT_GA16 : SPNG_FMT_GA8}
+                            : Choice{1, sixteen ? SPNG_FMT_PNG : SPNG_FMT_G8};
+      break;
+    case SPNG_COLOR_TYPE_TRUECOLOR:
+      choice = transparency ? Choice{4, sixteen ? SPNG_FMT_RGBA16 : SPNG_FMT_RGBA8}
+                            : Choice{3, sixteen ? SPNG_FMT_PNG : SPNG_FMT_RGB8};
+      break;
+    case SPNG_COLOR_TYPE_INDEXED:
+      choice = transparency ? Choice{4, SPNG_FMT_RGBA8} : Choice{3, SPNG_FMT_RGB8};
+      break;
+    case SPNG_COLOR_TYPE_GRAYSCALE_ALPHA:
+      choice = {2, SPNG_FMT_PNG};  // the file's own grey and alpha pairs
+      break;
+    default:  // TRUECOLOR_ALPHA: spng_get_ihdr refuses any other colour type
+      choice = {4, sixteen ? SPNG_FMT_RGBA16 : SPNG_FMT_RGBA8};
+      break;
+  }
   std::size_t size = 0;
-  check_spng(spng_decoded_image_size(context.get(), format_for(channels), &size));
-  layout = {int(header.width), int(header.height), channels, size};
-  return true;
+  check_spng(spng_decoded_image_size(context.get(), choice.format, &size));
+  layout = {int(header.width), int(header.height), choice.channels, sixteen ? 2 : 1, size,
+            int(choice.format)};
 }
 
 void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels) {
-  const SpngContext context = open_png(png, std::max(layout.width, layout.height));
-  check_spng(
-      spng_decode_image(context.get(), pixels, layout.size_bytes, format_for(layout.channels), 0));
+  const SpngContext context = open_png(png);
+  // SPNG_DECODE_TRNS: a tRNS chunk becomes the alpha channel png_layout counted.
+  check_spng(spng_decode_image(context.get(), pixels, layout.size_bytes, layout.decoded_format,
+                               SPNG_DECODE_TRNS));
 }
 
 }  // namespace kinema

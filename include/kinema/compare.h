@@ -36,17 +36,27 @@ struct PairResult {
   std::string relative_path;  // the same under both directories
   PairStatus status = PairStatus::passed;
   bool compared = false;         // `comparison` holds figures
-  bool identical_bytes = false;  // the two files are byte for byte the same (not decoded)
+  bool identical_bytes = false;  // the two files are byte for byte the same (one decoded)
   CompareResult comparison;
   std::string problem;   // for a failure without figures: the sizes, or why it is unreadable
   double seconds = 0.0;  // reading, decoding and comparing this pair
 };
 
+// The memory that the pairs being compared at once may hold: their decoded pixels, and
+// with on_pair the reports' working copies (floats of both, two difference images). The
+// largest pair (two 16384x16384 RGBA images of 16 bits, image.h) takes 4 GiB, so that two
+// of those never run at once; pairs of ordinary frames (1.2 MB each at 640x480) never
+// wait. A pair that needs more than the whole budget runs alone. The files' own bytes,
+// read before, are bounded by the input limit (file.h).
+inline constexpr std::uint64_t default_compare_memory_bytes = std::uint64_t(4) << 30;
+
 struct DirectoryCompareOptions {
   CompareThresholds thresholds;
   int threads = usable_cpu_count();
+  std::uint64_t max_memory_bytes = default_compare_memory_bytes;
   // Called once per pair, on a worker thread, as soon as it is decided, with the decoded
-  // images (either may be null: missing, unreadable, or identical bytes not decoded).
+  // images (either may be null: missing, unreadable, or sizes that differ; for identical
+  // bytes, `actual` only), while the pair's memory is still held from the budget above.
   // For reports that need the pixels; must be safe to call from several threads at once.
   std::function<void(std::size_t index, const PairResult&, const OIIO::ImageBuf* expected,
                      const OIIO::ImageBuf* actual)>
@@ -64,9 +74,12 @@ struct DirectoryComparison {
 };
 
 // Pairs the images of two directories by relative path and compares each pair on
-// options.threads threads. Files whose bytes are the same pass without being decoded (a
-// renderer that gives the same bytes for the same scene makes that the common case). A
-// size mismatch or an unreadable image is the failure of that pair, not an error; InputError
+// options.threads threads, decoding as decode_image does (image_oiio.h: one convention
+// for both modes of `kinema diff`). Both headers are read first: a size mismatch is found
+// before anything is decoded. Files whose bytes are the same pass without a comparison
+// (a renderer that gives the same bytes for the same scene makes that the common case),
+// once one of them has decoded: the same bytes that are not an image fail. A size
+// mismatch or an unreadable image is the failure of that pair, not an error; InputError
 // only when a directory cannot be listed.
 DirectoryComparison compare_directories(const std::string& expected_dir,
                                         const std::string& actual_dir,

@@ -128,6 +128,14 @@ void check_writable_format(const std::string& path);
 std::size_t write_image_atomic(const std::string& path, const Image& image,
                                int png_level = default_png_level);
 
+// The largest image `kinema diff` decodes: as many pixels as the renderer's largest frame
+// (16384 x 16384, render/renderer.h), so that every golden kinema can make is compared,
+// and a 57-byte header claiming 60000 x 60000 (14 GiB of RGBA) is refused before anything
+// is allocated. At most 4 channels (grey, grey and alpha, RGB, RGBA) of 8 or 16 bits: a
+// largest image then takes at most 2 GiB (floats, from formats that hold them: 4 GiB).
+inline constexpr long long max_compared_pixels = 16384LL * 16384;
+inline constexpr int max_compared_channels = 4;
+
 // Thresholds with the meaning of idiff's -fail, -failpercent and -hardfail: a channel value
 // "fails" when |A - B| > fail; the comparison fails when more than fail_percent of the
 // pixels have a failing channel, or when a channel fails by more than hard_fail. The warn

@@ -32,17 +32,45 @@ void check_oiio_writable_format(const std::string& path);
 std::size_t write_image_atomic(const std::string& path, const OIIO::ImageBuf& image,
                                int png_level = default_png_level);
 
-// Reads a whole image into memory. Throws InputError("path: ...") when it cannot.
+// Reads a whole image into memory, as floats (premultiplied, as OpenImageIO reads). For
+// tests and tools; comparisons decode with decode_image. Throws InputError("path: ...").
 OIIO::ImageBuf read_image(const std::string& path);
 
-// The image in `bytes`, the contents of the file `path`, for comparing: 8-bit RGB and RGBA
-// PNGs (all that kinema writes) decoded by decode_png (png.h) into 8-bit pixels, the rest
-// read by OpenImageIO as read_image does. With `storage`, a PNG's pixels go there (reused
-// from call to call: fresh memory costs more in page faults than decoding) and the image
-// refers to them, so `storage` must outlive it. Throws InputError("path: ...") when it
-// cannot.
+// What decoding an image for a comparison makes, read from its header alone.
+struct ImageHeader {
+  // Width, height, channels and the pixel type it decodes to: UINT8 or UINT16 for 8- and
+  // 16-bit files (integers stay integers), FLOAT for the rest. Origin 0, 0.
+  OIIO::ImageSpec spec;
+  bool png = false;
+  PngLayout png_layout;  // when png
+  std::size_t decoded_bytes() const { return spec.image_bytes(); }
+};
+
+// The header of the image in `bytes`, the contents of the file `path`, in the format that
+// `path`'s extension names: a file named .png is decoded by libspng (png.h) whatever its
+// colour type and depth, and must be a PNG (a JPEG named .png is refused, not guessed
+// at); any other format by OpenImageIO's reader for that extension. InputError
+// "path: cannot read image: ..." when it is not such an image, and "path: WxH pixels is
+// more than kinema compares ..." over max_compared_pixels or max_compared_channels
+// (image.h), before anything the size of the image is allocated.
+ImageHeader read_image_header(const std::string& path, const std::string& bytes);
+
+// The image itself, for comparing, with one convention whatever the format (both modes of
+// `kinema diff` read through here): values as stored, alpha straight (not premultiplied:
+// colour under zero alpha is kept), no colour conversion, 8- and 16-bit values as
+// integers. With `storage`, a PNG's pixels go there (reused from call to call: fresh memory
+// costs more in page faults than decoding) and the image refers to them, so `storage` must
+// outlive it. Throws InputError("path: ...") when it cannot.
+OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
+                            const ImageHeader& header,
+                            std::vector<std::uint8_t>* storage = nullptr);
+// The same, reading the header first.
 OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
                             std::vector<std::uint8_t>* storage = nullptr);
+
+// InputError "`what` differ in size: WxH with N channels against ..." unless images of
+// these sizes can be compared (compared_channels below).
+void check_comparable(const OIIO::ImageSpec& a, const OIIO::ImageSpec& b, const std::string& what);
 
 // How many channels of two images of this size are compared: all when they have as many;
 // the colour channels when one has one channel more, an alpha (RGB and RGBA, grey and grey

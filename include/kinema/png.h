@@ -41,21 +41,28 @@ std::string encode_png(const std::uint8_t* pixels, int width, int height, int ch
                        std::ptrdiff_t row_stride_bytes, int level = default_png_level);
 
 // What decode_png makes of a PNG: `height` rows, top row first, each `width * channels`
-// bytes (channels 3: RGB, 4: RGBA with straight alpha), `size_bytes` in all.
+// values of `bytes_per_value` bytes (1, or 2 for a 16-bit PNG, in this machine's byte
+// order), `size_bytes` in all. Channels: 1 grey, 2 grey and alpha, 3 RGB, 4 RGBA, alpha
+// straight (as PNG stores it). A palette picture comes out as RGB, or RGBA when it has a
+// tRNS chunk; a tRNS chunk on grey or RGB adds the alpha channel; grey of 1, 2 or 4 bits
+// comes out as 8-bit, scaled to full range.
 struct PngLayout {
   int width = 0, height = 0, channels = 0;
+  int bytes_per_value = 1;
   std::size_t size_bytes = 0;
+  int decoded_format = 0;  // libspng's spng_format for this layout (png.cpp)
 };
 
-// The layout of `png` when it is an 8-bit RGB or RGBA PNG (what encode_png writes) of at
-// most `max_side` pixels a side; false for any other kind (grey, palette, 16-bit:
-// OpenImageIO reads those). Reads only the header. Throws std::runtime_error with
-// libspng's reason when the header is damaged.
-bool png_layout(std::string_view png, PngLayout& layout, int max_side = 16384);
+// The layout of the PNG `png` holds, of any colour type and depth, read from its header
+// and the chunks before the image data (no pixel is decompressed, nothing the size of the
+// image allocated: callers check the size first). Throws std::runtime_error "not a PNG
+// file" when `png` does not start with PNG's signature, or with libspng's reason when the
+// header is damaged.
+void png_layout(std::string_view png, PngLayout& layout);
 
-// Decodes such a PNG with libspng into `pixels` (layout.size_bytes of them, from
-// png_layout). Colour values come out as stored, with no gamma applied, as OpenImageIO
-// gives them. Throws std::runtime_error with libspng's reason when the file is damaged.
+// Decodes that PNG with libspng into `pixels` (layout.size_bytes of them, from
+// png_layout, aligned for 16-bit values). Values come out as stored, with no gamma
+// applied. Throws std::runtime_error with libspng's reason when the file is damaged.
 // Chosen by measurement on kinema's frames (bench/RESULTS.md, "Comparing directories"):
 // 1.4 ms per 640x480 frame against OpenImageIO's 4.9 ms. Safe to call from many threads.
 void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels);

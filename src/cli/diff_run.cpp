@@ -1,5 +1,6 @@
 // kinema diff's comparing, in the OpenImageIO module (oiio_module.h): two images, or two
 // directories of images pair by pair, with idiff's thresholds.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -18,11 +19,21 @@ namespace {
 namespace fs = std::filesystem;
 
 int diff_files(const DiffOptions& o) {
-  const OIIO::ImageBuf a = read_image(o.a_path);
-  const OIIO::ImageBuf b = read_image(o.b_path);
-  const CompareResult result =
-      compare_images(a, b, o.thresholds, "'" + o.a_path + "' and '" + o.b_path + "'");
-  std::printf("Comparing \"%s\" and \"%s\"\n%s", o.a_path.c_str(), o.b_path.c_str(),
+  // As directory mode decodes each pair (compare.h): regular files only (a FIFO or a
+  // device is refused, not read for ever), both headers checked and the sizes compared
+  // before anything is decoded.
+  std::string a_bytes = read_file(o.a_path), b_bytes = read_file(o.b_path);
+  const ImageHeader a_header = read_image_header(o.a_path, a_bytes);
+  const ImageHeader b_header = read_image_header(o.b_path, b_bytes);
+  const std::string what = "'" + o.a_path + "' and '" + o.b_path + "'";
+  check_comparable(a_header.spec, b_header.spec, what);
+  const OIIO::ImageBuf a = decode_image(o.a_path, a_bytes, a_header);
+  std::string().swap(a_bytes);
+  const OIIO::ImageBuf b = decode_image(o.b_path, b_bytes, b_header);
+  std::string().swap(b_bytes);
+  const CompareResult result = compare_images(a, b, o.thresholds, what);
+  std::printf("Comparing \"%s\" and \"%s\"\n%s", escape_for_terminal(o.a_path).c_str(),
+              escape_for_terminal(o.b_path).c_str(),
               format_comparison(result, o.thresholds).c_str());
   std::fflush(stdout);
   if (!o.output_path.empty()) {
@@ -32,19 +43,49 @@ int diff_files(const DiffOptions& o) {
   return result.passed ? 0 : 1;
 }
 
-// Copies B's file over A's for each failed pair and new file; returns how many it copied.
-int update_expected(const DirectoryComparison& c) {
-  int copied = 0;
+// The bytes of B's file `from` that may replace a golden: a file inside B (a symlink that
+// leads out of it would copy what it points at, a private file say, into the goldens) that
+// decodes as an image (an empty, truncated or foreign file is never blessed). InputError
+// saying why not otherwise.
+std::string blessable_bytes(const std::string& actual_dir, const std::string& from) {
+  std::error_code error;
+  const fs::path root = fs::canonical(actual_dir, error);
+  const fs::path target = error ? fs::path() : fs::canonical(from, error);
+  if (error) throw InputError(from + ": " + error.message());
+  const auto [in_root, in_target] =
+      std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (in_root != root.end()) throw InputError(from + ": its symlink leads out of " + actual_dir);
+  std::string bytes = read_file(target.string());
+  decode_image(from, bytes);  // throws InputError when it is not an image
+  return bytes;
+}
+
+struct UpdateCounts {
+  int copied = 0, refused = 0;
+};
+
+// Copies B's file over A's for each failed pair and new file that blessable_bytes allows.
+UpdateCounts update_expected(const DirectoryComparison& c) {
+  UpdateCounts counts;
   for (const PairResult& pair : c.pairs) {
     if (pair.status != PairStatus::failed && pair.status != PairStatus::added) continue;
     const std::string from = (fs::path(c.actual_dir) / pair.relative_path).string();
     const std::string to = (fs::path(c.expected_dir) / pair.relative_path).string();
-    write_file_atomic(to, read_file(from));
+    std::string bytes;
+    try {
+      bytes = blessable_bytes(c.actual_dir, from);
+    } catch (const InputError& e) {
+      std::printf("not updated %s: %s\n", escape_for_terminal(to).c_str(),
+                  escape_for_terminal(e.what()).c_str());
+      ++counts.refused;
+      continue;
+    }
+    write_file_atomic(to, bytes);
     std::printf("updated %s (%s)\n", escape_for_terminal(to).c_str(),
                 pair.status == PairStatus::added ? "new" : "differed");
-    ++copied;
+    ++counts.copied;
   }
-  return copied;
+  return counts;
 }
 
 int diff_directories(const DiffOptions& o) {
@@ -84,12 +125,12 @@ int diff_directories(const DiffOptions& o) {
                 escape_for_terminal(html->write_index(c, o.allow_new)).c_str());
   }
   if (o.update) {
-    const int copied = update_expected(c);
-    std::printf("updated %d file%s in %s\n", copied, copied == 1 ? "" : "s",
+    const UpdateCounts counts = update_expected(c);
+    std::printf("updated %d file%s in %s\n", counts.copied, counts.copied == 1 ? "" : "s",
                 escape_for_terminal(o.a_path).c_str());
-    // What a comparison would find now: the failures and new files are gone.
+    // What a comparison would find now: the updated failures and new files are gone.
     std::fflush(stdout);
-    return c.missing ? 1 : 0;
+    return c.missing || counts.refused ? 1 : 0;
   }
   std::fflush(stdout);
   return c.ok(o.allow_new) ? 0 : 1;
