@@ -50,12 +50,28 @@ std::string thresholds_text(const CompareThresholds& t) {
 
 }  // namespace
 
+namespace {
+
+// `line` (through escape_for_terminal: control bytes and bytes that are not UTF-8 already
+// escaped, so no C0 control and no surrogate is left) with the two code points XML 1.0
+// also forbids, U+FFFE and U+FFFF (UTF-8 EF BF BE, EF BF BF), escaped the same way.
+std::string without_xml_nonchars(std::string line) {
+  for (std::size_t i = line.find("\xEF\xBF"); i != std::string::npos && i + 2 < line.size();
+       i = line.find("\xEF\xBF", i + 1)) {
+    if (line[i + 2] == '\xBE' || line[i + 2] == '\xBF')
+      line.replace(i, 3, line[i + 2] == '\xBE' ? "\\xef\\xbf\\xbe" : "\\xef\\xbf\\xbf");
+  }
+  return line;
+}
+
+}  // namespace
+
 std::string escape_xml(std::string_view text) {
   std::string out;
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
-    for (char c : escape_for_terminal(text.substr(start, end - start))) {
+    for (char c : without_xml_nonchars(escape_for_terminal(text.substr(start, end - start)))) {
       switch (c) {
         case '&':
           out += "&amp;";

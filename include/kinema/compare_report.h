@@ -55,7 +55,8 @@ class HtmlReport {
 
 // `text` safe in XML and HTML, text or attribute: each line through escape_for_terminal
 // (text.h: control characters, which XML 1.0 does not allow, and bytes that are not UTF-8
-// become \xNN), then &, <, >, " and ' as character references. Line ends stay.
+// become \xNN), and U+FFFE and U+FFFF (valid UTF-8 but not XML characters) the same way,
+// then &, <, >, " and ' as character references. Line ends stay.
 std::string escape_xml(std::string_view text);
 
 }  // namespace kinema
