@@ -4,11 +4,18 @@
 
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
+#include <png.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
+#include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <regex>
+#include <thread>
 
 #include "image_support.h"
 #include "kinema/acclaim.h"
@@ -364,6 +371,444 @@ TEST_F(Directories, JUnitReportIsValidAndReadByAJUnitConsumer) {
 TEST(EscapeXml, MarkupQuotesAndControlCharacters) {
   EXPECT_EQ(escape_xml("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
   EXPECT_EQ(escape_xml("bell\x07 line\nnext"), "bell\\x07 line\nnext");
+}
+
+// ---------------------------------------------------------------------------------------
+// Issue 22: bounded decoding, one decoding convention for both modes, safe updates and
+// reports. PNGs of every colour type are written with libpng; headers are made by hand.
+
+// The CRC-32 of PNG chunks (PNG spec, annex D), so that a hand-made header is not refused
+// for its checksum before its size is looked at.
+std::uint32_t png_crc(const std::string& bytes) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (const char ch : bytes) {
+    crc ^= static_cast<unsigned char>(ch);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+std::string big_endian(std::uint32_t value) {
+  return {char(value >> 24), char(value >> 16), char(value >> 8), char(value)};
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+  return big_endian(std::uint32_t(data.size())) + type + data + big_endian(png_crc(type + data));
+}
+
+// A PNG that claims `width` x `height` of this depth and colour type, with a few bytes of
+// image data that do not decode: only a reader that decodes before it looks at the header
+// notices the data.
+std::string png_header_only(std::uint32_t width, std::uint32_t height, int depth, int colour) {
+  std::string ihdr = big_endian(width) + big_endian(height);
+  ihdr += {char(depth), char(colour), 0, 0, 0};
+  std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr);
+  if (colour == 3) png += png_chunk("PLTE", std::string(3, '\x7f'));
+  return png + png_chunk("IDAT", "\x78\x01not deflate") + png_chunk("IEND", "");
+}
+
+// A PNG written by libpng: `row(y, bytes)` fills each row of width * channels samples of
+// `depth` bits (16: big-endian pairs, as PNG stores them).
+void write_png(const std::string& path, int width, int height, int depth, int colour,
+               const std::function<void(int, std::vector<unsigned char>&)>& row,
+               const std::vector<png_color>& palette = {}) {
+  FILE* file = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(file, nullptr) << path;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(file);
+    FAIL() << "libpng could not write " << path;
+  }
+  png_init_io(png, file);
+  png_set_compression_level(png, 1);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), depth, colour,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (!palette.empty()) png_set_PLTE(png, info, palette.data(), int(palette.size()));
+  png_write_info(png, info);
+  const int channels = colour == PNG_COLOR_TYPE_RGB          ? 3
+                       : colour == PNG_COLOR_TYPE_RGBA       ? 4
+                       : colour == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
+                                                             : 1;
+  std::vector<unsigned char> bytes((std::size_t(width) * channels * depth + 7) / 8);
+  for (int y = 0; y < height; ++y) {
+    row(y, bytes);
+    png_write_row(png, bytes.data());
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  ASSERT_EQ(std::fclose(file), 0);
+}
+
+class Issue22 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = test::make_temp_dir();
+    fs::create_directories(root_ + "/e");
+    fs::create_directories(root_ + "/a");
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string root_;
+};
+
+// The largest image compared (image.h), and what a claim of 60000 x 60000 would cost.
+TEST_F(Issue22, AHeaderClaimingTooManyPixelsIsRefusedInBothModesForEveryColourType) {
+  // (depth, colour type): grey 8 and 16, RGB 8 and 16, palette, grey and alpha, RGBA 8, 16.
+  const std::pair<int, int> kinds[] = {{8, 0}, {16, 0}, {8, 2}, {16, 2},
+                                       {8, 3}, {8, 4},  {8, 6}, {16, 6}};
+  for (const auto& [depth, colour] : kinds) {
+    const std::string name = "huge_" + std::to_string(depth) + "_" + std::to_string(colour);
+    test::write_text(root_ + "/e/" + name + ".png", png_header_only(60000, 60000, depth, colour));
+    test::write_text(root_ + "/a/" + name + ".png",
+                     png_header_only(60000, 60000, depth, colour) + " ");
+    // Files: exit 2 at once with the limit, under an address-space limit that a reader
+    // trying to allocate the claimed pixels cannot meet.
+    const auto files = run_in(root_, "diff e/" + name + ".png a/" + name + ".png",
+                              "timeout 60 prlimit --as=3000000000");
+    EXPECT_EQ(files.status, 2) << name << ": " << files.err;
+    EXPECT_NE(files.err.find("e/" + name + ".png: 60000x60000 pixels is more than"),
+              std::string::npos)
+        << name << ": " << files.err;
+  }
+  // Directories: each such pair fails with the same reason, and nothing crashes.
+  const auto dirs = run_in(root_, "diff e a", "timeout 120 prlimit --as=3000000000");
+  EXPECT_EQ(dirs.status, 1) << dirs.err;
+  EXPECT_NE(dirs.out.find("0 passed, 8 failed"), std::string::npos) << dirs.out << dirs.err;
+  for (const auto& [depth, colour] : kinds) {
+    const std::string name = "huge_" + std::to_string(depth) + "_" + std::to_string(colour);
+    EXPECT_NE(dirs.out.find("FAIL " + name + ".png: e/" + name + ".png: 60000x60000 pixels"),
+              std::string::npos)
+        << dirs.out;
+  }
+}
+
+TEST_F(Issue22, SizesAreComparedBeforeAnythingIsDecoded) {
+  // Headers of 16000 x 16000 and 16000 x 15999 grey pixels whose data do not decode: the
+  // sizes alone decide.
+  test::write_text(root_ + "/e/g.png", png_header_only(16000, 16000, 8, 0));
+  test::write_text(root_ + "/a/g.png", png_header_only(16000, 15999, 8, 0));
+  const auto files = run_in(root_, "diff e/g.png a/g.png", "prlimit --as=3000000000");
+  EXPECT_EQ(files.status, 2);
+  EXPECT_NE(files.err.find("differ in size: 16000x16000 with 1 channels against 16000x15999"),
+            std::string::npos)
+      << files.err;
+  const auto dirs = run_in(root_, "diff e a", "prlimit --as=3000000000");
+  EXPECT_EQ(dirs.status, 1);
+  EXPECT_NE(dirs.out.find("FAIL g.png: expected 16000x16000 with 1 channels, got 16000x15999"),
+            std::string::npos)
+      << dirs.out;
+}
+
+// The issue's 30000 x 30000 grey PNG, at the largest size compared: 16384 x 16384 grey is
+// 256 MiB as 8-bit values (1 GiB as floats, as it was read). Both modes fit under an
+// address-space limit that leaves room for two of them and OpenImageIO's libraries.
+TEST_F(Issue22, BigGreyPairsAreComparedAsEightBitInBoundedMemory) {
+#ifdef KINEMA_SANITIZED
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  const int side = 16384;
+  for (const char* dir : {"e", "a"}) {
+    const bool changed = std::string(dir) == "a";
+    write_png(root_ + "/" + dir + "/big.png", side, side, 8, PNG_COLOR_TYPE_GRAY,
+              [&](int y, std::vector<unsigned char>& row) {
+                std::fill(row.begin(), row.end(), 100);
+                if (changed && y == 7) std::fill(row.begin(), row.begin() + 5, 140);
+              });
+  }
+  const std::string limit = "prlimit --as=1800000000";
+  const auto files = run_in(root_, "diff e/big.png a/big.png", limit);
+  EXPECT_EQ(files.status, 1) << files.err;
+  EXPECT_NE(files.out.find("5 pixels"), std::string::npos) << files.out << files.err;
+  EXPECT_NE(files.out.find("Max error = 0.156863 @ (0, 7, R)"), std::string::npos) << files.out;
+  const auto dirs = run_in(root_, "diff e a", limit);
+  EXPECT_EQ(dirs.status, 1) << dirs.err;
+  EXPECT_NE(dirs.out.find("FAIL big.png: 5 pixels"), std::string::npos) << dirs.out << dirs.err;
+}
+
+// Pairs hold their decoded pixels, and what the reports make of them, from a budget: with
+// room for one pair at a time, two threads never hold two.
+TEST_F(Issue22, ConcurrentPairsStayWithinTheMemoryBudget) {
+  for (int i = 0; i < 6; ++i) {
+    write_image_atomic(root_ + "/e/p" + std::to_string(i) + ".png", flat(64, 64, 0.5f));
+    write_image_atomic(root_ + "/a/p" + std::to_string(i) + ".png", flat(64, 64, 0.6f));
+  }
+  const auto largest_in_flight = [&](std::uint64_t budget) {
+    std::atomic<int> in_flight{0}, largest{0};
+    DirectoryCompareOptions options;
+    options.threads = 2;
+    options.max_memory_bytes = budget;
+    options.on_pair = [&](std::size_t, const PairResult&, const OIIO::ImageBuf*,
+                          const OIIO::ImageBuf*) {
+      const int now = ++in_flight;
+      int seen = largest.load();
+      while (now > seen && !largest.compare_exchange_weak(seen, now)) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      --in_flight;
+    };
+    const DirectoryComparison c = compare_directories(root_ + "/e", root_ + "/a", options);
+    EXPECT_EQ(c.failed, 6);
+    return largest.load();
+  };
+  EXPECT_EQ(largest_in_flight(64 * 64 * 3 * 2), 1);  // one pair's pixels
+  EXPECT_EQ(largest_in_flight(std::uint64_t(1) << 30), 2);
+}
+
+// One convention for both modes: values as stored (8- and 16-bit integers as integers,
+// alpha straight, not premultiplied), the decoder the file name says. Each case gives the
+// same verdict and the same max error as two files and as two directories.
+struct ModeResults {
+  int file_status, dir_status;
+  std::string file_out, dir_out, file_err;
+};
+
+class DiffModes : public Issue22 {
+ protected:
+  ModeResults both(const std::string& name) {
+    const auto files = run_in(root_, "diff e/" + name + " a/" + name);
+    const auto dirs = run_in(root_, "diff e a -v");
+    return {files.status, dirs.status, files.out, dirs.out, files.err};
+  }
+};
+
+TEST_F(DiffModes, ColourUnderZeroAlphaCountsInBoth) {
+  // Straight alpha, as PNG stores it and kinema renders it: a transparent pixel's colour
+  // is part of the file (it shows when the alpha is edited or ignored), so red under
+  // alpha 0 against green under alpha 0 differs.
+  for (const char* dir : {"e", "a"}) {
+    const bool green = std::string(dir) == "a";
+    write_png(root_ + "/" + dir + "/t.png", 4, 4, 8, PNG_COLOR_TYPE_RGBA,
+              [&](int y, std::vector<unsigned char>& row) {
+                for (int x = 0; x < 4; ++x) {
+                  unsigned char* p = &row[std::size_t(x) * 4];
+                  p[0] = 200, p[1] = 200, p[2] = 200, p[3] = 255;
+                  if (x == 1 && y == 2) p[0] = green ? 0 : 255, p[1] = green ? 255 : 0, p[3] = 0;
+                }
+              });
+  }
+  const ModeResults r = both("t.png");
+  EXPECT_EQ(r.file_status, 1) << r.file_out << r.file_err;
+  EXPECT_EQ(r.dir_status, 1) << r.dir_out;
+  EXPECT_NE(r.file_out.find("Max error = 1 @ (1, 2, R)"), std::string::npos) << r.file_out;
+  EXPECT_NE(r.dir_out.find("FAIL t.png: 1 pixels (6.25%) over 1e-06, max error 1 at (1, 2, R)"),
+            std::string::npos)
+      << r.dir_out;
+}
+
+TEST_F(DiffModes, TheSamePictureAtEightAndSixteenBitsIsTheSame) {
+  const auto value = [](int x, int y) { return (x * 37 + y * 11) % 256; };
+  write_png(root_ + "/e/d.png", 16, 16, 8, PNG_COLOR_TYPE_RGB,
+            [&](int y, std::vector<unsigned char>& row) {
+              for (int i = 0; i < 16 * 3; ++i) row[std::size_t(i)] = (unsigned char)value(i, y);
+            });
+  write_png(root_ + "/a/d.png", 16, 16, 16, PNG_COLOR_TYPE_RGB,
+            [&](int y, std::vector<unsigned char>& row) {
+              for (int i = 0; i < 16 * 3; ++i) {  // v * 257: the same fraction of full scale
+                row[std::size_t(i) * 2] = row[std::size_t(i) * 2 + 1] = (unsigned char)value(i, y);
+              }
+            });
+  const ModeResults r = both("d.png");
+  EXPECT_EQ(r.file_status, 0) << r.file_out << r.file_err;
+  EXPECT_EQ(r.dir_status, 0) << r.dir_out;
+  // v / 255 and 257 v / 65535 are the same number; as floats they may differ by one
+  // rounding (6e-8), far below one 16-bit level (1.5e-5). The same figure in both modes.
+  std::smatch found;
+  ASSERT_TRUE(std::regex_search(r.file_out, found,
+                                std::regex(R"(Max error = ([0-9.e+-]+) @ \((\d+), (\d+), (\w)\))")))
+      << r.file_out;
+  EXPECT_LT(std::stod(found[1]), 1e-7) << r.file_out;
+  EXPECT_NE(
+      r.dir_out.find("PASS d.png: 0 pixels (0%) over 1e-06, max error " + found[1].str() + " at (" +
+                     found[2].str() + ", " + found[3].str() + ", " + found[4].str() + ")"),
+      std::string::npos)
+      << r.file_out << r.dir_out;
+  // And a grey 16-bit against its 8-bit self, a palette picture against its RGB self.
+  write_png(root_ + "/e/g.png", 8, 8, 8, PNG_COLOR_TYPE_GRAY,
+            [&](int y, std::vector<unsigned char>& row) {
+              for (int x = 0; x < 8; ++x) row[std::size_t(x)] = (unsigned char)value(x, y);
+            });
+  write_png(root_ + "/a/g.png", 8, 8, 16, PNG_COLOR_TYPE_GRAY,
+            [&](int y, std::vector<unsigned char>& row) {
+              for (int x = 0; x < 8; ++x)
+                row[std::size_t(x) * 2] = row[std::size_t(x) * 2 + 1] = (unsigned char)value(x, y);
+            });
+  const std::vector<png_color> palette = {{10, 20, 30}, {200, 100, 50}};
+  write_png(root_ + "/e/p.png", 8, 8, 8, PNG_COLOR_TYPE_RGB,
+            [&](int y, std::vector<unsigned char>& row) {
+              for (int x = 0; x < 8; ++x) {
+                const png_color& c = palette[std::size_t((x + y) % 2)];
+                row[std::size_t(x) * 3] = c.red, row[std::size_t(x) * 3 + 1] = c.green;
+                row[std::size_t(x) * 3 + 2] = c.blue;
+              }
+            });
+  write_png(
+      root_ + "/a/p.png", 8, 8, 8, PNG_COLOR_TYPE_PALETTE,
+      [&](int y, std::vector<unsigned char>& row) {
+        for (int x = 0; x < 8; ++x) row[std::size_t(x)] = (unsigned char)((x + y) % 2);
+      },
+      palette);
+  for (const char* name : {"g.png", "p.png"}) {
+    const auto files = run_in(root_, std::string("diff e/") + name + " a/" + name);
+    EXPECT_EQ(files.status, 0) << name << files.out << files.err;
+    std::smatch error;
+    ASSERT_TRUE(std::regex_search(files.out, error, std::regex(R"(Max error = ([0-9.e+-]+) @)")))
+        << files.out;
+    EXPECT_LT(std::stod(error[1]), 1e-7) << files.out;
+  }
+  const auto dirs = run_in(root_, "diff e a -v");
+  EXPECT_NE(dirs.out.find("3 passed, 0 failed"), std::string::npos) << dirs.out;
+}
+
+TEST_F(DiffModes, AJpegNamedPngIsRefusedInBoth) {
+  write_image_atomic(root_ + "/e/j.jpg", flat(8, 8, 0.5f));
+  fs::rename(root_ + "/e/j.jpg", root_ + "/e/j.png");
+  write_image_atomic(root_ + "/a/j.png", flat(8, 8, 0.5f));
+  const ModeResults r = both("j.png");
+  EXPECT_EQ(r.file_status, 2) << r.file_out;
+  EXPECT_NE(r.file_err.find("e/j.png: cannot read image: not a PNG file"), std::string::npos)
+      << r.file_err;
+  EXPECT_EQ(r.dir_status, 1);
+  EXPECT_NE(r.dir_out.find("FAIL j.png: e/j.png: cannot read image: not a PNG file"),
+            std::string::npos)
+      << r.dir_out;
+}
+
+// A FIFO, or a symlink to a device, is refused at once rather than read for ever.
+TEST_F(Issue22, FilesModeRefusesFifosAndDevices) {
+  write_image_atomic(root_ + "/b.png", flat(8, 8, 0.5f));
+  ASSERT_EQ(::mkfifo((root_ + "/fifo.png").c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", root_ + "/zero.png");
+  for (const char* name : {"fifo.png", "zero.png"}) {
+    const auto started = std::chrono::steady_clock::now();
+    const auto r = run_in(root_, std::string("diff ") + name + " b.png", "timeout 20");
+    EXPECT_EQ(r.status, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(name) + ": is a"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+    EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(15));
+  }
+}
+
+TEST_F(Issue22, FilesModePrintsNamesEscaped) {
+  const std::string name = "t\x1b]0;owned\x07\x1b[2J.png";
+  write_image_atomic(root_ + "/" + name, flat(8, 8, 0.5f));
+  write_image_atomic(root_ + "/b.png", flat(8, 8, 0.5f));
+  // Double quotes: run_in puts the whole command in single quotes.
+  const auto r = run_in(root_, "diff \"" + name + "\" b.png");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Comparing \"t\\x1b]0;owned\\x07\\x1b[2J.png\" and \"b.png\""),
+            std::string::npos)
+      << r.out;
+}
+
+// --update copies only what decoded, and nothing that a symlink brings from outside B.
+TEST_F(Issue22, UpdateBlessesOnlyReadableImagesFromInsideB) {
+  const OIIO::ImageBuf grey = flat(8, 8, 0.5f);
+  const OIIO::ImageBuf other = flat(8, 8, 0.7f);
+  for (const char* name : {"empty.png", "text.png", "truncated.png", "link_out.png", "link_in.png",
+                           "good.png", "new_text.png"}) {
+    if (std::string(name) != "new_text.png") write_image_atomic(root_ + "/e/" + name, grey);
+  }
+  test::write_text(root_ + "/a/empty.png", "");
+  test::write_text(root_ + "/a/text.png", "not an image at all");
+  const std::string whole =
+      encode_png(static_cast<const std::uint8_t*>(other.localpixels()), 8, 8, 3, 8 * 3);
+  test::write_text(root_ + "/a/truncated.png", whole.substr(0, whole.size() - 20));
+  test::write_text(root_ + "/a/new_text.png", "still not an image");
+  write_image_atomic(root_ + "/secret.png", other);  // outside B
+  fs::create_symlink(root_ + "/secret.png", root_ + "/a/link_out.png");
+  write_image_atomic(root_ + "/a/good.png", other);
+  fs::create_symlink("good.png", root_ + "/a/link_in.png");
+
+  const auto r = run_in(root_, "diff e a --update");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;  // what was not updated still fails
+  const std::string expected_grey = test::read_text(root_ + "/e/empty.png");
+  for (const char* name : {"empty.png", "text.png", "truncated.png", "link_out.png"}) {
+    EXPECT_EQ(test::read_text(root_ + "/e/" + name), expected_grey) << name << "\n" << r.out;
+    EXPECT_NE(r.out.find(std::string("not updated e/") + name), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(root_ + "/e/new_text.png")) << r.out;
+  EXPECT_NE(r.out.find("symlink leads out of a"), std::string::npos) << r.out;
+  EXPECT_EQ(test::read_text(root_ + "/e/good.png"), test::read_text(root_ + "/a/good.png"));
+  EXPECT_EQ(test::read_text(root_ + "/e/link_in.png"), test::read_text(root_ + "/a/good.png"));
+  EXPECT_NE(r.out.find("updated 2 files in e"), std::string::npos) << r.out;
+}
+
+TEST_F(Issue22, IdenticalBytesPassOnlyWhenTheyAreAnImage) {
+  for (const char* dir : {"e", "a"}) {
+    test::write_text(root_ + "/" + dir + "/junk.png", "the same bytes, not an image");
+    test::write_text(root_ + "/" + dir + "/empty.png", "");
+    write_image_atomic(root_ + "/" + dir + "/fine.png", flat(8, 8, 0.5f));
+  }
+  DirectoryCompareOptions options;
+  const DirectoryComparison c = compare_directories(root_ + "/e", root_ + "/a", options);
+  EXPECT_EQ(c.passed, 1);
+  EXPECT_EQ(c.failed, 2);
+  for (const PairResult& pair : c.pairs) {
+    if (pair.relative_path == "fine.png") {
+      EXPECT_TRUE(pair.identical_bytes);
+    } else {
+      EXPECT_EQ(pair.status, PairStatus::failed) << pair.relative_path;
+      EXPECT_NE(pair.problem.find("cannot read image"), std::string::npos) << pair.problem;
+    }
+  }
+}
+
+// Whether `xml` holds only characters XML 1.0 allows (its production Char) as UTF-8.
+bool only_xml_characters(const std::string& xml, std::string& bad) {
+  for (std::size_t i = 0; i < xml.size();) {
+    const auto byte = [&](std::size_t k) {
+      return std::uint32_t(static_cast<unsigned char>(xml[k]));
+    };
+    std::uint32_t c = byte(i);
+    std::size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
+    if (n == 0 || i + n > xml.size()) return bad = xml.substr(i, 8), false;
+    if (n > 1) c &= 0x7Fu >> n;
+    for (std::size_t k = 1; k < n; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return bad = xml.substr(i, 8), false;
+      c = (c << 6) | (byte(i + k) & 0x3F);
+    }
+    const bool allowed = c == 0x9 || c == 0xA || c == 0xD || (c >= 0x20 && c <= 0xD7FF) ||
+                         (c >= 0xE000 && c <= 0xFFFD) || (c >= 0x10000 && c <= 0x10FFFF);
+    if (!allowed) return bad = xml.substr(i, n), false;
+    i += n;
+  }
+  return true;
+}
+
+TEST(EscapeXml, LeavesNoCharacterThatXmlForbids) {
+  for (const std::string& text :
+       {std::string("a\xEF\xBF\xBE"
+                    "b"),
+        std::string("\xEF\xBF\xBF"), std::string("\x01\x1f\x7f"),
+        std::string("\xED\xA0\x80 lone surrogate"), std::string("bad \xff\xfe utf-8"),
+        std::string("cut \xEF\xBF"), std::string("\xF4\x90\x80\x80 over U+10FFFF")}) {
+    std::string bad;
+    const std::string escaped = escape_xml(text);
+    EXPECT_TRUE(only_xml_characters(escaped, bad)) << escaped << ": " << bad;
+  }
+  EXPECT_EQ(escape_xml("a\xEF\xBF\xBE"
+                       "b"),
+            "a\\xef\\xbf\\xbeb");
+  EXPECT_EQ(escape_xml("\xEF\xBF\xBD"), "\xEF\xBF\xBD");  // U+FFFD is allowed
+}
+
+TEST_F(Issue22, JUnitReportOfHostileNamesParses) {
+  const std::vector<std::string> names = {"fffe_\xEF\xBF\xBE.png", "ffff_\xEF\xBF\xBF.png",
+                                          "bad_\xff.png", "ctl_\x01\x1b.png"};
+  for (const std::string& name : names) {
+    write_image_atomic(root_ + "/e/" + name, flat(8, 8, 0.5f));
+    write_image_atomic(root_ + "/a/" + name, flat(8, 8, 0.7f));
+  }
+  const auto r = run_in(root_, "diff e a --junit junit.xml");
+  EXPECT_EQ(r.status, 1) << r.err;
+  const std::string xml = test::read_text(root_ + "/junit.xml");
+  std::string bad;
+  EXPECT_TRUE(only_xml_characters(xml, bad)) << "forbidden: " << bad;
+  if (std::system("command -v xmllint >/dev/null 2>&1") == 0) {
+    EXPECT_EQ(std::system(("xmllint --noout " + shell_quote(root_ + "/junit.xml")).c_str()), 0);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
