@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf amc bvh options csv)
+[ ${#targets[@]} -gt 0 ] || targets=(asf amc bvh options csv png)
 
 "$root/scripts/bootstrap.sh"
 missing=()

@@ -1,7 +1,7 @@
 # The fuzz targets. With KINEMA_BUILD_FUZZ (clang, scripts/fuzz.sh) each is a libFuzzer
 # program; otherwise each is built with a small main() that replays the seed corpus and
 # every regression input from past findings, as a ctest test with any compiler.
-set(fuzz_targets asf amc bvh options csv)
+set(fuzz_targets asf amc bvh options csv png)
 foreach(target IN LISTS fuzz_targets)
   if(KINEMA_BUILD_FUZZ)
     add_executable(${target}_fuzz ${target}_fuzz.cpp)
@@ -18,6 +18,9 @@ foreach(target IN LISTS fuzz_targets)
   # The option parsers include the renderer's size limit and image paths.
   if(target STREQUAL "options")
     target_link_libraries(${program} PRIVATE kinema_render)
+  elseif(target STREQUAL "png")
+    # The PNG decoder path of kinema diff (image_oiio.h): OpenImageIO's image types.
+    target_link_libraries(${program} PRIVATE kinema_image_oiio)
   else()
     target_link_libraries(${program} PRIVATE kinema_lib)
   endif()
