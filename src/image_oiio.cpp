@@ -160,6 +160,19 @@ std::unique_ptr<OIIO::ImageInput> open_oiio(const std::string& path,
   return input;
 }
 
+// An image of `spec` with its pixels not yet set (OpenImageIO zero-fills through an
+// iterator, which cost as much as decoding), or InputError when the memory cannot be had
+// (OpenImageIO then leaves the buffer null rather than throwing).
+OIIO::ImageBuf uninitialised_image(const std::string& path, const OIIO::ImageSpec& spec) {
+  OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
+  if (!image.localpixels()) {
+    OIIO::geterror();
+    throw InputError(path + ": cannot read image: not enough memory for " +
+                     std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels");
+  }
+  return image;
+}
+
 void check_size(const std::string& path, int width, int height, int depth, int channels) {
   if (width < 1 || height < 1 || depth != 1) {
     throw InputError(path + ": cannot read image: " + std::to_string(width) + "x" +
@@ -219,7 +232,7 @@ OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
         found.nchannels != spec.nchannels) {
       throw InputError(path + ": cannot read image: its header changed while it was read");
     }
-    OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
+    OIIO::ImageBuf image = uninitialised_image(path, spec);
     if (!input->read_image(0, 0, 0, spec.nchannels, spec.format, image.localpixels())) {
       throw InputError(path + ": cannot read image: " + input->geterror());
     }
@@ -231,9 +244,7 @@ OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
       decode_png(bytes, header.png_layout, storage->data());
       return OIIO::ImageBuf(spec, storage->data());
     }
-    // Not zero-filled first: OpenImageIO does that through an iterator, which cost as much
-    // as decoding.
-    OIIO::ImageBuf image(spec, OIIO::InitializePixels::No);
+    OIIO::ImageBuf image = uninitialised_image(path, spec);
     decode_png(bytes, header.png_layout, static_cast<std::uint8_t*>(image.localpixels()));
     return image;
   } catch (const InputError&) {
