@@ -39,6 +39,9 @@ endfunction()
 add_subdirectory(base)
 add_subdirectory(mocap)
 add_subdirectory(cli)
+# libpng: the image tests decode kinema's PNGs with it, the comparison tests write PNGs that
+# kinema does not (16-bit, grey, palette, hostile headers).
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 # The tests of images, rendering and video read images through OpenImageIO.
 if(KINEMA_OIIO)
   add_subdirectory(image)

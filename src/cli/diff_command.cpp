@@ -1,6 +1,6 @@
 // kinema diff: compare two images, or two directories of images pair by pair, with idiff's
 // thresholds; exit 0 pass, 1 fail, 2 bad input. The options are parsed here; the comparing
-// (diff_run.cpp) is in the OpenImageIO module, loaded now (oiio_module.h).
+// (src/oiio/diff_job.cpp) is in the OpenImageIO module, loaded now (oiio_module.h).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
