@@ -1,5 +1,7 @@
 // Reading BVH. The hierarchy is read token by token (a joint's braces and keywords may sit
-// on one line or several), the motion line by line (a frame is one line).
+// on one line or several; a keyword's values are on its line), the motion line by line (a
+// frame is one line). Lines and tokens are taken from the text as they are read, never
+// listed, so memory is the text's bytes and the motion's values, whatever the text holds.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -24,32 +26,36 @@ constexpr std::size_t max_motion_values = std::size_t(1) << 27;
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
-// The text's lines without their line ends, after any UTF-8 byte order mark.
-std::vector<std::string_view> split_lines(std::string_view text) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  std::vector<std::string_view> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    lines.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return lines;
+// Joint names longer than this are refused: no exporter writes more than a few dozen bytes,
+// and every name is repeated on each row of `kinema positions` (a 100 MB name made a 200 MB
+// CSV of a 118 KB file). End Sites' made-up names add their suffix to it.
+constexpr std::size_t max_name_bytes = 256;
+
+// The first token of `line`, which loses it and the white space before; "" at its end.
+std::string_view take_token(std::string_view& line) {
+  std::size_t i = 0;
+  while (i < line.size() && is_space(line[i])) ++i;
+  std::size_t j = i;
+  while (j < line.size() && !is_space(line[j])) ++j;
+  const std::string_view token = line.substr(i, j - i);
+  line.remove_prefix(j);
+  return token;
 }
 
-// A line's white-space separated tokens, into `tokens` (reused from line to line).
-void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
-  tokens.clear();
-  std::size_t i = 0;
-  while (true) {
-    while (i < line.size() && is_space(line[i])) ++i;
-    if (i == line.size()) return;
-    std::size_t j = i;
-    while (j < line.size() && !is_space(line[j])) ++j;
-    tokens.push_back(line.substr(i, j - i));
-    i = j;
-  }
+// What ends a keyword's values: a brace or the next keyword, so that a hierarchy may be
+// written with several keywords on one line (`End Site { OFFSET 0 5 0 }`).
+bool ends_values(std::string_view token) {
+  static constexpr std::string_view words[] = {"{",   "}",        "ROOT",   "JOINT",
+                                               "End", "CHANNELS", "OFFSET", "MOTION"};
+  return std::find(std::begin(words), std::end(words), token) != std::end(words);
+}
+
+// How many tokens `line` holds, counted up to `limit` + 1 at most (nothing is stored, so a
+// line of 50 million tokens costs no memory; `limit` + 1 says "more than limit").
+std::size_t count_tokens(std::string_view line, std::size_t limit) {
+  std::size_t count = 0;
+  while (count <= limit && !take_token(line).empty()) ++count;
+  return count;
 }
 
 bool parse_channel(std::string_view token, Dof& dof) {
@@ -70,14 +76,14 @@ class BvhReader {
       : path_(path),
         options_(options),
         warnings_(warnings),
-        text_size_(text.size()),
-        lines_(split_lines(text)) {
+        text_(text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text) {
     document_.path = path;
     document_.angles_in_degrees = true;
   }
 
   Clip read() {
     hierarchy();
+    name_end_sites(document_, end_sites_);
     Clip clip;
     clip.skeleton = build_skeleton(std::move(document_));
     clip.motion = motion(clip.skeleton);
@@ -89,24 +95,57 @@ class BvhReader {
     fail_at(path_, line, message);
   }
 
-  // Moves to the next line holding a token; false at the end of the text.
+  // Moves to the next line holding a token; false at the end of the text. Lines are found
+  // one at a time in the text, never all listed: 100 MB of blank lines cost no more memory
+  // than their bytes.
   bool next_line() {
-    while (++line_index_ < lines_.size()) {
-      split_tokens(lines_[line_index_], tokens_);
-      token_ = 0;
-      if (!tokens_.empty()) return true;
+    while (next_line_start_ < text_.size()) {
+      std::size_t end = text_.find('\n', next_line_start_);
+      if (end == std::string_view::npos) end = text_.size();
+      line_ = text_.substr(next_line_start_, end - next_line_start_);
+      next_line_start_ = end + 1;
+      ++line_number_;
+      if (has_token()) return true;
     }
-    tokens_.clear();
-    token_ = 0;
+    line_ = {};
+    at_end_ = true;
     return false;
   }
-  int line_number() const { return int(line_index_) + 1; }
+  // The current line's number; past the end, the number after the last line.
+  int line_number() const { return line_number_ + (at_end_ ? 1 : 0); }
+  int line_count() const { return line_number_; }  // once at the end
+  bool has_token() const {
+    return std::any_of(line_.begin(), line_.end(), [](char c) { return !is_space(c); });
+  }
   // The next token, on this line or a later one; "" at the end of the text.
   std::string_view next_token() {
-    if (token_ == tokens_.size() && !next_line()) return {};
-    return tokens_[token_++];
+    if (!has_token() && !next_line()) return {};
+    return take_token(line_);
   }
-  std::size_t tokens_left_on_line() const { return tokens_.size() - token_; }
+  // The next token on this line, left there; "" at the line's end.
+  std::string_view peek_token() const {
+    std::string_view rest = line_;
+    return take_token(rest);
+  }
+  // The values the current keyword has on its line: its tokens up to the line's end, a
+  // brace or the next keyword, counted up to `limit` + 1.
+  std::size_t values_on_line(std::size_t limit) const {
+    std::string_view rest = line_;
+    std::size_t count = 0;
+    for (std::string_view t = take_token(rest); count <= limit && !t.empty() && !ends_values(t);
+         t = take_token(rest))
+      ++count;
+    return count;
+  }
+  // The current line's tokens into `out`, at most `limit` of them; returns how many the
+  // line holds, up to `limit` + 1 ("more than limit").
+  std::size_t take_line(std::string_view* out, std::size_t limit) {
+    std::size_t count = 0;
+    for (std::string_view t = take_token(line_); !t.empty() && count <= limit;
+         t = take_token(line_))
+      if (count++ < limit) out[count - 1] = t;
+    return count;
+  }
 
   double number(std::string_view token, int line) const {
     double value = 0;
@@ -128,7 +167,7 @@ class BvhReader {
 
   void hierarchy() {
     if (!next_line() || !equal_ignoring_case(next_token(), "HIERARCHY"))
-      fail(lines_.empty() ? 0 : line_number(), "a BVH file starts with HIERARCHY");
+      fail(line_count() == 0 ? 0 : line_number(), "a BVH file starts with HIERARCHY");
     std::vector<Open> open;
     while (true) {
       const std::string_view key = next_token();
@@ -139,7 +178,7 @@ class BvhReader {
                "unbalanced braces: " +
                    quote(document_.bones[std::size_t(open.back().bone)].bone.name) +
                    " is not closed");
-        fail(int(lines_.size()), "missing MOTION section");
+        fail(line_count(), "missing MOTION section");
       }
       if (key == "MOTION") {
         if (!open.empty())
@@ -166,8 +205,9 @@ class BvhReader {
       Bone& b = document_.bones[std::size_t(bone.bone)].bone;
       if (key == "OFFSET") {
         if (bone.has_offset) fail(line, "second OFFSET in " + quote(b.name));
-        if (tokens_left_on_line() < 3) fail(line, "too few values for OFFSET: expected 3");
-        if (tokens_left_on_line() > 3) fail(line, "too many values for OFFSET: expected 3");
+        const std::size_t values = values_on_line(3);
+        if (values < 3) fail(line, "too few values for OFFSET: expected 3");
+        if (values > 3) fail(line, "too many values for OFFSET: expected 3");
         for (int a = 0; a < 3; ++a) b.offset[a] = number(next_token(), line);
         bone.has_offset = true;
       } else if (key == "CHANNELS") {
@@ -198,9 +238,13 @@ class BvhReader {
     } else {
       // The name is the rest of the line: a few exporters write names with spaces.
       std::string name;
-      while (tokens_left_on_line() > 0 && tokens_[token_] != "{") {
+      for (std::string_view word = peek_token(); !word.empty() && word != "{";
+           word = peek_token()) {
         if (!name.empty()) name += ' ';
-        name += tokens_[token_++];
+        name += take_token(line_);
+        if (name.size() > max_name_bytes)
+          fail(line, "the joint name " + quote(name) + " is longer than " +
+                         std::to_string(max_name_bytes) + " bytes");
       }
       if (name.empty()) fail(line, std::string(key) + " without a name");
       bone.bone.name = std::move(name);
@@ -210,6 +254,7 @@ class BvhReader {
       fail(line, "more than " + std::to_string(max_skeleton_bones) + " joints");
     const int index = int(document_.bones.size());
     if (parent >= 0) document_.links.push_back({parent, index, line});
+    if (end_site) end_sites_.push_back({parent, index, line});
     document_.bones.push_back(std::move(bone));
     return {index, end_site, false, false, line};
   }
@@ -219,9 +264,9 @@ class BvhReader {
     int count = 0;
     if (!parse_number(count_token, count) || count < 0 || count > 6)
       fail(line, "CHANNELS needs a count from 0 to 6, not " + quote(count_token));
-    if (int(tokens_left_on_line()) != count)
+    if (const std::size_t listed = values_on_line(6); listed != std::size_t(count))
       fail(line, "CHANNELS " + std::to_string(count) + " lists " +
-                     std::to_string(tokens_left_on_line()) + " channels");
+                     (listed > 6 ? "more than 6" : std::to_string(listed)) + " channels");
     for (int c = 0; c < count; ++c) {
       const std::string_view name = next_token();
       Dof dof;
@@ -237,15 +282,16 @@ class BvhReader {
     Motion motion;
     motion.first_frame = 0;
     motion.channel_count = skeleton.channel_count;
-    if (tokens_left_on_line() > 0) fail(line_number(), "MOTION stands alone on its line");
+    if (has_token()) fail(line_number(), "MOTION stands alone on its line");
 
     if (!next_line()) fail(line_number(), "missing 'Frames:' after MOTION");
     const int frames_line = line_number();
     long long frames = 0;
-    if (tokens_.size() != 2 || !equal_ignoring_case(tokens_[0], "Frames:"))
+    std::string_view words[3];
+    if (take_line(words, 2) != 2 || !equal_ignoring_case(words[0], "Frames:"))
       fail(frames_line, "expected 'Frames: N' after MOTION");
-    if (!parse_number(tokens_[1], frames) || frames < 0)
-      fail(frames_line, quote(tokens_[1]) + " is not a frame count");
+    if (!parse_number(words[1], frames) || frames < 0)
+      fail(frames_line, quote(words[1]) + " is not a frame count");
     if (frames == 0) fail(frames_line, "no frames in motion");
     if (skeleton.channel_count == 0) fail(frames_line, "no CHANNELS in the hierarchy");
     if (std::size_t(frames) > max_motion_values / std::size_t(skeleton.channel_count))
@@ -254,17 +300,26 @@ class BvhReader {
                             " frames of " + std::to_string(skeleton.channel_count) + " channels");
 
     if (!next_line()) fail(line_number(), "missing 'Frame Time:' after 'Frames:'");
-    if (tokens_.size() != 3 || !equal_ignoring_case(tokens_[0], "Frame") ||
-        !equal_ignoring_case(tokens_[1], "Time:"))
+    if (take_line(words, 3) != 3 || !equal_ignoring_case(words[0], "Frame") ||
+        !equal_ignoring_case(words[1], "Time:"))
       fail(line_number(), "expected 'Frame Time: SECONDS' after 'Frames:'");
     double frame_time = 0;
-    if (!parse_number(tokens_[2], frame_time) || !std::isfinite(frame_time) || !(frame_time > 1e-6))
-      fail(line_number(), quote(tokens_[2]) + " is not a frame time in seconds (above 1e-6)");
+    if (!parse_number(words[2], frame_time) || !std::isfinite(frame_time) || !(frame_time > 0))
+      fail(line_number(), quote(words[2]) + " is not a frame time in seconds");
     motion.frames_per_second = 1.0 / frame_time;
     // `.0083333` means 120: a rate within 0.01% of a whole number is that number.
     const double whole = std::round(motion.frames_per_second);
     if (std::abs(motion.frames_per_second - whole) <= 1e-4 * whole)
       motion.frames_per_second = whole;
+    // The rates --fps-in takes (motion.h): a Frame Time of 1e300 s is no more a capture than
+    // --fps-in 1e-300, and would make a video of the motion last for ever.
+    if (!Motion::valid_frames_per_second(motion.frames_per_second)) {
+      std::string message = quote(words[2]) + " is not a frame time in seconds giving ";
+      append_number(message, Motion::min_frames_per_second);
+      message += " to ";
+      append_number(message, Motion::max_frames_per_second);
+      fail(line_number(), message + " frames per second");
+    }
 
     std::vector<char> is_angle(std::size_t(skeleton.channel_count), 0);
     for (const Bone& bone : skeleton.bones)
@@ -274,31 +329,34 @@ class BvhReader {
     // Grown row by row: a `Frames:` line is not a reason to allocate more than the text
     // can hold (a value takes at least two bytes).
     motion.channels.reserve(
-        std::min(std::size_t(frames) * std::size_t(skeleton.channel_count), text_size_ / 2 + 1));
+        std::min(std::size_t(frames) * std::size_t(skeleton.channel_count), text_.size() / 2 + 1));
     long long row = 0;
     while (next_line()) {
       const int line = line_number();
       if (row == frames)
         fail(line, "more frame rows than the " + std::to_string(frames) +
                        " 'Frames:' gives (line " + std::to_string(frames_line) + ")");
-      const int values = int(tokens_.size());
-      if (values != skeleton.channel_count) {
-        const std::string why =
-            std::string(values < skeleton.channel_count ? "too few" : "too many") +
-            " values in frame " + std::to_string(row) + ": expected " +
-            std::to_string(skeleton.channel_count) + ", found " + std::to_string(values);
+      // Counted up to one more than a row holds: a row of 50 million tokens is refused
+      // at its first token too many, and nothing of it is kept.
+      const std::size_t channels = std::size_t(skeleton.channel_count);
+      const std::size_t values = count_tokens(line_, channels);
+      if (values != channels) {
+        const std::string why = std::string(values < channels ? "too few" : "too many") +
+                                " values in frame " + std::to_string(row) + ": expected " +
+                                std::to_string(channels) + ", found " +
+                                (values < channels ? std::to_string(values) : "more");
         // A file cut in its last row (a copy or a capture stopped early) loses that row.
-        if (options_.lenient && values < skeleton.channel_count && !next_line()) {
+        if (options_.lenient && values < channels && !next_line()) {
           warn(line, "the last frame row, cut short, is left out (" + why + ")");
           break;
         }
         fail(line, why);
       }
-      motion.channels.resize(motion.channels.size() + std::size_t(values));
-      double* out = motion.channels.data() + std::size_t(row) * std::size_t(values);
-      for (int v = 0; v < values; ++v) {
-        const double value = number(tokens_[std::size_t(v)], line);
-        out[v] = is_angle[std::size_t(v)] ? value * deg_to_rad : value;
+      motion.channels.resize(motion.channels.size() + channels);
+      double* out = motion.channels.data() + std::size_t(row) * channels;
+      for (std::size_t v = 0; v < channels; ++v) {
+        const double value = number(take_token(line_), line);
+        out[v] = is_angle[v] ? value * deg_to_rad : value;
       }
       ++row;
     }
@@ -325,12 +383,13 @@ class BvhReader {
   const std::string& path_;
   const MotionReadOptions& options_;
   std::vector<std::string>* warnings_;
-  std::size_t text_size_;
-  std::vector<std::string_view> lines_;
-  std::size_t line_index_ = std::size_t(-1);
-  std::vector<std::string_view> tokens_;
-  std::size_t token_ = 0;
+  std::string_view text_;            // after any UTF-8 byte order mark
+  std::size_t next_line_start_ = 0;  // where the line after the current one starts
+  int line_number_ = 0;              // of the current line, from 1
+  bool at_end_ = false;              // past the last line
+  std::string_view line_;            // what is left of the current line
   SkeletonDocument document_;
+  std::vector<DocumentLink> end_sites_;  // named once every joint's name is known
 };
 
 }  // namespace

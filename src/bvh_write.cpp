@@ -1,6 +1,8 @@
 // Writing BVH (bvh.h), and turning an Acclaim clip into a BVH-shaped one.
+#include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "kinema/bvh.h"
 #include "kinema/error.h"
@@ -33,7 +35,14 @@ void check_shape(const Skeleton& skeleton, const Motion& motion) {
   }
 }
 
-void indent(std::string& out, int depth) { out.append(std::size_t(depth), '\t'); }
+// Indentation shows the nesting to a reader, who cannot follow it past a few dozen levels;
+// beyond this depth lines are indented no further, so that the output stays linear in the
+// skeleton (a chain of 9,998 joints indented by depth made a 879 KB file 251 MB).
+constexpr int max_indent_depth = 32;
+
+void indent(std::string& out, int depth) {
+  out.append(std::size_t(std::min(depth, max_indent_depth)), '\t');
+}
 
 void append_offset(std::string& out, const Eigen::Vector3d& offset, int depth) {
   indent(out, depth);
@@ -46,6 +55,21 @@ void append_offset(std::string& out, const Eigen::Vector3d& offset, int depth) {
 }
 
 }  // namespace
+
+void name_end_sites(SkeletonDocument& document, std::span<const DocumentLink> end_sites) {
+  std::vector<char> is_end_site(document.bones.size(), 0);
+  for (const DocumentLink& site : end_sites) is_end_site[std::size_t(site.child)] = 1;
+  std::unordered_set<std::string> taken;
+  for (std::size_t i = 0; i < document.bones.size(); ++i)
+    if (!is_end_site[i]) taken.insert(document.bones[i].bone.name);
+  for (const DocumentLink& site : end_sites) {
+    const std::string base = document.bones[std::size_t(site.parent)].bone.name + "_end";
+    std::string name = base;
+    for (int n = 2; taken.count(name) > 0; ++n) name = base + std::to_string(n);
+    taken.insert(name);
+    document.bones[std::size_t(site.child)].bone.name = std::move(name);
+  }
+}
 
 std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits digits) {
   check_shape(skeleton, motion);
@@ -137,6 +161,7 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
   document.angles_in_degrees = false;
   std::vector<int> document_index(n, -1);  // bone → its joint in the document
   std::vector<bool> translates(n), rotates(n);
+  std::vector<DocumentLink> end_sites;
   for (std::size_t i = 0; i < n; ++i) {
     const Bone& bone = skeleton.bones[i];
     DocumentBone joint;
@@ -162,13 +187,14 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
     document.bones.push_back(std::move(joint));
     if (child_count[i] == 0 && bone.parent >= 0) {
       DocumentBone site;
-      site.bone.name = bone.name + "_end";
       site.bone.rotations_about_own_axes = true;
       site.bone.offset = bone.direction * bone.length;
       document.links.push_back({document_index[i], int(document.bones.size()), 0});
+      end_sites.push_back(document.links.back());
       document.bones.push_back(std::move(site));
     }
   }
+  name_end_sites(document, end_sites);
   Clip clip;
   clip.bvh = true;
   clip.skeleton = build_skeleton(std::move(document));

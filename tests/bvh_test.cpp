@@ -13,6 +13,7 @@
 #include "kinema/kinematics.h"
 #include "kinema/mocap.h"
 #include "kinema/timewarp.h"
+#include "prlimit_support.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -208,7 +209,7 @@ INSTANTIATE_TEST_SUITE_P(
         BvhCase{"too few values", 29, "0 0 0 4 5 6 0 0 0 0",
                 "test.bvh:29: too few values in frame 1: expected 11, found 10"},
         BvhCase{"too many values", 28, "0 0 0 1 2 3 90 90 0 0 0 7",
-                "test.bvh:28: too many values in frame 0: expected 11, found 12"},
+                "test.bvh:28: too many values in frame 0: expected 11, found more"},
         BvhCase{"fewer rows than frames", 26, "Frames: 3",
                 "test.bvh:26: 'Frames: 3' but 2 frame rows follow"},
         BvhCase{"more rows than frames", 26, "Frames: 1",
@@ -231,6 +232,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "test.bvh:8: unknown keyword 'OFSET' in 'Spine'"},
         BvhCase{"no offset", 17, "", "test.bvh:15: 'LeftLeg' has no OFFSET"},
         BvhCase{"bad frame time", 27, "Frame Time: 0", "test.bvh:27: '0' is not a frame time"},
+        // Bounded as --fps-in is (Motion::min_frames_per_second to max_frames_per_second).
+        BvhCase{"frame time of 1e300 s", 27, "Frame Time: 1e300",
+                "test.bvh:27: '1e300' is not a frame time in seconds giving 0.001 to 10000 "
+                "frames per second"},
+        BvhCase{"frame time beyond 1000 s", 27, "Frame Time: 1000.5",
+                "test.bvh:27: '1000.5' is not a frame time in seconds giving 0.001 to 10000"},
+        BvhCase{"frame time under 1e-4 s", 27, "Frame Time: 0.00001",
+                "test.bvh:27: '0.00001' is not a frame time in seconds giving 0.001 to 10000"},
+        BvhCase{"channels beyond a brace", 9, "CHANNELS 2 Xrotation Zrotation Yrotation }",
+                "test.bvh:9: CHANNELS 2 lists 3 channels"},
+        BvhCase{"offset values beyond a brace", 12, "OFFSET 1 0 }",
+                "test.bvh:12: too few values for OFFSET: expected 3"},
         BvhCase{"no hierarchy", 1, "HIERARCH", "test.bvh:1: a BVH file starts with HIERARCHY"}),
     case_name);
 
@@ -295,6 +308,78 @@ TEST(ReadBvh, LenientReadsAFileCutShort) {
   std::string more = small_bvh;
   more.replace(more.find("Frames: 2"), 9, "Frames: 1");
   EXPECT_THROW(parse_bvh(more, "m.bvh", {.lenient = true}), InputError);
+}
+
+// Braces and keywords may share a line with others and with values (issue 22: `End Site {
+// OFFSET 0 5 0 }` was refused, its '}' counted as a fourth value).
+TEST(ReadBvh, BracesAndKeywordsShareLines) {
+  const std::string one_line =
+      "HIERARCHY\nROOT Hips { OFFSET 1 2 3 CHANNELS 3 Xposition Yposition Zposition\n"
+      "  JOINT Spine { OFFSET 0 10 0 CHANNELS 1 Zrotation End Site { OFFSET 0 5 0 } }\n"
+      "  End Site { OFFSET 0 -1 0 }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n0 0 0 90\n";
+  const Clip clip = parse_bvh(one_line, "one.bvh");
+  ASSERT_EQ(clip.skeleton.bones.size(), 4u);
+  EXPECT_EQ(clip.skeleton.channel_count, 4);
+  EXPECT_EQ(clip.motion.frames_per_second, 2.0);
+  const int spine_end = clip.skeleton.find_bone("Spine_end");
+  ASSERT_GE(spine_end, 0);
+  EXPECT_EQ(clip.skeleton.bones[std::size_t(spine_end)].offset, Eigen::Vector3d(0, 5, 0));
+  EXPECT_EQ(clip.skeleton.bones[std::size_t(clip.skeleton.find_bone("Hips_end"))].offset,
+            Eigen::Vector3d(0, -1, 0));
+  // Spine turned 90 degrees about z: its End Site 5 up becomes 5 to -x, from (1, 12, 3).
+  const Poses poses = forward_kinematics(clip.skeleton, clip.motion);
+  expect_near(joint(clip, poses, 0, "Spine_end"), Eigen::Vector3d(-4, 12, 3));
+}
+
+// An End Site's name is made up (`<joint>_end`): it gives way to a joint of the file with that
+// name, and to a second End Site of the same joint, taking `_end2`, `_end3`, ... instead
+// (issue 22: a joint named `Head_end` beside Head's End Site was a "duplicate bone name").
+TEST(ReadBvh, EndSiteNamesNeverCollideWithJoints) {
+  const std::string text =
+      "HIERARCHY\nROOT Head\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n"
+      "End Site\n{\nOFFSET 0 1 0\n}\n"
+      "JOINT Head_end\n{\nOFFSET 0 2 0\nCHANNELS 1 Xrotation\n"
+      "End Site\n{\nOFFSET 0 3 0\n}\n}\n"
+      "JOINT Head_end2\n{\nOFFSET 0 4 0\nCHANNELS 1 Yrotation\n}\n"
+      "End Site\n{\nOFFSET 0 5 0\n}\n"
+      "}\nMOTION\nFrames: 1\nFrame Time: 1\n0 0 0\n";
+  const Clip clip = parse_bvh(text, "head.bvh");
+  std::map<std::string, double> offset_y;
+  for (const Bone& bone : clip.skeleton.bones) offset_y[bone.name] = bone.offset.y();
+  const std::map<std::string, double> expected{{"Head", 0},      {"Head_end3", 1},
+                                               {"Head_end", 2},  {"Head_end_end", 3},
+                                               {"Head_end2", 4}, {"Head_end4", 5}};
+  EXPECT_EQ(offset_y, expected);
+  // Written and read back, every bone keeps its name.
+  const Clip back = parse_bvh(format_bvh(clip.skeleton, clip.motion), "back.bvh");
+  ASSERT_EQ(back.skeleton.bones.size(), clip.skeleton.bones.size());
+  for (std::size_t i = 0; i < back.skeleton.bones.size(); ++i)
+    EXPECT_EQ(back.skeleton.bones[i].name, clip.skeleton.bones[i].name);
+}
+
+// Joint names are at most 256 bytes (issue 22: a 100 MB name was accepted, and repeated on
+// every row of `positions`).
+TEST(ReadBvh, JointNamesHaveALimit) {
+  std::string text = small_bvh;
+  const std::string longest(256, 'n');
+  text.replace(text.find("Spine"), 5, longest);
+  EXPECT_GE(parse_bvh(text, "t.bvh").skeleton.find_bone(longest), 0);
+  text = small_bvh;
+  text.replace(text.find("Spine"), 5, "Spine" + std::string(1 << 20, 'x'));
+  try {
+    parse_bvh(text, "t.bvh");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("t.bvh:6: the joint name 'Spinexxx", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(" is longer than 256 bytes"), std::string::npos);
+    EXPECT_LT(std::string(e.what()).size(), 200u);
+  }
+  // A name of many words counts its spaces too.
+  text = small_bvh;
+  std::string words;
+  for (int i = 0; i < 100; ++i) words += " ab";
+  text.replace(text.find("Spine"), 5, words);
+  EXPECT_THROW(parse_bvh(text, "t.bvh"), InputError);
 }
 
 TEST(ReadBvh, TooManyJoints) {
@@ -480,6 +565,56 @@ TEST(WriteBvh, LengthChannelsCannotBeConverted) {
 }
 
 // --- The command line ------------------------------------------------------------------
+
+// BVH is written indented by depth, but no deeper than a limit: the output stays linear in
+// the skeleton (issue 22: a chain of 9,998 joints, 879 KB, became a 251 MB file).
+TEST(WriteBvh, IndentationIsBounded) {
+  std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  constexpr int joints = 3000;
+  for (int i = 1; i < joints; ++i)
+    text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation\n";
+  for (int i = 0; i < joints; ++i) text += "}\n";
+  text += "MOTION\nFrames: 1\nFrame Time: 1\n";
+  for (int i = 0; i < joints; ++i) text += "0 ";
+  text += "\n";
+  const Clip clip = parse_bvh(text, "chain.bvh");
+  const std::string written = format_bvh(clip.skeleton, clip.motion);
+  // Five lines a joint, at most 32 tabs each, and some 60 bytes of words and numbers.
+  EXPECT_LT(written.size(), std::size_t(joints) * (5 * 32 + 60)) << written.size();
+  EXPECT_NE(written.find("\n" + std::string(32, '\t') + "JOINT j40\n"), std::string::npos);
+  const Clip back = parse_bvh(written, "back.bvh");
+  EXPECT_EQ(back.skeleton.bones.size(), clip.skeleton.bones.size());
+  EXPECT_EQ(back.skeleton.bones.back().parent, joints - 2);
+}
+
+// The reader takes lines and tokens from the text as it goes, and keeps no list of them:
+// 20 MB of blank lines, or a 40 MB frame row of 20 million tokens, read in 500 MB of address
+// space, of which the program takes some 220 MB (issue 22: 22 times the text's size, 2.25 GB
+// for 100 MB of blank lines; 1.2 GB for a 100 MB row before it was refused).
+TEST(BvhCli, BlankLinesAndLongRowsCostOnlyTheirBytes) {
+  KINEMA_SKIP_UNDER_SANITIZERS();
+  const std::string dir = test::make_temp_dir();
+  constexpr std::uint64_t limit = 500'000'000;
+  std::string text = small_bvh;
+  text.insert(text.find("MOTION"), std::string(20'000'000, '\n'));
+  test::write_text(dir + "/blank.bvh", text);
+  text.clear();
+  text.shrink_to_fit();
+  test::RunResult r = test::run_kinema_within(limit, "info blank.bvh", dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("frames   2 (0 to 1)"), std::string::npos) << r.out;
+
+  text = small_bvh;
+  std::string row;
+  row.reserve(40'000'000);
+  for (int i = 0; i < 20'000'000; ++i) row += "0 ";
+  text.replace(text.find("0 0 0 1 2 3 90 90 0 0 0"), 23, row);
+  test::write_text(dir + "/row.bvh", text);
+  r = test::run_kinema_within(limit, "info row.bvh", dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "kinema: row.bvh:28: too many values in frame 0: expected 11, found more\n");
+  std::filesystem::remove_all(dir);
+}
 
 TEST(BvhCli, PositionsWarpAndConvert) {
   const std::string dir = test::make_temp_dir();

@@ -4,7 +4,8 @@
 // JOINT is a bone of length 0 whose `offset` is its OFFSET, with its CHANNELS as DOFs in the
 // file's order (Xposition → tx, …, Zrotation → rz) and rotations_about_own_axes set: the
 // channel list A1 A2 A3 means R = R_A1 · R_A2 · R_A3 (rotation.h). An End Site is a bone
-// named `<parent>_end` with its OFFSET and no channels. So a joint's world position is its
+// named `<parent>_end` (`<parent>_end2`, ... when a joint has that name: name_end_sites) with its
+// OFFSET and no channels. So a joint's world position is its
 // bone's start (= tip), and forward kinematics (kinematics.h) is the one for ASF bones.
 // Several ROOTs are several bones with parent -1.
 //
@@ -19,12 +20,14 @@
 // "path:line: what is wrong".
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "kinema/mocap.h"
 #include "kinema/number_format.h"
+#include "kinema/skeleton_builder.h"
 
 namespace kinema {
 
@@ -35,11 +38,17 @@ Clip parse_bvh(std::string_view text, const std::string& path,
 Clip read_bvh(const std::string& path, const MotionReadOptions& options = {},
               std::vector<std::string>* warnings = nullptr);
 
+// Names the End Sites of `document` (each link: an End Site `child` of the joint `parent`),
+// in order: `<parent>_end`, or when another bone already has that name (a joint of the file
+// named `Head_end` beside Head's End Site, or Head's first End Site), `<parent>_end2`,
+// `<parent>_end3`, ...: the first that none has. The joints keep the names the file gives.
+void name_end_sites(SkeletonDocument& document, std::span<const DocumentLink> end_sites);
+
 // Writing BVH, for a skeleton of BVH shape (as read from BVH, or made by bvh_from_acclaim):
 // every bone of length 0 with the identity axis, no `l` channel, and its rotations either in
 // BVH's convention or at most one. Joints are written with their channels in DOF order (the
 // file's, when read from BVH); a bone without channels or children is an End Site (its name
-// is then `<parent>_end` on reading back). Numbers are the shortest that read back as the
+// is then given by name_end_sites on reading back). Numbers are the shortest that read back as the
 // same value (angles in degrees: number_format.h). std::invalid_argument for a skeleton of
 // another shape; InputError from writing.
 // `digits`: Digits::computed for a warp's output.
