@@ -193,8 +193,22 @@ std::string read_file(const std::string& path) {
 }
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
+  bool given = false;
+  write_file_atomic(path, [&]() -> std::string_view {
+    if (given) return {};
+    given = true;
+    return bytes;
+  });
+}
+
+void write_file_atomic(const std::string& path,
+                       const std::function<std::string_view()>& next_piece) {
+  const auto write_pieces_to = [&](int fd) {
+    for (std::string_view piece = next_piece(); !piece.empty(); piece = next_piece())
+      write_to_existing(path, fd, piece);
+  };
   if (const int stream = standard_stream(path); stream >= 0) {
-    write_to_existing(path, stream, bytes);
+    write_pieces_to(stream);
     return;
   }
   struct stat status {};
@@ -204,7 +218,7 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
       FileDescriptor file;
       file.fd = ::open(path.c_str(), O_WRONLY | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY);
       if (file.fd < 0) fail_at(path, 0, "cannot write: " + reason(errno));
-      write_to_existing(path, file.fd, bytes);
+      write_pieces_to(file.fd);
       if (!file.close()) fail_at(path, 0, "cannot write: " + reason(errno));
       return;
     }
@@ -219,7 +233,18 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   // fsync before the rename: with delayed allocation a full disk may only show there, and
   // a crash must not leave a renamed but empty file.
   int error = 0;
-  if (!write_all(file.fd, bytes) || ::fsync(file.fd) != 0) error = errno;
+  try {
+    for (std::string_view piece = next_piece(); !piece.empty(); piece = next_piece()) {
+      if (!write_all(file.fd, piece)) {
+        error = errno;
+        break;
+      }
+    }
+  } catch (...) {
+    remove_temporary(temporary);
+    throw;
+  }
+  if (error == 0 && ::fsync(file.fd) != 0) error = errno;
   if (!file.close() && error == 0) error = errno;
   if (error) {
     remove_temporary(temporary);

@@ -96,6 +96,18 @@ Bounds box_around(std::span<const Eigen::Vector3d> starts, std::span<const Eigen
 
 Bounds bounds(const Poses& poses) { return box_around(poses.start, poses.tip); }
 
+Bounds bounds(const Skeleton& skeleton, const Motion& motion) {
+  Bounds box;
+  Pose pose;
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    forward_kinematics(skeleton, motion.frame(f), pose);
+    const Bounds frame = box_around(pose.start, pose.tip);
+    box.extend(frame.min);
+    box.extend(frame.max);
+  }
+  return box;
+}
+
 Bounds rest_bounds(const Skeleton& skeleton) {
   const std::vector<double> rest(std::size_t(skeleton.channel_count), 0.0);
   Pose pose;

@@ -3,11 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "kinema/acclaim.h"
 #include "kinema/kinematics.h"
 #include "kinema/mocap.h"
+#include "prlimit_support.h"
 #include "test_support.h"
 
 namespace kinema {
@@ -276,6 +281,112 @@ void expect_cli_matches_reference(const std::string& asf, const std::string& amc
                   std::abs(actual[i].y - expected[i].y), std::abs(actual[i].z - expected[i].z)});
   }
   EXPECT_LT(worst, 1e-4);
+}
+
+// An AMC of bare frame numbers: a valid motion in the rest pose (every bone at 0), of
+// `frames` frames, for the sample skeleton's 24 bones and 51 channels.
+std::string rest_pose_amc(int frames) {
+  std::string amc = ":FULLY-SPECIFIED\n:DEGREES\n";
+  for (int f = 1; f <= frames; ++f) amc += std::to_string(f) + "\n";
+  return amc;
+}
+
+// info and positions work frame by frame with one Pose, as the renderer does: 200,000 frames
+// (82 MB of channels) fit in 500 MB of address space, of which the program itself takes some
+// 220 MB. Before, every frame's pose was made at once (2.9 KB a frame here: 4.18 GB for a
+// million CMU frames), and the whole CSV on top; both ran out of memory.
+TEST(Cli, InfoAndPositionsStreamTheirFrames) {
+  KINEMA_SKIP_UNDER_SANITIZERS();
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/rest.amc", rest_pose_amc(200000));
+  constexpr std::uint64_t limit = 500'000'000;
+  const auto info = test::run_kinema_within(limit, "info '" + sample_asf + "' rest.amc", dir);
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("frames   200000 (1 to 200000)"), std::string::npos) << info.out;
+  // The rest pose's box, as from the skeleton alone.
+  const Bounds rest = rest_bounds(read_asf(sample_asf));
+  char expected[200];
+  std::snprintf(expected, sizeof expected,
+                "bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)", rest.min.x(),
+                rest.min.y(), rest.min.z(), rest.max.x(), rest.max.y(), rest.max.z());
+  EXPECT_NE(info.out.find(expected), std::string::npos) << info.out << "\nexpected " << expected;
+
+  const auto positions =
+      test::run_kinema_within(limit, "positions '" + sample_asf + "' rest.amc -o /dev/null", dir);
+  EXPECT_EQ(positions.status, 0) << positions.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Written piece by piece, the CSV is still every row once, in order, with one header.
+TEST(Cli, PositionsOfALongMotionComeWhole) {
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/rest.amc", rest_pose_amc(20000));
+  const auto r = test::run_kinema("positions '" + sample_asf + "' rest.amc -o p.csv", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = test::read_text(dir + "/p.csv");
+  ASSERT_GT(csv.size(), std::size_t(3) << 20);  // several pieces
+  const std::vector<test::PositionRow> rows = test::parse_positions_csv(csv);
+  ASSERT_EQ(rows.size(), 20000u * 24u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].frame, int(i / 24) + 1) << "row " << i;
+    ASSERT_EQ(rows[i].bone, rows[i % 24].bone) << "row " << i;
+    ASSERT_EQ(rows[i].y, rows[i % 24].y) << "row " << i;  // the rest pose in every frame
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Names are CSV cells that every reader splits the same way (RFC 4180), and none is a
+// spreadsheet formula (OWASP, CSV injection); read back here by Python's csv module.
+TEST(Cli, PositionsQuoteNamesAndDisarmFormulas) {
+  if (std::system("python3 -c 'import csv' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3 is not available";
+  const std::string dir = test::make_temp_dir();
+  const std::vector<std::string> names{
+      "a,\"b\",c", "=HYPERLINK(\"http://x\")", "+1", "-1", "@SUM(A1)", "semi;colon", "two words"};
+  std::string bvh = "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n";
+  for (const std::string& name : names) bvh += "JOINT " + name + "\n{\nOFFSET 0 1 0\n";
+  bvh += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (std::size_t i = 0; i <= names.size(); ++i) bvh += "}\n";
+  bvh += "MOTION\nFrames: 2\nFrame Time: 1\n-2.5\n7\n";
+  test::write_text(dir + "/names.bvh", bvh);
+  const auto r = test::run_kinema("positions names.bvh -o p.csv", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Each record as its cell count, then its cells, one a line.
+  const std::string script =
+      "import csv, sys\n"
+      "for row in csv.reader(open(sys.argv[1], newline='')):\n"
+      "    print(len(row))\n"
+      "    for cell in row: print(cell)\n";
+  test::write_text(dir + "/read.py", script);
+  ASSERT_EQ(std::system(("cd '" + dir + "' && python3 read.py p.csv > cells.txt").c_str()), 0);
+  std::istringstream cells(test::read_text(dir + "/cells.txt"));
+  std::vector<std::vector<std::string>> records;
+  for (std::string count; std::getline(cells, count);) {
+    records.emplace_back();
+    for (int i = 0; i < std::stoi(count); ++i) {
+      std::string cell;
+      std::getline(cells, cell);
+      records.back().push_back(cell);
+    }
+  }
+  const std::size_t bones = names.size() + 2;
+  ASSERT_EQ(records.size(), 1 + 2 * bones);
+  EXPECT_EQ(records[0], (std::vector<std::string>{"frame", "bone", "x", "y", "z"}));
+  std::vector<std::string> expected{"root",       "a,\"b\",c", "'=HYPERLINK(\"http://x\")",
+                                    "'+1",        "'-1",       "'@SUM(A1)",
+                                    "semi;colon", "two words", "two words_end"};
+  for (int frame = 0; frame < 2; ++frame)
+    for (std::size_t b = 0; b < bones; ++b) {
+      const std::vector<std::string>& record = records[1 + std::size_t(frame) * bones + b];
+      ASSERT_EQ(record.size(), 5u) << "frame " << frame << ", bone " << b;
+      EXPECT_EQ(record[0], std::to_string(frame));
+      EXPECT_EQ(record[1], expected[b]);
+      EXPECT_EQ(record[2], frame == 0 ? "-2.5" : "7");  // a negative number stays a number
+      EXPECT_EQ(std::stod(record[3]), double(b));
+    }
+  // A spreadsheet's separators (; and tab) inside a name are quoted too.
+  EXPECT_NE(test::read_text(dir + "/p.csv").find(",\"semi;colon\","), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CliCmu, PositionsWalk) {

@@ -21,4 +21,14 @@ struct CsvRecord {
 // closing quote or a quote never closed.
 std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& path);
 
+// Appends `text` (a name from a file) as one CSV cell that every reader takes as the same
+// text, and no spreadsheet as a formula:
+// - text that begins with '=', '+', '-', '@', a tab or a CR gets a leading apostrophe, as
+//   OWASP's advice on CSV injection says (a joint named `=HYPERLINK(...)` becomes the text
+//   `'=HYPERLINK(...)`); so only text cells may go through here, never numbers;
+// - a cell holding a comma, a double quote, a CR or LF (RFC 4180), or a semicolon or tab
+//   (the separators of other spreadsheets' locales) is put in double quotes, its quotes
+//   doubled: `a,"b",c` becomes `"a,""b"",c"`.
+void append_csv_text_cell(std::string& out, std::string_view text);
+
 }  // namespace kinema

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -34,6 +35,13 @@ std::string display_path(const std::string& path);
 // so a planted link cannot redirect the write. "-", /dev/stdout and /dev/stderr write to
 // that stream, and an existing FIFO or character device named directly is written to.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+// The same for bytes made a piece at a time, so that output larger than memory should hold
+// (the positions of a long motion) is never held whole: `next_piece` is called until it
+// returns an empty piece, and each piece it returns stays valid until it is called again.
+// A file still appears whole or not at all (an exception from `next_piece` removes the
+// temporary file and is rethrown); a stream, FIFO or device gets each piece as it is made.
+void write_file_atomic(const std::string& path,
+                       const std::function<std::string_view()>& next_piece);
 
 // A file written in pieces and put in place whole, as write_file_atomic puts bytes held in
 // memory: for a video, whose muxer writes, seeks back and reads as it goes. The temporary

@@ -75,6 +75,9 @@ struct Bounds {
   }
 };
 Bounds bounds(const Poses& poses);
+// The same box for every frame of `motion`, worked out frame by frame with one Pose: memory
+// does not grow with the motion's length (its Poses take some 3.7 KB a frame).
+Bounds bounds(const Skeleton& skeleton, const Motion& motion);
 
 // The box around the skeleton standing in its rest pose (every channel zero).
 Bounds rest_bounds(const Skeleton& skeleton);

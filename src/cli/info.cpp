@@ -70,8 +70,7 @@ void add_info_command(CLI::App& app) {
       how.motion_required = false;
       if (options->fps > 0) how.frames_per_second = options->fps;
       read = load_clip(options->skeleton_path, options->motion_path, how);
-      if (read->motion.frame_count() > 0)
-        box = bounds(forward_kinematics(read->skeleton, read->motion));
+      if (read->motion.frame_count() > 0) box = bounds(read->skeleton, read->motion);
     }
     if (!options->gl.empty()) {
       print_gl(options->gl);
