@@ -11,6 +11,7 @@
 #include "kinema/acclaim.h"
 #include "kinema/error.h"
 #include "kinema/image_oiio.h"
+#include "prlimit_support.h"
 #include "render_support.h"
 #include "test_support.h"
 
@@ -341,6 +342,26 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
+}
+
+// A video strip has render's cap on frames (WarpCurve::max_warped_frames, 1,000,000), checked
+// before its length becomes an integer (issue 22: a 2-frame BVH with a Frame Time of 100000
+// s encoded for minutes). Six frames 1000 s apart at --fps-out 240 would be 1,200,000: refused
+// at once, nothing written. Held to 60 CPU seconds, so that a regression fails, not hangs.
+TEST(StripCli, VideoFramesAreCapped) {
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/slow.bvh",
+                   "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n"
+                   "End Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\nFrames: 6\nFrame Time: 1000\n"
+                   "0\n1\n2\n3\n4\n5\n");
+  const auto r = test::run_kinema_limited(
+      "--cpu=60", "strip slow.bvh --speed 1 --fps-out 240 --cell 64x48 -o out/s.mp4", dir);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "kinema: the video would have 1200000 frames (5000 s at 240 frames per second), more "
+            "than 1000000\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/s.mp4"));
   std::filesystem::remove_all(dir);
 }
 

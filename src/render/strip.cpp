@@ -9,6 +9,7 @@
 
 #include "kinema/error.h"
 #include "kinema/image.h"
+#include "kinema/number_format.h"
 #include "nice_step.h"
 
 namespace kinema::render {
@@ -474,7 +475,20 @@ StripAnimation::StripAnimation(Renderer& renderer, const Skeleton& skeleton, con
   p.ghost_style.opacity = options.ghost_opacity;
 
   const double seconds = std::max(before.duration_seconds(), after.duration_seconds());
-  frame_count_ = std::max(1, int(std::lround(seconds * frames_per_second)));
+  // Checked before it becomes an integer (lround of 1e300 is undefined), with render's cap:
+  // a video as long as the warped motion render may make.
+  const double frames = std::round(seconds * frames_per_second);
+  if (!(frames <= WarpCurve::max_warped_frames)) {
+    std::string message = "the video would have ";
+    append_number(message, frames);
+    message += " frames (";
+    append_number(message, seconds);
+    message += " s at ";
+    append_number(message, frames_per_second);
+    throw InputError(message + " frames per second), more than " +
+                     std::to_string(WarpCurve::max_warped_frames));
+  }
+  frame_count_ = std::max(1, int(frames));
   p.font = std::clamp(options.cell_height / 15, 12, 28);
   p.title_height = options.title.empty() ? 0 : p.font * 2;
   const int cells = options.overlay ? 1 : 2;
