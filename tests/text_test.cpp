@@ -61,5 +61,34 @@ TEST(Quote, EscapesControlBytesAndBadUtf8AndCutsLongText) {
   EXPECT_EQ(escape_for_terminal("line\nnext\r"), "line\\x0anext\\x0d");
 }
 
+// Valid UTF-8 that a terminal obeys (C1 controls: U+009B is CSI) or that reorders the text
+// after it (bidi overrides and isolates) is escaped byte by byte; other UTF-8 stays.
+TEST(Quote, EscapesC1ControlsAndBidiControls) {
+  EXPECT_EQ(escape_for_terminal("a\xC2\x9B"
+                                "2J"),
+            "a\\xc2\\x9b2J");  // CSI 2 J
+  EXPECT_EQ(escape_for_terminal("\xC2\x80\xC2\x9F\xC2\xA0"), "\\xc2\\x80\\xc2\\x9f\xC2\xA0");
+  EXPECT_EQ(quote("evil\xE2\x80\xAEgnp.exe"), "'evil\\xe2\\x80\\xaegnp.exe'");  // U+202E
+  for (const char* bidi :
+       {"\xE2\x80\xAA", "\xE2\x80\xAB", "\xE2\x80\xAC", "\xE2\x80\xAD", "\xE2\x81\xA6",
+        "\xE2\x81\xA7", "\xE2\x81\xA8", "\xE2\x81\xA9", "\xE2\x80\xA8", "\xE2\x80\xA9"}) {
+    const std::string escaped = escape_for_terminal(bidi);
+    EXPECT_EQ(escaped.size(), 12u) << escaped;
+    EXPECT_EQ(escaped.find_first_not_of("\\x0123456789abcdef"), std::string::npos) << escaped;
+  }
+  EXPECT_EQ(escape_for_terminal("\xE2\x80\xA6\xE2\x81\xAA"),
+            "\xE2\x80\xA6\xE2\x81\xAA");  // … and U+206A
+}
+
+// A message holding a quoted token goes through escape_for_terminal once more on its way to
+// the terminal (main.cpp): the token's escapes must come out as they went in.
+TEST(Quote, EscapingAQuotedTokenAgainChangesNothing) {
+  for (const char* token : {"\x1b[2J", "a\\b", "\xC2\x9B", "x\xFFy\n"}) {
+    const std::string quoted = quote(token);
+    EXPECT_EQ(escape_for_terminal(quoted), quoted);
+  }
+  EXPECT_EQ(escape_for_terminal("bad 'a\\b'"), "bad 'a\\b'");
+}
+
 }  // namespace
 }  // namespace kinema

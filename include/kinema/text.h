@@ -23,13 +23,20 @@ bool parse_byte_size(std::string_view text, std::uint64_t& bytes);
 // Whether `a` and `b` are the same but for the case of ASCII letters (file keywords).
 bool equal_ignoring_case(std::string_view a, std::string_view b);
 
-// `text` made safe to print on one terminal line: control bytes (ESC, BEL, newlines...)
-// and bytes that are not UTF-8 become \xNN escapes, a backslash becomes two.
+// `text` made safe to print on one terminal line: control bytes (ESC, BEL, newlines...),
+// the C1 controls (U+0080-U+009F, CSI among them), bidi overrides and isolates, the line
+// separators, and bytes that are not UTF-8 become \xNN escapes, byte by byte. Backslashes
+// are left as they are, so that a message holding quote()d tokens is not escaped twice.
 std::string escape_for_terminal(std::string_view text);
 
-// A token from a file or an option for an error message: escaped, in single quotes, and
-// cut to its first `max_chars` characters with an ellipsis, so that a 10 MB line does not
-// become a 10 MB message.
+// A library's message on one line: its line breaks (OpenImageIO's geterror() gives one line
+// per error) become "; ", and a final one goes.
+std::string one_line(std::string_view text);
+
+// A token from a file or an option for an error message: escaped as above but with a
+// backslash doubled (so that '\\x1b' is not an escaped ESC), in single quotes, and cut to
+// its first `max_chars` characters with an ellipsis, so that a 10 MB line does not become a
+// 10 MB message. escape_for_terminal leaves what quote returns unchanged.
 std::string quote(std::string_view text, std::size_t max_chars = 60);
 
 }  // namespace kinema
