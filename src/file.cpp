@@ -5,7 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include <unordered_set>
 
 #include "kinema/error.h"
+#include "kinema/text.h"
 
 namespace kinema {
 namespace fs = std::filesystem;
@@ -87,6 +90,36 @@ int standard_stream(const std::string& path) {
   return -1;
 }
 
+// The longest file name the directory of `target` takes (255 on ext4, XFS, Btrfs, tmpfs;
+// 143 on eCryptfs), or 255 when the directory does not say.
+std::size_t longest_name(const fs::path& target) {
+  const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const long most = ::pathconf(directory.c_str(), _PC_NAME_MAX);
+  return most > 0 ? std::size_t(most) : 255;
+}
+
+// A temporary file's name: hidden, named after its target so that one left by a SIGKILL
+// tells what it was, with an unpredictable suffix: ".NAME.kinema-" and 12 characters, 21
+// bytes more than NAME. A NAME too long for that is cut (at a whole UTF-8 character) so that
+// the temporary name fits whenever NAME itself does: the suffix alone makes it unique, and
+// the rename gives the whole name.
+std::string temporary_name(const fs::path& target) {
+  const std::string suffix = ".kinema-" + random_suffix();
+  std::string name = target.filename().string();
+  const std::size_t most = longest_name(target);
+  const std::size_t room = most > suffix.size() + 1 ? most - suffix.size() - 1 : 0;
+  if (name.size() > room) {
+    std::size_t cut = room;
+    while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
+    name.resize(cut);
+  }
+  // (Appended, not `"." + ...`: GCC 12 warns falsely of -Wrestrict on that form here.)
+  std::string hidden = ".";
+  hidden += name;
+  hidden += suffix;
+  return hidden;
+}
+
 // Creates a temporary file named after `target` in its directory and registers it; returns
 // its path, or "" with errno set. Fails with EINTR once the process has abandoned its writes.
 std::string create_temporary(const fs::path& target, FileDescriptor& file, int access = O_WRONLY) {
@@ -97,13 +130,7 @@ std::string create_temporary(const fs::path& target, FileDescriptor& file, int a
     return "";
   }
   for (int attempt = 0; attempt < 100; ++attempt) {
-    // Hidden, named after its target so that one left by a SIGKILL tells what it was.
-    // (Appended, not `"." + ...`: GCC 12 warns falsely of -Wrestrict on that form here.)
-    std::string hidden = ".";
-    hidden += target.filename().string();
-    hidden += ".kinema-";
-    hidden += random_suffix();
-    const fs::path name = target.parent_path() / hidden;
+    const fs::path name = target.parent_path() / temporary_name(target);
     // O_EXCL makes open fail on any existing name, a symlink included (O_NOFOLLOW says so
     // twice); mode 0666 is reduced by the umask, as for any newly created file.
     file.fd = ::open(name.c_str(), access | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
@@ -150,16 +177,25 @@ void write_to_existing(const std::string& path, int fd, std::string_view bytes) 
 
 }  // namespace
 
+void check_path(std::string_view path) {
+  if (path.empty()) throw InputError("a file name is empty (give the path of a file)");
+  if (path.find('\0') != std::string_view::npos)
+    // Escaped here: what() is a C string, which the NUL would cut.
+    fail_at(escape_for_terminal(path), 0, "a file name cannot hold a NUL byte");
+}
+
 void set_max_input_bytes(std::uint64_t bytes) { input_limit = bytes; }
 std::uint64_t max_input_bytes() { return input_limit; }
 
 std::string display_path(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path,
+                      const std::function<void(std::string_view start)>& check_start) {
   const std::uint64_t limit = input_limit;
   const auto too_large = [&] {
     fail_at(path, 0, "larger than the input limit of " + std::to_string(limit) + " bytes");
   };
+  check_path(path);
   FileDescriptor file;
   if (path == "-") {
     file.fd = ::dup(STDIN_FILENO);
@@ -180,6 +216,7 @@ std::string read_file(const std::string& path) {
   }
   std::string bytes;
   char buffer[1 << 16];
+  bool checked = !check_start;
   while (true) {
     const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
@@ -188,11 +225,17 @@ std::string read_file(const std::string& path) {
     // The size was checked, but a file can grow while it is read, and stdin has none.
     if (bytes.size() + std::size_t(n) > limit) too_large();
     bytes.append(buffer, std::size_t(n));
+    if (!checked && bytes.size() >= read_start_bytes) {
+      checked = true;
+      check_start(bytes);
+    }
   }
+  if (!checked) check_start(bytes);
   return bytes;
 }
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
+  check_path(path);
   if (const int stream = standard_stream(path); stream >= 0) {
     write_to_existing(path, stream, bytes);
     return;
@@ -229,6 +272,7 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
 }
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+  check_path(path);
   struct stat status {};
   if (::lstat(path.c_str(), &status) == 0) {
     if (S_ISDIR(status.st_mode)) fail_at(path, 0, "is a directory, not a file");
@@ -265,6 +309,7 @@ void AtomicFile::cannot_write(int error_number) const {
 }
 
 void ensure_writable_directory(const std::string& directory) {
+  if (!directory.empty()) check_path(directory);
   const fs::path dir = directory.empty() ? fs::path(".") : fs::path(directory);
   std::error_code error;
   fs::create_directories(dir, error);
@@ -278,6 +323,50 @@ void ensure_writable_directory(const std::string& directory) {
   if (probe.empty()) fail_at(dir.string(), 0, "output directory is not writable: " + reason(errno));
   file.close();
   remove_temporary(probe);
+}
+
+bool looks_whole(const std::string& path) {
+  struct stat status {};
+  if (path.find('\0') != std::string::npos || ::lstat(path.c_str(), &status) != 0 ||
+      !S_ISREG(status.st_mode) || status.st_size <= 0)
+    return false;
+  FileDescriptor file;
+  file.fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (file.fd < 0) return false;
+  const std::size_t size = std::size_t(status.st_size);
+  const auto bytes_at = [&](std::size_t offset, std::size_t count) {
+    std::string out(std::min(count, size - std::min(offset, size)), '\0');
+    std::size_t got = 0;
+    while (got < out.size()) {
+      const ssize_t n = ::pread(file.fd, out.data() + got, out.size() - got, off_t(offset + got));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return std::string();
+      got += std::size_t(n);
+    }
+    return out;
+  };
+  const std::string head = bytes_at(0, 16);
+  const std::string tail = bytes_at(size - std::min<std::size_t>(size, 12), 12);
+  std::string extension = fs::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const auto starts = [&](std::string_view signature, std::size_t at = 0) {
+    return head.size() >= at + signature.size() &&
+           head.compare(at, signature.size(), signature) == 0;
+  };
+  const auto ends = [&](std::string_view trailer) { return tail.ends_with(trailer); };
+  // PNG §5.6: the last chunk is IEND, of length 0, whose CRC is AE 42 60 82.
+  if (extension == ".png")
+    return starts("\x89PNG\r\n\x1a\n") && size >= 8 + 12 &&
+           ends(std::string_view("\0\0\0\0IEND\xAE\x42\x60\x82", 12));
+  if (extension == ".jpg" || extension == ".jpeg")
+    return starts("\xFF\xD8\xFF") && ends("\xFF\xD9");
+  if (extension == ".gif") return (starts("GIF87a") || starts("GIF89a")) && ends("\x3B");
+  if (extension == ".mp4" || extension == ".mov") return starts("ftyp", 4);
+  if (extension == ".mkv" || extension == ".webm") return starts("\x1A\x45\xDF\xA3");
+  if (extension == ".tif" || extension == ".tiff")
+    return starts(std::string_view("II*\0", 4)) || starts(std::string_view("MM\0*", 4));
+  if (extension == ".exr") return starts("\x76\x2F\x31\x01");
+  return true;  // not empty
 }
 
 long long abandon_temporary_files() noexcept {

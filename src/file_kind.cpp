@@ -1,8 +1,10 @@
 #include "kinema/file_kind.h"
 
+#include <algorithm>
 #include <cctype>
 
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/text.h"
 
 namespace kinema {
@@ -117,9 +119,44 @@ std::string_view file_kind_name(FileKind kind) {
   return "";
 }
 
+namespace {
+
+// Whether the first token of text that sniffs as none of the kinds can begin a file of kind
+// `expected` (perhaps a damaged one, which its reader describes best): an ASF section
+// keyword, an AMC keyword or frame number.
+bool may_begin(std::string_view token, FileKind expected) {
+  // Nothing but blanks and comments: the reader says so. The BVH reader's message for a
+  // file without HIERARCHY quotes none of it.
+  if (token.empty() || expected == FileKind::bvh) return true;
+  if (token[0] == ':') return expected == FileKind::asf || expected == FileKind::amc;
+  const bool number =
+      std::isdigit(static_cast<unsigned char>(token[0])) || (token[0] == '-' && token.size() > 1);
+  return number && expected == FileKind::amc;
+}
+
+// The start of a token of a file that is not what was expected, for the message: half of
+// it and at most 6 characters, never the whole token (a manifest may name any readable
+// file, a credentials file among them, and messages go to CI logs).
+std::string start_of(std::string_view token) {
+  std::size_t characters = 0;
+  for (const char c : token) characters += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return quote(token, std::min<std::size_t>(6, std::max<std::size_t>(1, characters / 2)));
+}
+
+}  // namespace
+
 void check_file_kind(std::string_view text, const std::string& path, FileKind expected) {
   const FileKind kind = sniff_file_kind(text);
-  if (kind == FileKind::unknown || kind == expected) return;
+  if (kind == FileKind::unknown) {
+    std::string_view body = text;
+    if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);
+    const std::string_view token = first_token(body);
+    if (may_begin(token, expected)) return;
+    fail_at(path, 0,
+            "this is not " + std::string(file_kind_name(expected)) + " (it starts with " +
+                start_of(token) + ")");
+  }
+  if (kind == expected) return;
   std::string message = "this looks like " + std::string(file_kind_name(kind));
   if (kind == FileKind::amc && expected == FileKind::asf) {
     message += "; the skeleton comes first";
@@ -129,6 +166,19 @@ void check_file_kind(std::string_view text, const std::string& path, FileKind ex
     message += ", not " + std::string(file_kind_name(expected));
   }
   fail_at(path, 0, message);
+}
+
+void check_text_start(std::string_view start, const std::string& path) {
+  const FileKind kind = sniff_file_kind(start);
+  if (kind == FileKind::unknown || kind == FileKind::asf || kind == FileKind::amc ||
+      kind == FileKind::bvh)
+    return;
+  // NUL bytes: in the words check_file_kind would use. What begins like an image or an
+  // archive is refused here only when there is more of it than `start`; a smaller file
+  // reaches check_file_kind, which names the kind it should have been.
+  const std::string looks = "this looks like " + std::string(file_kind_name(kind));
+  if (kind == FileKind::binary) fail_at(path, 0, looks);
+  if (start.size() >= read_start_bytes) fail_at(path, 0, looks + ", not text");
 }
 
 }  // namespace kinema

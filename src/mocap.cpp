@@ -4,6 +4,7 @@
 #include "kinema/bvh.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/file_kind.h"
 #include "kinema/number_format.h"
 
 namespace kinema {
@@ -22,10 +23,15 @@ void override_rate(Motion& motion, std::optional<double> frames_per_second) {
   motion.frames_per_second = *frames_per_second;
 }
 
+// For read_file: what is plainly not text fails after its first bytes (check_text_start).
+std::function<void(std::string_view)> text_start_check(const std::string& path) {
+  return [name = display_path(path)](std::string_view start) { check_text_start(start, name); };
+}
+
 // The motion at `path` for `clip`'s skeleton, at the rate its file gives.
 Motion read_motion_for(const Clip& clip, const std::string& path, const MotionReadOptions& options,
                        std::vector<std::string>* warnings) {
-  const std::string text = read_file(path);
+  const std::string text = read_file(path, text_start_check(path));
   const std::string name = display_path(path);
   if (!clip.bvh) {
     if (is_bvh(path, text))
@@ -52,7 +58,7 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
     fail_at("<stdin>", 0,
             "standard input can be read once: give a file for the skeleton or the motion");
   const std::string first_name = display_path(first_path);
-  const std::string text = read_file(first_path);
+  const std::string text = read_file(first_path, text_start_check(first_path));
   Clip clip;
   if (is_bvh(first_path, text)) {
     if (!second_path.empty())
@@ -70,7 +76,7 @@ Clip read_clip(const std::string& first_path, const std::string& second_path,
         fail_at(first_name, 0,
                 "an ASF skeleton needs its AMC motion after it (or give one BVH file)");
     } else {
-      const std::string motion_text = read_file(second_path);
+      const std::string motion_text = read_file(second_path, text_start_check(second_path));
       if (amc_forces_all_joints_3dof(motion_text))
         clip.skeleton = force_all_joints_3dof(std::move(clip.skeleton));
       clip.motion = parse_amc(motion_text, display_path(second_path), clip.skeleton, options.motion,

@@ -223,7 +223,7 @@ INSTANTIATE_TEST_SUITE_P(
         AsfCase{"missing end", 43, ":hierarchy\n  begin",
                 "test.asf:43: section ':hierarchy' inside a bone"},
         AsfCase{"text outside a section", 2, "version 1.10",
-                "test.asf:2: 'version' outside any section"}),
+                "test.asf: this is not an ASF skeleton (it starts with 'ver\xE2\x80\xA6')"}),
     case_name);
 
 // A skeleton whose root has `children` bones, all named on one :hierarchy line: the reader

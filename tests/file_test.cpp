@@ -168,6 +168,97 @@ TEST(EnsureWritableDirectory, CreatesAndProbesWithoutFollowingLinks) {
   fs::remove_all(dir);
 }
 
+// Any name the file system takes can be written: the temporary name (".NAME.kinema-" and
+// 12 characters, 21 bytes more) is cut to fit instead of failing with "File name too long".
+TEST(WriteFileAtomic, NamesUpToTheFileSystemsLongestAreWritten) {
+  const std::string dir = test::make_temp_dir();
+  for (const std::size_t length : {200, 234, 235, 250, 255}) {
+    const std::string name = std::string(length - 4, 'n') + ".png";
+    EXPECT_EQ(error_of([&] { write_file_atomic(dir + "/" + name, "bytes"); }), "") << length;
+    EXPECT_EQ(test::read_text(dir + "/" + name), "bytes") << length;
+    {
+      AtomicFile video(dir + "/v" + name.substr(1));
+      EXPECT_EQ(::write(video.descriptor(), "v", 1), 1);
+      video.commit();
+    }
+    EXPECT_EQ(test::read_text(dir + "/v" + name.substr(1)), "v") << length;
+  }
+  // Cut at a whole character: 2-byte letters, 127 of them (254 bytes) and the suffix.
+  std::string utf8;
+  for (int i = 0; i < 125; ++i) utf8 += "\xC3\xA9";
+  utf8 += ".png";
+  EXPECT_EQ(error_of([&] { write_file_atomic(dir + "/" + utf8, "e"); }), "");
+  EXPECT_EQ(test::read_text(dir + "/" + utf8), "e");
+  EXPECT_EQ(entries(dir), 2 * 5 + 1) << "no temporary file left";
+  // What the file system does not take fails as before, naming the file.
+  const std::string too_long = dir + "/" + std::string(256, 'x');
+  EXPECT_NE(error_of([&] { write_file_atomic(too_long, "x"); }).find("cannot write"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
+// An empty path and one holding a NUL byte (which a system call would cut) are refused by
+// every entry point, naming the problem.
+TEST(CheckPath, EmptyAndNulPathsAreRefused) {
+  const std::string nul = std::string("victim") + '\0' + ".png";
+  EXPECT_EQ(error_of([&] { read_file(""); }), "a file name is empty (give the path of a file)");
+  EXPECT_EQ(error_of([&] { write_file_atomic("", "x"); }),
+            "a file name is empty (give the path of a file)");
+  EXPECT_EQ(error_of([&] { write_file_atomic(nul, "x"); }),
+            "victim\\x00.png: a file name cannot hold a NUL byte");
+  EXPECT_EQ(error_of([&] { AtomicFile file(nul); }), "victim\\x00.png: a file name cannot hold a NUL byte");
+  EXPECT_EQ(error_of([&] { read_file(nul); }), "victim\\x00.png: a file name cannot hold a NUL byte");
+  EXPECT_FALSE(fs::exists("victim"));
+}
+
+// --skip-existing trusts only a file that looks whole: the signature, and where the format
+// has one, its end.
+TEST(LooksWhole, SignaturesAndEnds) {
+  const std::string dir = test::make_temp_dir();
+  const std::string png(
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00"
+      "\x00\x01\x08\x00\x00\x00\x00\x3a\x7e\x9b\x55\x00\x00\x00\x0a\x49\x44\x41\x54\x78\x9c"
+      "\x63\x68\x00\x00\x00\x82\x00\x81\x77\xcd\x72\xb6\x00\x00\x00\x00\x49\x45\x4e\x44\xae"
+      "\x42\x60\x82",
+      67);
+  const auto whole = [&](const std::string& name, const std::string& bytes) {
+    test::write_text(dir + "/" + name, bytes);
+    return looks_whole(dir + "/" + name);
+  };
+  EXPECT_TRUE(whole("a.png", png));
+  EXPECT_TRUE(whole("a.PNG", png));
+  EXPECT_FALSE(whole("a.png", ""));
+  EXPECT_FALSE(whole("a.png", png.substr(0, 60)));  // cut short
+  EXPECT_FALSE(whole("a.png", "garbage garbage garbage garbage"));
+  EXPECT_FALSE(whole("a.png", "\xFF\xD8\xFF\xE0 a JPEG named .png \xFF\xD9"));
+  EXPECT_TRUE(whole("a.jpg", "\xFF\xD8\xFF\xE0 data \xFF\xD9"));
+  EXPECT_FALSE(whole("a.jpg", "\xFF\xD8\xFF\xE0 cut"));
+  EXPECT_TRUE(whole("a.gif", "GIF89a data;"));
+  EXPECT_FALSE(whole("a.gif", "GIF89a cut"));
+  EXPECT_TRUE(whole("a.mp4", std::string("\0\0\0\x20"
+                                         "ftypisom",
+                                         12) +
+                                 "rest"));
+  EXPECT_FALSE(whole("a.mp4", ""));
+  EXPECT_FALSE(whole("a.mp4", "not a video at all"));
+  EXPECT_TRUE(whole("a.mkv", "\x1A\x45\xDF\xA3 rest"));
+  EXPECT_TRUE(whole("a.webm", "\x1A\x45\xDF\xA3 rest"));
+  EXPECT_FALSE(whole("a.webm", ""));
+  EXPECT_FALSE(whole("a.mkv", "rest"));
+  EXPECT_TRUE(whole("a.exr", "\x76\x2F\x31\x01 rest"));
+  EXPECT_FALSE(whole("a.tif", "rest"));
+  EXPECT_TRUE(whole("a.tif", std::string("II*\0 rest", 9)));
+  EXPECT_TRUE(whole("a.csv", "x"));
+  EXPECT_FALSE(whole("b.csv", ""));
+  EXPECT_FALSE(looks_whole(dir + "/missing.png"));
+  // A symlink is not a frame kinema wrote, even to a whole file.
+  test::write_text(dir + "/real.png", png);
+  fs::create_symlink(dir + "/real.png", dir + "/link.png");
+  EXPECT_FALSE(looks_whole(dir + "/link.png"));
+  EXPECT_FALSE(looks_whole(dir));
+  fs::remove_all(dir);
+}
+
 TEST(FramePath, FieldsAndEscapes) {
   EXPECT_EQ(format_frame_path("out/walk_%05d.png", 7), "out/walk_00007.png");
   EXPECT_EQ(format_frame_path("f%d.png", 123), "f123.png");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -17,10 +18,23 @@ inline constexpr std::uint64_t default_max_input_bytes = std::uint64_t(2) << 30;
 void set_max_input_bytes(std::uint64_t bytes);
 std::uint64_t max_input_bytes();
 
+// InputError unless `path` can name a file: not empty, and no NUL byte (the system calls
+// take C strings, so "victim\0.png" would name "victim"; NUL is the one byte a Linux path
+// cannot hold). read_file, write_file_atomic, AtomicFile and ensure_writable_directory
+// check their paths with it.
+void check_path(std::string_view path);
+
+// How many bytes read_file hands to its `check_start` before it reads the rest.
+inline constexpr std::size_t read_start_bytes = std::size_t(64) << 10;
+
 // The file's bytes. `path` must be a regular file (a symlink to one is fine), or "-" for
 // standard input (read up to the limit). A FIFO, device, socket or directory is refused
-// without blocking on it. InputError "path: what is wrong" otherwise.
-std::string read_file(const std::string& path);
+// without blocking on it. InputError "path: what is wrong" otherwise. `check_start`, when
+// given, is called once with the first read_start_bytes (or all when fewer) before the rest is
+// read, and throws to stop there: what is not the kind of file expected fails at once
+// instead of after up to the limit of bytes (standard input has no size to check first).
+std::string read_file(const std::string& path,
+                      const std::function<void(std::string_view start)>& check_start = {});
 
 // How a path read by read_file is named in messages: "<stdin>" for "-", else the path.
 std::string display_path(const std::string& path);
@@ -73,6 +87,15 @@ class AtomicFile {
 // do not tell the whole story: root, read-only mounts), so that a run fails before its
 // first output rather than after hours of work. InputError otherwise.
 void ensure_writable_directory(const std::string& directory);
+
+// Whether `path` is a regular file (not a symlink: kinema would replace one) that looks like
+// a whole file of the format its extension names, for --skip-existing: a PNG has its
+// signature and ends in an IEND chunk, a JPEG starts with SOI and ends with EOI, a GIF has
+// its signature and trailer; an MP4 or MOV has an ftyp box first, an MKV or WebM the EBML
+// magic, a TIFF or EXR its signature; any other file is not empty. A file cut short by a
+// full disk, a crash or a copy, a 0-byte file, or another format under the name is not. Only
+// the first and last bytes are read. False when the file cannot be read.
+bool looks_whole(const std::string& path);
 
 // For a process about to die of a signal: removes every temporary file that an atomic write
 // in progress has made, and makes every later atomic write fail instead of renaming. Safe to

@@ -35,7 +35,17 @@ std::string_view file_kind_name(FileKind kind);
 
 // InputError "path: this looks like <kind>, not <expected>" when `text` sniffs as a kind
 // other than `expected` (and not unknown), with what to do instead where that is clear ("this
-// looks like an AMC motion; the skeleton comes first").
+// looks like an AMC motion; the skeleton comes first"). For an ASF or AMC, text of no known kind
+// that cannot begin a file of `expected` (an ASF or AMC keyword, an AMC frame number) gets "path:
+// this is not an ASF skeleton (it starts with 'ro…')": a few characters of its first token, never
+// the whole of it, since the file may be anything readable (a credentials file) and the
+// message may reach a public log.
 void check_file_kind(std::string_view text, const std::string& path, FileKind expected);
+
+// InputError "path: this looks like <kind>, not text" when the first bytes of what should be
+// a text file (ASF, AMC, BVH) already show one of the binary kinds (an image, an archive,
+// a program, NUL bytes): the check read_file makes before it reads the rest, so that 2 GiB
+// of /dev/zero on standard input fail after 64 KiB.
+void check_text_start(std::string_view start, const std::string& path);
 
 }  // namespace kinema
