@@ -46,6 +46,9 @@ std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& path)
   if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI) != 0) throw std::bad_alloc();
   const std::unique_ptr<csv_parser, void (*)(csv_parser*)> owner(&parser, csv_free);
   Records records;
+  // A UTF-8 byte order mark, which Excel writes at the start of "CSV UTF-8", is not part of
+  // the first cell.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   // Fed a line at a time, so that each record knows where it started and an error where it
   // is; libcsv keeps its state across the calls (a quoted cell may span lines).
   int line = 0;

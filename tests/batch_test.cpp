@@ -159,7 +159,8 @@ TEST_F(BatchCli, BadManifestsExitTwoWithPathAndLineAndWriteNothing) {
       {"skeleton,motion,output,size,size\n", "jobs.csv:1: column 'size' appears twice"},
       {head + good + sample_asf + ",," + "out/b/f_%05d.png,\n",
        "jobs.csv:3: the 'motion' cell is empty"},
-      {head + good + good + sample_asf + "," + sample_amc + ",out/c/f_%05d.png,abc\n",
+      {head + good + sample_asf + "," + sample_amc + ",out/b/f_%05d.png,32x24\n" + sample_asf +
+           "," + sample_amc + ",out/c/f_%05d.png,abc\n",
        "jobs.csv:4: --size: expected WIDTHxHEIGHT (e.g. 640x480), got 'abc'"},
       {"skeleton,motion,output,camera\n" + sample_asf + "," + sample_amc + ",o/f_%05d.png,fixd\n",
        "jobs.csv:2: --camera: expected follow or fixed, got 'fixd'"},
@@ -195,6 +196,96 @@ TEST_F(BatchCli, BadManifestsExitTwoWithPathAndLineAndWriteNothing) {
   EXPECT_EQ(missing.err, "kinema: no/such.csv: cannot open file: No such file or directory\n");
   const auto directory = test::run_kinema("batch .", dir_);
   EXPECT_EQ(directory.status, 2) << directory.err;
+}
+
+// Excel's "CSV UTF-8" starts the file with a byte order mark, which is not part of the
+// first column's name.
+TEST_F(BatchCli, AByteOrderMarkBeforeTheHeaderIsSkipped) {
+  const auto r = batch("jobs.csv",
+                       "\xEF\xBB\xBFskeleton,motion,output,size,frames\n" + sample_asf + "," +
+                           sample_amc + ",out/f_%05d.png,32x24,1:2\n",
+                       "-q");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/out")),
+            (std::set<std::string>{"f_00001.png", "f_00002.png"}));
+}
+
+// A NUL byte would cut the path at the system call: "victim\0.png" passes the .png check
+// and names "victim". Any cell holding one is refused at the check, before any job runs.
+TEST_F(BatchCli, ANulByteInACellIsRefused) {
+  test::write_text(dir_ + "/victim", "precious");
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  for (const std::string& line :
+       {row + "victim" + '\0' + ".png,1,32x24", row + "out/f_%05d.png,1,32" + '\0' + "x24",
+        sample_asf + '\0' + "x," + sample_amc + ",out/f_%05d.png,1,32x24"}) {
+    const auto r = batch("jobs.csv", "skeleton,motion,output,frames,size\n" + row +
+                                         "out/g_%05d.png,1,32x24\n" + line + "\n");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("kinema: jobs.csv:3: a cell holds a NUL byte ('", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(test::read_text(dir_ + "/victim"), "precious");
+    EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  }
+}
+
+// What a line can only get wrong with another line, or with its motion, is found at the
+// check too, with the line numbers: two lines writing the same files, one file name for
+// many frames.
+TEST_F(BatchCli, SameOutputsAndOneNameForManyFramesAreRefusedAtTheCheck) {
+  const std::string head = "skeleton,motion,output,frames,size\n";
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  const std::string good = row + "out/a/f_%05d.png,1:2,32x24\n";
+  struct Case {
+    std::string text, message;
+  };
+  const std::vector<Case> cases = {
+      {head + good + row + "out/b/f_%05d.png,3,32x24\n" + row + "out/a/f_%05d.png,5:6,32x24\n",
+       "jobs.csv:4: output 'out/a/f_%05d.png' is also line 2's: the two jobs would write the same "
+       "files\n"},
+      {head + good + row + "out/./a/../a/f_%05d.png,5:6,32x24\n",
+       "jobs.csv:3: output 'out/./a/../a/f_%05d.png' is also line 2's"},
+      {head + good + row + "out/still.png,1,32x24\n" + row + "out/still.png,9,32x24\n",
+       "jobs.csv:4: output 'out/still.png' is also line 3's"},
+      {head + good + row + "out/still.png,1:3,32x24\n",
+       "jobs.csv:3: output pattern 'out/still.png' has no %d field for 3 frames"},
+      {head + good + row + "out/still.png,1-2,32x24\n",
+       "jobs.csv:3: output pattern 'out/still.png' has no %d field for 2 frames"},
+      // Every frame of the motion: the check reads it to count them.
+      {head + good + row + "out/still.png,,32x24\n",
+       "jobs.csv:3: output pattern 'out/still.png' has no %d field for 396 frames"},
+  };
+  for (const Case& c : cases) {
+    const auto r = batch("jobs.csv", c.text);
+    EXPECT_EQ(r.status, 2) << c.text << r.err;
+    EXPECT_EQ(r.err.rfind("kinema: " + c.message, 0), 0u) << c.text << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ + "/out")) << c.text;
+  }
+  // One frame to one name is a still, and a clip that cannot be read is the run's to report.
+  const auto still = batch("jobs.csv",
+                           head + good + row + "out/still.png,7,32x24\n" + sample_asf +
+                               ",missing.amc,out/other.png,,32x24\n",
+                           "-q");
+  EXPECT_EQ(still.status, 1) << still.err;
+  EXPECT_NE(still.err.find("jobs.csv:4: job failed: missing.amc: cannot open file"),
+            std::string::npos)
+      << still.err;
+  EXPECT_TRUE(fs::exists(dir_ + "/out/still.png"));
+}
+
+// "--shard ''" is not "no shard" (a variable that a script forgot to set).
+TEST_F(BatchCli, AnEmptyShardIsRefused) {
+  const std::string manifest = "skeleton,motion,output,frames,size\n" + sample_asf + "," +
+                               sample_amc + ",out/f_%05d.png,1,32x24\n";
+  for (const char* option : {"--shard ''", "--shard=", "--shard auto --shard-count ''"}) {
+    const auto r = batch("jobs.csv", manifest, option);
+    EXPECT_EQ(r.status, 2) << option << r.err;
+    EXPECT_EQ(r.err.rfind("kinema batch: --shard", 0), 0u) << option << r.err;
+    EXPECT_FALSE(fs::exists(dir_ + "/out")) << option;
+  }
+  const auto render_run = render("--shard '' --frames 1 -o 'out/f_%05d.png'");
+  EXPECT_EQ(render_run.status, 2) << render_run.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
 }
 
 TEST_F(BatchCli, AFailingJobIsReportedAndTheOthersComplete) {
@@ -294,6 +385,39 @@ TEST_F(BatchCli, SkipExistingResumesFrameByFrame) {
   const auto again = batch("jobs.csv", manifest_of(jobs), "--skip-existing");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.err.find(" 0 frames in"), std::string::npos) << again.err;
+}
+
+// --skip-existing leaves out only frames whose file looks whole: a 0-byte file, one cut
+// short (a full disk, a copy) or garbage under the name is rendered again.
+TEST_F(BatchCli, SkipExistingRendersAgainWhatIsNotAWholePng) {
+  ASSERT_EQ(render("--size 32x24 --frames 1:5 -o 'out/f_%05d.png'").status, 0);
+  const Files first = files_with_bytes(dir_ + "/out");
+  ASSERT_EQ(first.size(), 5u);
+  test::write_text(dir_ + "/out/f_00001.png", "");
+  test::write_text(dir_ + "/out/f_00002.png", first.at("f_00002.png").substr(0, 100));
+  test::write_text(dir_ + "/out/f_00003.png", "garbage, not a PNG");
+  const std::string bytes = first.at("f_00004.png");
+  test::write_text(dir_ + "/out/f_00004.png", bytes.substr(0, bytes.size() - 1));  // no IEND CRC
+  const auto r =
+      test::run_kinema("render '" + sample_asf + "' '" + sample_amc +
+                           "' --size 32x24 --frames 1:5 --skip-existing -o 'out/f_%05d.png'",
+                       dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("wrote 4 frames"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("skipped 1 that existed"), std::string::npos) << r.err;
+  expect_same_files(files_with_bytes(dir_ + "/out"), first, "rendered again");
+}
+
+// A name of 235 to 255 bytes is one the file system takes: the temporary name beside it,
+// 21 bytes longer, must not make it fail with "File name too long".
+TEST_F(BatchCli, OutputNamesUpTo255BytesAreWritten) {
+  for (const std::size_t length : {235, 255}) {
+    const std::string name = std::string(length - 4, 'n') + ".png";
+    const auto r = render("--size 32x24 --frames 1 -o 'long/" + name + "'");
+    EXPECT_EQ(r.status, 0) << length << r.err;
+    EXPECT_EQ(names_of(files_with_bytes(dir_ + "/long")), std::set<std::string>{name}) << length;
+    fs::remove_all(dir_ + "/long");
+  }
 }
 
 // An output ending in .mp4, .mkv, .webm or .gif makes one video, as kinema render does, with

@@ -17,7 +17,7 @@ struct CsvRecord {
 // may hold commas, line breaks and quotes (doubled: "a ""b"""); spaces and tabs around an
 // unquoted cell are dropped (quote a cell to keep them). Lines end in LF or CRLF. Between
 // records, a line whose first character is '#' is a comment and a line of nothing but white
-// space is left out. InputError "path:line: what is wrong" on a stray quote, text after a
+// space is left out. A UTF-8 byte order mark at the start is skipped. InputError "path:line: what is wrong" on a stray quote, text after a
 // closing quote or a quote never closed.
 std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& path);
 

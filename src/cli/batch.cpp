@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "kinema/csv.h"
 #include "kinema/error.h"
 #include "kinema/file.h"
+#include "kinema/frame_list.h"
 #include "kinema/render/sequence.h"
 #include "kinema/text.h"
 #include "render_job.h"
@@ -62,6 +65,47 @@ std::vector<std::string> option_columns() {
   return names;
 }
 
+// How many frames `list` names when that does not depend on the motion (every piece has
+// both ends); nullopt when it does.
+std::optional<long long> frames_named(const FrameList& list) {
+  if (list.every_frame()) return std::nullopt;
+  long long count = 0;
+  for (const FramePiece& piece : list.pieces) {
+    if (!piece.first || !piece.last) return std::nullopt;
+    // At most 2^30 a piece and in all: the text may name absurd ranges.
+    count = std::min(count + std::min((*piece.last - *piece.first) / piece.step + 1, 1LL << 30),
+                     1LL << 30);
+  }
+  return count;
+}
+
+// What the checks of read_manifest can say of a line's frames with no %d field in its
+// output: they name one file, so the line must render one frame. From the frames cell
+// when it says; else the clip is read (a line of this kind is a still, and its clip is
+// read again when it runs). A clip that cannot be read is left for the run to report, as
+// on every other line.
+void check_single_file_output(const RenderJob& job) {
+  std::optional<long long> count = frames_named(job.frames.list);
+  if (!count) {
+    try {
+      const Clip clip = read_job_clip(job);
+      count = (long long)resolve_frames(job.frames, clip.motion).size();
+    } catch (const std::exception&) {
+      return;
+    }
+  }
+  if (*count > 1)
+    check_output_pattern(job.output_pattern, 1, int(std::min(*count, 1LL << 30)), false);
+}
+
+// The files a line writes, as one name for comparing lines: the output's name, with the
+// directory's "." and ".." resolved as far as the text goes (a symlinked directory is not).
+std::string output_key(const RenderJob& job) {
+  const std::string& pattern = job.output_pattern;
+  const std::string name = has_frame_field(pattern) ? pattern : format_frame_path(pattern, 0);
+  return fs::path(name).lexically_normal().string();
+}
+
 // Every job of the manifest, each checked as far as it can be without reading its clip.
 // `defaults` and `warp` are the options of batch's command line. InputError
 // "manifest:line: what is wrong" at the first bad line.
@@ -73,6 +117,13 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
 
   const std::vector<std::string> options = option_columns();
   const CsvRecord& header = records.front();
+  for (const CsvRecord& record : records) {
+    // The cells reach system calls as C strings: "victim\0.png" would name "victim".
+    for (const std::string& cell : record.cells) {
+      if (cell.find('\0') != std::string::npos)
+        fail_at(path, record.line, "a cell holds a NUL byte (" + quote(cell, 40) + ")");
+    }
+  }
   std::set<std::string> seen;
   for (const std::string& column : header.cells) {
     if (column.empty()) fail_at(path, header.line, "a column without a name in the header");
@@ -100,6 +151,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     return fs::path(cell).is_absolute() || directory.empty() ? cell : (directory / cell).string();
   };
   std::vector<BatchJob> jobs;
+  std::map<std::string, int> output_lines;  // output_key -> the line that writes it
   for (std::size_t r = 1; r < records.size(); ++r) {
     const CsvRecord& record = records[r];
     if (record.cells.size() != header.cells.size()) {
@@ -153,8 +205,17 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
       // The format and alpha checks on the first frame's name, before any job runs (the
       // %d field is checked when the motion says how many frames there are). A video's
       // options were checked by make_render_job.
-      if (!batch_job.job.video)
+      if (!batch_job.job.video) {
         check_output_pattern(batch_job.job.output_pattern, 1, 1, batch_job.job.clip.transparent);
+        if (!has_frame_field(batch_job.job.output_pattern)) check_single_file_output(batch_job.job);
+      }
+      // Two lines writing the same files would overwrite each other's, unannounced.
+      const auto [earlier, first] = output_lines.emplace(output_key(batch_job.job), record.line);
+      if (!first) {
+        throw InputError("output " + quote(batch_job.job.output_pattern) + " is also line " +
+                         std::to_string(earlier->second) +
+                         "'s: the two jobs would write the same files");
+      }
       jobs.push_back(std::move(batch_job));
     } catch (const InputError& e) {
       fail_at(path, record.line, e.what());

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "kinema/bvh.h"
 #include "kinema/error.h"
+#include "kinema/file.h"
 #include "kinema/mocap.h"
 
 namespace kinema::cli {
@@ -34,6 +35,7 @@ void add_convert_command(CLI::App& app) {
                   "made: nothing on an error)")
       ->required();
   cmd->callback([options] {
+    check_path(options->output_path);
     if (options->output_path != "-" && !is_bvh_path(options->output_path))
       throw InputError(options->output_path + ": convert writes BVH; name the output .bvh");
     const Clip clip = load_clip(options->skeleton_path, options->motion_path);

@@ -88,9 +88,7 @@ JobSummary run_video_job(const RenderJob& job, std::unique_ptr<render::Renderer>
         "--frames with a STEP or gaps does not go with video output (a video has "
         "every frame; --fps-out sets its rate)");
   JobSummary summary;
-  std::error_code unreadable;
-  if (job.skip_existing &&
-      std::filesystem::is_regular_file(std::filesystem::symlink_status(video.path, unreadable))) {
+  if (job.skip_existing && looks_whole(video.path)) {
     summary.skipped = 1;  // written whole or not at all (an AtomicFile): nothing to resume
     if (run.started) run.started(0);
     return summary;
@@ -255,11 +253,13 @@ void add_run_options(CLI::App& cmd, RunOptions& o, const std::string& shard_help
                  shard_help +
                      "; 'auto' takes I and N from a Slurm job array (SLURM_ARRAY_TASK_ID) or a "
                      "Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with --shard-count)")
-      ->type_name("I/N|auto");
+      ->type_name("I/N|auto")
+      ->check([](const std::string& text) { return text.empty() ? "is empty (I/N or auto)" : ""; });
   cmd.add_option("--shard-count", o.shard_count,
                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
                  "completions)")
-      ->type_name("N");
+      ->type_name("N")
+      ->check([](const std::string& text) { return text.empty() ? "is empty" : ""; });
 }
 
 RenderJob make_render_job(const RenderOptions& o, const WarpChoice& warp) {
@@ -385,9 +385,7 @@ JobSummary run_render_job(const RenderJob& job, std::unique_ptr<render::Renderer
     const int number = file_number(job.frames, frames, std::size_t(k));
     // Only a regular file is a frame kinema wrote (a symlink there would be replaced); what
     // cannot be looked at counts as missing, and rendering it then reports the problem.
-    std::error_code unreadable;
-    if (job.skip_existing && std::filesystem::is_regular_file(std::filesystem::symlink_status(
-                                 format_frame_path(job.output_pattern, number), unreadable))) {
+    if (job.skip_existing && looks_whole(format_frame_path(job.output_pattern, number))) {
       ++summary.skipped;
     } else {
       frame_indices.push_back(frames[std::size_t(k)] - motion.first_frame);
