@@ -25,6 +25,7 @@ add_executable(kinema_tests
   shard_cli_test.cpp
   csv_test.cpp
   batch_test.cpp
+  signals_test.cpp
   lazy_modules_test.cpp
 )
 target_link_libraries(kinema_tests PRIVATE kinema_lib GTest::gtest_main)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <thread>
+#include <vector>
 
 #include "kinema/file.h"
 
@@ -19,7 +20,18 @@ void handle_interruptions() {
   std::signal(SIGXFSZ, SIG_IGN);
   sigset_t signals;
   sigemptyset(&signals);
-  for (int s : {SIGINT, SIGTERM, SIGHUP}) {
+  // Every signal whose default action ends the process, but for those that report a fault
+  // of the thread itself (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS), which
+  // cannot wait for another thread. SIGUSR1 is what Slurm's --signal sends before a time
+  // limit, SIGXCPU what a CPU-time limit sends. A SIGPIPE that a write to a closed pipe
+  // raises stays pending on the writing thread, whose write fails with EPIPE, an error
+  // kinema reports; one sent with kill is taken here like the others.
+  std::vector<int> terminating = {SIGHUP,  SIGINT,  SIGQUIT, SIGPIPE,  SIGALRM,
+                                  SIGTERM, SIGUSR1, SIGUSR2, SIGXCPU,  SIGVTALRM,
+                                  SIGPROF, SIGIO,   SIGPWR,  SIGSTKFLT};
+  // The real-time signals too (SIGRTMIN already leaves out those glibc keeps for itself).
+  for (int s = SIGRTMIN; s <= SIGRTMAX; ++s) terminating.push_back(s);
+  for (int s : terminating) {
     // A signal the parent chose to ignore stays ignored (nohup, a shell's background job).
     struct sigaction current {};
     if (sigaction(s, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
@@ -31,14 +43,22 @@ void handle_interruptions() {
     int signal_number = 0;
     if (sigwait(&signals, &signal_number) != 0) return;
     // The frame being encoded is abandoned with the rest: its temporary file goes too.
-    const long long written = abandon_temporary_files();
+    const long long renamed = abandon_temporary_files();
     const long long total = frames_total;
-    char message[128];
+    // A video is renamed into place once, at its end: its frames are those encoded so far.
+    const long long encoded = video_frames_encoded;
+    const long long written = encoded >= 0 ? encoded : renamed;
+    char message[160];
     const long long jobs = jobs_total;
     const int length =
         jobs > 0 ? std::snprintf(message, sizeof message,
                                  "\nkinema: interrupted after %lld of %lld jobs and %lld frames\n",
-                                 (long long)jobs_finished, jobs, written)
+                                 (long long)jobs_finished, jobs, renamed)
+        : total > 0 && encoded >= 0
+            ? std::snprintf(message, sizeof message,
+                            "\nkinema: interrupted after %lld of %lld frames; the unfinished "
+                            "video is removed\n",
+                            written, total)
         : total > 0
             ? std::snprintf(message, sizeof message,
                             "\nkinema: interrupted after %lld of %lld frames\n", written, total)

@@ -1,6 +1,8 @@
 // kinema: headless renderer from Acclaim motion capture to image sequences.
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -12,7 +14,29 @@
 #include "kinema/text.h"
 #include "usage.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// What the command printed must have reached standard output: a full disk (> /dev/full), a
+// closed pipe or a write error shows only when the buffer is flushed, and exit() would lose
+// it silently. Status 2 and a message then, whatever the command returned.
+int with_stdout_checked(int status) {
+  errno = 0;
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return status;
+  const int error = errno;
+  std::fprintf(stderr, "kinema: cannot write standard output%s%s\n", error ? ": " : "",
+               error ? std::strerror(error) : "");
+  return 2;
+}
+
+int run(int argc, char** argv);
+
+}  // namespace
+
+int main(int argc, char** argv) { return with_stdout_checked(run(argc, argv)); }
+
+namespace {
+
+int run(int argc, char** argv) {
   kinema::cli::handle_interruptions();
   // Named here: CLI11 would take argv[0], the build path, for the usage lines.
   CLI::App app{"kinema: Acclaim ASF/AMC and BVH motion capture to images, without a display",
@@ -74,3 +98,5 @@ int main(int argc, char** argv) {
   }
   return kinema::cli::exit_status;
 }
+
+}  // namespace

@@ -57,9 +57,11 @@ void add_render_command(CLI::App& app) {
       frames_total = todo;
       started = last_report = std::chrono::steady_clock::now();
     };
-    if (progress) {
+    if (job.video) video_frames_encoded = 0;
+    if (progress || job.video) {
       run.progress = [&](const render::SequenceProgress& now) {
-        if (seconds_since(last_report) <= 0.25) return;
+        if (job.video) video_frames_encoded = now.frames_written;
+        if (!progress || seconds_since(last_report) <= 0.25) return;
         last_report = std::chrono::steady_clock::now();
         const int done = now.frames_written;
         const double rate = done / std::max(seconds_since(started), 1e-9);
