@@ -304,8 +304,8 @@ class BvhReader {
     }
     if (row != frames) {
       const std::string rows = "'Frames: " + std::to_string(frames) + "' but " +
-                               std::to_string(row) + " frame row" + (row == 1 ? "" : "s") +
-                               " follow";
+                               std::to_string(row) + " frame row" +
+                               (row == 1 ? " follows" : "s follow");
       if (!options_.lenient || row == 0) fail(frames_line, rows);
       const std::string missing = row + 1 == frames ? "frame " + std::to_string(row) + " is"
                                                     : "frames " + std::to_string(row) + "-" +

@@ -219,7 +219,7 @@ void HtmlReport::add_pair(std::size_t index, const PairResult& pair,
           OIIO::ROI(0, images.thumbnail_width, 0, images.thumbnail_height, 0, 1, 0,
                     actual->nchannels()),
           1);
-      if (small.has_error()) throw InputError(actual_path + ": " + small.geterror());
+      if (small.has_error()) throw InputError(actual_path + ": " + one_line(small.geterror()));
       images.thumbnail = write("thumbnail", small);
     } else {
       if (!expected && pair.status != PairStatus::added && fs::exists(expected_path))

@@ -82,7 +82,7 @@ std::string encode_oiio(const std::string& path, const OIIO::ImageBuf& image) {
       OIIO::ImageBuf as_float;
       as_float.copy(image, OIIO::TypeDesc::FLOAT);
       linear = OIIO::ImageBufAlgo::colorconvert(as_float, "sRGB", "linear");
-      if (linear.has_error()) fail(linear.geterror());
+      if (linear.has_error()) fail(one_line(linear.geterror()));
     }
     source = &linear;
   }
@@ -98,10 +98,10 @@ std::string encode_oiio(const std::string& path, const OIIO::ImageBuf& image) {
   // disk left truncated PNGs behind): the file itself is written by checked system calls.
   std::vector<unsigned char> encoded;
   OIIO::Filesystem::IOVecOutput memory(encoded);
-  if (!output->set_ioproxy(&memory)) fail(output->geterror());
-  if (!output->open(path, spec)) fail(output->geterror());
-  if (!source->write(output.get())) fail(source->geterror());
-  if (!output->close()) fail(output->geterror());
+  if (!output->set_ioproxy(&memory)) fail(one_line(output->geterror()));
+  if (!output->open(path, spec)) fail(one_line(output->geterror()));
+  if (!source->write(output.get())) fail(one_line(source->geterror()));
+  if (!output->close()) fail(one_line(output->geterror()));
   return std::string(reinterpret_cast<const char*>(encoded.data()), encoded.size());
 }
 }  // namespace
@@ -128,11 +128,17 @@ std::string encode_image(const std::string& path, const Image& image) {
 }
 
 OIIO::ImageBuf read_image(const std::string& path) {
+  check_path(path);
   if (!fs::exists(path)) throw InputError(path + ": no such file");
+  // A damaged PNG is reported here in kinema's words, before libpng prints its own.
+  if (const std::string bytes = read_file(path); bytes.starts_with("\x89PNG\r\n\x1a\n")) {
+    if (const std::string damage = png_damage(bytes); !damage.empty())
+      throw InputError(path + ": cannot read image: " + damage);
+  }
   OIIO::ImageBuf image(path);
   // Read everything now, as float, so that errors surface here and not in compare().
   if (!image.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-    throw InputError(path + ": cannot read image: " + image.geterror());
+    throw InputError(path + ": cannot read image: " + one_line(image.geterror()));
   }
   return image;
 }
@@ -256,12 +262,11 @@ CompareResult compare_images(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
     return result;
   }
   if (channels == 0) {
-    char message[256];
-    std::snprintf(message, sizeof message,
-                  "%s differ in size: %dx%d with %d channels against %dx%d with %d channels",
-                  what.c_str(), sa.width, sa.height, sa.nchannels, sb.width, sb.height,
-                  sb.nchannels);
-    throw InputError(message);
+    const auto size = [](const OIIO::ImageSpec& spec) {
+      return std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
+             std::to_string(spec.nchannels) + (spec.nchannels == 1 ? " channel" : " channels");
+    };
+    throw InputError(what + " differ in size: " + size(sa) + " against " + size(sb));
   }
   CompareResult result;
   if (!compare_8bit(a, b, thresholds, result)) {

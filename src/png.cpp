@@ -150,4 +150,42 @@ void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pix
       spng_decode_image(context.get(), pixels, layout.size_bytes, format_for(layout.channels), 0));
 }
 
+std::string png_damage(std::string_view png) {
+  const auto u32 = [&](std::size_t at) {
+    const auto b = [&](std::size_t k) {
+      return std::uint32_t(static_cast<unsigned char>(png[at + k]));
+    };
+    return b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3);
+  };
+  // A chunk's type for the message: four letters, or nothing when it holds other bytes.
+  const auto name = [&](std::size_t at) {
+    const std::string_view type = at < png.size() ? png.substr(at, 4) : std::string_view();
+    const bool letters = type.size() == 4 && std::all_of(type.begin(), type.end(), [](char c) {
+                           return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+                         });
+    return letters ? "chunk " + std::string(type) : std::string("a chunk");
+  };
+  std::size_t at = 8;  // after the signature
+  std::string_view last;
+  while (at < png.size()) {
+    if (png.size() - at < 12) return "cut short in " + name(at + 4);
+    const std::uint64_t length = u32(at);
+    if (length > 0x7FFFFFFF) return name(at + 4) + " is damaged: its length is over 2^31 - 1";
+    if (png.size() - at - 12 < length) return "cut short in " + name(at + 4);
+    const std::string_view type_and_data = png.substr(at + 4, 4 + std::size_t(length));
+    const std::uint32_t crc =
+        std::uint32_t(libdeflate_crc32(0, type_and_data.data(), type_and_data.size()));
+    if (crc != u32(at + 8 + std::size_t(length)))
+      return name(at + 4) + " is damaged: its CRC does not match";
+    if (at == 8 && type_and_data.substr(0, 4) != "IHDR")
+      return "it does not begin with an IHDR chunk";
+    last = type_and_data.substr(0, 4);
+    at += 12 + std::size_t(length);
+    if (last == "IEND") break;
+  }
+  if (last != "IEND")
+    return at <= 8 ? "it holds nothing but the signature" : "it does not end with an IEND chunk";
+  return "";
+}
+
 }  // namespace kinema

@@ -277,7 +277,7 @@ TEST(ReadBvh, LenientReadsAFileCutShort) {
             "cut.bvh:29: the last frame row, cut short, is left out (too few values in frame 1: "
             "expected 11, found 6)");
   EXPECT_EQ(warnings[1],
-            "cut.bvh:26: 'Frames: 2' but 1 frame row follow: frame 1 is missing, the motion "
+            "cut.bvh:26: 'Frames: 2' but 1 frame row follows: frame 1 is missing, the motion "
             "ends at frame 0");
 
   // Fewer whole rows than Frames: gives, as when a file is cut at a line's end.

@@ -60,4 +60,12 @@ bool png_layout(std::string_view png, PngLayout& layout, int max_side = 16384);
 // 1.4 ms per 640x480 frame against OpenImageIO's 4.9 ms. Safe to call from many threads.
 void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels);
 
+// What is wrong with the chunks of `png`, whose first bytes are the PNG signature (PNG §5):
+// "" when whole chunks with matching CRCs follow it, IHDR first and IEND last; else what is
+// wrong ("cut short in chunk IDAT", "chunk IDAT is damaged: its CRC does not match", "it
+// does not end with an IEND chunk"). Reads no pixels: the check before handing a file to
+// OpenImageIO, whose libpng prints its own "libpng error:" lines on stderr for a damaged
+// file (the error handler it installs returns, so libpng's default one prints too).
+std::string png_damage(std::string_view png);
+
 }  // namespace kinema
