@@ -1,5 +1,6 @@
 // The kinema binary: info, positions, usage errors and input errors.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -196,6 +197,140 @@ TEST(Cli, BadInputGivesPathLineAndStatusTwo) {
   const auto missing = test::run_kinema("info /nonexistent.asf");
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(missing.err, "kinema: /nonexistent.asf: cannot open file: No such file or directory\n");
+  std::filesystem::remove_all(dir);
+}
+
+// Runs `command` (a shell command line) with stderr captured; returns {status, stderr}.
+std::pair<int, std::string> run_shell(const std::string& command) {
+  const std::string dir = test::make_temp_dir();
+  const int raw = std::system(("env -u DISPLAY " + command + " 2>'" + dir + "/err'").c_str());
+  const std::string err = test::read_text(dir + "/err");
+  std::filesystem::remove_all(dir);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, err};
+}
+
+// Output that cannot be written is an error, not exit 0 with the output lost: stdout is
+// buffered, and a full disk shows only when it is flushed.
+TEST(Cli, StandardOutputThatCannotBeWrittenIsAnError) {
+  const std::string binary = "'" KINEMA_BINARY "' ";
+  for (const std::string& arguments :
+       {"info '" + sample_asf + "' '" + sample_amc + "'", std::string("--help"),
+        std::string("render --help"), std::string("--version")}) {
+    const auto [status, err] = run_shell(binary + arguments + " >/dev/full");
+    EXPECT_EQ(status, 2) << arguments;
+    // The reason, when the failing flush still has it (--version's was an earlier one).
+    EXPECT_EQ(err.rfind("kinema: cannot write standard output", 0), 0u) << arguments << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    if (arguments[0] == 'i') {
+      EXPECT_EQ(err, "kinema: cannot write standard output: No space left on device\n");
+    }
+  }
+  const auto [status, err] = run_shell(binary + "info '" + sample_asf + "' >/dev/null");
+  EXPECT_EQ(status, 0) << err;
+}
+
+// An empty path is named as one, not as "kinema: : cannot open file".
+TEST(Cli, AnEmptyPathIsSaidToBeEmpty) {
+  for (const std::string& arguments :
+       {"positions '' '" + sample_amc + "'", "render '' '" + sample_amc + "' -o x.png",
+        "convert '" + sample_asf + "' '" + sample_amc + "' -o ''"}) {
+    const auto r = test::run_kinema(arguments);
+    EXPECT_EQ(r.status, 2) << arguments;
+    EXPECT_EQ(r.err, "kinema: a file name is empty (give the path of a file)\n") << arguments;
+  }
+}
+
+// A file that is not what was expected gets a few characters of its start, never a whole
+// token or line: a manifest can name any readable file, and CI logs are often public.
+TEST(Cli, AForeignFileIsNotQuotedWhole) {
+  const std::string dir = test::make_temp_dir();
+  const std::string token = "https://user:ghp_0123456789abcdefSECRET@github.com";
+  test::write_text(dir + "/git-credentials", token + "\n");
+  test::write_text(dir + "/shadow", "root:$6$saltsalt$hashhashhash:19000:0:99999:7:::\n");
+  const auto skeleton = test::run_kinema("info '" + dir + "/git-credentials'");
+  EXPECT_EQ(skeleton.status, 2);
+  EXPECT_EQ(skeleton.err, "kinema: " + dir +
+                              "/git-credentials: this is not an ASF skeleton (it starts with "
+                              "'https:\xE2\x80\xA6')\n");
+  const auto motion = test::run_kinema("info '" + sample_asf + "' '" + dir + "/shadow'");
+  EXPECT_EQ(motion.status, 2);
+  EXPECT_EQ(motion.err,
+            "kinema: " + dir +
+                "/shadow: this is not an AMC motion (it starts with 'root:$\xE2\x80\xA6')\n");
+  for (const auto& r : {skeleton, motion}) {
+    EXPECT_EQ(r.err.find("ghp_"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("salt"), std::string::npos) << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Escapes reach the terminal once: a quoted token's '\x1b' is not printed as '\\x1b', and
+// C1 controls (CSI is U+009B) and bidi overrides in a path are escaped.
+TEST(Cli, MessagesEscapeOnceAndEscapeC1AndBidiControls) {
+  const std::string dir = test::make_temp_dir();
+  test::write_text(dir + "/esc.asf", ":version 1.10\n:bad\x1b[2Jsection\n");
+  const auto quoted = test::run_kinema("info '" + dir + "/esc.asf'");
+  EXPECT_EQ(quoted.status, 2);
+  EXPECT_EQ(quoted.err, "kinema: " + dir + "/esc.asf:2: unknown section ':bad\\x1b[2Jsection'\n");
+  const auto path = test::run_kinema("info '" + dir +
+                                     "/a\xC2\x9B"
+                                     "2J\xE2\x80\xAE"
+                                     "fsa.asf'");
+  EXPECT_EQ(path.status, 2);
+  EXPECT_EQ(path.err, "kinema: " + dir +
+                          "/a\\xc2\\x9b2J\\xe2\\x80\\xaefsa.asf: cannot open file: No such file "
+                          "or directory\n");
+  std::filesystem::remove_all(dir);
+}
+
+// Standard input has no size to check first: what is plainly not text fails after its first
+// 64 KiB instead of being read whole, up to the 2 GiB limit, first.
+TEST(Cli, StandardInputThatIsNotTextFailsAtItsStart) {
+  const auto [status, err] = run_shell("head -c 100000000 /dev/zero | '" KINEMA_BINARY "' info '" +
+                                       sample_asf + "' - --max-input-size 20M");
+  EXPECT_EQ(status, 2);
+  EXPECT_EQ(err, "kinema: <stdin>: this looks like binary data, not text\n");
+}
+
+// Two images that differ in their channels say so in words that agree with the numbers,
+// and a damaged PNG is reported on one line of kinema's, without libpng's own lines.
+TEST(Cli, ImageMessagesAreOneLineOfKinemas) {
+  const std::string dir = test::make_temp_dir();
+  const std::string grey(
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00"
+      "\x00\x01\x08\x00\x00\x00\x00\x3a\x7e\x9b\x55\x00\x00\x00\x0a\x49\x44\x41\x54\x78\x9c"
+      "\x63\x68\x00\x00\x00\x82\x00\x81\x77\xcd\x72\xb6\x00\x00\x00\x00\x49\x45\x4e\x44\xae"
+      "\x42\x60\x82",
+      67);
+  const std::string rgb(
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00"
+      "\x00\x01\x08\x02\x00\x00\x00\x90\x77\x53\xde\x00\x00\x00\x0c\x49\x44\x41\x54\x78\x9c"
+      "\x63\x68\x68\x68\x00\x00\x03\x04\x01\x81\x4b\xd3\xd2\x10\x00\x00\x00\x00\x49\x45\x4e"
+      "\x44\xae\x42\x60\x82",
+      69);
+  test::write_text(dir + "/grey.png", grey);
+  test::write_text(dir + "/rgb.png", rgb);
+  const auto channels = test::run_kinema("diff rgb.png grey.png", dir);
+  EXPECT_EQ(channels.status, 2) << channels.err;
+  EXPECT_EQ(channels.err,
+            "kinema: 'rgb.png' and 'grey.png' differ in size: 1x1 with 3 channels against 1x1 with "
+            "1 channel\n");
+  for (const std::size_t cut : {20, 40, 60}) {
+    test::write_text(dir + "/cut.png", rgb.substr(0, cut));
+    const auto r = test::run_kinema("diff rgb.png cut.png", dir);
+    EXPECT_EQ(r.status, 2) << cut;
+    EXPECT_EQ(r.err.rfind("kinema: cut.png: cannot read image: cut short in ", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find("libpng"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  std::string damaged = rgb;
+  damaged[45] ^= 0x20;  // in the IDAT data: its CRC no longer matches
+  test::write_text(dir + "/damaged.png", damaged);
+  const auto r = test::run_kinema("diff rgb.png damaged.png", dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(
+      r.err,
+      "kinema: damaged.png: cannot read image: chunk IDAT is damaged: its CRC does not match\n");
   std::filesystem::remove_all(dir);
 }
 
