@@ -106,7 +106,8 @@ std::string output_key(const RenderJob& job) {
   return fs::path(name).lexically_normal().string();
 }
 
-// Every job of the manifest, each checked as far as it can be without reading its clip.
+// Every job of the manifest, each checked as far as it can be without reading its clip
+// (but for a line whose one output name must be one frame: check_single_file_output).
 // `defaults` and `warp` are the options of batch's command line. InputError
 // "manifest:line: what is wrong" at the first bad line.
 std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions& defaults,
@@ -202,9 +203,10 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
       BatchJob batch_job{int(record.line), make_render_job(job, choice)};
-      // The format and alpha checks on the first frame's name, before any job runs (the
-      // %d field is checked when the motion says how many frames there are). A video's
-      // options were checked by make_render_job.
+      // The format and alpha checks on the first frame's name, before any job runs, and a
+      // name without a %d field for one frame only (otherwise the %d field is checked when
+      // the motion says how many frames there are). A video's options were checked by
+      // make_render_job.
       if (!batch_job.job.video) {
         check_output_pattern(batch_job.job.output_pattern, 1, 1, batch_job.job.clip.transparent);
         if (!has_frame_field(batch_job.job.output_pattern)) check_single_file_output(batch_job.job);

@@ -64,9 +64,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       }
       case 6: {
-        for (const std::string& out : {kinema::quote(text), kinema::escape_for_terminal(text)})
+        const std::string quoted = kinema::quote(text);
+        for (const std::string& out : {quoted, kinema::escape_for_terminal(text)}) {
           for (unsigned char c : out)
             if (c < 0x20 || c == 0x7f) std::abort();
+          // No C1 control (C2 80-9F) and no bidi control (E2 80 AA-AE, E2 81 A6-A9) as UTF-8.
+          for (std::size_t k = 0; k + 1 < out.size(); ++k) {
+            const auto at = [&](std::size_t j) { return static_cast<unsigned char>(out[j]); };
+            if (at(k) == 0xC2 && at(k + 1) >= 0x80 && at(k + 1) <= 0x9F) std::abort();
+            if (k + 2 < out.size() && at(k) == 0xE2 &&
+                ((at(k + 1) == 0x80 && at(k + 2) >= 0xAA && at(k + 2) <= 0xAE) ||
+                 (at(k + 1) == 0x81 && at(k + 2) >= 0xA6 && at(k + 2) <= 0xA9)))
+              std::abort();
+          }
+        }
+        // A message holding a quoted token is escaped again on its way out: no change.
+        if (kinema::escape_for_terminal(quoted) != quoted) std::abort();
         break;
       }
       case 7: {
