@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "kinema/base/csv.h"
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
+#include "kinema/base/frame_list.h"
 #include "kinema/base/text.h"
 #include "kinema/render/sequence.h"
 #include "render_options.h"
@@ -62,7 +65,49 @@ std::vector<std::string> option_columns() {
   return names;
 }
 
-// Every job of the manifest, each checked as far as it can be without reading its clip.
+// How many frames `list` names when that does not depend on the motion (every piece has
+// both ends); nullopt when it does.
+std::optional<long long> frames_named(const FrameList& list) {
+  if (list.every_frame()) return std::nullopt;
+  long long count = 0;
+  for (const FramePiece& piece : list.pieces) {
+    if (!piece.first || !piece.last) return std::nullopt;
+    // At most 2^30 a piece and in all: the text may name absurd ranges.
+    count = std::min(count + std::min((*piece.last - *piece.first) / piece.step + 1, 1LL << 30),
+                     1LL << 30);
+  }
+  return count;
+}
+
+// What the checks of read_manifest can say of a line's frames with no %d field in its
+// output: they name one file, so the line must render one frame. From the frames cell
+// when it says; else the clip is read (a line of this kind is a still, and its clip is
+// read again when it runs). A clip that cannot be read is left for the run to report, as
+// on every other line.
+void check_single_file_output(const render::RenderJob& job) {
+  std::optional<long long> count = frames_named(job.frames.list);
+  if (!count) {
+    try {
+      const Clip clip = job.read_clip();
+      count = (long long)job.frames.resolve(clip.motion).size();
+    } catch (const std::exception&) {
+      return;
+    }
+  }
+  if (*count > 1)
+    render::check_output_pattern(job.output_pattern, 1, int(std::min(*count, 1LL << 30)), false);
+}
+
+// The files a line writes, as one name for comparing lines: the output's name, with the
+// directory's "." and ".." resolved as far as the text goes (a symlinked directory is not).
+std::string output_key(const render::RenderJob& job) {
+  const std::string& pattern = job.output_pattern;
+  const std::string name = has_frame_field(pattern) ? pattern : format_frame_path(pattern, 0);
+  return fs::path(name).lexically_normal().string();
+}
+
+// Every job of the manifest, each checked as far as it can be without reading its clip
+// (but for a line whose one output name must be one frame: check_single_file_output).
 // `defaults` and `warp` are the options of batch's command line. InputError
 // "manifest:line: what is wrong" at the first bad line.
 std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions& defaults,
@@ -73,6 +118,13 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
 
   const std::vector<std::string> options = option_columns();
   const CsvRecord& header = records.front();
+  for (const CsvRecord& record : records) {
+    // The cells reach system calls as C strings: "victim\0.png" would name "victim".
+    for (const std::string& cell : record.cells) {
+      if (cell.find('\0') != std::string::npos)
+        fail_at(path, record.line, "a cell holds a NUL byte (" + quote(cell, 40) + ")");
+    }
+  }
   std::set<std::string> seen;
   for (const std::string& column : header.cells) {
     if (column.empty()) fail_at(path, header.line, "a column without a name in the header");
@@ -100,6 +152,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     return fs::path(cell).is_absolute() || directory.empty() ? cell : (directory / cell).string();
   };
   std::vector<BatchJob> jobs;
+  std::map<std::string, int> output_lines;  // output_key -> the line that writes it
   for (std::size_t r = 1; r < records.size(); ++r) {
     const CsvRecord& record = records[r];
     if (record.cells.size() != header.cells.size()) {
@@ -150,12 +203,22 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
       BatchJob batch_job{int(record.line), make_render_job(job, choice)};
-      // The format and alpha checks on the first frame's name, before any job runs (the
-      // %d field is checked when the motion says how many frames there are). A video's
-      // options were checked by make_render_job.
-      if (!batch_job.job.video())
+      // The format and alpha checks on the first frame's name, before any job runs, and a
+      // name without a %d field for one frame only (otherwise the %d field is checked when
+      // the motion says how many frames there are). A video's options were checked by
+      // make_render_job.
+      if (!batch_job.job.video()) {
         render::check_output_pattern(batch_job.job.output_pattern, 1, 1,
                                      batch_job.job.clip.transparent);
+        if (!has_frame_field(batch_job.job.output_pattern)) check_single_file_output(batch_job.job);
+      }
+      // Two lines writing the same files would overwrite each other's, unannounced.
+      const auto [earlier, first] = output_lines.emplace(output_key(batch_job.job), record.line);
+      if (!first) {
+        throw InputError("output " + quote(batch_job.job.output_pattern) + " is also line " +
+                         std::to_string(earlier->second) +
+                         "'s: the two jobs would write the same files");
+      }
       jobs.push_back(std::move(batch_job));
     } catch (const InputError& e) {
       fail_at(path, record.line, e.what());

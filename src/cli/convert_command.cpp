@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "kinema/base/error.h"
+#include "kinema/base/file.h"
 #include "kinema/mocap/bvh/bvh.h"
 #include "kinema/mocap/io/read_clip.h"
 
@@ -34,6 +35,7 @@ void add_convert_command(CLI::App& app) {
                   "made: nothing on an error)")
       ->required();
   cmd->callback([options] {
+    check_path(options->output_path);
     if (options->output_path != "-" && !is_bvh_path(options->output_path))
       throw InputError(options->output_path + ": convert writes BVH; name the output .bvh");
     const Clip clip = load_clip(options->skeleton_path, options->motion_path);

@@ -142,11 +142,13 @@ void add_run_options(CLI::App& cmd, RunOptions& o, const std::string& shard_help
                  shard_help +
                      "; 'auto' takes I and N from a Slurm job array (SLURM_ARRAY_TASK_ID) or a "
                      "Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with --shard-count)")
-      ->type_name("I/N|auto");
+      ->type_name("I/N|auto")
+      ->check([](const std::string& text) { return text.empty() ? "is empty (I/N or auto)" : ""; });
   cmd.add_option("--shard-count", o.shard_count,
                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
                  "completions)")
-      ->type_name("N");
+      ->type_name("N")
+      ->check([](const std::string& text) { return text.empty() ? "is empty" : ""; });
 }
 
 render::RenderJob make_render_job(const RenderOptions& o, const WarpRequest& warp) {

@@ -24,7 +24,7 @@ namespace {
 
 std::string size_text(const OIIO::ImageSpec& spec) {
   return std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
-         std::to_string(spec.nchannels) + " channels";
+         std::to_string(spec.nchannels) + (spec.nchannels == 1 ? " channel" : " channels");
 }
 
 // The bytes that the pairs in flight hold (DirectoryCompareOptions::max_memory_bytes),

@@ -25,11 +25,13 @@ Motion trim_motion(const Motion& motion, long long first, long long last) {
   return trimmed;
 }
 
-// Only a regular file is one kinema wrote (a symlink there would be replaced); what cannot
-// be looked at counts as missing, and writing it then reports the problem.
+// Only a whole regular file is one kinema wrote (a symlink there would be replaced, a file
+// cut short is made again: looks_whole); what cannot be looked at counts as missing, and
+// writing it then reports the problem.
 bool exists_as_written(const std::string& path) {
   std::error_code unreadable;
-  return std::filesystem::is_regular_file(std::filesystem::symlink_status(path, unreadable));
+  return std::filesystem::is_regular_file(std::filesystem::symlink_status(path, unreadable)) &&
+         looks_whole(path);
 }
 
 // The video's frames are the motion's instants 0, 1/fps, 2/fps, ...: resampled as a warp
