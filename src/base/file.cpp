@@ -185,7 +185,6 @@ void check_path(std::string_view path) {
 }
 
 void set_max_input_bytes(std::uint64_t bytes) { input_limit = bytes; }
-std::uint64_t max_input_bytes() { return input_limit; }
 
 std::string display_path(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 

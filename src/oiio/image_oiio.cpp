@@ -244,6 +244,9 @@ OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
     }
     return image;
   }
+  // A damaged or truncated PNG in kinema's words, the same as read_image gives.
+  if (const std::string damage = png_damage(bytes); !damage.empty())
+    throw InputError(path + ": cannot read image: " + damage);
   try {
     if (storage) {
       storage->resize(header.png_layout.size_bytes);

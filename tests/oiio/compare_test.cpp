@@ -490,12 +490,12 @@ TEST_F(Issue22, SizesAreComparedBeforeAnythingIsDecoded) {
   test::write_text(root_ + "/a/g.png", png_header_only(16000, 15999, 8, 0));
   const auto files = run_in(root_, "diff e/g.png a/g.png", "prlimit --as=3000000000");
   EXPECT_EQ(files.status, 2);
-  EXPECT_NE(files.err.find("differ in size: 16000x16000 with 1 channels against 16000x15999"),
+  EXPECT_NE(files.err.find("differ in size: 16000x16000 with 1 channel against 16000x15999"),
             std::string::npos)
       << files.err;
   const auto dirs = run_in(root_, "diff e a", "prlimit --as=3000000000");
   EXPECT_EQ(dirs.status, 1);
-  EXPECT_NE(dirs.out.find("FAIL g.png: expected 16000x16000 with 1 channels, got 16000x15999"),
+  EXPECT_NE(dirs.out.find("FAIL g.png: expected 16000x16000 with 1 channel, got 16000x15999"),
             std::string::npos)
       << dirs.out;
 }

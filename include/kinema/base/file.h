@@ -16,7 +16,6 @@ inline constexpr std::uint64_t default_max_input_bytes = std::uint64_t(2) << 30;
 
 // The limit read_file applies; process-wide, set once by the command line (--max-input-size).
 void set_max_input_bytes(std::uint64_t bytes);
-std::uint64_t max_input_bytes();
 
 // InputError unless `path` can name a file: not empty, and no NUL byte (the system calls
 // take C strings, so "victim\0.png" would name "victim"; NUL is the one byte a Linux path

@@ -27,7 +27,6 @@
 namespace kinema {
 
 double srgb_to_linear(double encoded);  // 0..1 → 0..1
-double linear_to_srgb(double linear);   // clamped to 0..1 first
 
 // An sRGB-encoded colour, components 0..1.
 using Rgb = std::array<double, 3>;
