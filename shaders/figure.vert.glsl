@@ -6,9 +6,8 @@
 // spheres' images exactly bounds it; grown by one pixel for the anti-aliased edge, which
 // reaches half a pixel beyond the silhouette (half a pixel of margin left 8 partly covered
 // pixels out in 13 frames of the CMU walk). llvmpipe runs the whole fragment shader for every
-// pixel of the rectangle: one 1.1 radii and 2 pixels wide of each end's centre cost 0.6 ms
-// more of a 640x480 frame (6.0 against 5.4 ms, one thread, when solid figures were drawn
-// in two passes).
+// pixel of the rectangle, so a looser one (1.1 radii and 2 pixels of each end's centre) was
+// slower (bench/RESULTS.md, "Capsules in one pass, back to front").
 layout(location = 0) in vec2 a_corner;  // -1..1: x along the capsule's image, y across
 layout(location = 1) in vec4 i_start_radius;
 layout(location = 2) in vec3 i_end;

@@ -278,10 +278,8 @@ void add_batch_command(CLI::App& app) {
     long long frames_before = 0, bytes = 0, skipped = 0;  // of the jobs finished
     int failed = 0, job_frames = 0;
     // One renderer, so one OpenGL context, for every job: its framebuffers are made again
-    // only when the size changes. 20 jobs of 5 frames at 320x240 took 4.3 s so against 6.1 s
-    // with a renderer per job (medians of 5 interleaved runs on the loaded 2-core machine):
-    // some 90 ms a job, 23 ms of it CPU. 20 `kinema render` processes took 46 s
-    // (bench/RESULTS.md).
+    // only when the size changes. A context per job, or a process per job, costs more
+    // (bench/RESULTS.md, "kinema batch: one renderer").
     std::unique_ptr<render::Renderer> renderer;
     for (int j = 0; j < job_count; ++j) {
       const BatchJob& job = *mine[std::size_t(j)];

@@ -40,8 +40,8 @@ void to_image(const Pixels& pixels, int channels, Image& image) {
   if (channels == 4) {
     std::memcpy(out, in, count * 4);
   } else {
-    // Every frame of a sequence passes here: written for 3 channels, the loop takes 0.2 ms a
-    // 640x480 frame, against 0.65 ms with the count a variable (perf over the CMU walk).
+    // Every frame of a sequence passes here: written for 3 channels, the loop takes a third
+    // of the time it took with the count a variable (bench/RESULTS.md, "Encoding one frame").
     for (std::size_t i = 0; i < count; ++i, out += 3, in += 4) {
       out[0] = in[0];
       out[1] = in[1];
@@ -157,7 +157,7 @@ void check_writable_format(const std::string& path) {
 }
 
 std::size_t write_image_atomic(const std::string& path, const Image& image, int png_level) {
-  // kinema's own encoder: 6 to 9 times faster than OpenImageIO's PNG plugin (png.h). Chosen
+  // kinema's own encoder, several times faster than OpenImageIO's PNG plugin (png.h). Chosen
   // by the extension, as OpenImageIO chooses its plugin, without looking one up per frame.
   const std::string encoded =
       is_png_path(path) ? encode_png(image.data.data(), image.width, image.height, image.channels,

@@ -14,11 +14,11 @@
 namespace kinema {
 namespace {
 
-// What each thread keeps between frames. A fresh megabyte costs about 4 ms on this machine
-// in page faults (glibc serves blocks that large by mmap and unmaps them on free): with
-// buffers made per call, level 0 took 12.9 ms a frame instead of 0.45 ms. libdeflate's
-// compressors are not thread-safe, hence one set per thread. The buffers stay as large as
-// the largest frame the thread has encoded (3.7 MB each at 1280x720 RGBA).
+// What each thread keeps between frames. A fresh buffer of megabytes costs page faults on
+// every use (glibc serves blocks that large by mmap and unmaps them on free), and
+// libdeflate's compressors are not thread-safe, hence one set per thread (bench/RESULTS.md,
+// "Encoding one frame"). The buffers stay as large as the largest frame the thread has
+// encoded: its rows with their filter bytes, and libdeflate's bound on them compressed.
 struct Scratch {
   std::vector<std::uint8_t> rows;        // each row: its filter byte (0, None), then pixels
   std::vector<std::uint8_t> compressed;  // the zlib stream that becomes the IDAT data

@@ -269,9 +269,9 @@ namespace {
 
 // ImageBufAlgo::compare's figures for two 8-bit images in memory, computed directly: the
 // same values as OpenImageIO gives (tests/image_test.cpp checks them against it on
-// rendered frames) in 0.5 ms per 640x480 pair instead of 9.8 ms, which made comparing a
-// directory of frames cost four times as much as decoding it (bench/RESULTS.md,
-// "Comparing directories"). False, computing nothing, for any other pair of images.
+// rendered frames) in a fraction of its time, which cost more than decoding both images
+// (bench/RESULTS.md, "Comparing directories"). False, computing nothing, for any other pair
+// of images.
 bool compare_8bit(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b,
                   const CompareThresholds& thresholds, CompareResult& result) {
   const OIIO::ImageSpec& spec = a.spec();

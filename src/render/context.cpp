@@ -54,14 +54,13 @@ std::unique_ptr<GlContext> make(GlBackend backend) {
 
 std::unique_ptr<GlContext> GlContext::create(GlBackend backend) {
   // llvmpipe rasterises on LP_NUM_THREADS threads, read when its screen is made (OSMesa's
-  // first context, EGL's eglInitialize). Unset, Mesa 22 here rendered as slowly as with 0
-  // (about 14 against 19-25 frames/s for the CMU walk at 640x480, 2 cores). Its tiles are
+  // first context, EGL's eglInitialize). One per core, since no other count was faster at
+  // both sizes measured (bench/RESULTS.md, "llvmpipe rasteriser threads"). Its tiles are
   // binned and shaded the same way whatever the count, so the pixels do not depend on it
   // (docs/regression-testing.md measures it). A value the user set wins. The cores are the
   // ones this process may use (its CPU affinity: Slurm, taskset, a cgroup cpuset), not the
   // machine's. They are shared with render_sequence's encoder threads, one per core by
-  // default too: that split was the fastest measured (bench/RESULTS.md, "End to end: the
-  // render pipeline").
+  // default too: that split was the fastest measured (bench/RESULTS.md, "Encoder threads").
   const int cores = usable_cpu_count();
   ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16)).c_str(), 0);
 

@@ -14,17 +14,16 @@
 #include "kinema/base/error.h"
 #include "shader.h"
 
-// How a frame is drawn, at one sample per pixel. 4x multisampling cost llvmpipe about 5x
-// in every pass (an empty 640x480 frame cleared, resolved and read 2.67 ms against 0.57 ms;
-// a full-screen grid 5.5 ms against 1.15 ms), so edges are anti-aliased in the shaders:
-// the grid's lines from their screen-space width (fwidth), and the capsules, ray-cast in
-// screen-aligned rectangles, from the distance of each pixel's ray to the capsule
-// (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
+// How a frame is drawn, at one sample per pixel: multisampling multiplied llvmpipe's cost
+// of every pass (bench/RESULTS.md, "One sample per pixel"), so edges are anti-aliased in the
+// shaders: the grid's lines from their screen-space width (fwidth), and the capsules,
+// ray-cast in screen-aligned rectangles, from the distance of each pixel's ray to the
+// capsule (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
 // behind it, so what is behind is drawn first:
 //
 //   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane),
 //      computed on the CPU;
-//   1. the background, by glClear (any full-screen pass costs llvmpipe some 2 ms of CPU);
+//   1. the background, by glClear (a full-screen pass would cost llvmpipe far more);
 //   2. the ground's grid, and its shadows over it, drawn only over the shadows' box (when
 //      the eye is below the ground, the ground is in front of the figures: after them);
 //   3. solid figures, once: each covered pixel blended over what is there, writing depth,
@@ -35,8 +34,8 @@
 //
 // llvmpipe runs the whole fragment shader for every pixel of every capsule's rectangle
 // (it runs both sides of each branch), so each pass over the figures costs the same: one
-// pass instead of two (the fully covered pixels, then the ground, then the partly covered
-// ones) cost 1.0 ms less of a 640x480 frame of the CMU walk, 5.6 against 4.6 ms. Where two
+// pass replaces two, the fully covered pixels, then the ground, then the partly covered ones
+// (bench/RESULTS.md, "Capsules in one pass, back to front"). Where two
 // capsules' order by centre is not their order at a pixel (a crossing, a bone entering
 // its joint's sphere), the partly covered pixel of the one in front, drawn first, hides the
 // other: up to about 90 pixels a frame of the walk change by more than 3 levels, each at a
@@ -52,16 +51,17 @@ namespace {
 constexpr int floats_per_capsule = 11;
 // Shadows (shaders/floor_shadow.frag.glsl's limits): casters, tiles per side of their box, and
 // entries in the tiles' lists of casters; the shadow map's size. 16 tiles a side rather
-// than 8: the CMU walk's 10 exact casters (the feet and shins) share fewer tiles, and a
-// 640x480 frame took 3% less time (4.25 against 4.39 ms, one thread); 32 gained nothing.
+// than 8: the exact casters (a walk's feet and shins) share fewer tiles, which is faster;
+// 32 gained nothing (bench/RESULTS.md, "Shadows: tiles and a shadow map on the CPU").
 constexpr int max_casters = 128, max_tiles_per_side = 16, max_tile_entries = 1024;
 constexpr int shadow_map_size = 64;
 // A caster goes into the shadow map when its shadow's edge (the smoothstep from r - blur/2
 // to r + blur) is at least this many texels wide everywhere: bilinear interpolation of a
 // smoothstep over 12 texels is off by under 0.6% of its strength, and where two shadows
 // cross, by under 6% of the fainter (these are at least 0.23 figure heights up, so at
-// most 0.24 dark: 1.5% of full scale). The CMU walk's shadow over its box took 37 casters a
-// pixel computed exactly, a million fragments as one quad per caster at full resolution.
+// most 0.24 dark: 1.5% of full scale). Every caster computed exactly, or drawn as one quad
+// at full resolution, cost far more (bench/RESULTS.md, "Shadows: tiles and a shadow map on
+// the CPU").
 constexpr double shadow_map_edge_texels = 12.0;
 // A caster's shadow is left out of a tile where it is fainter than this (alpha): less than
 // a quarter of an 8-bit step of the final colour.
@@ -640,11 +640,10 @@ struct Renderer::Impl {
   // texel's centre, the maximum over the casters of shaders/floor_shadow.frag.glsl's
   // shadow, rounded to 8 bits as a GL_MAX blend into the texture would. Computed here
   // rather than drawn: drawn, the map was a scene of its own before the frame's, one 64x64
-  // tile that one rasteriser thread drew while the others waited. Here, vectorised, it takes
-  // about what llvmpipe took on one thread (0.45 ms a frame of the CMU walk: some 44 casters,
-  // 100,000 texel evaluations), and the frame is one scene: the walk's 517 PNGs took 7% less
-  // time end to end (bench/RESULTS.md). Every 20th frame of the walk came out the same but
-  // for 2 pixels, by 1 level.
+  // tile that one rasteriser thread drew while the others waited. Here, vectorised, it costs
+  // about the CPU llvmpipe took, and the frame is one scene, which is faster end to end
+  // (bench/RESULTS.md, "Shadows: tiles and a shadow map on the CPU"). Every 20th frame of
+  // the walk came out the same but for 2 pixels, by 1 level.
   void fill_shadow_map(const Eigen::AlignedBox2d& box, float falloff) {
     constexpr int n = shadow_map_size;
     shadow_texels.setZero();

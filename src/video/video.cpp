@@ -396,11 +396,10 @@ class PaletteMapper {
         add_filter(graph_.get(), "buffer", "palette",
                    source_arguments(palette->width, palette->height, AVPixelFormat(palette->format),
                                     time_base));
-    // No dithering: 256 colours shade kinema's capsules without visible bands, and dither
+    // No dithering: the palette shades kinema's capsules without visible bands, and dither
     // patterns change from frame to frame where the picture hardly does, which the GIF
-    // pays for (the CMU walk: 5.7 MB undithered, 6.0 MB Bayer at scale 5, 6.8 MB at scale 3,
-    // 6.1 MB sierra2_4a, before keep_near_colours). diff_mode=rectangle re-maps only the part
-    // of each frame that changed.
+    // pays for (bench/RESULTS.md, "GIF: 15 frames/s and 128 colours"). diff_mode=rectangle
+    // re-maps only the part of each frame that changed.
     AVFilterContext* mapper =
         add_filter(graph_.get(), "paletteuse", "paletteuse", "dither=none:diff_mode=rectangle");
     sink_ = add_filter(graph_.get(), "buffersink", "out", "");
@@ -468,8 +467,9 @@ class PaletteMapper {
   FramePtr mapped_;
   std::vector<std::uint8_t> shown_;
   // Squared distance in 8-bit RGB: 48 is about 4 levels in each channel, below what shows
-  // on kinema's frames (at 100 faint trails follow the figure's edges). On the CMU walk
-  // at 640x480, 30 frames/s: 5.7 MB without it, 4.4 MB with it (bench/RESULTS.md).
+  // on kinema's frames (at 100 faint trails follow the figure's edges), and it makes a
+  // following camera's GIF much smaller (bench/RESULTS.md, "GIF: 15 frames/s and 128
+  // colours").
   static constexpr int tolerance_squared_ = 48;
 };
 

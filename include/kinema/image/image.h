@@ -2,7 +2,7 @@
 // drawn into, the few operations on it that rendering needs (fill, paste, text), and writing
 // it to a file. PNG is written by kinema's own encoder (png.h); any other format, and
 // reading and comparing images, go through OpenImageIO (image_oiio.h), which is loaded only
-// then (oiio_module.h): loading it costs 0.6 s, more than all else a short command does.
+// then (oiio_module.h), as loading it costs more than all else a short command does.
 #pragma once
 
 #include <array>

@@ -1,14 +1,9 @@
 // PNG files in memory, made quickly from rendered frames: 8-bit RGB or RGBA, non-interlaced,
 // sRGB; and read back quickly for comparisons. Needs no OpenGL and no OpenImageIO.
 //
-// Chosen by measurement on kinema's own frames (bench/RESULTS.md, "Encoding one frame"):
-// every row with PNG filter None, compressed by libdeflate. Frames are mostly flat background
-// and floor, which DEFLATE's LZ77 already takes apart with matches 3 or 4 bytes back. At
-// level 1 on the CMU walk at 640x480, None gives 99 KB in 2.5 ms; Sub 98 KB but 3.8 ms (the
-// compressor finds more, shorter matches); Up 114 KB, Paeth 104 KB, and the per-row
-// adaptive choice (minimum sum of absolute differences) 101 KB in 6.1 ms. OpenImageIO's
-// default settings took 21 ms for 92 KB; ISA-L's igzip, the fastest (1.0 ms), could not get
-// below 106 KB at any level or filter, too close to the 110 KB budget.
+// Every row with PNG filter None, compressed by libdeflate: kinema's frames are mostly flat
+// background and floor, which DEFLATE's LZ77 already takes apart, and this was the fastest
+// encoder within the size budget (bench/RESULTS.md, "Encoding one frame").
 #pragma once
 
 #include <cstddef>
@@ -21,14 +16,13 @@ namespace kinema {
 
 // Levels are libdeflate's, which follow zlib's scale: 0 stores the rows uncompressed
 // (DEFLATE "stored" blocks: fastest, about width * height * channels bytes), 1 is the
-// fastest compression, 9 the smallest file. (libdeflate's 10 to 12 are left out: its 12
-// took 90 times as long as 1 for 17% fewer bytes.) On the CMU walk at 640x480 (ms/frame,
-// KB/frame): 0: 0.4, 922; 1: 2.5, 99; 2: 3.1, 94; 4: 3.4, 92; 6: 4.3, 89; 9: 15, 87.
+// fastest compression, 9 the smallest file. libdeflate's 10 to 12 are left out: they cost
+// far more time for few bytes (bench/RESULTS.md, "Encoding one frame").
 inline constexpr int min_png_level = 0;
 inline constexpr int max_png_level = 9;
 
-// Level 1: within the 110 KB/frame budget at 640x480 with 10% to spare (101 KB with the
-// label); level 2 saves another 5% of the bytes for 28% more time.
+// Level 1: the fastest level within issue 7's budget of 110 KB a 640x480 frame, with room
+// to spare (bench/RESULTS.md, "Encoding one frame").
 inline constexpr int default_png_level = 1;
 
 // The bytes of a complete PNG file (signature, IHDR, sRGB, IDAT, IEND) holding `pixels`:
@@ -63,8 +57,8 @@ void png_layout(std::string_view png, PngLayout& layout);
 // Decodes that PNG with libspng into `pixels` (layout.size_bytes of them, from
 // png_layout, aligned for 16-bit values). Values come out as stored, with no gamma
 // applied. Throws std::runtime_error with libspng's reason when the file is damaged.
-// Chosen by measurement on kinema's frames (bench/RESULTS.md, "Comparing directories"):
-// 1.4 ms per 640x480 frame against OpenImageIO's 4.9 ms. Safe to call from many threads.
+// libspng, as it decodes kinema's frames several times as fast as OpenImageIO
+// (bench/RESULTS.md, "Comparing directories"). Safe to call from many threads.
 void decode_png(std::string_view png, const PngLayout& layout, std::uint8_t* pixels);
 
 // What is wrong with the chunks of `png`, whose first bytes are the PNG signature (PNG §5):

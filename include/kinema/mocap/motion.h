@@ -14,7 +14,7 @@ struct Motion {
   // AMC files carry no rate; the CMU database is captured at 120 frames per second.
   static constexpr double default_frames_per_second = 120.0;
   // Rates outside this are typing errors (high-speed capture reaches a few thousand), and
-  // the upper bound bounds the work a resampling implies (--fps-in 1e6 took 12 s a frame).
+  // the upper bound bounds the work a resampling implies (--fps-in 1e6 took seconds a frame).
   static constexpr double min_frames_per_second = 0.001;
   static constexpr double max_frames_per_second = 10000.0;
   static bool valid_frames_per_second(double rate) {  // false for NaN

@@ -1,6 +1,7 @@
 // Images through OpenImageIO: formats other than PNG written (atomically), images read
 // back, and two images compared the way OIIO's `idiff` does. The `kinema` program does not
-// link this (it costs 0.6 s to load); it reaches it through oiio_module.h, and tests link it.
+// link this (its load cost: oiio_module.h); it reaches it through oiio_module.h, and tests
+// link it.
 #pragma once
 
 #include <OpenImageIO/imagebuf.h>

@@ -1,6 +1,7 @@
-// OpenImageIO on demand. Loading Debian's libOpenImageIO costs 0.6 s (it pulls in OpenCV,
-// GStreamer, GDAL and some 300 libraries, all bound at load), more than everything else
-// `kinema info` or `kinema --version` does; so the `kinema` program does not link it. What
+// OpenImageIO on demand. Loading Debian's libOpenImageIO (it pulls in OpenCV, GStreamer,
+// GDAL and their trees, all bound at load) costs more than everything else `kinema info` or
+// `kinema --version` does (bench/RESULTS.md, "Modules loaded on demand"); so the `kinema`
+// program does not link it. What
 // needs it (formats other than PNG, `kinema diff`) is in the module kinema_oiio.so, loaded
 // with dlopen (module.h) the first time it is asked for, from beside the program (or from
 // the path in the environment variable KINEMA_OIIO_MODULE). The module calls back into the

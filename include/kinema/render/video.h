@@ -27,26 +27,22 @@ const char* video_format_name(VideoFormat format);  // "MP4", "GIF", ...
 // colours, smooth shading) look clean at 20 and decode to within 35 dB PSNR of the PNGs
 // (tests/video_test.cpp). 0 to 51, lower is better and larger.
 inline constexpr int default_h264_crf = 20;
-// VP9's constant quality (crf with a bit rate of 0): 0 to 63. On the sample at 640x480
-// (frame 41 against its PNG) 32 gives 39.9 dB PSNR in 382 KB, H.264 at 20 38.6 dB in 304 KB.
+// VP9's constant quality (crf with a bit rate of 0): 0 to 63. 32 gives slightly better
+// PSNR against the PNG frames than H.264 at 20, in a somewhat larger file (the sample at
+// 640x480).
 inline constexpr int default_vp9_crf = 32;
-// x264's speed preset. The CMU walk at 640x480, 130 frames, whole process (CPU seconds,
-// file): ultrafast 3.2 s, 1529 KB; superfast 3.5 s, 830 KB; veryfast 3.9 s, 463 KB; faster
-// 4.3 s, 450 KB; medium 5.2 s, 433 KB. veryfast is 7% larger than medium for three quarters
-// of the CPU. Since the renderer got faster, MP4 at the PNG frames' own rate (120) is 0.89x
-// their frames/s; at the default 30 frames/s the same motion is written in half the time
-// (bench/RESULTS.md).
+// x264's speed preset: veryfast, nearly as small as the slower presets for less CPU, where
+// the faster ones make files far larger (bench/RESULTS.md, "MP4: x264 at veryfast").
 inline constexpr const char* default_h264_preset = "veryfast";
 // The frame rate a video gets unless told: 30 frames/s for MP4, MKV and WebM; 15 for a GIF,
-// whose every frame pays for each pixel that changed. A following camera moves the floor's
-// grid under the figure, so some 16% of the pixels change from frame to frame whatever the
-// encoder does: the CMU walk at 640x480, 4 s, is 4.2 MB at 30 frames/s, 2.9 MB at 20 and
-// 2.3 MB at 15 with 256 colours (bench/RESULTS.md). 15 frames/s is what GIFs on the web
-// commonly use; a walk still reads as smooth motion.
+// whose every frame pays for each pixel that changed, and a following camera moves the
+// floor's grid under the figure in every frame. 15 frames/s is what GIFs on the web commonly
+// use; a walk still reads as smooth motion (bench/RESULTS.md, "GIF: 15 frames/s and 128
+// colours").
 double default_frames_per_second(VideoFormat format);
 // The colours of a GIF's palette. 128 shade kinema's capsules and the grid without visible
-// bands (64 band the orange and blue limbs), and the 4-second walk above at 15 frames/s
-// takes 1.9 MB against 2.3 MB with 256.
+// bands (64 band the orange and blue limbs), in a smaller file than 256 (bench/RESULTS.md,
+// "GIF: 15 frames/s and 128 colours").
 inline constexpr int gif_palette_colours = 128;
 // The highest GIF frame rate: GIF counts delays in hundredths of a second, and browsers
 // show a delay under 2/100 s as 1/10 s, so faster GIFs would play slower.

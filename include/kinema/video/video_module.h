@@ -1,7 +1,7 @@
-// FFmpeg on demand. Loading Debian's FFmpeg libraries costs some 0.13 s of every start
-// (they pull in x265, SVT-AV1, rav1e, OpenCL, speech synthesis and about 130 libraries in
-// all, bound at load): more than `kinema --version` or `kinema info` takes in all, and 5%
-// of rendering the CMU walk's 517 frames. So the `kinema` program does not link them: the
+// FFmpeg on demand. Loading Debian's FFmpeg libraries (they pull in x265, SVT-AV1, rav1e,
+// OpenCL, speech synthesis and their trees, all bound at load) costs more than `kinema
+// --version` or `kinema info` takes in all (bench/RESULTS.md, "Modules loaded on demand").
+// So the `kinema` program does not link them: the
 // video writers of video.h are the module kinema_video.so, loaded (module.h) the first time
 // a video is written, from beside the program or from the path in KINEMA_VIDEO_MODULE.
 // What needs no FFmpeg (video.h's formats, defaults and check_video_options) stays in the
