@@ -201,6 +201,12 @@ void check_size(const std::string& path, int width, int height, int depth, int c
 ImageHeader read_image_header(const std::string& path, const std::string& bytes) {
   ImageHeader header;
   if (is_png_path(path)) {
+    // A damaged or truncated PNG in kinema's words, the same as read_image gives (it walks
+    // the chunks; nothing the image's size is allocated).
+    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) {
+      if (const std::string damage = png_damage(bytes); !damage.empty())
+        throw InputError(path + ": cannot read image: " + damage);
+    }
     try {
       png_layout(bytes, header.png_layout);
     } catch (const std::runtime_error& e) {  // libspng's, or not a PNG
@@ -244,9 +250,6 @@ OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
     }
     return image;
   }
-  // A damaged or truncated PNG in kinema's words, the same as read_image gives.
-  if (const std::string damage = png_damage(bytes); !damage.empty())
-    throw InputError(path + ": cannot read image: " + damage);
   try {
     if (storage) {
       storage->resize(header.png_layout.size_bytes);
