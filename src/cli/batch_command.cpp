@@ -1,6 +1,6 @@
 // kinema batch: many render jobs, one per line of a CSV manifest, in one process.
 //
-// A manifest is RFC 4180 CSV (kinema/csv.h) with a header row naming its columns:
+// A manifest is RFC 4180 CSV (kinema/base/csv.h) with a header row naming its columns:
 // skeleton, motion and output are required, and any other column is a render option by its
 // long name (size, frames, camera, speed, fps, label, png-level, ...), its cell the value
 // (for a flag: true/false, yes/no, 1/0). An empty cell keeps the default: the option as

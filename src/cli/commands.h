@@ -30,7 +30,7 @@ Motion load_other_motion(const Clip& clip, const std::string& path,
 void print_warnings(const std::vector<std::string>& warnings);
 
 // The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
-// an AMC motion, or one BVH file (read_clip in kinema/mocap.h tells them apart); and
+// an AMC motion, or one BVH file (read_clip in kinema/mocap/io/read_clip.h tells them apart); and
 // --lenient.
 inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                                std::string& motion_path,
@@ -55,7 +55,7 @@ void add_strip_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 
 // Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
-// ASF one (convert.cpp). `digits`: Digits::computed for a warp's output (number_format.h).
+// ASF one (convert_command.cpp). `digits`: Digits::computed for a warp's output (number_format.h).
 void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion,
                        Digits digits = Digits::exact);
 // Whether an output path names a BVH file (.bvh).

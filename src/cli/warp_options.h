@@ -85,7 +85,8 @@ inline WarpRequest warp_choice(const WarpOptions& options) {
   return choice;
 }
 
-// The clip's frame rate is --fps-in's when given: read_clip sets it once (mocap.h).
+// The clip's frame rate is --fps-in's when given: read_clip sets it once
+// (kinema/mocap/io/read_clip.h).
 inline ReadOptions read_options(const WarpRequest& choice) {
   ReadOptions options;
   options.frames_per_second = choice.fps_in;

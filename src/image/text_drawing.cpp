@@ -1,7 +1,7 @@
 // Text drawn with FreeType (draw_text and text_width in image.h). The steps are those of
 // OpenImageIO 2.4's render_text and text_size (src/libOpenImageIO/imagebufalgo_draw.cpp),
 // which drew kinema's text before, so that labels, strips and plots stay the same to the
-// bit (tests/text_drawing_test.cpp compares the two): the same pixel size, each glyph
+// bit (tests/image/text_drawing_test.cpp compares the two): the same pixel size, each glyph
 // rendered by FT_Load_Char at its default hinting, the pen advanced by whole pixels, the
 // box and the alignment rules below, and coverage blended over the image in floats.
 #include <ft2build.h>

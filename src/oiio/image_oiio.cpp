@@ -274,7 +274,7 @@ OIIO::ImageBuf decode_image(const std::string& path, const std::string& bytes,
 namespace {
 
 // ImageBufAlgo::compare's figures for two 8-bit images in memory, computed directly: the
-// same values as OpenImageIO gives (tests/image_test.cpp checks them against it on
+// same values as OpenImageIO gives (tests/image/image_test.cpp checks them against it on
 // rendered frames) in a fraction of its time, which cost more than decoding both images
 // (bench/RESULTS.md, "Comparing directories"). False, computing nothing, for any other pair
 // of images.

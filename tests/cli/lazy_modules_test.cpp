@@ -1,5 +1,5 @@
 // Libraries on demand (module.h): the common commands load neither libOpenImageIO (0.6 s
-// to load; oiio_module.h) nor FFmpeg's libraries (0.13 s; render/video_module.h). A format
+// to load; oiio_module.h) nor FFmpeg's libraries (0.13 s; video/video_module.h). A format
 // other than PNG and `kinema diff` load the first, a video the second, and work.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

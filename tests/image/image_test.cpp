@@ -1,4 +1,4 @@
-// kinema/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
+// kinema/image/image.h: comparison with idiff's semantics, atomic writing, frame patterns.
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
 

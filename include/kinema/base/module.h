@@ -1,6 +1,6 @@
 // kinema's parts loaded on demand: the modules beside the program (kinema_oiio.so,
 // kinema_video.so), each holding what links a library too costly to load at every start
-// (oiio_module.h, render/video_module.h). A module calls back into the program for
+// (oiio_module.h, video/video_module.h). A module calls back into the program for
 // kinema's own functions (the program exports them), so that there is one of each in the
 // process.
 #pragma once

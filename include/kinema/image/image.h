@@ -19,7 +19,7 @@ namespace kinema {
 
 // 8-bit RGBA as the renderer reads it back: rows top to bottom, sRGB-encoded colour,
 // straight (not premultiplied) alpha, relative to `background` where partly transparent
-// (kinema/color.h).
+// (kinema/image/color.h).
 struct Pixels {
   int width = 0;
   int height = 0;
@@ -83,7 +83,7 @@ enum class AlignY { baseline, top, bottom, center };
 
 // Draws `text` (UTF-8) at (x, y) (its baseline, or as the alignments say) in `color`
 // (sRGB, 0..1; an opaque alpha where the image has one) at `size` pixels, in the font
-// above: the one text-drawing routine for labels, strips and plots (src/text_drawing.cpp,
+// above: the one text-drawing routine for labels, strips and plots (src/image/text_drawing.cpp,
 // FreeType). Throws InputError when the font is missing.
 void draw_text(Image& image, int x, int y, std::string_view text, int size, const Rgb& color,
                AlignX align_x = AlignX::left, AlignY align_y = AlignY::baseline);

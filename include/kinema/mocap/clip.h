@@ -1,5 +1,5 @@
-// A clip: a skeleton with its motion, whatever file it came from. Every reader
-// (acclaim.h, bvh.h, io/read_clip.h) returns one.
+// A clip: a skeleton with its motion, whatever file it came from (bvh.h and io/read_clip.h
+// return one; acclaim.h reads the skeleton and the motion apart).
 #pragma once
 
 #include <string>

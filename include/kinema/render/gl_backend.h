@@ -4,7 +4,7 @@
 //   egl     EGL on EGL_MESA_platform_surfaceless: a context with no surface at all, drawing
 //           into framebuffer objects. What remains once OSMesa is gone (Mesa 25.1 removed it).
 //   osmesa  OSMesa, Mesa's off-screen library, as kinema has always used.
-// On one machine the two give the same bytes for the same scene (tests/gl_backend_test.cpp):
+// On one machine the two give the same bytes for the same scene (tests/render/gl_backend_test.cpp):
 // both are the same llvmpipe behind a different front door.
 //
 // A third draws on a GPU, when asked for by name and never by `auto`:

@@ -1,5 +1,5 @@
 // What the renderer draws: a plain description of one picture, built fresh for every
-// frame by the caller (see clip.h) and handed to Renderer::render. It holds no GL state,
+// frame by the caller (see clip_view.h) and handed to Renderer::render. It holds no GL state,
 // so a strip or an overlay can combine figures from different motions freely.
 #pragma once
 
@@ -13,7 +13,7 @@
 
 namespace kinema::render {
 
-// A colour as written in `#rrggbb`: sRGB-encoded components in 0..1 (kinema/color.h says
+// A colour as written in `#rrggbb`: sRGB-encoded components in 0..1 (kinema/image/color.h says
 // which space each buffer holds).
 struct Color {
   float r = 0, g = 0, b = 0;

@@ -25,7 +25,7 @@ const char* video_format_name(VideoFormat format);  // "MP4", "GIF", ...
 
 // H.264's constant rate factor: 18 is close to visually lossless; kinema's pictures (flat
 // colours, smooth shading) look clean at 20 and decode to within 35 dB PSNR of the PNGs
-// (tests/video_test.cpp). 0 to 51, lower is better and larger.
+// (tests/video/video_test.cpp). 0 to 51, lower is better and larger.
 inline constexpr int default_h264_crf = 20;
 // VP9's constant quality (crf with a bit rate of 0): 0 to 63. 32 gives slightly better
 // PSNR against the PNG frames than H.264 at 20, in a somewhat larger file (the sample at

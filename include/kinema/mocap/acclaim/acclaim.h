@@ -11,8 +11,8 @@
 // some frames only is damaged data, an error unless read leniently. Values for a bone
 // without DOFs must be zero. Frame numbers must increase by one. docs/acclaim.md has the
 // dialects of other exporters. AMC has no frame rate: kinema writes one in a comment,
-// `# kinema: frames-per-second 30`, and reads it back (src/amc_frame_rate.h); without it
-// the motion has the default rate.
+// `# kinema: frames-per-second 30`, and reads it back (src/mocap/acclaim/amc_frame_rate.h); without
+// it the motion has the default rate.
 #pragma once
 
 #include <string>
