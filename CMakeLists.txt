@@ -40,23 +40,33 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 
-# The OpenGL backends (src/render): each AUTO (if pkg-config finds it), ON (required) or
-# OFF; at least one.
-set(KINEMA_WITH_EGL AUTO CACHE STRING "The EGL backend (libegl-dev): AUTO, ON or OFF")
-set(KINEMA_WITH_OSMESA AUTO CACHE STRING "The OSMesa backend (libosmesa6-dev): AUTO, ON or OFF")
-set_property(CACHE KINEMA_WITH_EGL PROPERTY STRINGS AUTO ON OFF)
-set_property(CACHE KINEMA_WITH_OSMESA PROPERTY STRINGS AUTO ON OFF)
+# kinema_optional(NAME "DOC" PACKAGE...): the cache option KINEMA_WITH_<NAME>, AUTO (used if
+# pkg-config finds every package), ON (required) or OFF; KINEMA_<NAME> says whether it is used,
+# and PkgConfig::<NAME> is its imported target.
+function(kinema_optional name doc)
+  set(KINEMA_WITH_${name} AUTO CACHE STRING "${doc}: AUTO, ON or OFF")
+  set_property(CACHE KINEMA_WITH_${name} PROPERTY STRINGS AUTO ON OFF)
+  if(KINEMA_WITH_${name} STREQUAL "ON")
+    pkg_check_modules(${name} REQUIRED IMPORTED_TARGET ${ARGN})
+  elseif(KINEMA_WITH_${name} STREQUAL "AUTO")
+    pkg_check_modules(${name} IMPORTED_TARGET ${ARGN})
+  elseif(NOT KINEMA_WITH_${name} STREQUAL "OFF")
+    message(FATAL_ERROR "KINEMA_WITH_${name} must be AUTO, ON or OFF, not ${KINEMA_WITH_${name}}")
+  endif()
+  if(NOT KINEMA_WITH_${name} STREQUAL "OFF" AND ${name}_FOUND)
+    set(KINEMA_${name} ON PARENT_SCOPE)
+  else()
+    set(KINEMA_${name} OFF PARENT_SCOPE)
+  endif()
+endfunction()
+
+# The OpenGL backends (src/render), at least one.
+kinema_optional(EGL "The EGL backend (libegl-dev)" egl)
+kinema_optional(OSMESA "The OSMesa backend (libosmesa6-dev)" osmesa)
 set(KINEMA_GL_BACKENDS "")
 foreach(backend IN ITEMS EGL OSMESA)
-  string(TOLOWER "${backend}" module)
-  if(KINEMA_WITH_${backend} STREQUAL "ON")
-    pkg_check_modules(${backend} REQUIRED IMPORTED_TARGET ${module})
-  elseif(KINEMA_WITH_${backend} STREQUAL "AUTO")
-    pkg_check_modules(${backend} IMPORTED_TARGET ${module})
-  elseif(NOT KINEMA_WITH_${backend} STREQUAL "OFF")
-    message(FATAL_ERROR "KINEMA_WITH_${backend} must be AUTO, ON or OFF, not ${KINEMA_WITH_${backend}}")
-  endif()
-  if(NOT KINEMA_WITH_${backend} STREQUAL "OFF" AND ${backend}_FOUND)
+  if(KINEMA_${backend})
+    string(TOLOWER "${backend}" module)
     list(APPEND KINEMA_GL_BACKENDS ${module})
   endif()
 endforeach()
@@ -66,31 +76,13 @@ if(NOT KINEMA_GL_BACKENDS)
 endif()
 message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 
-# The modules the program loads on demand (src/oiio: OpenImageIO; src/video: FFmpeg), each
-# AUTO (if pkg-config finds its libraries), ON (required) or OFF. A program built without
-# one says so when it is needed ("cannot load kinema's ... module") and does the rest.
-set(KINEMA_WITH_OIIO AUTO CACHE STRING "The OpenImageIO module (libopenimageio-dev): AUTO, ON or OFF")
-set(KINEMA_WITH_VIDEO AUTO CACHE STRING "The FFmpeg video module (libav*-dev): AUTO, ON or OFF")
-foreach(module IN ITEMS OIIO VIDEO)
-  set_property(CACHE KINEMA_WITH_${module} PROPERTY STRINGS AUTO ON OFF)
-  if(module STREQUAL "OIIO")
-    set(packages OpenImageIO)
-  else()
-    set(packages libavformat libavcodec libavfilter libswscale libavutil)
-  endif()
-  if(KINEMA_WITH_${module} STREQUAL "ON")
-    pkg_check_modules(${module} REQUIRED IMPORTED_TARGET ${packages})
-  elseif(KINEMA_WITH_${module} STREQUAL "AUTO")
-    pkg_check_modules(${module} IMPORTED_TARGET ${packages})
-  elseif(NOT KINEMA_WITH_${module} STREQUAL "OFF")
-    message(FATAL_ERROR "KINEMA_WITH_${module} must be AUTO, ON or OFF, not ${KINEMA_WITH_${module}}")
-  endif()
-  set(KINEMA_${module} OFF)
-  if(NOT KINEMA_WITH_${module} STREQUAL "OFF" AND ${module}_FOUND)
-    set(KINEMA_${module} ON)
-  endif()
-  message(STATUS "Module ${module}: ${KINEMA_${module}}")
-endforeach()
+# The modules the program loads on demand (src/oiio: OpenImageIO; src/video: FFmpeg). A
+# program built without one says so when it is needed ("cannot load kinema's ... module")
+# and does the rest.
+kinema_optional(OIIO "The OpenImageIO module (libopenimageio-dev)" OpenImageIO)
+kinema_optional(VIDEO "The FFmpeg video module (libav*-dev)"
+                libavformat libavcodec libavfilter libswscale libavutil)
+message(STATUS "Modules: OpenImageIO ${KINEMA_OIIO}, video ${KINEMA_VIDEO}")
 
 add_subdirectory(src)
 
