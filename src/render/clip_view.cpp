@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "kinema/base/error.h"
 #include "kinema/image/image.h"
@@ -25,6 +26,41 @@ ClipView::ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOpt
       sides_(body_sides(skeleton)),
       joints_(joint_at_tip(skeleton)),
       linked_(offset_parents(skeleton)) {}
+
+namespace {
+
+// A bone radius or camera distance that leaves nothing to see (a figure under two pixels
+// tall, bones thinner than a ten-thousandth of it or wider than it, the eye inside the
+// figure) is refused, relative to the figure, rather than rendered as blank frames.
+void check_visible(const ClipOptions& options, double figure_height, double bone_radius) {
+  const auto text = [](double value) {
+    char out[32];
+    std::snprintf(out, sizeof out, "%.4g", value);
+    return std::string(out);
+  };
+  const std::string height = text(figure_height);
+  if (!(bone_radius >= 1e-4 * figure_height && bone_radius <= figure_height))
+    throw InputError(
+        "the bone radius must be between a ten-thousandth of the figure's height "
+        "and its height (" +
+            height + " length units)",
+        "bone_radius");
+  if (!options.camera.distance) return;
+  const double distance = *options.camera.distance;
+  // The figure's image is figure_height * height_px / (2 tan(fov / 2) distance) pixels tall;
+  // an orthographic view is fitted, and its distance only places the eye.
+  const double tan_half = std::tan(0.5 * options.camera.fov_deg * M_PI / 180.0);
+  const double farthest = options.camera.orthographic
+                              ? 1e4 * figure_height
+                              : figure_height * options.height / (2.0 * tan_half * 2.0);
+  if (!(distance >= bone_radius && distance <= farthest))
+    throw InputError("the camera distance must be between the bone radius (" + text(bone_radius) +
+                         ") and " + text(farthest) +
+                         " length units, where the figure is still two pixels tall",
+                     "distance");
+}
+
+}  // namespace
 
 ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
                            const ClipOptions& options) {
@@ -51,6 +87,7 @@ ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
   }
   view.bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
                                                      : default_bone_radius(view.figure_height_);
+  check_visible(options, view.figure_height_, view.bone_radius_);
 
   // The floor: under the lowest surface of any body, so that the feet touch it. Some
   // captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so

@@ -534,5 +534,31 @@ TEST(CliCmu, PositionsRun) {
   expect_cli_matches_reference("09-run.asf", "09_06-run.amc", "09_06-run.positions.csv");
 }
 
+// A camera distance or bone radius that leaves nothing to see is refused, relative to the
+// figure (issue 22, finding 19): before, each of these wrote blank frames with exit 0.
+TEST(Cli, DistancesAndRadiiThatShowNothingAreRefused) {
+  const std::string dir = test::make_temp_dir();
+  const std::string clip = "render '" + sample_asf + "' '" + sample_amc + "' --frames 1:2 -o ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--distance 1e308", "kinema render: --distance: the camera distance must be between"},
+      {"--distance 1e-308", "kinema render: --distance: the camera distance must be between"},
+      {"--distance 1e308 --ortho", "kinema render: --distance: the camera distance must be"},
+      {"--bone-radius 1e308", "kinema render: --bone-radius: the bone radius must be between"},
+      {"--bone-radius 1e-308", "kinema render: --bone-radius: the bone radius must be between"},
+  };
+  for (const auto& [options, message] : cases) {
+    const auto r = test::run_kinema(clip + "'" + dir + "/f_%d.png' " + options);
+    EXPECT_EQ(r.status, 2) << options;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << options << ": " << r.err;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << options;
+  }
+  // A close-up and a far view that still show the figure are rendered.
+  for (const char* options : {"--distance 6 --fov 120", "--distance 300"}) {
+    const auto r = test::run_kinema(clip + "'" + dir + "/f_%d.png' -q " + options);
+    EXPECT_EQ(r.status, 0) << options << ": " << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace kinema
