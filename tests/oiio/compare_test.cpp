@@ -452,6 +452,15 @@ class Issue22 : public ::testing::Test {
   std::string root_;
 };
 
+// An address-space limit that a reader allocating the claimed pixels cannot meet; none
+// under the sanitizers, whose shadow memory needs far more address space than that (the
+// refusals are still checked there, without the limit).
+#ifdef KINEMA_SANITIZED
+const std::string address_space_limit = "";
+#else
+const std::string address_space_limit = "prlimit --as=3000000000 ";
+#endif
+
 // The largest image compared (image.h), and what a claim of 60000 x 60000 would cost.
 TEST_F(Issue22, AHeaderClaimingTooManyPixelsIsRefusedInBothModesForEveryColourType) {
   // (depth, colour type): grey 8 and 16, RGB 8 and 16, palette, grey and alpha, RGBA 8, 16.
@@ -465,14 +474,14 @@ TEST_F(Issue22, AHeaderClaimingTooManyPixelsIsRefusedInBothModesForEveryColourTy
     // Files: exit 2 at once with the limit, under an address-space limit that a reader
     // trying to allocate the claimed pixels cannot meet.
     const auto files = run_in(root_, "diff e/" + name + ".png a/" + name + ".png",
-                              "timeout 60 prlimit --as=3000000000");
+                              "timeout 60 " + address_space_limit);
     EXPECT_EQ(files.status, 2) << name << ": " << files.err;
     EXPECT_NE(files.err.find("e/" + name + ".png: 60000x60000 pixels is more than"),
               std::string::npos)
         << name << ": " << files.err;
   }
   // Directories: each such pair fails with the same reason, and nothing crashes.
-  const auto dirs = run_in(root_, "diff e a", "timeout 120 prlimit --as=3000000000");
+  const auto dirs = run_in(root_, "diff e a", "timeout 120 " + address_space_limit);
   EXPECT_EQ(dirs.status, 1) << dirs.err;
   EXPECT_NE(dirs.out.find("0 passed, 8 failed"), std::string::npos) << dirs.out << dirs.err;
   for (const auto& [depth, colour] : kinds) {
@@ -488,12 +497,12 @@ TEST_F(Issue22, SizesAreComparedBeforeAnythingIsDecoded) {
   // sizes alone decide.
   test::write_text(root_ + "/e/g.png", png_header_only(16000, 16000, 8, 0));
   test::write_text(root_ + "/a/g.png", png_header_only(16000, 15999, 8, 0));
-  const auto files = run_in(root_, "diff e/g.png a/g.png", "prlimit --as=3000000000");
+  const auto files = run_in(root_, "diff e/g.png a/g.png", address_space_limit);
   EXPECT_EQ(files.status, 2);
   EXPECT_NE(files.err.find("differ in size: 16000x16000 with 1 channel against 16000x15999"),
             std::string::npos)
       << files.err;
-  const auto dirs = run_in(root_, "diff e a", "prlimit --as=3000000000");
+  const auto dirs = run_in(root_, "diff e a", address_space_limit);
   EXPECT_EQ(dirs.status, 1);
   EXPECT_NE(dirs.out.find("FAIL g.png: expected 16000x16000 with 1 channel, got 16000x15999"),
             std::string::npos)
