@@ -145,43 +145,52 @@ MotionScale motion_scale(const Skeleton& skeleton, int n, const PoseAt& pose_at)
   return scale;
 }
 
-// The figure's height, which sizes the bones, the floor and the camera's limits: the rest
-// pose's, as tall as the figure stands, whatever the motion does (a crawl, a sit), unless
-// the motion says the rest pose is not the figure: a rest pose less than half or more than
-// twice the size the figure has over the frames (a file whose OFFSETs are degenerate or
-// small beside what its translation channels place: Rokoko's dance, 154 tall, has a rest pose
-// that gave bones of radius 0.44), or none at all (a clip of joint positions). Then the size
-// over the frames: the median of the largest side of each frame's box, which a lying or
-// crawling figure keeps and a stray frame does not change.
+// The figure's height, which sizes the bones, the floor and the camera's limits: the size the
+// figure has over the frames, the median of the largest side of each frame's box, which a
+// lying or crawling figure keeps and a stray frame does not change. Not the rest pose's: a
+// clip of joint positions has none, and it must draw as the clip it was taken from; and some
+// files' rest poses are degenerate or small beside what their translation channels place
+// (Rokoko's dance, 154 tall, has a rest pose that gave bones of radius 0.44).
 double height_of_figure(const Skeleton& skeleton, const Eigen::Vector3d& up,
                         const MotionScale& scale) {
-  const Bounds rest = rest_bounds(skeleton);
-  const double rest_size = (rest.max - rest.min).maxCoeff();
-  const double height = up.dot(rest.max - rest.min);
-  if (height > 1e-9 && rest_size >= 0.5 * scale.size && rest_size <= 2.0 * scale.size)
-    return height;
   if (scale.size > 1e-9) return scale.size;
+  const double height = rest_height(skeleton, up);
   return height > 1e-9 ? height : 1.0;
 }
 
+PoseAt forward_kinematics_of(const Skeleton& skeleton, const Motion& motion, Pose& scratch) {
+  return [&](int f) -> const Pose& {
+    forward_kinematics(skeleton, motion.frame(f), scratch);
+    return scratch;
+  };
+}
+
 }  // namespace
+
+Axis up_axis(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options) {
+  return options.up ? *options.up : detect_up_axis(skeleton, motion);
+}
+
+double figure_height(const Skeleton& skeleton, const Motion& motion, const Eigen::Vector3d& up) {
+  Pose scratch;
+  return height_of_figure(skeleton, up,
+                          motion_scale(skeleton, motion.frame_count(),
+                                       forward_kinematics_of(skeleton, motion, scratch)));
+}
 
 ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
                            const ClipOptions& options) {
   ClipView view(skeleton, motion, options);
   const int n = view.frame_count();
   Pose scratch;
-  const PoseAt pose_at = [&](int f) -> const Pose& {
-    forward_kinematics(skeleton, motion.frame(f), scratch);
-    return scratch;
-  };
+  const PoseAt pose_at = forward_kinematics_of(skeleton, motion, scratch);
   const auto extend = [](Bounds& box, const Pose& pose) {
     for (const auto& p : pose.tip) box.extend(p);
     for (const auto& p : pose.start) box.extend(p);
   };
 
-  const Axis up_axis = options.up ? *options.up : detect_up_axis(skeleton, motion);
-  const Eigen::Vector3d up = view.up_ = Eigen::Vector3d::Unit(int(up_axis));
+  const Eigen::Vector3d up = view.up_ =
+      Eigen::Vector3d::Unit(int(up_axis(skeleton, motion, options)));
   // Before the passes over the motion: a name that is not there fails at once.
   if (!options.camera.look_at.empty())
     view.camera_subject_.look_at = find_joint(skeleton, options.camera.look_at);

@@ -34,14 +34,12 @@ std::optional<double> side_azimuth_deg(const Skeleton& skeleton, const Motion& m
                                        const ClipOptions& clip) {
   const int n = motion.frame_count();
   if (n < 2) return std::nullopt;
-  const Eigen::Vector3d up =
-      Eigen::Vector3d::Unit(int(clip.up ? *clip.up : detect_up_axis(skeleton)));
-  const double figure_height = rest_height(skeleton, up);
-  if (!(figure_height > 1e-9)) return std::nullopt;
+  const Eigen::Vector3d up = Eigen::Vector3d::Unit(int(up_axis(skeleton, motion, clip)));
+  const double height = figure_height(skeleton, motion, up);
   Pose first, last;
   forward_kinematics(skeleton, motion.frame(0), first);
   forward_kinematics(skeleton, motion.frame(n - 1), last);
-  return default_azimuth_deg(first.tip[0], last.tip[0], up, figure_height) - 150.0;
+  return default_azimuth_deg(first.tip[0], last.tip[0], up, height) - 150.0;
 }
 
 void text(Image& image, int x, int y, const std::string& s, int size, const Color& color,

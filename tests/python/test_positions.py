@@ -41,7 +41,6 @@ def test_a_preset_chain(kinema):
 # and shadow differ from the original's (with bone_radius given and ground=False the pixels
 # are the same; with the radius given and the ground, 0.95% of the pixels differ by up to
 # 9/255). Strict, so that the fix shows here.
-@pytest.mark.xfail(strict=True, reason="joint_positions: figure height and ground of a positions clip")
 def test_a_cmu_walk_as_positions_renders_like_the_original(kinema, tmp_path):
     asf, amc = shared_path("mocap/cmu/07-walk.asf"), shared_path("mocap/cmu/07_05-walk.amc")
     names, xyz = positions_from_csv(run_kinema("positions", asf, amc).stdout)

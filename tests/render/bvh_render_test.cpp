@@ -7,6 +7,8 @@
 
 #include "kinema/mocap/bvh/bvh.h"
 #include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/joint_positions.h"
+#include "kinema/mocap/kinematics.h"
 #include "kinema/render/clip_view.h"
 #include "kinema/render/figure.h"
 #include "kinema/render/renderer.h"
@@ -142,12 +144,35 @@ TEST(BvhFigure, ScaleComesFromTheMotionWhenTheRestPoseIsTiny) {
   EXPECT_GE(scene.ground->fade_radius, 3 * 150.0);
 }
 
-// A CMU skeleton keeps the rest pose's height: it is as tall as the figure stands, whatever
-// the motion does.
-TEST(BvhFigure, ScaleOfACmuSkeletonIsItsRestPose) {
+// One definition of the figure's size for every clip: joint positions taken from a CMU clip
+// (which have no rest pose) give the figure the clip's height and bones, so that they draw
+// alike (a CMU figure was as tall as its rest pose, the positions as their motion).
+TEST(BvhFigure, JointPositionsOfAClipHaveItsScale) {
   const Clip clip = read_clip(test::sample_asf, test::sample_amc);
-  const ClipView view = ClipView::analyse(clip.skeleton, clip.motion, ClipOptions{});
-  EXPECT_EQ(view.figure_height(), rest_height(clip.skeleton, view.up()));
+  const Skeleton& s = clip.skeleton;
+  const int frames = clip.motion.frame_count();
+  std::vector<double> xyz;
+  std::vector<int> parents;
+  std::vector<std::string> names;
+  Pose pose;
+  for (int f = 0; f < frames; ++f) {
+    forward_kinematics(s, clip.motion.frame(f), pose);
+    for (const auto& p : pose.tip) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  }
+  for (const auto& bone : s.bones) {
+    parents.push_back(bone.parent);
+    names.push_back(bone.name);
+  }
+  const Clip positions = clip_from_positions(xyz, frames, parents, names, 120.0);
+  const ClipView a = ClipView::analyse(s, clip.motion, ClipOptions{});
+  const ClipView b = ClipView::analyse(positions.skeleton, positions.motion, ClipOptions{});
+  EXPECT_NEAR(b.figure_height(), a.figure_height(), 1e-9 * a.figure_height());
+  EXPECT_NEAR(b.bone_radius(), a.bone_radius(), 1e-9 * a.bone_radius());
+  EXPECT_NEAR(b.ground_height(0), a.ground_height(0), 1e-9 * a.figure_height());
+  // A walk's figure is about as tall as it stands.
+  const double rest = rest_height(s, a.up());
+  EXPECT_GT(a.figure_height(), 0.85 * rest);
+  EXPECT_LT(a.figure_height(), 1.1 * rest);
 }
 
 // Axis Neuron's hands: the fingers are thin beside the arm, and their joints no wider than

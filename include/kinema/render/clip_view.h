@@ -34,6 +34,14 @@ struct ClipOptions {
   double label_frames_per_second = 0.0;
 };
 
+// The axis a clip is drawn with up: options.up, or detect_up_axis (kinematics.h).
+Axis up_axis(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
+// The figure's height, which sizes the bones, the floor and the camera's limits: the median
+// over the frames of the largest side of each frame's box (the rest pose's height along `up`
+// for a motion that never leaves a point). One definition for every kind of clip, so that
+// joint positions taken from a clip draw as the clip.
+double figure_height(const Skeleton& skeleton, const Motion& motion, const Eigen::Vector3d& up);
+
 class ClipView {
  public:
   // The heavy step, done once: forward kinematics of every frame, in a few passes that
