@@ -5,8 +5,9 @@
 // option by its long name (size, frames, camera, speed, fps, label, png-level,
 // bvh-translation, ...; a dash may be written _), its cell the value (for a flag: true/false,
 // yes/no, 1/0). A line names its clip as render's arguments do: an ASF skeleton and its AMC motion,
-// or one BVH file, in either the skeleton or the motion cell with the other empty (or its column
-// absent), so that a manifest mixes ASF/AMC and BVH lines under one header. An empty option cell
+// or one BVH file or joint positions (their chain in a chain or parents column), in either the
+// skeleton or the motion cell with the other empty (or its column absent), so that a manifest
+// mixes ASF/AMC, BVH and joint-position lines under one header. An empty option cell
 // keeps the default: the option as given on batch's command line, or render's own. Relative paths
 // are taken from the manifest's directory, so a manifest moves with its data.
 #include <unistd.h>
@@ -33,6 +34,8 @@
 #include "kinema/base/file_kind.h"
 #include "kinema/base/frame_list.h"
 #include "kinema/base/text.h"
+#include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/joint_positions.h"
 #include "kinema/render/sequence.h"
 #include "render_options.h"
 #include "usage.h"
@@ -107,35 +110,36 @@ void check_single_file_output(render::RenderJob& job) {
     render::check_output_pattern(job.output_pattern, 1, int(std::min(*count, 1LL << 30)), false);
 }
 
-// The kind of the one file a line names, from its name or its first bytes; nullopt when it
+// The first bytes of the one file a line names, enough to tell its kind; nullopt when it
 // cannot be read (the run reports that, as on every other line) or is standard input (which
 // can be read once, by the run).
-std::optional<FileKind> kind_of_file(const std::string& path) {
-  if (is_bvh(path, "")) return FileKind::bvh;
+std::optional<std::string> start_of_file(const std::string& path) {
   if (path == "-") return std::nullopt;
   struct Enough {};  // the first bytes say it: the rest is not read
-  FileKind kind = FileKind::unknown;
+  std::string start;
   try {
-    read_file(path, [&](std::string_view start) {
-      kind = sniff_file_kind(start);
+    read_file(path, [&](std::string_view bytes) {
+      start = bytes;
       throw Enough{};
     });
   } catch (const Enough&) {
   } catch (const InputError&) {
     return std::nullopt;
   }
-  return kind;
+  return start;
 }
 
 // The clip's files of a line, as render::RenderJob takes them, from its skeleton and motion
-// cells (paths from the manifest's directory): both, or the one BVH file of a line with one
-// cell empty. InputError (without "manifest:line: ", which the caller adds) otherwise.
+// cells (paths from the manifest's directory): both, or the one file of a line with one cell
+// empty, a BVH file or joint positions (with their `chain`). InputError (without
+// "manifest:line: ", which the caller adds) otherwise.
 std::pair<std::string, std::string> clip_paths(const std::string& skeleton,
-                                               const std::string& motion) {
+                                               const std::string& motion,
+                                               const ChainOptions& chain) {
   if (skeleton.empty() && motion.empty())
     throw InputError(
         "no clip: the skeleton and motion cells are empty (give an ASF skeleton and its AMC "
-        "motion, or one BVH file)");
+        "motion, or one BVH file or joint positions)");
   if (!skeleton.empty() && !motion.empty()) {
     for (const std::string& path : {skeleton, motion}) {
       if (is_bvh(path, ""))
@@ -145,15 +149,24 @@ std::pair<std::string, std::string> clip_paths(const std::string& skeleton,
     return {skeleton, motion};
   }
   const std::string& one = skeleton.empty() ? motion : skeleton;
-  const std::optional<FileKind> kind = kind_of_file(one);
-  if (kind && *kind != FileKind::bvh) {
-    const std::string_view name = file_kind_name(*kind);
-    throw InputError(std::string("the ") + (skeleton.empty() ? "skeleton" : "motion") +
-                     " cell is empty, but " + quote(one) + " is " +
-                     (name.empty() ? "not a BVH file" : std::string(name)) +
-                     ": only a BVH file stands alone (an ASF skeleton goes with its AMC motion)");
+  if (is_bvh(one, "")) return {one, ""};
+  const std::optional<std::string> start = start_of_file(one);
+  if (!start) return {one, ""};
+  if (is_joint_positions(one, *start)) {
+    if (!chain.given())
+      throw InputError(quote(one) +
+                       " holds joint positions: give their chain in a 'chain' column (a preset: " +
+                       chain_names() + ") or a 'parents' column, or --chain on the command line");
+    return {one, ""};
   }
-  return {one, ""};
+  const FileKind kind = sniff_file_kind(*start);
+  if (kind == FileKind::bvh) return {one, ""};
+  const std::string_view name = file_kind_name(kind);
+  throw InputError(std::string("the ") + (skeleton.empty() ? "skeleton" : "motion") +
+                   " cell is empty, but " + quote(one) + " is " +
+                   (name.empty() ? "neither a BVH file nor joint positions" : std::string(name)) +
+                   ": only a BVH file or joint positions stand alone (an ASF skeleton goes with "
+                   "its AMC motion)");
 }
 
 // The files a line writes, as one name for comparing lines: the output's name, with the
@@ -261,7 +274,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     }
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
-      std::tie(job.skeleton_path, job.motion_path) = clip_paths(skeleton, motion);
+      std::tie(job.skeleton_path, job.motion_path) = clip_paths(skeleton, motion, job.chain);
       BatchJob batch_job{int(record.line), make_render_job(job, choice)};
       // The format and alpha checks on the first frame's name, before any job runs, and a
       // name without a %d field for one frame only (otherwise the %d field is checked when
@@ -301,8 +314,9 @@ void add_batch_command(CLI::App& app) {
       "batch",
       "Render every job of a manifest: CSV with a header row, columns skeleton,motion,output "
       "and any render option by its long name (size,camera,frames,speed,label,...). A line "
-      "names an ASF skeleton and its AMC motion, or one BVH file in the skeleton or the "
-      "motion cell with the other empty (a manifest of BVH files alone may have no motion "
+      "names an ASF skeleton and its AMC motion, or one BVH file or joint positions (.npy, "
+      "positions CSV; their chain in a chain or parents column) in the skeleton or the "
+      "motion cell with the other empty (a manifest of such files alone may have no motion "
       "column); relative paths from the manifest's directory. The options below are every "
       "job's defaults");
   cmd->add_option("MANIFEST", o->manifest_path, "The jobs (.csv)")->required();

@@ -32,13 +32,13 @@ void add_bvh_translation_option(CLI::App& command, BvhTranslation& rule) {
       ->default_str(bvh_translation_name(MotionReadOptions{}.bvh_translation));
 }
 
-void add_chain_options(CLI::App& command) {
+void add_chain_options(CLI::App& command, ChainOptions& chain) {
   std::string presets;
-  for (const Chain& chain : chains())
-    presets += (presets.empty() ? "" : "; ") + chain.name + ": " +
-               std::to_string(chain.joints.size()) + " joints";
+  for (const Chain& preset : chains())
+    presets += (presets.empty() ? "" : "; ") + preset.name + ": " +
+               std::to_string(preset.joints.size()) + " joints";
   command
-      .add_option("--chain", chain_reading.chain,
+      .add_option("--chain", chain.chain,
                   "The joints of joint positions (.npy, positions CSV), a preset: " + presets +
                       " (HumanML3D's new_joints are t2m)")
       ->type_name("NAME");
@@ -47,9 +47,9 @@ void add_chain_options(CLI::App& command) {
                   "Instead of --chain: each joint's parent, by index, -1 for a root "
                   "(e.g. -1,0,1,2 for a chain of four)")
       ->type_name("LIST")
-      ->each([](const std::string& text) {
+      ->each([&chain](const std::string& text) {
         try {
-          chain_reading.parents = parse_parents(text);
+          chain.parents = parse_parents(text);
         } catch (const InputError& e) {
           throw CLI::ValidationError(e.what());
         }
@@ -60,13 +60,18 @@ void add_chain_options(CLI::App& command) {
                   "preset's, a CSV's own, else joint_0, joint_1, ...); left and right are read "
                   "from them")
       ->type_name("LIST")
-      ->each([](const std::string& text) {
+      ->each([&chain](const std::string& text) {
         try {
-          chain_reading.joint_names = parse_joint_names(text);
+          chain.joint_names = parse_joint_names(text);
         } catch (const InputError& e) {
           throw CLI::ValidationError(e.what());
         }
       });
+}
+
+void add_reading_options(CLI::App& command) {
+  add_bvh_translation_option(command, motion_reading.bvh_translation);
+  add_chain_options(command, chain_reading);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {

@@ -22,10 +22,14 @@ void add_lenient_flag(CLI::App& command);
 // --bvh-translation add|replace|auto into `rule`: motion_reading's for a command over one
 // clip, a RenderOptions' for render and batch (a manifest column).
 void add_bvh_translation_option(CLI::App& command, BvhTranslation& rule);
-// The chain of joint positions (.npy, positions CSV), which --chain, --parents and
-// --joint-names set (add_chain_options); load_clip and the jobs read it.
+// --chain, --parents and --joint-names, the chain of joint positions (.npy, positions CSV),
+// into `chain`: chain_reading for a command over one clip (load_clip reads it), a
+// RenderOptions' for render and batch (manifest columns).
 inline ChainOptions chain_reading;
-void add_chain_options(CLI::App& command);
+void add_chain_options(CLI::App& command, ChainOptions& chain);
+// What a command over one clip reads its clip with besides --lenient: --bvh-translation into
+// motion_reading and the chain options into chain_reading.
+void add_reading_options(CLI::App& command);
 
 // read_clip and read_other_motion with motion_reading, their warnings printed on stderr
 // (escaped). The commands read their clips through these.
@@ -38,7 +42,7 @@ void print_warnings(const std::vector<std::string>& warnings);
 
 // The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
 // an AMC motion, or one BVH file (read_clip in kinema/mocap/io/read_clip.h tells them apart); and
-// --lenient. (Not --bvh-translation, which render takes among its render options.)
+// --lenient. (Not add_reading_options, which render takes among its render options.)
 inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                                std::string& motion_path,
                                const std::string& motion_help = "Acclaim motion (.amc)") {
@@ -54,7 +58,6 @@ inline void add_clip_arguments(CLI::App& command, std::string& skeleton_path,
                          "; none after a BVH file or joint positions; '-' reads it from standard "
                          "input");
   add_lenient_flag(command);
-  add_chain_options(command);
 }
 
 void add_info_command(CLI::App& app);

@@ -34,7 +34,7 @@ void add_convert_command(CLI::App& app) {
       "rotations (every joint where kinema's forward kinematics puts the bone's start), or a "
       "BVH normalised");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
-  add_bvh_translation_option(*cmd, motion_reading.bvh_translation);
+  add_reading_options(*cmd);
   cmd->add_option("-o,--output", options->output_path,
                   "The BVH file to write (.bvh), or '-' for standard output (written whole once "
                   "made: nothing on an error)")

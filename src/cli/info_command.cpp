@@ -123,7 +123,7 @@ void add_info_command(CLI::App& app) {
       "info", "Describe a skeleton and, optionally, a motion; or the OpenGL backend (--gl)");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path,
                      "Acclaim motion (.amc), optional");
-  add_bvh_translation_option(*cmd, motion_reading.bvh_translation);
+  add_reading_options(*cmd);
   cmd->get_option("SKELETON")->required(false);  // not with --gl alone
   cmd->add_option("--fps-in", options->fps,
                   "Frames per second of the motion (AMC files carry none; default 120, as CMU's; "

@@ -23,7 +23,7 @@ void add_positions_command(CLI::App& app) {
       "quote is quoted (RFC 4180); one starting with = + - or @ gets a leading ' so that no "
       "spreadsheet takes it for a formula");
   add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
-  add_bvh_translation_option(*cmd, motion_reading.bvh_translation);
+  add_reading_options(*cmd);
   cmd->add_option("-o,--output", options->output_path,
                   "CSV file (or .npy) to write, or '-' (the default) for standard output (CSV); a "
                   "file appears whole or not at all");

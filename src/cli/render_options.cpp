@@ -80,6 +80,7 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   cmd.add_option("--up", o.up, "Up axis of the data (default: detected; Y for CMU)")
       ->check(CLI::IsMember({"x", "y", "z"}));
   add_bvh_translation_option(cmd, o.bvh_translation);
+  add_chain_options(cmd, o.chain);
   add_warp_options(cmd, warp, /*required=*/false);
   cmd.add_flag("--label", o.label, "Burn the frame number and time into a corner");
   cmd.add_flag("--transparent", o.transparent,
@@ -187,7 +188,7 @@ render::RenderJob make_render_job(const RenderOptions& o, const WarpRequest& war
   job.warp = warp;
   job.reading = motion_reading;
   job.reading.bvh_translation = o.bvh_translation;
-  job.chain = chain_reading;
+  job.chain = o.chain;
   job.png_level = o.png_level;
   job.skip_existing = o.skip_existing;
   job.fps_out = o.fps_out;

@@ -43,6 +43,7 @@ struct RenderOptions {
   std::optional<int> crf;
   std::string preset;
   BvhTranslation bvh_translation = MotionReadOptions{}.bvh_translation;
+  ChainOptions chain;  // of joint positions
 };
 
 // Adds the options of one render to `command` (-o,--output only `with_output`; not the

@@ -36,7 +36,7 @@ void add_strip_command(CLI::App& app) {
       "Before/after comparison strip of a time warp: the original over the warped motion at "
       "the same instants, and a plot of the warp curve");
   add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
-  add_bvh_translation_option(*cmd, motion_reading.bvh_translation);
+  add_reading_options(*cmd);
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
   warp->add_option(
       "--after", o->after_path,

@@ -25,7 +25,7 @@ void add_warp_command(CLI::App& app) {
       "Retime a motion (translations interpolated linearly, rotations by slerp) and write it "
       "as a new AMC file");
   add_clip_arguments(*command, options->skeleton_path, options->motion_path);
-  add_bvh_translation_option(*command, motion_reading.bvh_translation);
+  add_reading_options(*command);
   command
       ->add_option("-o,--output", options->output_path,
                    "Where to write the warped motion (.amc; .bvh for a BVH clip, or to convert; "

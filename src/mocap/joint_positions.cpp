@@ -112,6 +112,12 @@ const Chain* find_chain(std::string_view name) {
   return nullptr;
 }
 
+std::string chain_names() {
+  std::string names;
+  for (const Chain& chain : chains()) names += (names.empty() ? "" : ", ") + chain.name;
+  return names;
+}
+
 Clip clip_from_positions(std::span<const double> xyz, int frame_count, std::vector<int> parents,
                          std::vector<std::string> names, double frames_per_second,
                          const std::string& source) {

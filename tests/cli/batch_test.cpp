@@ -413,7 +413,9 @@ TEST_F(BatchCli, BadBvhLinesNameTheManifestAndLine) {
        "jobs.csv:3: a BVH file holds its own motion"},
       {head + good + "," + sample_amc + ",out/b/f_%05d.png,32x24\n",
        "jobs.csv:3: the skeleton cell is empty, but '" + sample_amc +
-           "' is an AMC motion: only a BVH file stands alone (an ASF skeleton goes with its AMC "
+           "' is an AMC motion: only a BVH file or joint positions stand alone (an ASF skeleton "
+           "goes "
+           "with its AMC "
            "motion)\n"},
       {head + good + sample_asf + ",,out/b/f_%05d.png,32x24\n",
        "jobs.csv:3: the motion cell is empty, but '" + sample_asf + "' is an ASF skeleton"},

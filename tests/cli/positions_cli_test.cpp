@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <ranges>
 
+#include "kinema/mocap/joint_positions.h"
 #include "kinema/mocap/positions/npy.h"
 #include "support/positions_support.h"
 #include "support/test_support.h"
@@ -91,6 +93,37 @@ TEST_F(PositionsCli, RendersTheIssuesExampleToAVideo) {
   if (r.err.find("video module") != std::string::npos) GTEST_SKIP() << r.err;
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_GT(std::filesystem::file_size(dir + "/walk.mp4"), 1000u);
+}
+
+// A manifest line of joint positions: the file alone, its chain in a column (a preset, or
+// parents), the same files as render; a line without its chain says which columns give it.
+TEST_F(PositionsCli, BatchTakesJointPositionsWithTheirChainInAColumn) {
+  std::string parents = "-1";
+  for (int p : find_chain("t2m")->parents | std::views::drop(1)) parents += "," + std::to_string(p);
+  test::write_text(dir + "/jobs.csv",
+                   "skeleton,output,chain,parents,fps_in,size,frames\n"
+                   "walk.npy,out/preset/f_%03d.png,t2m,,20,80x60,0:2\n"
+                   "walk_cm_zup.npy,out/parents/f_%03d.png,,\"" +
+                       parents + "\",20,80x60,0:2\n");
+  const test::RunResult r = run("batch -q jobs.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(run("render -q walk.npy --chain t2m --fps-in 20 --size 80x60 --frames 0:2 "
+                "-o 'r/f_%03d.png'")
+                .status,
+            0);
+  const auto single = test::files_with_bytes(dir + "/r");
+  ASSERT_EQ(single.size(), 3u);
+  EXPECT_EQ(test::files_with_bytes(dir + "/out/preset"), single);
+  EXPECT_EQ(test::files_with_bytes(dir + "/out/parents").size(), 3u);
+
+  test::write_text(dir + "/no_chain.csv", "skeleton,output\nwalk.npy,out/none/f_%03d.png\n");
+  const test::RunResult missing = run("batch -q no_chain.csv");
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_EQ(missing.err,
+            "kinema: no_chain.csv:2: 'walk.npy' holds joint positions: give their chain in a "
+            "'chain' column (a preset: t2m, smpl, h36m) or a 'parents' column, or --chain on the "
+            "command line\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/none"));
 }
 
 TEST_F(PositionsCli, PositionsWritesThemBackAndReadsItsOwnCsv) {

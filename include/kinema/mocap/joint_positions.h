@@ -32,6 +32,8 @@ struct Chain {
 std::span<const Chain> chains();
 // The preset named `name`, or nullptr when there is none.
 const Chain* find_chain(std::string_view name);
+// The presets' names, "t2m, smpl, h36m", for messages.
+std::string chain_names();
 
 // A Clip (ClipFormat::positions) from frame_count × joints × 3 world positions, row-major
 // (joint j of frame f at xyz[3 * (f * joints + j)]), joints = parents.size(). Its frames are

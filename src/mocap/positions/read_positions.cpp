@@ -9,12 +9,6 @@
 namespace kinema {
 namespace {
 
-std::string preset_names() {
-  std::string names;
-  for (const Chain& c : chains()) names += (names.empty() ? "" : ", ") + c.name;
-  return names;
-}
-
 // The presets with `joints` joints, for a hint: " (the chain of 24 joints is smpl)".
 std::string presets_of(std::size_t joints) {
   for (const Chain& c : chains())
@@ -54,8 +48,7 @@ ResolvedChain resolve_chain(const ChainOptions& options, std::size_t joints,
   if (!options.chain.empty()) {
     const Chain* chain = find_chain(options.chain);
     if (!chain)
-      fail_at(path, 0, "no chain is named " + quote(options.chain) + ": " + preset_names(),
-              "chain");
+      fail_at(path, 0, "no chain is named " + quote(options.chain) + ": " + chain_names(), "chain");
     if (chain->joints.size() != joints)
       fail_at(path, 0,
               "the chain " + chain->name + " has " + std::to_string(chain->joints.size()) +
@@ -73,7 +66,7 @@ ResolvedChain resolve_chain(const ChainOptions& options, std::size_t joints,
     out.names = std::move(file_names);
   } else {
     fail_at(path, 0,
-            "joint positions need their chain: a preset (" + preset_names() +
+            "joint positions need their chain: a preset (" + chain_names() +
                 ") or a parent for each joint" + presets_of(joints),
             "chain");
   }
