@@ -77,7 +77,7 @@ py::dict render_to_files(const PyClip& clip, const std::string& output, py::hand
 }
 
 void strip_to_file(const PyClip& clip, const std::string& output, const std::string& gl,
-                   bool lenient, const py::kwargs& kwargs) {
+                   bool lenient, const py::object& progress, const py::kwargs& kwargs) {
   render::StripJob job;
   job.source = clip.clip;
   job.source_name = clip.name;
@@ -85,11 +85,18 @@ void strip_to_file(const PyClip& clip, const std::string& output, const std::str
   job.reading.lenient = lenient;
   apply_keywords(kwargs, job, "strip", {&strip_keywords()});
   job.validate();
-  const render::GlBackend backend = to_backend(gl);
   std::vector<std::string> warnings;
-  run_on_render_thread(backend, [&](std::unique_ptr<render::Renderer>& renderer) {
-    job.run(renderer, backend, [&](const std::string& w) { warnings.push_back(w); });
-  });
+  render::StripRun run;
+  run.gl = to_backend(gl);
+  run.warn = [&](const std::string& w) { warnings.push_back(w); };
+  run.progress = [&](int done, int total) {
+    check_interrupted();
+    if (progress.is_none()) return;
+    py::gil_scoped_acquire locked;
+    progress(done, total);
+  };
+  run_on_render_thread(
+      run.gl, [&](std::unique_ptr<render::Renderer>& renderer) { job.run(renderer, run); });
   for (const std::string& warning : warnings)
     if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
 }
@@ -207,11 +214,14 @@ void bind_jobs(py::module_& m) {
       "(.png or any format kinema writes) or a video (.mp4, .mkv, .webm, .gif). One of "
       "speed=, map=, fps= (a warp of the clip) or after= (another motion file). Keywords:\n\n" +
       describe_keywords(strip_keywords()) +
-      "  gl='auto': the OpenGL backend\n  lenient=False: read the after motion leniently\n\n"
+      "  gl='auto': the OpenGL backend\n  lenient=False: read the after motion leniently\n"
+      "  progress=None: called as progress(done, total) as each video frame, or the one "
+      "image, is made, on kinema's render thread, with the GIL\n\n"
       "Runs on the process's render thread (serialised with other renders), the GIL "
-      "released; Ctrl-C is raised once the strip is written.";
+      "released. Ctrl-C raises KeyboardInterrupt at the next frame, with nothing written.";
   m.def("strip", &strip_to_file, py::arg("clip"), py::arg("output"), py::kw_only(),
-        py::arg("gl") = "auto", py::arg("lenient") = false, strip_doc.c_str());
+        py::arg("gl") = "auto", py::arg("lenient") = false, py::arg("progress") = py::none(),
+        strip_doc.c_str());
   const CompareThresholds t;
   m.def("diff", &diff, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("fail") = t.fail,
         py::arg("failpercent") = t.fail_percent, py::arg("hardfail") = t.hard_fail,

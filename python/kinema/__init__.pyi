@@ -127,6 +127,7 @@ def strip(
     *,
     gl: str = "auto",
     lenient: bool = False,
+    progress: Optional[Callable[[int, int], object]] = None,
     speed: Optional[float] = None,
     map: Optional[str] = None,
     fps: Optional[float] = None,

@@ -112,7 +112,10 @@ void add_strip_command(CLI::App& app) {
     strip.clip.camera.look_at = o->look_at;
     job.fps_out = o->fps_out;
     try {
-      job.run(to_gl_backend(o->gl), [](const std::string& warning) { print_warnings({warning}); });
+      render::StripRun run;
+      run.gl = to_gl_backend(o->gl);
+      run.warn = [](const std::string& warning) { print_warnings({warning}); };
+      job.run(run);
     } catch (const InputError& e) {
       rethrow_naming_option(e);
     }

@@ -67,13 +67,12 @@ void StripJob::validate() const {
   if (!video()) check_writable_format(output_path);
 }
 
-void StripJob::run(GlBackend gl, const std::function<void(const std::string&)>& warn) const {
+void StripJob::run(const StripRun& run) const {
   std::unique_ptr<Renderer> renderer;
-  run(renderer, gl, warn);
+  this->run(renderer, run);
 }
 
-void StripJob::run(std::unique_ptr<Renderer>& renderer, GlBackend gl,
-                   const std::function<void(const std::string&)>& warn) const {
+void StripJob::run(std::unique_ptr<Renderer>& renderer, const StripRun& run) const {
   validate();
   const std::optional<VideoOptions> video_options = video();
   const Clip clip =
@@ -101,20 +100,28 @@ void StripJob::run(std::unique_ptr<Renderer>& renderer, GlBackend gl,
     after = warp_motion(skeleton, before, *curve);
     options.title = name + ", warped with " + (warp_label.empty() ? describe(warp) : warp_label);
   }
-  if (warn)
-    for (const std::string& warning : warnings) warn(warning);
+  if (run.warn)
+    for (const std::string& warning : warnings) run.warn(warning);
   ensure_writable_directory(std::filesystem::path(output_path).parent_path().string());
-  if (!renderer) renderer = std::make_unique<Renderer>(gl);
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+  const auto progress = [&](int done, int total) {
+    if (run.progress) run.progress(done, total);
+  };
   const WarpCurve* shown_curve = curve ? &*curve : nullptr;
   if (video_options) {
     const StripAnimation animation(*renderer, skeleton, before, after, shown_curve, options,
                                    video_options->frames_per_second);
     video_module().write_video(*video_options, animation.width(), animation.height(),
-                               animation.frame_count(), [&](int i) { return animation.frame(i); });
+                               animation.frame_count(), [&](int i) {
+                                 Image frame = animation.frame(i);
+                                 progress(i + 1, animation.frame_count());
+                                 return frame;
+                               });
     return;
   }
-  write_image_atomic(output_path,
-                     render_strip(*renderer, skeleton, before, after, shown_curve, options));
+  const Image image = render_strip(*renderer, skeleton, before, after, shown_curve, options);
+  progress(1, 1);
+  write_image_atomic(output_path, image);
 }
 
 }  // namespace kinema::render

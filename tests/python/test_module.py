@@ -70,11 +70,12 @@ def test_the_stub_keywords_are_the_tables(kinema):
     assert stub_parameters(init) == ["gl"] + keywords["view"]
     assert stub_parameters(top["render"]) == ["clip", "output", "threads", "shard", "gl",
                                               "progress"] + keywords["view"] + keywords["render"]
-    assert stub_parameters(top["strip"]) == ["clip", "output", "gl", "lenient"] + keywords["strip"]
+    assert stub_parameters(top["strip"]) == ["clip", "output", "gl", "lenient",
+                                          "progress"] + keywords["strip"]
     for name in ("read", "diff"):
         assert stub_parameters(top[name]) == signature_parameters(getattr(kinema, name)), name
     assert stub_parameters(top["render"])[:6] == signature_parameters(kinema.render)
-    assert stub_parameters(top["strip"])[:4] == signature_parameters(kinema.strip)
+    assert stub_parameters(top["strip"])[:5] == signature_parameters(kinema.strip)
 
 
 def test_every_function_has_help(kinema):

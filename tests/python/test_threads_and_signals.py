@@ -99,6 +99,41 @@ def test_ctrl_c_raises_keyboard_interrupt_and_leaves_no_temporary_file(tmp_path,
         assert left == [] and sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
 
 
+STRIP_CHILD = textwrap.dedent(
+    """
+    import sys, kinema
+    clip = kinema.read(sys.argv[1], sys.argv[2])
+    told = []
+    def progress(done, total):
+        if not told:
+            told.append(1)
+            print("started", total, flush=True)
+    try:
+        kinema.strip(clip, sys.argv[3], speed=0.1, cell=(160, 120), progress=progress)
+        print("finished", flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+    """
+)
+
+
+# A strip's video stops at the next frame (it was raised only once the strip was written).
+def test_ctrl_c_stops_a_strip_video_with_nothing_written(tmp_path):
+    child = subprocess.Popen([sys.executable, "-c", STRIP_CHILD, SAMPLE_ASF, SAMPLE_AMC,
+                              str(tmp_path / "strip.mp4")], stdout=subprocess.PIPE, text=True)
+    try:
+        line = child.stdout.readline()
+        assert line.startswith("started"), line
+        assert int(line.split()[1]) > 100
+        child.send_signal(signal.SIGINT)
+        rest = child.communicate(timeout=60)[0]
+    finally:
+        child.kill()
+    assert child.returncode == 0
+    assert rest.strip() == "interrupted"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_the_gil_is_released_while_rendering(kinema, sample):
     renderer = kinema.Renderer(size=(160, 120))
     done = threading.Event()

@@ -20,6 +20,16 @@
 
 namespace kinema::render {
 
+// How a strip job runs; the caller reports progress and warnings.
+struct StripRun {
+  GlBackend gl = GlBackend::automatic;  // for the renderer made on first use
+  // Warnings of lenient reading ("path:line: ..."), one call each.
+  std::function<void(const std::string&)> warn;
+  // Called as each of `total` pictures is made: every video frame, or the one image before it
+  // is written, so that a caller can stop the run (by throwing) with nothing written.
+  std::function<void(int done, int total)> progress;
+};
+
 struct StripJob {
   std::string skeleton_path, motion_path;  // as read_clip takes them: the original
   // The original itself, when the caller holds it in memory (the Python module), instead
@@ -47,12 +57,11 @@ struct StripJob {
   // none for an image.
   std::optional<VideoOptions> video() const;
   // Reads the motions, lays out the strip and writes it (atomically). InputError on bad
-  // input or a failed write. Warnings of lenient reading go to `warn`.
-  void run(GlBackend gl, const std::function<void(const std::string&)>& warn = {}) const;
+  // input or a failed write.
+  void run(const StripRun& run = {}) const;
   // The same with a renderer the caller keeps (one OpenGL context for many jobs), made
-  // with `gl` on first use, once the motions are read, as RenderJob::run does.
-  void run(std::unique_ptr<Renderer>& renderer, GlBackend gl,
-           const std::function<void(const std::string&)>& warn = {}) const;
+  // with run.gl on first use, once the motions are read, as RenderJob::run does.
+  void run(std::unique_ptr<Renderer>& renderer, const StripRun& run) const;
 };
 
 }  // namespace kinema::render
