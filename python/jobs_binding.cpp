@@ -127,37 +127,6 @@ py::dict outcome_dict(const DiffOutcome& o, bool directories) {
   return d;
 }
 
-// As `kinema diff` decides it (src/cli/diff_command.cpp): two images or two directories,
-// the reports only for directories, an update refused under CI without force.
-void check_diff_mode(DiffJob& job) {
-  std::error_code error;
-  const bool a_dir = std::filesystem::is_directory(job.a_path, error);
-  const bool b_dir = std::filesystem::is_directory(job.b_path, error);
-  if (a_dir != b_dir)
-    throw InputError((a_dir ? job.a_path : job.b_path) + ": is a directory, but " +
-                     (a_dir ? job.b_path : job.a_path) +
-                     " is not (compare two images or two directories)");
-  job.directories = a_dir;
-  if (a_dir && !job.output_path.empty())
-    raise_value_error("output", "writes one difference image: use html= for directories");
-  if (a_dir && job.update && std::getenv("CI") && !job.force)
-    raise_value_error("update",
-                      "refusing to rewrite the expected images because CI is set; "
-                      "add force=True to do it anyway");
-  if (!a_dir)
-    for (const auto& [given, name] : {std::pair{!job.junit_path.empty(), "junit"},
-                                      {!job.html_dir.empty(), "html"},
-                                      {job.update, "update"},
-                                      {job.allow_new, "allow_new"}})
-      if (given) raise_value_error(name, "is for comparing two directories");
-}
-
-double threshold(const char* name, double value, double hi) {
-  if (!(value >= 0 && value <= hi))
-    raise_value_error(name, "must be 0 to " + std::to_string(int(hi)));
-  return value;
-}
-
 py::dict diff(const std::string& a, const std::string& b, double fail, double failpercent,
               double hardfail, double warn, double warnpercent, double hardwarn,
               std::optional<std::string> output, std::optional<std::string> junit,
@@ -166,11 +135,7 @@ py::dict diff(const std::string& a, const std::string& b, double fail, double fa
   DiffJob job;
   job.a_path = a;
   job.b_path = b;
-  job.thresholds = {
-      threshold("fail", fail, 1), threshold("failpercent", failpercent, 100), hardfail,
-      threshold("warn", warn, 1), threshold("warnpercent", warnpercent, 100), hardwarn};
-  if (!(hardfail >= 0)) raise_value_error("hardfail", "must be 0 or more");
-  if (!(hardwarn >= 0)) raise_value_error("hardwarn", "must be 0 or more");
+  job.thresholds = {fail, failpercent, hardfail, warn, warnpercent, hardwarn};
   job.output_path = output.value_or("");
   job.junit_path = junit.value_or("");
   job.html_dir = html.value_or("");
@@ -179,7 +144,7 @@ py::dict diff(const std::string& a, const std::string& b, double fail, double fa
   job.force = force;
   job.verbose = verbose;
   job.threads = to_threads(threads);
-  check_diff_mode(job);
+  job.resolve();
   DiffOutcome outcome;
   {
     py::gil_scoped_release unlocked;

@@ -2,8 +2,6 @@
 // thresholds; exit 0 pass, 1 fail, 2 bad input. The options are parsed here; the comparing
 // (src/oiio/diff_job.cpp) is in the OpenImageIO module, loaded now (oiio_module.h).
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -13,11 +11,11 @@
 #include "kinema/base/error.h"
 #include "kinema/oiio/diff_job.h"
 #include "kinema/oiio/oiio_module.h"
+#include "render_options.h"
 #include "usage.h"
 #include "validators.h"
 
 namespace kinema::cli {
-namespace fs = std::filesystem;
 
 void add_diff_command(CLI::App& app) {
   auto o = std::make_shared<DiffJob>();
@@ -78,32 +76,10 @@ void add_diff_command(CLI::App& app) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->callback([o] {
-    std::error_code error;
-    const bool a_dir = fs::is_directory(o->a_path, error);
-    const bool b_dir = fs::is_directory(o->b_path, error);
-    if (a_dir != b_dir) {
-      throw InputError((a_dir ? o->a_path : o->b_path) + ": is a directory, but " +
-                       (a_dir ? o->b_path : o->a_path) +
-                       " is not (compare two images or two directories)");
-    }
-    if (a_dir) {
-      if (!o->output_path.empty())
-        throw UsageError("-o/--output writes one difference image: use --html for directories");
-      o->directories = true;
-      // Refused before anything is compared or written, and before OpenImageIO is loaded.
-      if (o->update && std::getenv("CI") && !o->force) {
-        throw InputError(
-            "--update: refusing to rewrite the expected images because CI is set (a CI job "
-            "must not bless its own output); add --force to do it anyway");
-      }
-      exit_status = oiio_module().run_diff(*o).status;
-      return;
-    }
-    for (const auto& [given, flag] : {std::pair{!o->junit_path.empty(), "--junit"},
-                                      {!o->html_dir.empty(), "--html"},
-                                      {o->update, "--update"},
-                                      {o->allow_new, "--allow-new"}}) {
-      if (given) throw UsageError(std::string(flag) + " is for comparing two directories");
+    try {
+      o->resolve();  // before anything is compared or written, and before OpenImageIO is loaded
+    } catch (const InputError& e) {
+      rethrow_naming_option(e);
     }
     exit_status = oiio_module().run_diff(*o).status;
   });

@@ -212,14 +212,33 @@ std::string message_naming_option(const InputError& error) {
     const char* subject;
     const char* option;
   };
-  static constexpr Flag flags[] = {{"frames", "--frames"},     {"png_level", "--png-level"},
-                                   {"number", "--number"},     {"preset", "--preset"},
-                                   {"crf", "--crf"},           {"fps_out", "--fps-out"},
-                                   {"size", "--size"},         {"transparent", "--transparent"},
-                                   {"shard", "--shard"},       {"fps_after", "--fps-after"},
-                                   {"columns", "--columns"},   {"cell", "--cell"},
-                                   {"distance", "--distance"}, {"bone_radius", "--bone-radius"},
-                                   {"look_at", "--look-at"}};
+  static constexpr Flag flags[] = {{"frames", "--frames"},
+                                   {"png_level", "--png-level"},
+                                   {"number", "--number"},
+                                   {"preset", "--preset"},
+                                   {"crf", "--crf"},
+                                   {"fps_out", "--fps-out"},
+                                   {"size", "--size"},
+                                   {"transparent", "--transparent"},
+                                   {"shard", "--shard"},
+                                   {"fps_after", "--fps-after"},
+                                   {"columns", "--columns"},
+                                   {"cell", "--cell"},
+                                   {"distance", "--distance"},
+                                   {"bone_radius", "--bone-radius"},
+                                   {"look_at", "--look-at"},
+                                   {"fail", "--fail"},
+                                   {"failpercent", "--failpercent"},
+                                   {"hardfail", "--hardfail"},
+                                   {"warn", "--warn"},
+                                   {"warnpercent", "--warnpercent"},
+                                   {"hardwarn", "--hardwarn"},
+                                   {"output", "-o/--output"},
+                                   {"junit", "--junit"},
+                                   {"html", "--html"},
+                                   {"update", "--update"},
+                                   {"allow_new", "--allow-new"},
+                                   {"threads", "--threads"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();

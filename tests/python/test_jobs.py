@@ -132,7 +132,7 @@ def test_diff_returns_the_numbers_the_cli_prints(kinema, sample, tmp_path):
     assert same["passed"] and same["max_error"] == 0
 
 
-def test_diff_of_directories_writes_the_reports(kinema, sample, tmp_path):
+def test_diff_of_directories_writes_the_reports(kinema, sample, tmp_path, monkeypatch):
     for name in ("a", "b"):
         kinema.render(sample, str(tmp_path / name / "f_%05d.png"), size=(32, 24), frames=[1, 2])
     result = kinema.diff(str(tmp_path / "a"), str(tmp_path / "b"), html=str(tmp_path / "html"),
@@ -144,6 +144,13 @@ def test_diff_of_directories_writes_the_reports(kinema, sample, tmp_path):
                     junit=str(tmp_path / "j.xml"))
     with pytest.raises(ValueError, match="^fail:"):
         kinema.diff(str(tmp_path / "a"), str(tmp_path / "b"), fail=2)
+    with pytest.raises(ValueError, match="^hardfail: expected a number from 0 to 1"):
+        kinema.diff(str(tmp_path / "a"), str(tmp_path / "b"), hardfail=3)
+    with pytest.raises(ValueError, match="^output: writes one difference image"):
+        kinema.diff(str(tmp_path / "a"), str(tmp_path / "b"), output=str(tmp_path / "d.png"))
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(ValueError, match="^update: refusing .* because CI is set"):
+        kinema.diff(str(tmp_path / "a"), str(tmp_path / "b"), update=True)
     with pytest.raises(kinema.InputError, match="is a directory"):
         kinema.diff(str(tmp_path / "a"), str(tmp_path / "a" / "f_00001.png"))
 
