@@ -23,14 +23,6 @@ std::pair<int, int> to_size(const char* argument, py::handle value) {
 }
 
 // A number in lo..hi, as the CLI's validators take it (src/cli/validators.h).
-double to_number_in(const char* argument, py::handle value, double lo, double hi) {
-  const double number = to_double(argument, value);
-  if (number < lo || number > hi)
-    raise_value_error(argument, "must be " + number_text(lo) + " to " + number_text(hi) + ", not " +
-                                    number_text(number));
-  return number;
-}
-
 double to_positive(const char* argument, py::handle value) {
   const double number = to_double(argument, value);
   if (!(number > 0)) raise_value_error(argument, "must be more than 0, not " + number_text(number));
@@ -111,7 +103,7 @@ const Keywords<RenderJob>& view_keywords() {
            number_text(render::CameraOptions::default_elevation_deg) + ", 90 for the top view)",
        [](RenderJob& j, py::handle v) {
          if (v.is_none()) return j.clip.camera.elevation_deg.reset();
-         j.clip.camera.elevation_deg = to_number_in("elevation", v, -90.0, 90.0);
+         j.clip.camera.elevation_deg = to_double("elevation", v);
        }},
       {"distance", "None", "camera distance from its target in length units (None: fit the figure)",
        [](RenderJob& j, py::handle v) {
@@ -122,8 +114,10 @@ const Keywords<RenderJob>& view_keywords() {
        [](RenderJob& j, py::handle v) {
          j.clip.camera.look_at = v.is_none() ? "" : to_text("look_at", v);
        }},
-      {"fov", number_text(clip.camera.fov_deg), "vertical field of view in degrees, 1 to 150",
-       [](RenderJob& j, py::handle v) { j.clip.camera.fov_deg = to_number_in("fov", v, 1, 150); }},
+      {"fov", number_text(clip.camera.fov_deg),
+       "vertical field of view in degrees, " + number_text(render::CameraOptions::min_fov_deg) +
+           " to " + number_text(render::CameraOptions::max_fov_deg),
+       [](RenderJob& j, py::handle v) { j.clip.camera.fov_deg = to_double("fov", v); }},
       {"ortho", "False", "orthographic projection, fitted to the figure",
        [](RenderJob& j, py::handle v) { j.clip.camera.orthographic = to_bool("ortho", v); }},
       {"background", quoted(render::to_hex(clip.background)), "'#rrggbb' or a colour name",
@@ -243,7 +237,7 @@ const Keywords<StripJob>& strip_keywords() {
            number_text(render::CameraOptions::default_elevation_deg) + ")",
        [](StripJob& j, py::handle v) {
          if (v.is_none()) return j.strip.clip.camera.elevation_deg.reset();
-         j.strip.clip.camera.elevation_deg = to_number_in("elevation", v, -90.0, 90.0);
+         j.strip.clip.camera.elevation_deg = to_double("elevation", v);
        }},
       {"look_at", "None", "the joint the camera aims at, by name (None: the figure)",
        [](StripJob& j, py::handle v) {

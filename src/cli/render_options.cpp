@@ -58,7 +58,8 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
       ->check(number_in());
   cmd.add_option("--elevation", o.elevation,
                  "Camera angle above the ground in degrees, -90 (from below) to 90 (from above)")
-      ->check(number_in(-90.0, 90.0))
+      ->check(number_in(render::CameraOptions::min_elevation_deg,
+                        render::CameraOptions::max_elevation_deg))
       ->default_str(CLI::detail::to_string(render::CameraOptions::default_elevation_deg) +
                     "; 90 with --view top");
   cmd.add_option("--distance", o.distance,
@@ -66,7 +67,7 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
       ->check(positive_number());
   add_look_at_option(cmd, o.look_at);
   cmd.add_option("--fov", o.fov, "Vertical field of view in degrees")
-      ->check(number_in(1.0, 150.0))
+      ->check(number_in(render::CameraOptions::min_fov_deg, render::CameraOptions::max_fov_deg))
       ->capture_default_str();
   cmd.add_flag("--ortho", o.ortho,
                "Orthographic projection: parallel rays, sizes independent of depth, the view "

@@ -80,7 +80,8 @@ void add_strip_command(CLI::App& app) {
       ->check(number_in());
   cmd->add_option("--elevation", o->elevation,
                   "Camera angle above the ground in degrees, -90 (from below) to 90 (from above)")
-      ->check(number_in(-90.0, 90.0))
+      ->check(number_in(render::CameraOptions::min_elevation_deg,
+                        render::CameraOptions::max_elevation_deg))
       ->default_str(CLI::detail::to_string(render::CameraOptions::default_elevation_deg));
   add_look_at_option(*cmd, o->look_at);
   cmd->add_option("--background", o->background, "Background colour: #rrggbb, #rgb or a name")

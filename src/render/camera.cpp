@@ -5,9 +5,31 @@
 #include <cmath>
 #include <numbers>
 
+#include "kinema/base/error.h"
+#include "kinema/base/number_format.h"
 #include "smoothing.h"
 
 namespace kinema::render {
+
+void CameraOptions::validate() const {
+  const auto text = [](double value) {
+    std::string out;
+    append_number(out, value);
+    return out;
+  };
+  const auto check = [&](double value, double lo, double hi, const char* subject) {
+    if (!(value >= lo && value <= hi))
+      throw InputError(
+          "expected a number from " + text(lo) + " to " + text(hi) + ", not " + text(value),
+          subject);
+  };
+  if (azimuth_deg && !std::isfinite(*azimuth_deg))
+    throw InputError("expected a finite number, not " + text(*azimuth_deg), "azimuth");
+  if (elevation_deg) check(*elevation_deg, min_elevation_deg, max_elevation_deg, "elevation");
+  check(fov_deg, min_fov_deg, max_fov_deg, "fov");
+  if (distance && !(*distance > 0 && std::isfinite(*distance)))
+    throw InputError("expected a number more than 0, not " + text(*distance), "distance");
+}
 namespace {
 
 constexpr double degrees = std::numbers::pi / 180.0;

@@ -87,6 +87,7 @@ namespace {
 // tall, bones thinner than a ten-thousandth of it or wider than it, the eye inside the
 // figure) is refused, relative to the figure, rather than rendered as blank frames.
 void check_visible(const ClipOptions& options, double figure_height, double bone_radius) {
+  options.camera.validate();
   const auto text = [](double value) {
     char out[32];
     std::snprintf(out, sizeof out, "%.4g", value);

@@ -143,6 +143,7 @@ void RenderJob::validate() const {
     throw InputError("the PNG compression level must be " + std::to_string(min_png_level) + " to " +
                          std::to_string(max_png_level),
                      "png_level");
+  clip.camera.validate();
   // The pins' form needs no motion: a typing error fails before any clip is read.
   if (warp.kind == WarpRequest::Kind::map) parse_warp_pins(warp.map);
   video();

@@ -52,6 +52,7 @@ std::optional<VideoOptions> StripJob::video() const {
 }
 
 void StripJob::validate() const {
+  strip.clip.camera.validate();
   if (warp.requested() == !after_path.empty())
     throw InputError("a strip shows either a warp of the motion or another motion, one of them",
                      "warp");

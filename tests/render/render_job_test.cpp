@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
 #include "kinema/base/error.h"
 #include "kinema/mocap/bvh/bvh.h"
+#include "kinema/render/strip_job.h"
 #include "support/render_support.h"
 #include "support/test_support.h"
 
@@ -21,6 +23,36 @@ const char* const pose_bvh =
     "Frame Time: 0.1\n0 9 0 0 0 0 0 0 0\n";
 
 // kinema batch reads a still's clip to check its frames, and hands it to the run.
+// The camera's ranges have one owner, the library: the CLI's validators and the Python
+// keywords use its bounds, and every job refuses what is outside them by the option's name.
+TEST(RenderJob, TheCamerasAnglesAreCheckedByTheLibrary) {
+  const auto subject_of = [](auto change) {
+    RenderJob job;
+    change(job.clip.camera);
+    try {
+      job.validate();
+    } catch (const InputError& e) {
+      return e.subject() + ": " + e.what();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(subject_of([](CameraOptions& c) { c.elevation_deg = 91; }),
+            "elevation: expected a number from -90 to 90, not 91");
+  EXPECT_EQ(subject_of([](CameraOptions& c) { c.fov_deg = 0.5; }),
+            "fov: expected a number from 1 to 150, not 0.5");
+  EXPECT_EQ(subject_of([](CameraOptions& c) { c.azimuth_deg = INFINITY; }),
+            "azimuth: expected a finite number, not inf");
+  EXPECT_EQ(subject_of([](CameraOptions& c) { c.distance = 0; }),
+            "distance: expected a number more than 0, not 0");
+  EXPECT_EQ(subject_of([](CameraOptions& c) { c.elevation_deg = -90; }), "");
+  StripJob strip;
+  strip.warp.kind = WarpRequest::Kind::speed;
+  strip.warp.speed = 2;
+  strip.output_path = "strip.png";
+  strip.strip.clip.camera.elevation_deg = -91;
+  EXPECT_THROW(strip.validate(), InputError);
+}
+
 TEST(RenderJob, AClipGivenIsNotReadAgain) {
   const std::string dir = test::make_temp_dir();
   RenderJob job;

@@ -44,6 +44,9 @@ std::optional<CameraView> camera_view_from_name(std::string_view name);
 
 struct CameraOptions {
   static constexpr double default_elevation_deg = 12.0;  // the side and front views'
+  // From below to from above; a field of view from a telephoto's to a fisheye's.
+  static constexpr double min_elevation_deg = -90.0, max_elevation_deg = 90.0;
+  static constexpr double min_fov_deg = 1.0, max_fov_deg = 150.0;
 
   CameraMode mode = CameraMode::follow;
   CameraView view = CameraView::side;
@@ -57,6 +60,10 @@ struct CameraOptions {
   // The joint to aim at (its name, as `kinema info` lists it) instead of the figure's
   // centre; empty: the centre. The follow camera follows it, at its own height.
   std::string look_at;
+
+  // The angles in range and finite: InputError with the subject "azimuth", "elevation",
+  // "fov" or "distance" otherwise.
+  void validate() const;
 };
 
 // What the camera knows of the figure besides its poses (ClipView works it out).
