@@ -226,19 +226,40 @@ Clip without_constant_translations(const Clip& clip) {
   return out;
 }
 
-Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
-  const std::size_t n = skeleton.bones.size();
-  std::vector<int> child_count(n, 0);
+namespace {
+
+// What each Acclaim bone becomes in BVH: position channels when it translates, rotation
+// channels when it turns, and where they start in a BVH frame.
+struct BvhChannels {
+  bool translates = false, rotates = false;
+  int translation = -1, rotation = -1;  // columns in a BVH frame, set by bvh_columns
+};
+
+std::vector<BvhChannels> bvh_channels_of(const Skeleton& skeleton) {
+  std::vector<BvhChannels> kinds;
   for (const Bone& bone : skeleton.bones) {
     if (bone.channels.length >= 0)
       fail_at(skeleton.path, 0,
               "bone " + quote(bone.name) + " has a length channel (l), which BVH cannot express");
-    if (bone.parent >= 0) ++child_count[std::size_t(bone.parent)];
+    BvhChannels kind;
+    kind.translates = bone.channels.translation != std::array<int, 3>{-1, -1, -1};
+    // The root turns by C·M even without rotation DOFs (its orientation); another bone by
+    // C·M·C⁻¹, the identity without them.
+    kind.rotates =
+        bone.channels.rotation_count > 0 || (bone.parent < 0 && !bone.axis.isIdentity(0));
+    kinds.push_back(kind);
   }
+  return kinds;
+}
 
-  // Listed Z Y X about the joint's own axes: R = Rz·Ry·Rx, applied x, y, z (rotation.h).
-  const std::vector<Dof> rotation_list{Dof::rz, Dof::ry, Dof::rx};
-  const std::array<Axis, 3> applied{Axis::x, Axis::y, Axis::z};
+// The BVH joints: one per Acclaim bone, at the tip of its parent, rotations listed Z Y X
+// about the joint's own axes (R = Rz·Ry·Rx, applied x, y, z: rotation.h), and an End Site
+// at the tip of each bone without children.
+SkeletonDocument bvh_document_of(const Skeleton& skeleton, const std::vector<BvhChannels>& kinds) {
+  const std::size_t n = skeleton.bones.size();
+  std::vector<int> child_count(n, 0);
+  for (const Bone& bone : skeleton.bones)
+    if (bone.parent >= 0) ++child_count[std::size_t(bone.parent)];
   SkeletonDocument document;
   document.path = skeleton.path;
   document.name = skeleton.name;
@@ -246,7 +267,6 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
   document.mass_unit = skeleton.mass_unit;
   document.angles_in_degrees = false;
   std::vector<int> document_index(n, -1);  // bone → its joint in the document
-  std::vector<bool> translates(n), rotates(n);
   std::vector<DocumentLink> end_sites;
   for (std::size_t i = 0; i < n; ++i) {
     const Bone& bone = skeleton.bones[i];
@@ -254,19 +274,15 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
     joint.bone.name = bone.name;
     joint.bone.rotations_about_own_axes = true;
     joint.root = bone.parent < 0;
-    if (bone.parent < 0) {
-      joint.bone.offset = bone.offset;
-    } else {
+    joint.bone.offset = bone.offset;
+    if (bone.parent >= 0) {
       const Bone& parent = skeleton.bones[std::size_t(bone.parent)];
-      joint.bone.offset = bone.offset + parent.direction * parent.length;
+      joint.bone.offset += parent.direction * parent.length;
     }
-    translates[i] = bone.channels.translation != std::array<int, 3>{-1, -1, -1};
-    // The root turns by C·M even without rotation DOFs (its orientation); another bone by
-    // C·M·C⁻¹, the identity without them.
-    rotates[i] = bone.channels.rotation_count > 0 || (bone.parent < 0 && !bone.axis.isIdentity(0));
-    if (translates[i]) joint.bone.dofs.insert(joint.bone.dofs.end(), {Dof::tx, Dof::ty, Dof::tz});
-    if (rotates[i])
-      joint.bone.dofs.insert(joint.bone.dofs.end(), rotation_list.begin(), rotation_list.end());
+    if (kinds[i].translates)
+      joint.bone.dofs.insert(joint.bone.dofs.end(), {Dof::tx, Dof::ty, Dof::tz});
+    if (kinds[i].rotates)
+      joint.bone.dofs.insert(joint.bone.dofs.end(), {Dof::rz, Dof::ry, Dof::rx});
     document_index[i] = int(document.bones.size());
     if (bone.parent >= 0)
       document.links.push_back({document_index[std::size_t(bone.parent)], document_index[i], 0});
@@ -281,23 +297,67 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
     }
   }
   name_end_sites(document, end_sites);
+  return document;
+}
+
+// Each Acclaim bone's columns in a BVH frame of `bvh`: its positions, then its rotations.
+void bvh_columns(const Skeleton& acclaim, const Skeleton& bvh, std::vector<BvhChannels>& kinds) {
+  std::unordered_map<std::string_view, int> joint_of;
+  for (std::size_t k = 0; k < bvh.bones.size(); ++k) joint_of.emplace(bvh.bones[k].name, int(k));
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const int first = bvh.bones[std::size_t(joint_of.at(acclaim.bones[i].name))].channel_offset;
+    if (kinds[i].translates) kinds[i].translation = first;
+    if (kinds[i].rotates) kinds[i].rotation = first + (kinds[i].translates ? 3 : 0);
+  }
+}
+
+// One Acclaim bone's channels of a frame as BVH's, into `row`; `previous` (the BVH row before,
+// or empty) picks the Euler angles nearest the last frame's, so that no angle jumps by 360°.
+void bone_to_bvh(const Bone& bone, const double* channels, const BvhChannels& to,
+                 std::span<double> row, std::span<const double> previous) {
+  const BoneChannels& kind = bone.channels;
+  if (to.translation >= 0) {
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 3; ++a)
+      if (kind.translation[a] >= 0) t[a] = channels[kind.translation[a]];
+    // kinematics.h: a root moves by t, another bone by G_p · C · t.
+    const Eigen::Vector3d moved = bone.parent < 0 ? t : Eigen::Vector3d(bone.axis * t);
+    for (int a = 0; a < 3; ++a) row[std::size_t(to.translation + a)] = moved[a];
+  }
+  if (to.rotation < 0) return;
+  double angles[3];
+  for (int k = 0; k < kind.rotation_count; ++k) angles[k] = channels[kind.rotation[k]];
+  const std::size_t c = std::size_t(to.rotation);
+  const std::array<Axis, 3> applied{Axis::x, Axis::y, Axis::z};
+  // Listed z y x: column c + 0 is z (applied third), c + 2 is x (applied first).
+  if (bone.axis.isIdentity(0) && kind.rotation_count == 3 && kind.rotation_axes == applied) {
+    // Already x, y, z about fixed axes (CMU's root): the angles as they are, digit for digit.
+    row[c] = angles[2];
+    row[c + 1] = angles[1];
+    row[c + 2] = angles[0];
+    return;
+  }
+  const Eigen::Matrix3d m = euler_to_matrix(
+      std::span<const double>(angles, std::size_t(kind.rotation_count)), kind.axes());
+  const Eigen::Matrix3d local = bone.parent < 0
+                                    ? Eigen::Matrix3d(bone.axis * m)
+                                    : Eigen::Matrix3d(bone.axis * m * bone.axis_inverse);
+  std::array<double, 3> near{0, 0, 0};
+  if (!previous.empty()) near = {previous[c + 2], previous[c + 1], previous[c]};
+  const std::array<double, 3> e = matrix_to_euler(local, applied, near);
+  row[c] = e[2];
+  row[c + 1] = e[1];
+  row[c + 2] = e[0];
+}
+
+}  // namespace
+
+Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
+  std::vector<BvhChannels> kinds = bvh_channels_of(skeleton);
   Clip clip;
   clip.format = ClipFormat::bvh;
-  clip.skeleton = build_skeleton(std::move(document));
-  // Each Acclaim bone's columns in the new motion: its positions, then its rotations.
-  std::unordered_map<std::string_view, int> joint_of;
-  for (std::size_t k = 0; k < clip.skeleton.bones.size(); ++k)
-    joint_of.emplace(clip.skeleton.bones[k].name, int(k));
-  struct Columns {
-    int translation = -1, rotation = -1;
-  };
-  std::vector<Columns> columns(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int first =
-        clip.skeleton.bones[std::size_t(joint_of.at(skeleton.bones[i].name))].channel_offset;
-    if (translates[i]) columns[i].translation = first;
-    if (rotates[i]) columns[i].rotation = first + (translates[i] ? 3 : 0);
-  }
+  clip.skeleton = build_skeleton(bvh_document_of(skeleton, kinds));
+  bvh_columns(skeleton, clip.skeleton, kinds);
 
   Motion& out = clip.motion;
   out.first_frame = 0;
@@ -306,46 +366,11 @@ Clip bvh_from_acclaim(const Skeleton& skeleton, const Motion& motion) {
   out.channels.assign(std::size_t(motion.frame_count()) * std::size_t(out.channel_count), 0.0);
   for (int f = 0; f < motion.frame_count(); ++f) {
     const std::span<const double> in = motion.frame(f);
-    const std::span<double> row = out.frame(f);
     const std::span<const double> previous =
         f > 0 ? std::span<const double>(out.frame(f - 1)) : std::span<const double>();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
       const Bone& bone = skeleton.bones[i];
-      const BoneChannels& kind = bone.channels;
-      const double* channels = in.data() + bone.channel_offset;
-      if (columns[i].translation >= 0) {
-        Eigen::Vector3d t = Eigen::Vector3d::Zero();
-        for (int a = 0; a < 3; ++a)
-          if (kind.translation[a] >= 0) t[a] = channels[kind.translation[a]];
-        // kinematics.h: a root moves by t, another bone by G_p · C · t.
-        const Eigen::Vector3d moved = bone.parent < 0 ? t : Eigen::Vector3d(bone.axis * t);
-        for (int a = 0; a < 3; ++a) row[std::size_t(columns[i].translation + a)] = moved[a];
-      }
-      if (columns[i].rotation < 0) continue;
-      double angles[3];
-      for (int k = 0; k < kind.rotation_count; ++k) angles[k] = channels[kind.rotation[k]];
-      const int c = columns[i].rotation;
-      if (bone.axis.isIdentity(0) && kind.rotation_count == 3 && kind.rotation_axes == applied) {
-        // Already x, y, z about fixed axes (CMU's root): the angles as they are, digit for digit.
-        row[std::size_t(c)] = angles[2];
-        row[std::size_t(c + 1)] = angles[1];
-        row[std::size_t(c + 2)] = angles[0];
-        continue;
-      }
-      const Eigen::Matrix3d m = euler_to_matrix(
-          std::span<const double>(angles, std::size_t(kind.rotation_count)), kind.axes());
-      const Eigen::Matrix3d local = bone.parent < 0
-                                        ? Eigen::Matrix3d(bone.axis * m)
-                                        : Eigen::Matrix3d(bone.axis * m * bone.axis_inverse);
-      // Listed z y x: column c + 0 is z (applied third), c + 2 is x (applied first).
-      std::array<double, 3> near{0, 0, 0};
-      if (!previous.empty())
-        near = {previous[std::size_t(c + 2)], previous[std::size_t(c + 1)],
-                previous[std::size_t(c)]};
-      const std::array<double, 3> e = matrix_to_euler(local, applied, near);
-      row[std::size_t(c)] = e[2];
-      row[std::size_t(c + 1)] = e[1];
-      row[std::size_t(c + 2)] = e[0];
+      bone_to_bvh(bone, in.data() + bone.channel_offset, kinds[i], out.frame(f), previous);
     }
   }
   return clip;
