@@ -172,16 +172,22 @@ std::string junit_report(const DirectoryComparison& c, bool allow_new) {
 // ---------------------------------------------------------------------------------------
 // The HTML report.
 
+namespace {
+
+// The images of one pair in the report.
+struct PairImages {
+  std::string expected, actual, difference, thumbnail;  // relative to the directory
+  int width = 0, height = 0, thumbnail_width = 0, thumbnail_height = 0;
+  std::string problem;  // an image that could not be written
+};
+
+}  // namespace
+
 struct HtmlReport::State {
   std::string directory;
   CompareThresholds thresholds;
   std::mutex mutex;
-  struct Images {
-    std::string expected, actual, difference, thumbnail;  // relative to the directory
-    int width = 0, height = 0, thumbnail_width = 0, thumbnail_height = 0;
-    std::string problem;  // an image that could not be written
-  };
-  std::vector<std::pair<std::size_t, Images>> images;  // by pair index, in any order
+  std::vector<std::pair<std::size_t, PairImages>> images;  // by pair index, in any order
 };
 
 HtmlReport::HtmlReport(std::string directory, const CompareThresholds& thresholds)
@@ -209,7 +215,7 @@ OIIO::ImageBuf as_uint8(const OIIO::ImageBuf& image) {
 void HtmlReport::add_pair(std::size_t index, const PairResult& pair,
                           const std::string& expected_dir, const std::string& actual_dir,
                           const OIIO::ImageBuf* expected, const OIIO::ImageBuf* actual) {
-  State::Images images;
+  PairImages images;
   char stem[32];
   std::snprintf(stem, sizeof stem, "images/%05zu-", index);
   const auto write = [&](const char* what, const OIIO::ImageBuf& image) {
@@ -282,28 +288,8 @@ std::string figure(const std::string& src, const std::string& caption, int width
          "</figcaption></figure>";
 }
 
-}  // namespace
-
-std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new) {
-  std::vector<const State::Images*> by_index(c.pairs.size(), nullptr);
-  {
-    std::lock_guard lock(state_->mutex);
-    for (const auto& [index, images] : state_->images)
-      if (index < by_index.size()) by_index[index] = &images;
-  }
-  const State::Images none;
-  const auto images_of = [&](std::size_t i) { return by_index[i] ? *by_index[i] : none; };
-
-  // Failing pairs first, then missing and new files, each in path order.
-  std::vector<std::size_t> failing, passing;
-  for (const PairStatus status : {PairStatus::failed, PairStatus::missing, PairStatus::added}) {
-    for (std::size_t i = 0; i < c.pairs.size(); ++i)
-      if (c.pairs[i].status == status) failing.push_back(i);
-  }
-  for (std::size_t i = 0; i < c.pairs.size(); ++i)
-    if (c.pairs[i].status == PairStatus::passed) passing.push_back(i);
-
-  const bool ok = c.ok(allow_new);
+// The page's head and its summary: the verdict, the directories, the thresholds.
+std::string report_head(const DirectoryComparison& c, bool ok) {
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += "<title>" + std::string(ok ? "PASS" : "FAIL") + ": kinema diff " +
@@ -318,60 +304,89 @@ std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new
           "</code>; thresholds: " + escape_xml(thresholds_text(c.thresholds)) +
           ". Difference images: differing pixels red to yellow (a change of one level in 255 "
           "shows), over <code>--fail</code> magenta.</p>\n";
+  return html;
+}
 
-  html += "<main id=\"failures\">\n";
-  for (std::size_t k = 0; k < failing.size(); ++k) {
-    const std::size_t i = failing[k];
-    const bool lazy = k >= eager_failures;
-    const PairResult& pair = c.pairs[i];
-    const State::Images images = images_of(i);
-    const char* verdict = pair.status == PairStatus::failed    ? "FAIL"
-                          : pair.status == PairStatus::missing ? "MISSING"
-                          : allow_new                          ? "NEW (allowed)"
-                                                               : "NEW";
-    const char* kind = pair.status == PairStatus::failed    ? "failed"
-                       : pair.status == PairStatus::missing ? "missing"
-                                                            : "added";
-    html += "<article class=\"pair " + std::string(kind) + "\" id=\"pair-" + std::to_string(i) +
-            "\">\n<h2><span class=\"verdict\">" + verdict + "</span> " +
-            escape_xml(pair.relative_path) + "</h2>\n";
-    html += "<p class=\"figures\">" + escape_xml(pair_message(pair, c.thresholds, c)) + "</p>\n";
-    if (!images.problem.empty())
-      html += "<p class=\"problem\">" + escape_xml(images.problem) + "</p>\n";
-    html += "<div class=\"images\">\n";
-    html += figure(images.expected, "expected", images.width, images.height, lazy);
-    html += figure(images.actual, "actual", images.width, images.height, lazy);
-    html += figure(images.difference, "difference", images.width, images.height, lazy);
-    if (!images.expected.empty() && !images.actual.empty() && pair.compared) {
-      html +=
-          "<figure class=\"compare\"><div class=\"stack\">" +
-          image_tag(images.expected, "expected", images.width, images.height, lazy) +
-          image_tag(images.actual, "actual", images.width, images.height, lazy, " class=\"over\"") +
-          "<div class=\"line\"></div></div>"
-          "<div class=\"controls\"><input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
-          "aria-label=\"split between expected and actual\"><button "
-          "type=\"button\">flip</button><span class=\"showing\">expected | "
-          "actual</span></div><figcaption>expected left of the line, actual right; flip "
-          "(or click the picture) to switch between them whole</figcaption></figure>\n";
-    }
-    html += "</div>\n</article>\n";
+// A pair that failed, is missing or is new: its figures, its three images and the slider
+// that compares expected and actual; `lazy` images load as they scroll into view.
+std::string failure_article(const DirectoryComparison& c, std::size_t i, const PairImages& images,
+                            bool lazy, bool allow_new) {
+  const PairResult& pair = c.pairs[i];
+  const char* verdict = pair.status == PairStatus::failed    ? "FAIL"
+                        : pair.status == PairStatus::missing ? "MISSING"
+                        : allow_new                          ? "NEW (allowed)"
+                                                             : "NEW";
+  const char* kind = pair.status == PairStatus::failed    ? "failed"
+                     : pair.status == PairStatus::missing ? "missing"
+                                                          : "added";
+  std::string html = "<article class=\"pair " + std::string(kind) + "\" id=\"pair-" +
+                     std::to_string(i) + "\">\n<h2><span class=\"verdict\">" + verdict +
+                     "</span> " + escape_xml(pair.relative_path) + "</h2>\n";
+  html += "<p class=\"figures\">" + escape_xml(pair_message(pair, c.thresholds, c)) + "</p>\n";
+  if (!images.problem.empty())
+    html += "<p class=\"problem\">" + escape_xml(images.problem) + "</p>\n";
+  html += "<div class=\"images\">\n";
+  html += figure(images.expected, "expected", images.width, images.height, lazy);
+  html += figure(images.actual, "actual", images.width, images.height, lazy);
+  html += figure(images.difference, "difference", images.width, images.height, lazy);
+  if (!images.expected.empty() && !images.actual.empty() && pair.compared) {
+    html +=
+        "<figure class=\"compare\"><div class=\"stack\">" +
+        image_tag(images.expected, "expected", images.width, images.height, lazy) +
+        image_tag(images.actual, "actual", images.width, images.height, lazy, " class=\"over\"") +
+        "<div class=\"line\"></div></div>"
+        "<div class=\"controls\"><input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
+        "aria-label=\"split between expected and actual\"><button "
+        "type=\"button\">flip</button><span class=\"showing\">expected | "
+        "actual</span></div><figcaption>expected left of the line, actual right; flip "
+        "(or click the picture) to switch between them whole</figcaption></figure>\n";
   }
-  html += "</main>\n";
+  return html + "</div>\n</article>\n";
+}
 
+// A passing pair's thumbnail, marked when it warned.
+std::string passed_thumbnail(const PairResult& pair, const PairImages& images) {
+  const bool warned = pair.compared && pair.comparison.warned;
+  std::string html = "<figure" + std::string(warned ? " class=\"warn\"" : "") + ">";
+  if (!images.thumbnail.empty()) {
+    html += image_tag(images.thumbnail, pair.relative_path, images.thumbnail_width,
+                      images.thumbnail_height, true);
+  }
+  return html + "<figcaption>" + std::string(warned ? "WARN " : "") +
+         escape_xml(pair.relative_path) + "</figcaption></figure>\n";
+}
+
+}  // namespace
+
+std::string HtmlReport::write_index(const DirectoryComparison& c, bool allow_new) {
+  std::vector<const PairImages*> by_index(c.pairs.size(), nullptr);
+  {
+    std::lock_guard lock(state_->mutex);
+    for (const auto& [index, images] : state_->images)
+      if (index < by_index.size()) by_index[index] = &images;
+  }
+  const PairImages none;
+  const auto images_of = [&](std::size_t i) -> const PairImages& {
+    return by_index[i] ? *by_index[i] : none;
+  };
+
+  // Failing pairs first, then missing and new files, each in path order.
+  std::vector<std::size_t> failing, passing;
+  for (const PairStatus status : {PairStatus::failed, PairStatus::missing, PairStatus::added}) {
+    for (std::size_t i = 0; i < c.pairs.size(); ++i)
+      if (c.pairs[i].status == status) failing.push_back(i);
+  }
+  for (std::size_t i = 0; i < c.pairs.size(); ++i)
+    if (c.pairs[i].status == PairStatus::passed) passing.push_back(i);
+
+  std::string html = report_head(c, c.ok(allow_new));
+  html += "<main id=\"failures\">\n";
+  for (std::size_t k = 0; k < failing.size(); ++k)
+    html += failure_article(c, failing[k], images_of(failing[k]), k >= eager_failures, allow_new);
+  html += "</main>\n";
   html += "<details id=\"passed\"><summary>" + std::to_string(passing.size()) +
           " passed</summary>\n<div class=\"thumbs\">\n";
-  for (const std::size_t i : passing) {
-    const PairResult& pair = c.pairs[i];
-    const State::Images images = images_of(i);
-    const bool warned = pair.compared && pair.comparison.warned;
-    html += "<figure" + std::string(warned ? " class=\"warn\"" : "") + ">";
-    if (!images.thumbnail.empty()) {
-      html += image_tag(images.thumbnail, pair.relative_path, images.thumbnail_width,
-                        images.thumbnail_height, true);
-    }
-    html += "<figcaption>" + std::string(warned ? "WARN " : "") + escape_xml(pair.relative_path) +
-            "</figcaption></figure>\n";
-  }
+  for (const std::size_t i : passing) html += passed_thumbnail(c.pairs[i], images_of(i));
   html += "</div>\n</details>\n";
   html += "<script>" + std::string(report_file("report.js")) + "</script>\n</body>\n</html>\n";
 
