@@ -1,7 +1,7 @@
 # The program kinema: one <command>_command.cpp each, their options and one call into the
 # library; usage, progress and interruption (Ctrl-C) handling.
 add_executable(kinema
-  main.cpp usage.cpp interrupt.cpp clip_loading.cpp render_options.cpp
+  main.cpp usage.cpp interrupt.cpp clip_loading.cpp render_options.cpp scene_options.cpp
   info_command.cpp positions_command.cpp warp_command.cpp convert_command.cpp
   render_command.cpp batch_command.cpp diff_command.cpp strip_command.cpp)
 target_link_libraries(kinema PRIVATE kinema_render CLI11::CLI11)

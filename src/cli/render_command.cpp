@@ -13,6 +13,7 @@
 #include "interrupt.h"
 #include "kinema/base/error.h"
 #include "kinema/base/text.h"
+#include "kinema/render/scene_job.h"
 #include "kinema/render/sequence.h"
 #include "kinema/render/video.h"
 #include "render_options.h"
@@ -26,6 +27,7 @@ struct Options {
   RenderOptions job;
   WarpOptions warp;
   RunOptions run;
+  SceneChoice scene;
 };
 
 }  // namespace
@@ -35,12 +37,15 @@ void add_render_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a motion to one image per frame (OpenGL in software, no display needed)");
   add_clip_arguments(*cmd, o->job.skeleton_path, o->job.motion_path);
+  add_scene_options(*cmd, o->scene);
   add_render_options(*cmd, o->job, o->warp, /*with_output=*/true);
   add_run_options(*cmd, o->run,
                   "Render only shard I of N (from 0) of the frames: a contiguous block of the "
                   "--frames list, the same pixels as in a single run");
   cmd->callback([o] {
     const render::RenderJob job = make_render_job(o->job, warp_choice(o->warp));
+    const std::optional<render::SceneJob> scene =
+        make_scene_job(o->job.skeleton_path, o->job.motion_path, o->scene, job);
     const std::optional<render::VideoOptions> video = job.video();
     render::JobRun run;
     run.warn = [](const std::string& warning) { print_warnings({warning}); };
@@ -76,7 +81,7 @@ void add_render_command(CLI::App& app) {
     std::unique_ptr<render::Renderer> renderer;
     render::JobSummary summary;
     try {
-      summary = job.run(renderer, run);
+      summary = scene ? scene->run(renderer, run) : job.run(renderer, run);
     } catch (const InputError& e) {
       rethrow_naming_option(e);
     }

@@ -12,6 +12,7 @@
 #include "kinema/base/cpu.h"
 #include "kinema/base/shard.h"
 #include "kinema/render/render_job.h"
+#include "kinema/render/scene_job.h"
 #include "warp_options.h"
 
 namespace kinema::cli {
@@ -71,6 +72,30 @@ void add_run_options(CLI::App& command, RunOptions& options, const std::string& 
 // without reading a file. UsageError or InputError naming the option (e.g. "--size 'abc':
 // expected WIDTHxHEIGHT, e.g. 640x480"), also for options that do not go with the output.
 render::RenderJob make_render_job(const RenderOptions& options, const WarpRequest& warp);
+
+// `kinema render` with several motions: the files after the first motion's, and how they
+// are laid out (scene_view.h).
+struct SceneChoice {
+  std::vector<std::string> more;  // the MORE... arguments
+  std::string layout = render::to_string(render::SceneOptions{}.layout);
+  int columns = 0;
+  double offset = 0.0;
+  bool align_end = false;
+  std::string names;  // --names "a,b,c"
+};
+void add_scene_options(CLI::App& command, SceneChoice& choice);
+
+// The motions a list of files names, in order: a BVH file or joint positions alone, an AMC
+// with the nearest ASF before it. UsageError for an AMC with no ASF before it and for an
+// ASF with no AMC after it.
+std::vector<render::SceneInput> pair_motion_files(const std::vector<std::string>& files);
+
+// The scene job of `kinema render SKELETON [MOTION] [MORE...]` when the files name more than
+// one motion (`job` gives the output and the style); none for one motion, which renders as
+// a RenderJob.
+std::optional<render::SceneJob> make_scene_job(const std::string& skeleton,
+                                               const std::string& motion, const SceneChoice& choice,
+                                               const render::RenderJob& job);
 
 // The library's error with the option that fixes it, from its subject (kinema/base/error.h):
 // "--frames: ...", or its own words when no option fixes it. rethrow_naming_option throws

@@ -88,6 +88,10 @@ double azimuth_of(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up) {
 
 }  // namespace
 
+double azimuth_deg_of(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up) {
+  return azimuth_of(to_eye, up);
+}
+
 double default_azimuth_deg(const Eigen::Vector3d& first_root, const Eigen::Vector3d& last_root,
                            const Eigen::Vector3d& up, double figure_height) {
   return view_azimuth_deg(CameraView::side,

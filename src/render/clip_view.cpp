@@ -273,11 +273,33 @@ Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
   return make_figure(pose.start, pose.tip, sides_, joints_, linked_, style, bone_radii_);
 }
 
+Figure ClipView::figure(const Pose& pose, const FigureStyle& style, int first_bone,
+                        int bone_count) const {
+  const std::size_t first = std::size_t(first_bone), count = std::size_t(bone_count);
+  const std::vector<bool> joints(joints_.begin() + std::ptrdiff_t(first),
+                                 joints_.begin() + std::ptrdiff_t(first + count));
+  // A bone's parents are its motion's: their indices counted from the motion's first bone.
+  std::vector<int> linked(linked_.begin() + std::ptrdiff_t(first),
+                          linked_.begin() + std::ptrdiff_t(first + count));
+  for (int& parent : linked)
+    if (parent >= 0) parent -= first_bone;
+  return make_figure(std::span(pose.start).subspan(first, count),
+                     std::span(pose.tip).subspan(first, count),
+                     std::span(sides_).subspan(first, count), joints, linked, style,
+                     std::span(bone_radii_).subspan(first, count));
+}
+
 Figure ClipView::figure(int frame_index, const FigureStyle& style) const {
   return figure(pose(frame_index), style);
 }
 
 Scene ClipView::scene(int frame_index) const {
+  Scene scene = stage(frame_index);
+  scene.figures.push_back(figure(frame_index, options_.figure));
+  return scene;
+}
+
+Scene ClipView::stage(int frame_index) const {
   Scene scene;
   scene.width = options_.width;
   scene.height = options_.height;
@@ -301,7 +323,6 @@ Scene ClipView::scene(int frame_index) const {
     ground.grid_spacing = nice_step(figure_height_ / 3.0);
     scene.ground = ground;
   }
-  scene.figures.push_back(figure(frame_index, options_.figure));
   return scene;
 }
 

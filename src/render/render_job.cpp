@@ -56,9 +56,7 @@ JobSummary summary_of(JobSummary summary, const SequenceSummary& done) {
 
 JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<Renderer>& renderer,
                      const JobRun& run) {
-  if (run.shard.count > 1)
-    throw InputError(
-        "a video is one file, so it is not split into shards (" + quote(video.path) + ")", "shard");
+  check_video_run(video, run);
   const Clip input = job.read_clip(run);
   const std::vector<int> frames = job.frames.resolve(input.motion);
   if (!is_contiguous(frames))
@@ -66,12 +64,8 @@ JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<R
         "a step or gaps do not go with video output (a video has every frame; its frame "
         "rate sets how many)",
         "frames");
+  if (const std::optional<JobSummary> skipped = video_skipped(job, video, run)) return *skipped;
   JobSummary summary;
-  if (job.skip_existing && exists_as_written(video.path)) {
-    summary.skipped = 1;  // written whole or not at all (an AtomicFile): nothing to resume
-    if (run.started) run.started(0);
-    return summary;
-  }
   ClipOptions clip = job.clip;
   const Motion shown = resample_for_video(input, frames, video.frames_per_second, clip);
   ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
@@ -175,42 +169,64 @@ JobSummary RenderJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run
   // Every check that can fail comes before the first file is written.
   const Clip input = read_clip(run);
   const Motion& motion = input.motion;
-  const std::vector<int> resolved = frames.resolve(motion);
-  const int total = int(resolved.size());  // at most the motion's frames
-  if (total == 0) throw InputError("the motion has no frames to render", "frames");
-  const int first_number = frames.file_number(resolved, 0);
-  check_output_pattern(output_pattern, first_number, total, clip.transparent);
+  const FramePlan plan = plan_frames(*this, frames.resolve(motion), motion.first_frame, run);
+  // The view sees the whole motion (framing, floor and camera path come from all of it), so
+  // every shard's files match a single run's.
+  const ClipView view = ClipView::analyse(input.skeleton, motion, clip);
+  return render_plan(*this, plan, ClipFrames(view), renderer, run);
+}
 
+FramePlan plan_frames(const RenderJob& job, const std::vector<int>& resolved, int first_frame,
+                      const JobRun& run) {
+  const int total = int(resolved.size());
+  if (total == 0) throw InputError("the motion has no frames to render", "frames");
+  const int first_number = job.frames.file_number(resolved, 0);
+  check_output_pattern(job.output_pattern, first_number, total, job.clip.transparent);
   // This process's frames: its shard's block of the run, less the files already there
-  // with skip_existing. The view below still sees the whole motion (framing, floor and
-  // camera path come from all of it), so every shard's files match a single run's.
+  // with skip_existing.
   const ShardBlock block = shard_block(run.shard, total);
-  std::vector<int> frame_indices, file_numbers;
-  JobSummary summary;
+  FramePlan plan;
   for (int k = block.begin; k < block.end; ++k) {
-    const int number = frames.file_number(resolved, std::size_t(k));
-    if (skip_existing && exists_as_written(format_frame_path(output_pattern, number))) {
-      ++summary.skipped;
+    const int number = job.frames.file_number(resolved, std::size_t(k));
+    if (job.skip_existing && exists_as_written(format_frame_path(job.output_pattern, number))) {
+      ++plan.summary.skipped;
     } else {
-      frame_indices.push_back(resolved[std::size_t(k)] - motion.first_frame);
-      file_numbers.push_back(number);
+      plan.frame_indices.push_back(resolved[std::size_t(k)] - first_frame);
+      plan.file_numbers.push_back(number);
     }
   }
-  summary.frames_to_render = int(frame_indices.size());
-
-  const std::string first_path = format_frame_path(output_pattern, first_number);
+  plan.summary.frames_to_render = int(plan.frame_indices.size());
+  const std::string first_path = format_frame_path(job.output_pattern, first_number);
   ensure_writable_directory(std::filesystem::path(first_path).parent_path().string());
-  const ClipView view = ClipView::analyse(input.skeleton, motion, clip);
-  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+  return plan;
+}
 
+JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameSource& source,
+                       std::unique_ptr<Renderer>& renderer, const JobRun& run) {
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
   SequenceOptions sequence;
-  sequence.output_pattern = output_pattern;
-  sequence.file_numbers = file_numbers;
-  sequence.png_level = png_level.value_or(default_png_level);
+  sequence.output_pattern = job.output_pattern;
+  sequence.file_numbers = plan.file_numbers;
+  sequence.png_level = job.png_level.value_or(default_png_level);
   sequence.threads = run.threads;
   sequence.progress = run.progress;
-  if (run.started) run.started(summary.frames_to_render);
-  return summary_of(summary, render_sequence(view, *renderer, frame_indices, sequence));
+  if (run.started) run.started(plan.summary.frames_to_render);
+  return summary_of(plan.summary, render_sequence(source, *renderer, plan.frame_indices, sequence));
+}
+
+void check_video_run(const VideoOptions& video, const JobRun& run) {
+  if (run.shard.count > 1)
+    throw InputError(
+        "a video is one file, so it is not split into shards (" + quote(video.path) + ")", "shard");
+}
+
+std::optional<JobSummary> video_skipped(const RenderJob& job, const VideoOptions& video,
+                                        const JobRun& run) {
+  if (!job.skip_existing || !exists_as_written(video.path)) return std::nullopt;
+  JobSummary summary;
+  summary.skipped = 1;  // written whole or not at all (an AtomicFile): nothing to resume
+  if (run.started) run.started(0);
+  return summary;
 }
 
 void check_output_pattern(const std::string& pattern, int first_frame_number, int file_count,

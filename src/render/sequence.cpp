@@ -27,9 +27,9 @@ struct Slot {
 // The calling thread renders into the slots; the workers label, encode and write them.
 class Pipeline : public FrameSlots<Slot> {
  public:
-  Pipeline(const ClipView& view, const SequenceOptions& options)
+  Pipeline(const FrameSource& source, const SequenceOptions& options)
       : FrameSlots(std::size_t(2 * options.threads), options.progress),
-        view_(view),
+        source_(source),
         options_(options) {}
 
   void submit(Slot* slot) {
@@ -69,10 +69,10 @@ class Pipeline : public FrameSlots<Slot> {
       std::size_t bytes = 0;
       std::exception_ptr failure;
       try {
-        finish_frame(view_, slot->frame_index, slot->pixels, slot->image);
+        source_.finish(slot->frame_index, slot->pixels, slot->image);
         bytes = write_image_atomic(
             format_frame_path(options_.output_pattern, options_.file_numbers.empty()
-                                                           ? view_.frame_number(slot->frame_index)
+                                                           ? source_.frame_number(slot->frame_index)
                                                            : options_.file_numbers[slot->position]),
             slot->image, options_.png_level);
       } catch (...) {
@@ -98,7 +98,7 @@ class Pipeline : public FrameSlots<Slot> {
  private:
   SequenceProgress progress_locked() const override { return progress_; }
 
-  const ClipView& view_;
+  const FrameSource& source_;
   const SequenceOptions& options_;
   std::deque<Slot*> ready_;  // rendered, waiting for a worker
   bool closed_ = false;      // no more frames will be submitted
@@ -108,14 +108,30 @@ class Pipeline : public FrameSlots<Slot> {
 
 }  // namespace
 
+int ClipFrames::frame_number(int frame_index) const { return view_.frame_number(frame_index); }
+
+void ClipFrames::render(Renderer& renderer, int frame_index, Pixels& out) const {
+  renderer.render(view_.scene(frame_index), out);
+}
+
+void ClipFrames::finish(int frame_index, const Pixels& pixels, Image& out) const {
+  finish_frame(view_, frame_index, pixels, out);
+}
+
 SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
+                                std::span<const int> frame_indices,
+                                const SequenceOptions& options) {
+  return render_sequence(ClipFrames(view), renderer, frame_indices, options);
+}
+
+SequenceSummary render_sequence(const FrameSource& source, Renderer& renderer,
                                 std::span<const int> frame_indices,
                                 const SequenceOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("render_sequence: threads must be >= 1");
   if (!options.file_numbers.empty() && options.file_numbers.size() != frame_indices.size())
     throw std::invalid_argument("render_sequence: one file number per frame index, or none");
   const auto started = std::chrono::steady_clock::now();
-  Pipeline pipeline(view, options);
+  Pipeline pipeline(source, options);
   std::vector<std::jthread> workers;
   std::exception_ptr render_error;
   try {
@@ -125,7 +141,7 @@ SequenceSummary render_sequence(const ClipView& view, Renderer& renderer,
       if (!slot) break;  // a write failed: render nothing more
       slot->frame_index = frame_indices[position];
       slot->position = position;
-      renderer.render(view.scene(slot->frame_index), slot->pixels);
+      source.render(renderer, slot->frame_index, slot->pixels);
       pipeline.submit(slot);
     }
   } catch (...) {

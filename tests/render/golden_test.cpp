@@ -20,15 +20,18 @@
 #include <memory>
 
 #include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/mocap/bvh/bvh.h"
 #include "kinema/mocap/io/read_clip.h"
 #include "kinema/mocap/joint_positions.h"
 #include "kinema/mocap/timewarp.h"
 #include "kinema/oiio/image_oiio.h"
 #include "kinema/render/clip_view.h"
+#include "kinema/render/scene_view.h"
 #include "kinema/render/strip.h"
 #include "support/positions_support.h"
 #include "support/render_support.h"
 #include "support/test_support.h"
+#include "support/walker_support.h"
 
 namespace kinema::render {
 namespace {
@@ -273,6 +276,58 @@ TEST(StripGolden, CmuWalkMapRows) {
   KINEMA_REQUIRE_SHARED();
   check_golden("strip_cmu_07_05_walk_map_300_350",
                map_strip(cmu("07-walk.asf", "07_05-walk.amc"), {{300, 350}}, false));
+}
+
+// Several motions in one picture (issue 25): a walk at 120 frames/s (ground truth), a
+// wider-swinging, lagging one at 30 and a faster, shorter one at 60 (it ends at 1.25 s),
+// 1.5 s in, resampled to 120 frames/s as a scene's motions are.
+struct SceneClips {
+  std::vector<kinema::Clip> clips;
+  std::vector<SceneMember> members;
+};
+
+const SceneClips& scene_clips() {
+  static const SceneClips scene = [] {
+    test::Walker gt, wide, fast;
+    gt.frames_per_second = 120;
+    wide.frames_per_second = 30, wide.swing_deg = 40, wide.phase_s = 0.1;
+    fast.frames_per_second = 60, fast.seconds = 1.25, fast.speed = 100;
+    SceneClips s;
+    for (const test::Walker& w : {gt, wide, fast}) {
+      kinema::Clip clip = parse_bvh(test::walker_bvh(w), "walker.bvh");
+      if (w.frames_per_second != 120)
+        clip.motion = warp_motion(clip.skeleton, clip.motion, fps_warp(clip.motion, 120));
+      s.clips.push_back(std::move(clip));
+    }
+    const char* names[] = {"ground truth", "wide", "fast"};
+    for (std::size_t m = 0; m < 3; ++m)
+      s.members.push_back({&s.clips[m].skeleton, &s.clips[m].motion, names[m]});
+    return s;
+  }();
+  return scene;
+}
+
+OIIO::ImageBuf render_scene(const SceneOptions& scene, int width, int height) {
+  ClipOptions clip = options(width, height, CameraMode::follow, true);
+  const auto view = SceneView::analyse(scene_clips().members, clip, scene);
+  return to_image_buf(view->render_image(renderer(), 180));
+}
+
+TEST(SceneGolden, OverlayOfThreeMotions) {
+  check_golden("scene_overlay_320x240_label_f0180", render_scene({}, 320, 240));
+}
+
+TEST(SceneGolden, SideBySideInTwoColumns) {
+  SceneOptions scene;
+  scene.layout = SceneLayout::side;
+  scene.columns = 2;
+  check_golden("scene_side_2_columns_320x240_label_f0180", render_scene(scene, 320, 240));
+}
+
+TEST(SceneGolden, OffsetAlongTheCamerasRight) {
+  SceneOptions scene;
+  scene.offset = 70;
+  check_golden("scene_offset_70_320x240_label_f0180", render_scene(scene, 320, 240));
 }
 
 // Joints placed by translation channels (issue 23): every bone of a BVH whose OFFSETs are

@@ -73,6 +73,10 @@ struct CameraSubject {
 // The unit vector from the target towards the eye.
 Eigen::Vector3d view_direction(const Eigen::Vector3d& up, double azimuth_deg, double elevation_deg);
 
+// The azimuth of the direction `to_eye` (from the target towards the eye): view_direction's
+// inverse, for a second camera that looks the way a first one does.
+double azimuth_deg_of(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up);
+
 // Up on screen for a view along `to_eye` (unit) at `azimuth_deg`: `up` made perpendicular
 // to the view, tipping over continuously to the far side of the azimuth as the elevation
 // reaches ±90° (where `up` itself lies along the view).

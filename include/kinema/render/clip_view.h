@@ -66,8 +66,13 @@ class ClipView {
   // The figure at `frame_index` drawn with `style` (its bone radius is ignored: the
   // clip's is used, so that a ghost and a solid figure match).
   Figure figure(int frame_index, const FigureStyle& style) const;
+  // The bones first_bone to first_bone + bone_count - 1 of `pose` only: one motion of a
+  // scene whose motions are merged into one clip (scene_view.h), each drawn in its style.
+  Figure figure(const Pose& pose, const FigureStyle& style, int first_bone, int bone_count) const;
   // Everything for one picture: background, camera, ground, the clip's figure.
   Scene scene(int frame_index) const;
+  // The same without the figure: what a scene of several motions draws them in.
+  Scene stage(int frame_index) const;
   // "frame 123   1.017 s": the AMC frame number (see label_frames_per_second) and the time
   // since the clip's start.
   std::string label(int frame_index) const;

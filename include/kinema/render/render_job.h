@@ -106,6 +106,25 @@ struct RenderJob {
   JobSummary run(std::unique_ptr<Renderer>& renderer, const JobRun& run) const;
 };
 
+// The parts of RenderJob::run that a job of several motions (scene_job.h) runs alike, one
+// owner each. plan_frames: of the frames `resolved` (frame numbers; a frame's index is its
+// number less `first_frame`), this shard's block less the files there with skip_existing,
+// each with its file number; checks the output pattern and makes its directory.
+struct FramePlan {
+  std::vector<int> frame_indices, file_numbers;
+  JobSummary summary;  // frames_to_render and skipped
+};
+FramePlan plan_frames(const RenderJob& job, const std::vector<int>& resolved, int first_frame,
+                      const JobRun& run);
+// Renders the plan's frames of `source` to the job's files (the renderer made on first use).
+JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameSource& source,
+                       std::unique_ptr<Renderer>& renderer, const JobRun& run);
+// A video is one file: InputError (subject "shard") for a run split into shards.
+void check_video_run(const VideoOptions& video, const JobRun& run);
+// With skip_existing, when the video's file exists: the summary of a run that skipped it.
+std::optional<JobSummary> video_skipped(const RenderJob& job, const VideoOptions& video,
+                                        const JobRun& run);
+
 // The checks on an output pattern, given the frame number of the first file and how many
 // files it names: a %d field for more than one, a format kinema writes, alpha with
 // `transparent`. InputError (subject "output") otherwise.

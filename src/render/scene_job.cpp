@@ -1,0 +1,121 @@
+#include "kinema/render/scene_job.h"
+
+#include <filesystem>
+
+#include "kinema/base/error.h"
+#include "kinema/base/file.h"
+#include "kinema/video/video_module.h"
+
+namespace kinema::render {
+namespace {
+
+// The clips, each at `rate` (resampled as a video at --fps-out is).
+struct SceneClips {
+  std::vector<Clip> clips;
+  std::vector<SceneMember> members;
+};
+
+Clip read_input(const SceneJob& job, const SceneInput& input, const JobRun& run) {
+  Clip clip = input.source
+                  ? *input.source
+                  : read_clip(input.skeleton_path, input.motion_path, job.output.read_options());
+  if (run.warn)
+    for (const std::string& warning : clip.warnings) run.warn(warning);
+  return clip;
+}
+
+// Rate of the scene: the video's, else the ground truth's.
+SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& video,
+                      const JobRun& run) {
+  SceneClips scene;
+  scene.clips.reserve(job.motions.size());
+  for (const SceneInput& input : job.motions) scene.clips.push_back(read_input(job, input, run));
+  const double rate =
+      video ? video->frames_per_second : scene.clips.front().motion.frames_per_second;
+  const std::vector<std::string> names = job.names();
+  for (std::size_t m = 0; m < scene.clips.size(); ++m) {
+    Clip& clip = scene.clips[m];
+    if (clip.motion.frame_count() == 0)
+      throw InputError(names[m] + ": the motion has no frames to render", "frames");
+    if (clip.motion.frames_per_second != rate)
+      clip.motion = warp_motion(clip.skeleton, clip.motion, fps_warp(clip.motion, rate));
+  }
+  for (std::size_t m = 0; m < scene.clips.size(); ++m)
+    scene.members.push_back({&scene.clips[m].skeleton, &scene.clips[m].motion, names[m]});
+  return scene;
+}
+
+}  // namespace
+
+std::vector<std::string> SceneJob::names() const {
+  std::vector<std::string> out;
+  for (std::size_t m = 0; m < motions.size(); ++m) {
+    const SceneInput& input = motions[m];
+    if (!input.name.empty()) {
+      out.push_back(input.name);
+      continue;
+    }
+    const std::string& path = input.motion_path.empty() ? input.skeleton_path : input.motion_path;
+    const std::string stem = std::filesystem::path(path).stem().string();
+    out.push_back(stem.empty() || path == "-" ? "motion " + std::to_string(m + 1) : stem);
+  }
+  return out;
+}
+
+void SceneJob::validate() const {
+  if (motions.empty()) throw InputError("no motion to render", "motions");
+  output.validate();
+  if (output.warp.requested())
+    throw InputError("a warp is of one motion; warp each file first (kinema warp)", "warp");
+  if (scene.columns < 0) throw InputError("the columns must be 1 or more", "columns");
+  if (scene.offset != 0 && scene.layout == SceneLayout::side)
+    throw InputError("an offset places the figures in one world: it goes with the overlay layout",
+                     "offset");
+  if (output.video() && !output.frames.list.every_frame())
+    throw InputError(
+        "a list of frames does not go with the video of several motions (it has every frame)",
+        "frames");
+}
+
+JobSummary SceneJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run) const {
+  validate();
+  const std::optional<VideoOptions> video = output.video();
+  if (video) {
+    check_video_run(*video, run);
+    if (const std::optional<JobSummary> skipped = video_skipped(output, *video, run))
+      return *skipped;
+  }
+  const SceneClips clips = read_scene(*this, video, run);
+  if (!video) {
+    // Frames are numbered from 0 at the scene's rate; the plan checks before anything is
+    // written, and the view (all of each motion) is the same for every shard.
+    const std::unique_ptr<SceneView> view = SceneView::analyse(clips.members, output.clip, scene);
+    const std::vector<int> resolved =
+        resolve_frame_list(output.frames.list, 0, view->frame_count() - 1);
+    const FramePlan plan = plan_frames(output, resolved, 0, run);
+    return render_plan(output, plan, *view, renderer, run);
+  }
+  const std::unique_ptr<SceneView> view = SceneView::analyse(clips.members, output.clip, scene);
+  ensure_writable_directory(std::filesystem::path(video->path).parent_path().string());
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+  VideoOptions options = *video;
+  options.threads = run.threads;
+  options.progress = run.progress;
+  JobSummary summary;
+  summary.frames_to_render = view->frame_count();
+  if (run.started) run.started(summary.frames_to_render);
+  Pixels pixels;
+  const SequenceSummary done = video_module().write_video(
+      options, output.clip.width, output.clip.height, view->frame_count(), [&](int frame) {
+        view->render(*renderer, frame, pixels);
+        Image image;
+        view->finish(frame, pixels, image);
+        return image;
+      });
+  summary.frames_written = done.frames_written;
+  summary.bytes_written = done.bytes_written;
+  summary.seconds = done.seconds;
+  return summary;
+}
+
+}  // namespace kinema::render
