@@ -1,0 +1,106 @@
+// `kinema render` of several motions (issue 25) through the binary: BVH files, ASF/AMC
+// pairs, joint positions, mixed skeletons, every output, and bad input as exit status 2
+// with one line.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "kinema/mocap/positions/npy.h"
+#include "support/positions_support.h"
+#include "support/test_support.h"
+#include "support/walker_support.h"
+
+namespace kinema {
+namespace {
+
+class SceneCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = test::make_temp_dir();
+    test::Walker gt, slow, shorter;
+    gt.frames_per_second = 60, gt.seconds = 1.0;
+    slow.frames_per_second = 30, slow.seconds = 1.0, slow.swing_deg = 40;
+    shorter.frames_per_second = 24, shorter.seconds = 0.5;
+    test::write_text(dir + "/gt.bvh", test::walker_bvh(gt));
+    test::write_text(dir + "/pred1.bvh", test::walker_bvh(slow));
+    test::write_text(dir + "/pred2.bvh", test::walker_bvh(shorter));
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  test::RunResult run(const std::string& arguments) { return test::run_kinema(arguments, dir); }
+  void expect_refused(const std::string& arguments, const std::string& text) {
+    const test::RunResult r = run(arguments);
+    EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
+    EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  std::string dir;
+};
+
+TEST_F(SceneCli, ThreeBvhFilesToFramesAtTheFirstMotionsRate) {
+  const auto r = run("render gt.bvh pred1.bvh pred2.bvh -o out/f_%03d.png --size 160x120 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // 1 s at 60 frames/s: 61 frames, numbered from 0.
+  EXPECT_EQ(test::files_with_bytes(dir + "/out").size(), 61u);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/f_060.png"));
+}
+
+TEST_F(SceneCli, EveryLayoutToEveryVideoFormat) {
+  for (const char* args :
+       {"--layout side --columns 2 -o side.mp4", "--offset 60 -o offset.webm --label",
+        "--label --names 'ground truth,model A,model B' -o overlay.gif"}) {
+    const auto r = run(std::string("render gt.bvh pred1.bvh pred2.bvh --size 320x240 -q ") + args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+  }
+  for (const char* file : {"side.mp4", "offset.webm", "overlay.gif"})
+    EXPECT_GT(std::filesystem::file_size(dir + "/" + file), 1000u) << file;
+}
+
+TEST_F(SceneCli, TransparentFramesHaveAlpha) {
+  const auto r = run("render gt.bvh pred1.bvh --layout side --transparent --frames 0 -o t.png -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string png = test::read_text(dir + "/t.png");
+  EXPECT_EQ(png[25], 6) << "colour type RGBA";
+}
+
+TEST_F(SceneCli, AsfAmcPairsBesideBvhFiles) {
+  const std::string asf = "'" + test::sample_asf + "' ", amc = "'" + test::sample_amc + "' ";
+  // Two motions of the sample's skeleton (the AMC after a BVH file still takes the ASF before
+  // it) and a BVH figure of another skeleton.
+  const auto r = run("render " + asf + amc + "gt.bvh " + amc +
+                     "--frames 0,100 -o mixed/f_%03d.png --size 160x120 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::files_with_bytes(dir + "/mixed").size(), 2u);
+}
+
+TEST_F(SceneCli, JointPositionFilesWithAChain) {
+  const int frames = 20;
+  test::write_text(dir + "/a.npy", npy_bytes(test::t2m_walk(frames, 20.0), frames, 22));
+  test::write_text(dir + "/b.npy", npy_bytes(test::t2m_walk(frames - 5, 20.0), frames - 5, 22));
+  const auto r = run("render a.npy b.npy --chain t2m --layout side -o p.mp4 --size 320x120 -q");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST_F(SceneCli, BadInputIsOneLineAndStatusTwo) {
+  expect_refused("render gt.bvh pred1.bvh walk.amc -o x.mp4",
+                 "'walk.amc': an AMC motion needs its ASF skeleton before it");
+  expect_refused("render '" + test::sample_asf + "' gt.bvh pred1.bvh -o x.mp4",
+                 "an ASF skeleton with no AMC motion after it");
+  expect_refused("render gt.bvh pred1.bvh pred2.bvh gt.bvh --layout side --size 200x100 -o x.mp4",
+                 "--size: 4 panels in 4 columns leave each 48x100 pixels of 200x100, under 64x48: "
+                 "give a larger --size or another --columns");
+  expect_refused("render gt.bvh pred1.bvh --names a -o x.mp4", "--names: 1 name for 2 motions");
+  expect_refused("render gt.bvh pred1.bvh --layout side --offset 10 -o x.mp4",
+                 "--offset: an offset places the figures in one world");
+  expect_refused("render gt.bvh pred1.bvh --speed 2 -o x.mp4", "a warp is of one motion");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.mp4"));
+}
+
+TEST_F(SceneCli, HelpSaysHowFilesPair) {
+  const auto r = run("render --help");
+  EXPECT_NE(r.out.find("SKELETON [MOTION] [MORE...]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("takes the nearest ASF skeleton before it"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace kinema
