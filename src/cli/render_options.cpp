@@ -218,7 +218,9 @@ std::string message_naming_option(const InputError& error) {
                                    {"shard", "--shard"},       {"fps_after", "--fps-after"},
                                    {"columns", "--columns"},   {"cell", "--cell"},
                                    {"distance", "--distance"}, {"bone_radius", "--bone-radius"},
-                                   {"look_at", "--look-at"},   {"offset", "--offset"}};
+                                   {"look_at", "--look-at"},   {"offset", "--offset"},
+                                   {"poses", "--poses"},       {"every", "--every"},
+                                   {"trail", "--trail"},       {"motions", "MOTION"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();

@@ -85,6 +85,9 @@ struct SceneChoice {
 };
 void add_scene_options(CLI::App& command, SceneChoice& choice);
 
+// "a,b,c" as {"a", "b", "c"}: --names and --trail.
+std::vector<std::string> split_commas(const std::string& text);
+
 // The motions a list of files names, in order: a BVH file or joint positions alone, an AMC
 // with the nearest ASF before it. UsageError for an AMC with no ASF before it and for an
 // ASF with no AMC after it.

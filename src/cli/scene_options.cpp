@@ -22,7 +22,9 @@ FileKind pairing_kind(const std::string& path) {
   return sniff_file_kind(start);
 }
 
-std::vector<std::string> split_names(const std::string& text) {
+}  // namespace
+
+std::vector<std::string> split_commas(const std::string& text) {
   std::vector<std::string> names(1);
   for (char c : text) {
     if (c == ',')
@@ -32,8 +34,6 @@ std::vector<std::string> split_names(const std::string& text) {
   }
   return names;
 }
-
-}  // namespace
 
 void add_scene_options(CLI::App& cmd, SceneChoice& o) {
   cmd.add_option("MORE", o.more,
@@ -114,7 +114,7 @@ std::optional<render::SceneJob> make_scene_job(const std::string& skeleton,
   render::SceneJob scene;
   scene.motions = pair_motion_files(files);
   if (!choice.names.empty()) {
-    const std::vector<std::string> names = split_names(choice.names);
+    const std::vector<std::string> names = split_commas(choice.names);
     if (names.size() != scene.motions.size())
       throw UsageError("--names: " + counted(long(names.size()), "name") + " for " +
                        counted(long(scene.motions.size()), "motion"));

@@ -41,7 +41,7 @@ SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& vi
       clip.motion = warp_motion(clip.skeleton, clip.motion, fps_warp(clip.motion, rate));
   }
   for (std::size_t m = 0; m < scene.clips.size(); ++m)
-    scene.members.push_back({&scene.clips[m].skeleton, &scene.clips[m].motion, names[m]});
+    scene.members.push_back({&scene.clips[m].skeleton, &scene.clips[m].motion, names[m], {}});
   return scene;
 }
 

@@ -61,16 +61,16 @@ std::string seconds_text(double seconds) {
   return s;
 }
 
-Rgb ink_for(const Color& background) {
-  return luminance(background) > 0.4 ? Rgb{0.12f, 0.12f, 0.14f} : Rgb{0.94f, 0.94f, 0.92f};
-}
-
 Color hex(unsigned value) {
   return {float((value >> 16) & 0xff) / 255.0f, float((value >> 8) & 0xff) / 255.0f,
           float(value & 0xff) / 255.0f};
 }
 
 }  // namespace
+
+Rgb text_ink(const Color& background) {
+  return luminance(background) > 0.4 ? Rgb{0.12f, 0.12f, 0.14f} : Rgb{0.94f, 0.94f, 0.92f};
+}
 
 const char* to_string(SceneLayout layout) {
   return layout == SceneLayout::side ? "side" : "overlay";
@@ -143,7 +143,8 @@ void SceneView::build(std::span<const SceneMember> members, const ClipOptions& c
   for (int m = 0; m < count; ++m) {
     lead_.push_back(options.align_end ? longest - members[std::size_t(m)].motion->frame_count()
                                       : 0);
-    styles_.push_back(scene_style(clip.figure, m));
+    const SceneMember& member = members[std::size_t(m)];
+    styles_.push_back(member.style ? *member.style : scene_style(clip.figure, m));
   }
   const bool side = options.layout == SceneLayout::side;
   const int columns =
@@ -166,6 +167,9 @@ void SceneView::build(std::span<const SceneMember> members, const ClipOptions& c
   skeleton_ = merged_skeleton(members, shifts, first_bone_);
   motion_ = merged_motion(members, lead_, longest, skeleton_.channel_count);
   ClipOptions panel = clip;
+  // The first motion's up: figures spread far apart (an offset, a filmstrip) would read as
+  // a figure lying along the spread.
+  if (!panel.up) panel.up = detect_up_axis(*members[0].skeleton, *members[0].motion);
   panel.width = panels_[0].width;
   panel.height = panels_[0].height;
   panel.label = false;  // the scene's own captions (finish)
@@ -238,7 +242,7 @@ void SceneView::render(Renderer& renderer, int frame, Pixels& out) const {
 void SceneView::finish(int frame, const Pixels& pixels, Image& out) const {
   to_image(pixels, clip_.transparent ? 4 : 3, out);
   if (!clip_.label) return;
-  const Rgb ink = ink_for(clip_.background);
+  const Rgb ink = text_ink(clip_.background);
   if (options_.layout == SceneLayout::side) {
     for (int p = 0; p < panel_count(); ++p) {
       const PanelBox& box = panels_[std::size_t(p)];

@@ -79,7 +79,7 @@ TEST(Cli, UsageErrorsInKinemasWords) {
       {"postions " + clip, "kinema: unknown command 'postions'; did you mean 'positions'?"},
       {"frobnicate",
        "kinema: unknown command 'frobnicate' (the commands are help, info, "
-       "positions, render, batch, diff, warp, strip and convert)"},
+       "positions, render, batch, diff, warp, strip, convert and still)"},
       {"", "kinema: no command given (the commands are help, info, positions"},
       {"render " + clip + "--sise 64x48",
        "kinema render: unknown option '--sise'; did you mean '--size'? (see 'kinema render "

@@ -301,7 +301,7 @@ const SceneClips& scene_clips() {
     }
     const char* names[] = {"ground truth", "wide", "fast"};
     for (std::size_t m = 0; m < 3; ++m)
-      s.members.push_back({&s.clips[m].skeleton, &s.clips[m].motion, names[m]});
+      s.members.push_back({&s.clips[m].skeleton, &s.clips[m].motion, names[m], {}});
     return s;
   }();
   return scene;

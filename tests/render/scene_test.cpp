@@ -72,8 +72,8 @@ double mismatch(const std::vector<bool>& a, const std::vector<bool>& b) {
 // 30 frames/s file is 1.33 s, not 0.33 s).
 TEST(SceneView, MotionsAt120And30FramesPerSecondShowTheSameInstant) {
   const Clip fast = walker_clip(walker_at(120)), slow = at_rate(walker_clip(walker_at(30)), 120);
-  const SceneMember members[] = {{&fast.skeleton, &fast.motion, "120"},
-                                 {&slow.skeleton, &slow.motion, "30"}};
+  const SceneMember members[] = {{&fast.skeleton, &fast.motion, "120", {}},
+                                 {&slow.skeleton, &slow.motion, "30", {}}};
   SceneOptions options;
   options.layout = SceneLayout::side;
   const ClipOptions clip = small(480, 240);
@@ -94,8 +94,8 @@ TEST(SceneView, MotionsAt120And30FramesPerSecondShowTheSameInstant) {
 
 TEST(SceneView, AMotionThatEndsHoldsItsLastPoseDimmed) {
   const Clip gt = walker_clip(walker_at(30, 2.0)), short_one = walker_clip(walker_at(30, 1.0));
-  const SceneMember members[] = {{&gt.skeleton, &gt.motion, "gt"},
-                                 {&short_one.skeleton, &short_one.motion, "short"}};
+  const SceneMember members[] = {{&gt.skeleton, &gt.motion, "gt", {}},
+                                 {&short_one.skeleton, &short_one.motion, "short", {}}};
   const auto view = SceneView::analyse(members, small(), {});
   EXPECT_EQ(view->frame_count(), 61);
   EXPECT_TRUE(view->playing(1, 30));
@@ -114,8 +114,8 @@ TEST(SceneView, AMotionThatEndsHoldsItsLastPoseDimmed) {
 
 TEST(SceneView, AlignEndStartsTheShorterMotionLate) {
   const Clip gt = walker_clip(walker_at(30, 2.0)), short_one = walker_clip(walker_at(30, 1.0));
-  const SceneMember members[] = {{&gt.skeleton, &gt.motion, "gt"},
-                                 {&short_one.skeleton, &short_one.motion, "short"}};
+  const SceneMember members[] = {{&gt.skeleton, &gt.motion, "gt", {}},
+                                 {&short_one.skeleton, &short_one.motion, "short", {}}};
   SceneOptions options;
   options.align_end = true;
   const auto view = SceneView::analyse(members, small(), options);
@@ -137,7 +137,8 @@ TEST(SceneView, TheFirstMotionKeepsItsColoursAndTheOthersDiffer) {
 
 TEST(SceneView, OffsetPlacesEachNextFigureToTheRightOnScreen) {
   const Clip a = walker_clip(walker_at(30, 0.5)), b = walker_clip(walker_at(30, 0.5));
-  const SceneMember members[] = {{&a.skeleton, &a.motion, "a"}, {&b.skeleton, &b.motion, "b"}};
+  const SceneMember members[] = {{&a.skeleton, &a.motion, "a", {}},
+                                 {&b.skeleton, &b.motion, "b", {}}};
   SceneOptions options;
   options.offset = 80.0;
   const auto view = SceneView::analyse(members, small(), options);
@@ -153,7 +154,7 @@ TEST(SceneView, OffsetPlacesEachNextFigureToTheRightOnScreen) {
 
 TEST(SceneView, TooManyPanelsForTheSizeAreRefused) {
   const Clip a = walker_clip(walker_at(30, 0.5));
-  const std::vector<SceneMember> members(6, {&a.skeleton, &a.motion, "a"});
+  const std::vector<SceneMember> members(6, {&a.skeleton, &a.motion, "a", {}});
   SceneOptions options;
   options.layout = SceneLayout::side;
   try {

@@ -33,7 +33,8 @@ std::optional<SceneLayout> scene_layout_from_name(std::string_view name);
 struct SceneMember {
   const Skeleton* skeleton = nullptr;
   const Motion* motion = nullptr;
-  std::string name;  // its caption with --label
+  std::string name;                  // its caption with --label
+  std::optional<FigureStyle> style;  // none: scene_style() of its place
 };
 
 struct SceneOptions {
@@ -56,6 +57,9 @@ inline constexpr int panel_gap = 2;
 // left and the right side (green, purple, red, teal, brown, then again), hues apart from the
 // first's blue and orange and from each other, which also differ in lightness.
 FigureStyle scene_style(const FigureStyle& base, int k);
+
+// Dark text on a light background, light text on a dark one: captions and ticks.
+Rgb text_ink(const Color& background);
 
 struct PanelBox {
   int x = 0, y = 0, width = 0, height = 0;
