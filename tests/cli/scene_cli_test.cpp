@@ -102,5 +102,31 @@ TEST_F(SceneCli, HelpSaysHowFilesPair) {
   EXPECT_NE(r.out.find("takes the nearest ASF skeleton before it"), std::string::npos) << r.out;
 }
 
+TEST_F(SceneCli, StillOfSeveralMotionsTransparent) {
+  const auto r =
+      run("still gt.bvh pred1.bvh --style filmstrip --label --trail root --background none "
+          "--size 400x240 -o still.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string png = test::read_text(dir + "/still.png");
+  EXPECT_EQ(png[25], 6) << "colour type RGBA";
+  EXPECT_EQ(run("still gt.bvh --style strobe --poses 4 -o strobe.png").status, 0);
+}
+
+TEST_F(SceneCli, BadStillsAreOneLineAndStatusTwo) {
+  test::Walker one;
+  one.seconds = 0.0;
+  test::write_text(dir + "/one.bvh", test::walker_bvh(one));
+  expect_refused("still one.bvh -o s.png",
+                 "--poses: a still of a whole motion needs two frames or more, and this motion "
+                 "has 1; for one pose: kinema render MOTION --frames 0 -o pose.png");
+  expect_refused("still gt.bvh --trail Lefthandd -o s.png", "--trail: no joint named 'Lefthandd'");
+  expect_refused("still gt.bvh --poses 3 --every 0.5 -o s.png",
+                 "--poses: give one of --poses, --every and --frames");
+  expect_refused("still gt.bvh pred1.bvh pred2.bvh --size 400x120 -o s.png",
+                 "--size: 3 rows leave each 400x40 pixels");
+  expect_refused("still walk.amc -o s.png", "an AMC motion needs its ASF skeleton before it");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
+}
+
 }  // namespace
 }  // namespace kinema

@@ -4,7 +4,7 @@ kinema_add_tests(kinema_render_tests
   SOURCES render_test.cpp camera_test.cpp bvh_render_test.cpp dialect_render_test.cpp
           golden_test.cpp strip_test.cpp label_test.cpp render_safety_test.cpp
           smoothing_test.cpp sequence_test.cpp transparency_test.cpp gl_backend_test.cpp
-          render_job_test.cpp scene_test.cpp
+          render_job_test.cpp scene_test.cpp still_test.cpp
           translated_joints_test.cpp
   LIBRARIES kinema_render kinema_oiio LABELS render)
 # smoothing_test.cpp tests a header private to src/render.
@@ -16,6 +16,6 @@ set(KINEMA_OTHER_GL_BACKENDS ${KINEMA_GL_BACKENDS})
 list(POP_FRONT KINEMA_OTHER_GL_BACKENDS)
 foreach(backend IN LISTS KINEMA_OTHER_GL_BACKENDS)
   gtest_discover_tests(kinema_render_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "${backend}."
-    TEST_FILTER "Renderer.*:ClipView.*:SceneView.*:Camera.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
+    TEST_FILTER "Renderer.*:ClipView.*:SceneView.*:Still.*:Camera.*:*Golden.*:GoldenFailure.*:Perturbation.*:Strip.*:StripRender.*:Sequence.*:GlBackend.*"
     PROPERTIES ENVIRONMENT KINEMA_GL=${backend} LABELS render)
 endforeach()

@@ -27,6 +27,7 @@
 #include "kinema/oiio/image_oiio.h"
 #include "kinema/render/clip_view.h"
 #include "kinema/render/scene_view.h"
+#include "kinema/render/still.h"
 #include "kinema/render/strip.h"
 #include "support/positions_support.h"
 #include "support/render_support.h"
@@ -328,6 +329,28 @@ TEST(SceneGolden, OffsetAlongTheCamerasRight) {
   SceneOptions scene;
   scene.offset = 70;
   check_golden("scene_offset_70_320x240_label_f0180", render_scene(scene, 320, 240));
+}
+
+// Stills of a whole motion (issue 25): the ground-truth walker strobed with its root's and
+// left hand's trails; the ground truth over the short, fast walker (60 frames/s) as
+// filmstrips, a row each at one scale.
+TEST(StillGolden, StrobeWithTrails) {
+  StillOptions still;
+  still.clip = options(320, 160, CameraMode::fixed, true);
+  still.poses = 5;
+  still.trail = {"root", "LeftForeArm"};
+  check_golden("still_strobe_trails_320x160_label",
+               to_image_buf(render_still(renderer(), {&scene_clips().clips[0]}, {"gt"}, still)));
+}
+
+TEST(StillGolden, FilmstripOfTwoMotions) {
+  StillOptions still;
+  still.style = StillStyle::filmstrip;
+  still.clip = options(320, 240, CameraMode::fixed, true);
+  still.every_seconds = 0.5;
+  const std::vector<const kinema::Clip*> clips{&scene_clips().clips[0], &scene_clips().clips[2]};
+  check_golden("still_filmstrip_2_rows_320x240_label",
+               to_image_buf(render_still(renderer(), clips, {"ground truth", "fast"}, still)));
 }
 
 // Joints placed by translation channels (issue 23): every bone of a BVH whose OFFSETs are
