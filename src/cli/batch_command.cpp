@@ -46,10 +46,13 @@ namespace fs = std::filesystem;
 constexpr const char* skeleton_column = "skeleton";
 constexpr const char* motion_column = "motion";
 constexpr const char* output_column = "output";
+// Several motions drawn together (render's MORE...), separated by ';'.
+constexpr const char* motions_column = "motions";
 
 struct BatchJob {
   int line = 0;           // in the manifest
   render::RenderJob job;  // its source: the clip, when the manifest's checks read it
+  std::optional<render::SceneJob> scene;  // a line of several motions: what runs
 };
 
 // The options a manifest line may set: render's, each by its long name.
@@ -58,6 +61,8 @@ std::vector<std::string> option_columns() {
   RenderOptions options;
   WarpOptions warp;
   add_render_options(app, options, warp, /*with_output=*/true);
+  SceneChoice scene;
+  add_scene_options(app, scene, /*with_more=*/false);
   std::vector<std::string> names;
   const auto add = [&](const CLI::App& options_of) {
     for (const CLI::Option* option : options_of.get_options()) {
@@ -192,6 +197,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
   for (const std::string& column : header.cells) {
     if (column.empty()) fail_at(path, header.line, "a column without a name in the header");
     const bool known = column == skeleton_column || column == motion_column ||
+                       column == motions_column ||
                        std::find(options.begin(), options.end(), column) != options.end();
     if (!known) {
       std::string all = "skeleton, motion";
@@ -204,7 +210,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
   }
   if (!seen.count(output_column))
     fail_at(path, header.line, "the header has no 'output' column (it is required)");
-  if (!seen.count(skeleton_column) && !seen.count(motion_column))
+  if (!seen.count(skeleton_column) && !seen.count(motion_column) && !seen.count(motions_column))
     fail_at(path, header.line,
             "the header has neither a 'skeleton' nor a 'motion' column (a line names an ASF "
             "skeleton and its AMC motion, or one BVH file in either)");
@@ -227,7 +233,9 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     CLI::App app;
     app.set_help_flag();
     add_render_options(app, job, job_warp, /*with_output=*/true);
-    std::vector<std::string> arguments;
+    SceneChoice scene;
+    add_scene_options(app, scene, /*with_more=*/false);
+    std::vector<std::string> arguments, motions;
     std::string skeleton, motion;
     for (std::size_t c = 0; c < header.cells.size(); ++c) {
       const std::string& column = header.cells[c];
@@ -238,6 +246,16 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
         if (!cell.empty()) skeleton = from_manifest(cell);
       } else if (column == motion_column) {
         if (!cell.empty()) motion = from_manifest(cell);
+      } else if (column == motions_column) {
+        std::string file;
+        for (const char c : cell + ";") {
+          if (c != ';') {
+            file += c;
+          } else if (!file.empty()) {
+            motions.push_back(from_manifest(file));
+            file.clear();
+          }
+        }
       } else if (!cell.empty()) {
         // The --name=value form: a value may start with '-' or hold spaces.
         arguments.push_back("--" + column + "=" +
@@ -261,8 +279,20 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     }
     if (own.fps_in) choice.fps_in = own.fps_in;
     try {
-      std::tie(job.skeleton_path, job.motion_path) = clip_paths(skeleton, motion);
-      BatchJob batch_job{int(record.line), make_render_job(job, choice)};
+      if (!motions.empty() && (!skeleton.empty() || !motion.empty()))
+        throw InputError(
+            "a line names its motions in the 'motions' cell or its clip in the skeleton and "
+            "motion cells, not both");
+      // One motion in the 'motions' cell is a line as any other.
+      const std::vector<render::SceneInput> named = pair_motion_files(motions);
+      if (named.size() == 1) {
+        std::tie(skeleton, motion) = std::pair(named[0].skeleton_path, named[0].motion_path);
+        motions.clear();
+      }
+      if (motions.empty())
+        std::tie(job.skeleton_path, job.motion_path) = clip_paths(skeleton, motion);
+      BatchJob batch_job{int(record.line), make_render_job(job, choice), std::nullopt};
+      if (!motions.empty()) batch_job.scene = make_scene_job(motions, scene, batch_job.job);
       // The format and alpha checks on the first frame's name, before any job runs, and a
       // name without a %d field for one frame only (otherwise the %d field is checked when
       // the motion says how many frames there are). A video's options were checked by
@@ -270,7 +300,9 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
       if (!batch_job.job.video()) {
         render::check_output_pattern(batch_job.job.output_pattern, 1, 1,
                                      batch_job.job.clip.transparent);
-        if (!has_frame_field(batch_job.job.output_pattern)) check_single_file_output(batch_job.job);
+        // A scene's frames are counted once its motions are read (SceneJob::run checks).
+        if (!has_frame_field(batch_job.job.output_pattern) && !batch_job.scene)
+          check_single_file_output(batch_job.job);
       }
       // Two lines writing the same files would overwrite each other's, unannounced.
       const auto [earlier, first] = output_lines.emplace(output_key(batch_job.job), record.line);
@@ -366,7 +398,8 @@ void add_batch_command(CLI::App& app) {
         };
       }
       try {
-        const render::JobSummary summary = job.job.run(renderer, run);
+        const render::JobSummary summary =
+            job.scene ? job.scene->run(renderer, run) : job.job.run(renderer, run);
         frames_before += summary.frames_written;
         bytes += summary.bytes_written;
         skipped += summary.skipped;

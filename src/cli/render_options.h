@@ -83,7 +83,9 @@ struct SceneChoice {
   bool align_end = false;
   std::string names;  // --names "a,b,c"
 };
-void add_scene_options(CLI::App& command, SceneChoice& choice);
+// The MORE... arguments only `with_more` (render; not a manifest line, whose motions are a
+// column).
+void add_scene_options(CLI::App& command, SceneChoice& choice, bool with_more = true);
 
 // "a,b,c" as {"a", "b", "c"}: --names and --trail.
 std::vector<std::string> split_commas(const std::string& text);
@@ -99,6 +101,10 @@ std::vector<render::SceneInput> pair_motion_files(const std::vector<std::string>
 std::optional<render::SceneJob> make_scene_job(const std::string& skeleton,
                                                const std::string& motion, const SceneChoice& choice,
                                                const render::RenderJob& job);
+
+// The scene job of the motions `files` name (pair_motion_files), checked.
+render::SceneJob make_scene_job(const std::vector<std::string>& files, const SceneChoice& choice,
+                                const render::RenderJob& job);
 
 // The library's error with the option that fixes it, from its subject (kinema/base/error.h):
 // "--frames: ...", or its own words when no option fixes it. rethrow_naming_option throws

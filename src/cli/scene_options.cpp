@@ -35,13 +35,14 @@ std::vector<std::string> split_commas(const std::string& text) {
   return names;
 }
 
-void add_scene_options(CLI::App& cmd, SceneChoice& o) {
-  cmd.add_option("MORE", o.more,
-                 "More motions, drawn with the first (ground truth first, then predictions), "
-                 "synchronised by time. Each is a BVH file or joint positions alone, or an AMC "
-                 "motion, which takes the nearest ASF skeleton before it in the list: "
-                 "'a.asf 1.amc 2.amc b.bvh' is three motions, two of a.asf. An ASF with no "
-                 "AMC after it, and an AMC with no ASF before it, are refused");
+void add_scene_options(CLI::App& cmd, SceneChoice& o, bool with_more) {
+  if (with_more)
+    cmd.add_option("MORE", o.more,
+                   "More motions, drawn with the first (ground truth first, then predictions), "
+                   "synchronised by time. Each is a BVH file or joint positions alone, or an AMC "
+                   "motion, which takes the nearest ASF skeleton before it in the list: "
+                   "'a.asf 1.amc 2.amc b.bvh' is three motions, two of a.asf. An ASF with no "
+                   "AMC after it, and an AMC with no ASF before it, are refused");
   CLI::Option_group* group = cmd.add_option_group(
       "Several motions", "With more than one motion (MORE, or two BVH or joint-position files)");
   group
@@ -111,6 +112,11 @@ std::optional<render::SceneJob> make_scene_job(const std::string& skeleton,
   };
   if (files.size() == 1 || (files.size() == 2 && !(alone(files[0]) && alone(files[1]))))
     return std::nullopt;
+  return make_scene_job(files, choice, job);
+}
+
+render::SceneJob make_scene_job(const std::vector<std::string>& files, const SceneChoice& choice,
+                                const render::RenderJob& job) {
   render::SceneJob scene;
   scene.motions = pair_motion_files(files);
   if (!choice.names.empty()) {

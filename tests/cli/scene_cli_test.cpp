@@ -102,6 +102,26 @@ TEST_F(SceneCli, HelpSaysHowFilesPair) {
   EXPECT_NE(r.out.find("takes the nearest ASF skeleton before it"), std::string::npos) << r.out;
 }
 
+// A manifest's 'motions' cell lists a line's motions, separated by ';', with the scene's
+// options as columns; one motion there is a line like any other.
+TEST_F(SceneCli, BatchManifestColumnOfSeveralMotions) {
+  test::write_text(dir + "/jobs.csv",
+                   "motions,output,layout,names,size,label\n"
+                   "\"gt.bvh;pred1.bvh;pred2.bvh\",side.mp4,side,\"a,b,c\",480x240,true\n"
+                   "\"gt.bvh;pred1.bvh\",overlay/f_%03d.png,,,160x120,\n"
+                   "gt.bvh,one/f_%03d.png,,,160x120,\n");
+  const auto r = run("batch -q jobs.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(dir + "/side.mp4"), 1000u);
+  EXPECT_EQ(test::files_with_bytes(dir + "/overlay").size(), 61u);  // 1 s at gt's 60 frames/s
+  EXPECT_EQ(test::files_with_bytes(dir + "/one").size(), 61u);
+  test::write_text(dir + "/bad.csv",
+                   "motions,skeleton,output\n\"gt.bvh;pred1.bvh\",gt.bvh,b.mp4\n");
+  expect_refused("batch bad.csv", "bad.csv:2: a line names its motions in the 'motions' cell");
+  test::write_text(dir + "/bad2.csv", "motions,output\n\"gt.bvh;walk.amc\",b.mp4\n");
+  expect_refused("batch bad2.csv", "bad2.csv:2: 'walk.amc': an AMC motion needs its ASF");
+}
+
 TEST_F(SceneCli, StillOfSeveralMotionsTransparent) {
   const auto r =
       run("still gt.bvh pred1.bvh --style filmstrip --label --trail root --background none "
