@@ -67,10 +67,7 @@ void SceneJob::validate() const {
   output.validate();
   if (output.warp.requested())
     throw InputError("a warp is of one motion; warp each file first (kinema warp)", "warp");
-  if (scene.columns < 0) throw InputError("the columns must be 1 or more", "columns");
-  if (scene.offset != 0 && scene.layout == SceneLayout::side)
-    throw InputError("an offset places the figures in one world: it goes with the overlay layout",
-                     "offset");
+  check_scene_options(scene);
   if (output.video() && !output.frames.list.every_frame())
     throw InputError(
         "a list of frames does not go with the video of several motions (it has every frame)",

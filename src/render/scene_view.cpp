@@ -98,6 +98,13 @@ FigureStyle scene_style(const FigureStyle& base, int k) {
   return style;
 }
 
+void check_scene_options(const SceneOptions& options) {
+  if (options.columns < 0) throw InputError("the columns must be 1 or more", "columns");
+  if (options.offset != 0 && options.layout == SceneLayout::side)
+    throw InputError("an offset places the figures in one world: it goes with the overlay layout",
+                     "offset");
+}
+
 std::unique_ptr<SceneView> SceneView::analyse(std::span<const SceneMember> members,
                                               const ClipOptions& clip,
                                               const SceneOptions& options) {
@@ -105,9 +112,7 @@ std::unique_ptr<SceneView> SceneView::analyse(std::span<const SceneMember> membe
   for (const SceneMember& member : members)
     if (member.motion->frame_count() == 0)
       throw InputError(member.name + ": the motion has no frames to render", "frames");
-  if (options.offset != 0 && options.layout == SceneLayout::side)
-    throw InputError("an offset places the figures in one world: it goes with the overlay layout",
-                     "offset");
+  check_scene_options(options);
   std::unique_ptr<SceneView> view(new SceneView);
   std::vector<Eigen::Vector3d> shifts(members.size(), Eigen::Vector3d::Zero());
   view->build(members, clip, options, shifts);

@@ -46,6 +46,10 @@ struct SceneOptions {
   float dimmed_opacity = 0.35f;
 };
 
+// The checks on `options` that need no motion: InputError (subject "offset") for an offset
+// with the side layout, "columns" for columns below 0.
+void check_scene_options(const SceneOptions& options);
+
 // The smallest panel of the side layout: below it a figure and its caption do not read.
 inline constexpr int min_panel_width = 64;
 inline constexpr int min_panel_height = 48;
