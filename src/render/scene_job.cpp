@@ -1,5 +1,6 @@
 #include "kinema/render/scene_job.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "kinema/base/error.h"
@@ -24,6 +25,36 @@ Clip read_input(const SceneJob& job, const SceneInput& input, const JobRun& run)
   return clip;
 }
 
+// The figure's size: the largest side of the box around its first, middle and last poses.
+double figure_size(const Clip& clip) {
+  Bounds box;
+  Pose pose;
+  const int n = clip.motion.frame_count();
+  for (int f : {0, n / 2, n - 1}) {
+    forward_kinematics(clip.skeleton, clip.motion.frame(f), pose);
+    for (const Eigen::Vector3d& tip : pose.tip) box.extend(tip);
+  }
+  return (box.max - box.min).maxCoeff();
+}
+
+// Figures of very different sizes share one camera and floor: most likely their files are
+// in different length units (centimetres beside metres), which the caller should know.
+void warn_of_sizes(const std::vector<Clip>& clips, const std::vector<std::string>& names,
+                   const JobRun& run) {
+  std::size_t small = 0, large = 0;
+  std::vector<double> sizes;
+  for (const Clip& clip : clips) sizes.push_back(figure_size(clip));
+  for (std::size_t m = 1; m < sizes.size(); ++m) {
+    if (sizes[m] < sizes[small]) small = m;
+    if (sizes[m] > sizes[large]) large = m;
+  }
+  if (!run.warn || !(sizes[large] > 3.0 * sizes[small])) return;
+  char ratio[32];
+  std::snprintf(ratio, sizeof ratio, "%.0f", sizes[large] / std::max(sizes[small], 1e-12));
+  run.warn(names[large] + " is " + ratio + " times the size of " + names[small] +
+           ": different length units? Both are drawn at their own size in one world");
+}
+
 // Rate of the scene: the video's, else the ground truth's.
 SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& video,
                       const JobRun& run) {
@@ -40,6 +71,7 @@ SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& vi
     if (clip.motion.frames_per_second != rate)
       clip.motion = warp_motion(clip.skeleton, clip.motion, fps_warp(clip.motion, rate));
   }
+  warn_of_sizes(scene.clips, names, run);
   for (std::size_t m = 0; m < scene.clips.size(); ++m)
     scene.members.push_back({&scene.clips[m].skeleton, &scene.clips[m].motion, names[m], {}});
   return scene;

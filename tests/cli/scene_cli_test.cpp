@@ -71,6 +71,13 @@ TEST_F(SceneCli, AsfAmcPairsBesideBvhFiles) {
                      "--frames 0,100 -o mixed/f_%03d.png --size 160x120 -q");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(test::files_with_bytes(dir + "/mixed").size(), 2u);
+  // The sample's units are not the walker's centimetres: said, once, and drawn all the same.
+  EXPECT_NE(r.err.find("kinema: warning: gt is 4 times the size of sample: different length "
+                       "units?"),
+            std::string::npos)
+      << r.err;
+  const auto same = run("render gt.bvh pred1.bvh --frames 0 -o same.png -q");
+  EXPECT_EQ(same.err, "");
 }
 
 TEST_F(SceneCli, JointPositionFilesWithAChain) {
