@@ -131,6 +131,12 @@ Row make_row(const Clip& clip, const StillOptions& options, int index, int row_h
   return row;
 }
 
+std::string seconds_label(double seconds) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%g s", seconds);
+  return s;
+}
+
 }  // namespace
 
 const char* to_string(StillStyle style) {
@@ -154,6 +160,12 @@ std::vector<int> still_frames(const Motion& motion, const StillOptions& options)
                          std::to_string(n) +
                          "; for one pose: kinema render MOTION --frames 0 -o pose.png",
                      "poses");
+  if (options.every_seconds > 0 &&
+      std::floor(motion.duration_seconds() / options.every_seconds + 1e-9) + 1 > max_still_poses)
+    throw InputError("a pose every " + seconds_label(options.every_seconds) + " of " +
+                         seconds_label(motion.duration_seconds()) + " is more than " +
+                         std::to_string(max_still_poses) + " poses",
+                     "every");
   std::vector<int> frames;
   if (!options.frames.every_frame()) {
     for (int number :
@@ -168,6 +180,10 @@ std::vector<int> still_frames(const Motion& motion, const StillOptions& options)
     for (int k = 0; k < poses; ++k)
       frames.push_back(int(std::lround(double(k) * (n - 1) / std::max(poses - 1, 1))));
   }
+  if (frames.size() > std::size_t(max_still_poses))
+    throw InputError("the list names " + std::to_string(frames.size()) + " poses, more than " +
+                         std::to_string(max_still_poses),
+                     "frames");
   return frames;
 }
 

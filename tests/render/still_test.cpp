@@ -39,6 +39,20 @@ TEST(Still, PosesEveryOrFramesInstead) {
   EXPECT_EQ(still_frames(walker_motion(30, 0.1), many), (std::vector<int>{0, 1, 2, 3}));
 }
 
+TEST(Still, MoreThanAHundredPosesAreRefused) {
+  const Motion motion = walker_motion(30, 2.0);
+  StillOptions every;
+  every.every_seconds = 0.02;  // 101 poses
+  EXPECT_THROW(still_frames(motion, every), InputError);
+  every.every_seconds = 0.0201;
+  EXPECT_EQ(still_frames(motion, every).size(), 100u);
+  StillOptions listed;
+  listed.frames = parse_frame_list("0:100");  // 101 poses
+  EXPECT_THROW(still_frames(walker_motion(30, 4.0), listed), InputError);
+  listed.frames = parse_frame_list("0:99");
+  EXPECT_EQ(still_frames(walker_motion(30, 4.0), listed).size(), 100u);
+}
+
 TEST(Still, AOneFrameMotionIsRefusedSayingWhatToDo) {
   const Motion motion = walker_motion(30, 0.0);
   ASSERT_EQ(motion.frame_count(), 1);

@@ -34,12 +34,17 @@ struct StillOptions {
   ClipOptions clip;
 };
 
+// The most poses a still shows: a figure of more is a grey smear (and --every 1e-6 would
+// have made millions).
+inline constexpr int max_still_poses = 100;
+
 // The number of poses a motion of `seconds` gets by default: one per 0.4 s and its ends,
 // 3 to 8.
 int default_pose_count(double seconds);
 
 // The frame indices of `motion` shown: InputError (subject "frames") for a list outside it,
-// "poses" for a motion of one frame (a still of it is `kinema render --frames`).
+// "poses" for a motion of one frame (a still of it is `kinema render --frames`), and for
+// more than max_still_poses.
 std::vector<int> still_frames(const Motion& motion, const StillOptions& options);
 
 struct StillJob {
