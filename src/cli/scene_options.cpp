@@ -37,12 +37,15 @@ std::vector<std::string> split_commas(const std::string& text) {
 
 void add_scene_options(CLI::App& cmd, SceneChoice& o, bool with_more) {
   if (with_more)
-    cmd.add_option("MORE", o.more,
-                   "More motions, drawn with the first (ground truth first, then predictions), "
-                   "synchronised by time. Each is a BVH file or joint positions alone, or an AMC "
-                   "motion, which takes the nearest ASF skeleton before it in the list: "
-                   "'a.asf 1.amc 2.amc b.bvh' is three motions, two of a.asf. An ASF with no "
-                   "AMC after it, and an AMC with no ASF before it, are refused");
+    cmd.add_option(
+        "MORE", o.more,
+        "More motions, drawn with the first (ground truth first, then predictions), "
+        "synchronised by time. Each is a BVH file or joint positions alone, or an AMC "
+        "motion, which takes the nearest ASF skeleton before it in the list: "
+        "'a.asf 1.amc 2.amc b.bvh' is three motions, two of a.asf. An ASF with no "
+        "AMC after it, and an AMC with no ASF before it, are refused. Each is resampled to "
+        "the video's --fps-out, or for frames to the first motion's rate (--frames "
+        "and the files then count the scene's frames from 0)");
   CLI::Option_group* group = cmd.add_option_group(
       "Several motions", "With more than one motion (MORE, or two BVH or joint-position files)");
   group
