@@ -239,7 +239,12 @@ std::string message_naming_option(const InputError& error) {
                                    {"html", "--html"},
                                    {"update", "--update"},
                                    {"allow_new", "--allow-new"},
-                                   {"threads", "--threads"}};
+                                   {"threads", "--threads"},
+                                   {"offset", "--offset"},
+                                   {"poses", "--poses"},
+                                   {"every", "--every"},
+                                   {"trail", "--trail"},
+                                   {"motions", "MOTION"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();
