@@ -1,5 +1,5 @@
 # One folder, one library, in the order they depend on each other (no arrow runs up):
-#   base -> mocap -> mocap/acclaim, mocap/bvh -> mocap/io
+#   base -> mocap -> mocap/acclaim, mocap/bvh -> mocap/io -> align
 #   base -> image -> render -> cli (the program)
 # and the two modules the program loads on demand, oiio (OpenImageIO) and video (FFmpeg).
 # kinema_host_modules(TARGET): a program that loads the modules. They call back into it for
@@ -18,6 +18,7 @@ add_subdirectory(mocap/acclaim)
 add_subdirectory(mocap/bvh)
 add_subdirectory(mocap/positions)
 add_subdirectory(mocap/io)
+add_subdirectory(align)
 add_subdirectory(image)
 if(KINEMA_OIIO)
   add_subdirectory(oiio)

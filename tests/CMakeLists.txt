@@ -38,6 +38,7 @@ endfunction()
 
 add_subdirectory(base)
 add_subdirectory(mocap)
+add_subdirectory(align)
 add_subdirectory(cli)
 # libpng: the image tests decode kinema's PNGs with it, the comparison tests write PNGs that
 # kinema does not (16-bit, grey, palette, hostile headers).
