@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "kinema/base/error.h"
@@ -15,9 +16,10 @@ namespace kinema {
 
 namespace {
 
+// Seconds in a message: three digits say enough.
 std::string number_text(double value) {
-  std::string text;
-  append_number(text, value, Digits::computed);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
   return text;
 }
 

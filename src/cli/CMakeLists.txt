@@ -3,8 +3,8 @@
 add_executable(kinema
   main.cpp usage.cpp interrupt.cpp clip_loading.cpp render_options.cpp
   info_command.cpp positions_command.cpp warp_command.cpp convert_command.cpp
-  render_command.cpp batch_command.cpp diff_command.cpp strip_command.cpp)
-target_link_libraries(kinema PRIVATE kinema_render CLI11::CLI11)
+  render_command.cpp batch_command.cpp diff_command.cpp strip_command.cpp align_command.cpp)
+target_link_libraries(kinema PRIVATE kinema_render kinema_align CLI11::CLI11)
 # Beside the modules in the build tree, and their host (kinema_host_modules).
 set_target_properties(kinema PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 kinema_host_modules(kinema)

@@ -256,6 +256,7 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     if (own.requested()) {
       choice.kind = own.kind;
       choice.map = own.map;
+      choice.map_file = own.map_file;
       choice.speed = own.speed;
       choice.fps = own.fps;
     }

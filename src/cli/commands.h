@@ -65,6 +65,7 @@ void add_diff_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 void add_strip_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_align_command(CLI::App& app);
 
 // Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
 // ASF one (convert_command.cpp). `digits`: Digits::computed for a warp's output (number_format.h).

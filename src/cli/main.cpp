@@ -70,6 +70,7 @@ int run(int argc, char** argv) {
   kinema::cli::add_warp_command(app);
   kinema::cli::add_strip_command(app);
   kinema::cli::add_convert_command(app);
+  kinema::cli::add_align_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

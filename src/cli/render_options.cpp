@@ -211,14 +211,27 @@ std::string message_naming_option(const InputError& error) {
     const char* subject;
     const char* option;
   };
-  static constexpr Flag flags[] = {{"frames", "--frames"},     {"png_level", "--png-level"},
-                                   {"number", "--number"},     {"preset", "--preset"},
-                                   {"crf", "--crf"},           {"fps_out", "--fps-out"},
-                                   {"size", "--size"},         {"transparent", "--transparent"},
-                                   {"shard", "--shard"},       {"fps_after", "--fps-after"},
-                                   {"columns", "--columns"},   {"cell", "--cell"},
-                                   {"distance", "--distance"}, {"bone_radius", "--bone-radius"},
-                                   {"look_at", "--look-at"}};
+  static constexpr Flag flags[] = {{"frames", "--frames"},
+                                   {"png_level", "--png-level"},
+                                   {"number", "--number"},
+                                   {"preset", "--preset"},
+                                   {"crf", "--crf"},
+                                   {"fps_out", "--fps-out"},
+                                   {"size", "--size"},
+                                   {"transparent", "--transparent"},
+                                   {"shard", "--shard"},
+                                   {"fps_after", "--fps-after"},
+                                   {"columns", "--columns"},
+                                   {"cell", "--cell"},
+                                   {"distance", "--distance"},
+                                   {"bone_radius", "--bone-radius"},
+                                   {"look_at", "--look-at"},
+                                   {"joints", "--joints"},
+                                   {"window", "--window"},
+                                   {"max_speed", "--max-speed"},
+                                   {"smoothing", "--smoothing"},
+                                   {"velocity_weight", "--velocity-weight"},
+                                   {"map_file", "--map-file"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();

@@ -96,6 +96,7 @@ void add_strip_command(CLI::App& app) {
     job.after_path = o->after_path;
     job.fps_after = o->fps_after;
     if (*o->warp.map_option) job.warp_label = "--map " + o->warp.map;
+    if (*o->warp.map_file_option) job.warp_label = "--map-file " + o->warp.map_file;
     if (*o->warp.speed_option) job.warp_label = "--speed " + CLI::detail::to_string(o->warp.speed);
     if (*o->warp.fps_option) job.warp_label = "--fps " + CLI::detail::to_string(o->warp.fps);
     job.reading = motion_reading;

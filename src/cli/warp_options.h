@@ -1,5 +1,5 @@
 // The warp options shared by the commands that retime a motion (`kinema warp`, `render`
-// and `strip`): one of --map, --speed, --fps, plus --fps-in for the source rate.
+// and `strip`): one of --map, --map-file, --speed, --fps, plus --fps-in for the source rate.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -16,17 +16,19 @@
 namespace kinema::cli {
 
 struct WarpOptions {
-  std::string map;      // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
-  double speed = 0.0;   // checked by speed_warp (> 0)
-  double fps = 0.0;     // checked by fps_warp (> 0)
-  double fps_in = 0.0;  // 0: keep the motion's own rate
+  std::string map;       // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
+  std::string map_file;  // a CSV of NEW,OLD frame pairs (kinema align's)
+  double speed = 0.0;    // checked by speed_warp (> 0)
+  double fps = 0.0;      // checked by fps_warp (> 0)
+  double fps_in = 0.0;   // 0: keep the motion's own rate
   CLI::Option* map_option = nullptr;
+  CLI::Option* map_file_option = nullptr;
   CLI::Option* speed_option = nullptr;
   CLI::Option* fps_option = nullptr;
   CLI::Option* fps_in_option = nullptr;
 
-  // Whether one of --map, --speed, --fps was given.
-  bool requested() const { return *map_option || *speed_option || *fps_option; }
+  // Whether one of --map, --map-file, --speed, --fps was given.
+  bool requested() const { return *map_option || *map_file_option || *speed_option || *fps_option; }
 };
 
 // Adds the options to `command` in a "Time warp" group and returns the group, so a command
@@ -41,6 +43,12 @@ inline CLI::Option_group* add_warp_options(CLI::App& command, WarpOptions& optio
       "old frame OLD lands on new "
       "frame NEW, linear in between; the first frame stays, and after the last pin the motion "
       "plays on at its own speed. Pins must increase in both columns");
+  options.map_file_option = group->add_option(
+      "--map-file", options.map_file,
+      "Retiming by a CSV of frame pairs NEW,OLD, one a line: what 'kinema align' writes "
+      "(reference_frame,motion_frame), or pairs written by hand (frame numbers as for --map, "
+      "but the new frame first; a header line 'old,new' swaps the columns); linear between "
+      "rows, as --map");
   options.speed_option =
       group
           ->add_option("--speed", options.speed,
@@ -74,6 +82,9 @@ inline WarpRequest warp_choice(const WarpOptions& options) {
   if (*options.map_option) {
     choice.kind = WarpRequest::Kind::map;
     choice.map = options.map;
+  } else if (*options.map_file_option) {
+    choice.kind = WarpRequest::Kind::map_file;
+    choice.map_file = options.map_file;
   } else if (*options.speed_option) {
     choice.kind = WarpRequest::Kind::speed;
     choice.speed = options.speed;

@@ -1,11 +1,13 @@
 #include "kinema/mocap/timewarp.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "kinema/base/error.h"
+#include "kinema/base/file.h"
 #include "kinema/base/number_format.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/rotation.h"
@@ -166,6 +168,86 @@ WarpCurve map_warp(const Motion& motion, std::span<const WarpPin> pins) {
   return WarpCurve(std::move(knots), motion.frames_per_second);
 }
 
+namespace {
+
+std::string_view trim_blanks(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  while (true) {
+    const std::size_t at = line.find_first_of(",;\t");
+    fields.push_back(trim_blanks(line.substr(0, at)));
+    if (at == std::string_view::npos) return fields;
+    line.remove_prefix(at + 1);
+  }
+}
+
+bool names_old_column(std::string_view name) {
+  const std::string lower = [&] {
+    std::string s(name);
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  }();
+  return lower.find("motion") != std::string::npos || lower.find("old") != std::string::npos;
+}
+
+}  // namespace
+
+std::vector<WarpPin> parse_warp_map_file(std::string_view text, const std::string& path,
+                                         int motion_first_frame) {
+  const auto bad = [&](int line, const std::string& message) -> void {
+    fail_at(path, line, message, "map_file");
+  };
+  std::optional<double> new_first;  // the first column's first frame number
+  bool swapped = false, data = false, header_allowed = true;
+  std::vector<WarpPin> pins;
+  int line_number = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line = trim_blanks(text.substr(start, end - start));
+    start = end + 1;
+    ++line_number;
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      constexpr std::string_view key = "reference first frame:";
+      const std::size_t at = line.find(key);
+      double first = 0;
+      if (at != std::string_view::npos && !data) {
+        if (!parse_number(trim_blanks(line.substr(at + key.size())), first))
+          bad(line_number, "expected a frame number after 'reference first frame:'");
+        new_first = first;
+      }
+      continue;
+    }
+    const std::vector<std::string_view> fields = split_fields(line);
+    double a = 0, b = 0;
+    const bool numbers = fields.size() == 2 && parse_number(fields[0], a) &&
+                         parse_number(fields[1], b) && std::isfinite(a) && std::isfinite(b);
+    if (!numbers && header_allowed && fields.size() == 2) {
+      swapped = names_old_column(fields[0]) && !names_old_column(fields[1]);
+      header_allowed = false;
+      continue;
+    }
+    if (!numbers)
+      bad(line_number,
+          "expected two frame numbers NEW,OLD (the reference's frame, then the "
+          "motion's), got " +
+              quote(line));
+    header_allowed = false;
+    data = true;
+    if (swapped) std::swap(a, b);
+    pins.push_back({b, a - new_first.value_or(motion_first_frame) + motion_first_frame});
+  }
+  if (pins.empty()) bad(0, "no frame pairs in the map file");
+  return pins;
+}
+
 WarpCurve speed_warp(const Motion& motion, double speed) {
   if (!(std::isfinite(speed) && speed > 0))
     fail("warp: speed must be a positive number, got " + format_number(speed));
@@ -278,6 +360,19 @@ WarpCurve make_warp_curve(const Motion& motion, const WarpRequest& request) {
   switch (request.kind) {
     case WarpRequest::Kind::map:
       return map_warp(motion, parse_warp_pins(request.map));
+    case WarpRequest::Kind::map_file: {
+      const std::vector<WarpPin> pins = parse_warp_map_file(
+          read_file(request.map_file), display_path(request.map_file), motion.first_frame);
+      try {
+        const WarpCurve curve = map_warp(motion, pins);
+        std::vector<WarpKnot> knots(curve.knots().begin(), curve.knots().end());
+        for (WarpKnot& knot : knots) knot.pinned = false;
+        return WarpCurve(std::move(knots), curve.new_frames_per_second());
+      } catch (const InputError& e) {
+        // map_warp speaks of pins; here they are the file's rows.
+        fail_at(display_path(request.map_file), 0, e.what(), "map_file");
+      }
+    }
     case WarpRequest::Kind::speed:
       return speed_warp(motion, request.speed);
     case WarpRequest::Kind::fps:

@@ -25,6 +25,8 @@ std::string describe(const WarpRequest& warp) {
   switch (warp.kind) {
     case WarpRequest::Kind::map:
       return "map " + warp.map;
+    case WarpRequest::Kind::map_file:
+      return "map file " + warp.map_file;
     case WarpRequest::Kind::speed:
       return "speed " + number_text(warp.speed);
     case WarpRequest::Kind::fps:

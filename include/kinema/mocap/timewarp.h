@@ -89,6 +89,18 @@ std::vector<WarpPin> parse_warp_pins(std::string_view text);
 // is allowed and changes nothing) and name old frames inside the motion; else InputError.
 WarpCurve map_warp(const Motion& motion, std::span<const WarpPin> pins);
 
+// A map file (--map-file): rows of frame pairs NEW,OLD, as `kinema align` writes them
+// (reference_frame,motion_frame): the warped motion's frame, then the frame of the motion
+// it shows, which may be fractional. Lines that are empty or start with '#' are skipped, but
+// for "# reference first frame: N", which says the first column counts from N (the
+// reference's numbering; without it the first column counts as the motion does, as --map's
+// NEW does). A first line of words is a header; a header naming the motion's or old column
+// first (motion_frame,reference_frame; old,new) swaps the columns. Comma, tab or semicolon
+// separated. Returns the rows as --map pins in the motion's numbering, for map_warp;
+// InputError "path:line: ..." (subject "map_file") on anything else.
+std::vector<WarpPin> parse_warp_map_file(std::string_view text, const std::string& path,
+                                         int motion_first_frame);
+
 // Uniform speed change (--speed): new frame i shows old frame speed·i. speed > 0, finite.
 WarpCurve speed_warp(const Motion& motion, double speed);
 
@@ -96,11 +108,13 @@ WarpCurve speed_warp(const Motion& motion, double speed);
 WarpCurve fps_warp(const Motion& motion, double new_frames_per_second);
 
 // A warp as a caller asks for it, before there is a motion: one of a keyframe map, a speed
-// change or a new rate (kinema's --map, --speed, --fps), and the rate to read the motion at.
+// change or a new rate (kinema's --map, --map-file, --speed, --fps), and the rate to read the
+// motion at.
 struct WarpRequest {
-  enum class Kind { none, map, speed, fps };
+  enum class Kind { none, map, map_file, speed, fps };
   Kind kind = Kind::none;
-  std::string map;  // "OLD:NEW[,OLD:NEW...]" (parse_warp_pins)
+  std::string map;       // "OLD:NEW[,OLD:NEW...]" (parse_warp_pins)
+  std::string map_file;  // a path (parse_warp_map_file), read by make_warp_curve
   double speed = 0.0, fps = 0.0;
   std::optional<double> fps_in;  // the input's rate, when given (read_clip's frames_per_second)
 
@@ -108,6 +122,7 @@ struct WarpRequest {
 };
 
 // The requested curve over `motion`, at the rate it was read with. InputError on bad values.
+// A map file's rows are map_warp's pins, but not marked as pins (a row a frame is a curve).
 // Call only when the request is requested().
 WarpCurve make_warp_curve(const Motion& motion, const WarpRequest& request);
 
