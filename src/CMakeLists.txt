@@ -1,6 +1,6 @@
 # One folder, one library, in the order they depend on each other (no arrow runs up):
 #   base -> mocap -> mocap/acclaim, mocap/bvh -> mocap/io -> align
-#   base -> image -> render -> cli (the program)
+#   base -> image -> render -> cli (the program); render also uses align
 # and the two modules the program loads on demand, oiio (OpenImageIO) and video (FFmpeg).
 # kinema_host_modules(TARGET): a program that loads the modules. They call back into it for
 # kinema's own functions (so that the process has one atomic writer and one input limit),

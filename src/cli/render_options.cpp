@@ -231,7 +231,8 @@ std::string message_naming_option(const InputError& error) {
                                    {"max_speed", "--max-speed"},
                                    {"smoothing", "--smoothing"},
                                    {"velocity_weight", "--velocity-weight"},
-                                   {"map_file", "--map-file"}};
+                                   {"map_file", "--map-file"},
+                                   {"align", "--align"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();

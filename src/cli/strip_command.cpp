@@ -29,6 +29,7 @@ void add_strip_command(CLI::App& app) {
     std::optional<double> fps_out;
     std::string gl = "auto";
     std::optional<double> fps_after;
+    bool align = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -43,6 +44,11 @@ void add_strip_command(CLI::App& app) {
       "Compare with this motion (.amc, or a .bvh with the same joints) instead of a warp "
       "of the clip");
   warp->require_option(1);
+  cmd->add_flag("--align", o->align,
+                "Align the --after motion to the first one (dynamic time warping, as 'kinema "
+                "align' with its defaults) and show it aligned: the bottom row plays the "
+                "matching frames, and the plot shows the warp curve over a heat map of how "
+                "alike each pair of frames is, with the DTW path");
   cmd->add_option("--fps-after", o->fps_after,
                   "Frames per second of the --after motion (default: what its file records, "
                   "else 120, as for the first motion; --fps-in is the first motion's alone)")
@@ -95,6 +101,7 @@ void add_strip_command(CLI::App& app) {
     job.warp = warp_choice(o->warp);
     job.after_path = o->after_path;
     job.fps_after = o->fps_after;
+    job.align = o->align;
     if (*o->warp.map_option) job.warp_label = "--map " + o->warp.map;
     if (*o->warp.map_file_option) job.warp_label = "--map-file " + o->warp.map_file;
     if (*o->warp.speed_option) job.warp_label = "--speed " + CLI::detail::to_string(o->warp.speed);

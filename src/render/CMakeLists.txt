@@ -9,7 +9,7 @@ add_library(kinema_render STATIC
   clip_view.cpp sequence.cpp strip.cpp render_job.cpp strip_job.cpp video_options.cpp video_module_loader.cpp)
 kinema_embed_files(kinema_render shader_sources.h kinema::render embedded_shader ${KINEMA_SHADERS})
 target_include_directories(kinema_render PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(kinema_render PUBLIC kinema_mocap_io kinema_image)
+target_link_libraries(kinema_render PUBLIC kinema_mocap_io kinema_align kinema_image)
 foreach(module IN LISTS KINEMA_GL_BACKENDS)
   string(TOUPPER "${module}" backend)
   target_sources(kinema_render PRIVATE context_${module}.cpp)

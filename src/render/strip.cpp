@@ -79,15 +79,89 @@ Polyline2D circle(float x, float y, float radius, const Color& color, float widt
 // warp changes the rate: in frames its identity would be a slope of the rate ratio).
 struct PlotAxes {
   bool seconds = false;
-  int first = 1;
+  int first = 1, old_first = 1;  // old_first differs for an alignment's other motion
   double old_rate = 1, new_rate = 1;
   double old_value(double old_index) const {
-    return seconds ? old_index / old_rate : first + old_index;
+    return seconds ? old_index / old_rate : old_first + old_index;
   }
   double new_value(double new_index) const {
     return seconds ? new_index / new_rate : first + new_index;
   }
+  double old_index(double old_value) const {
+    return seconds ? old_value * old_rate : old_value - old_first;
+  }
+  double new_index(double new_value) const {
+    return seconds ? new_value * new_rate : new_value - first;
+  }
 };
+
+// The axes of a plot of `curve` from `before` to `after`, or of an alignment's.
+PlotAxes plot_axes(const Motion& before, const Motion& after, const StripAlignment* alignment) {
+  if (!alignment)
+    return {before.frames_per_second != after.frames_per_second, before.first_frame,
+            before.first_frame, before.frames_per_second, after.frames_per_second};
+  return {before.frames_per_second != alignment->motion_frames_per_second, before.first_frame,
+          alignment->motion_first_frame, alignment->motion_frames_per_second,
+          after.frames_per_second};
+}
+
+// Light where two frames are alike, dark where they differ: the DTW path runs along the
+// light valley. Square roots of the distances (distances in heights, not their squares),
+// up to the 95th percentile, so that a few far-apart poses do not wash the rest out.
+std::array<float, 3> heat_color(float value) {
+  static constexpr std::array<std::array<float, 3>, 3> stops{
+      {{0.99f, 0.96f, 0.82f}, {0.47f, 0.67f, 0.80f}, {0.13f, 0.17f, 0.38f}}};
+  const float t = std::clamp(value, 0.0f, 1.0f) * 2.0f;
+  const int k = std::min(int(t), 1);
+  const float u = t - float(k);
+  std::array<float, 3> rgb{};
+  for (int c = 0; c < 3; ++c)
+    rgb[std::size_t(c)] = stops[std::size_t(k)][std::size_t(c)] * (1 - u) +
+                          stops[std::size_t(k) + 1][std::size_t(c)] * u;
+  return rgb;
+}
+
+// The heat map of the alignment's distances in the plotting area (left, top, width,
+// height) of `image`, reading each pixel's frames through the axes.
+void paint_heat_map(Image& image, const StripAlignment& alignment, const PlotAxes& axes, int left,
+                    int top, int width, int height, double lo, double hi) {
+  const DistanceMap& map = alignment.map;
+  if (map.values.empty()) return;
+  std::vector<float> roots(map.values.size());
+  for (std::size_t k = 0; k < roots.size(); ++k) roots[k] = std::sqrt(map.values[k]);
+  std::vector<float> sorted = roots;
+  const std::size_t at = sorted.size() * 95 / 100;
+  std::nth_element(sorted.begin(), sorted.begin() + long(at), sorted.end());
+  const float scale = sorted[at] > 0 ? 1.0f / sorted[at] : 1.0f;
+  const double common = alignment.common_frames_per_second;
+  for (int y = top; y < top + height; ++y) {
+    const double new_value = lo + double(top + height - y) / height * (hi - lo);
+    const double row = axes.new_index(new_value) * common / axes.new_rate / map.step_rows;
+    const long r = std::lround(row);
+    if (r < 0 || r >= map.rows) continue;
+    for (int x = left; x < left + width; ++x) {
+      const double old_value = lo + double(x - left) / width * (hi - lo);
+      const long c =
+          std::lround(axes.old_index(old_value) * common / axes.old_rate / map.step_cols);
+      if (c < 0 || c >= map.cols) continue;
+      const std::array<float, 3> rgb =
+          heat_color(roots[std::size_t(r) * std::size_t(map.cols) + std::size_t(c)] * scale);
+      std::uint8_t* p = image.pixel(x, y);
+      for (int k = 0; k < 3; ++k) p[k] = to_level(rgb[std::size_t(k)]);
+    }
+  }
+}
+
+// `over` (RGBA, straight alpha) laid over `under` (RGB) of the same size.
+void composite(Image& under, const Image& over) {
+  for (int y = 0; y < under.height; ++y)
+    for (int x = 0; x < under.width; ++x) {
+      std::uint8_t* u = under.pixel(x, y);
+      const std::uint8_t* o = over.pixel(x, y);
+      const int a = o[3];
+      for (int k = 0; k < 3; ++k) u[k] = std::uint8_t((o[k] * a + u[k] * (255 - a) + 127) / 255);
+    }
+}
 
 struct PlotFrame {
   int left, top, width, height;  // the plotting area inside the plot image, in pixels
@@ -127,16 +201,16 @@ int plot_height_for(int rows_height, int width, int font) {
 Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
                   const WarpCurve& curve, const std::vector<double>& instants, int width,
                   int height, int font, const Color& background, const Color& ink,
-                  std::optional<double> cursor = std::nullopt) {
+                  const StripAlignment* alignment, std::optional<double> cursor = std::nullopt) {
   const Color faint = mix(background, ink, 0.18f);
   const Color mid = mix(background, ink, 0.45f);
   const Color curve_color{0.80f, 0.16f, 0.30f};
   const Color pin_color{0.10f, 0.10f, 0.10f};
-  const PlotAxes axes{before.frames_per_second != after.frames_per_second, before.first_frame,
-                      before.frames_per_second, after.frames_per_second};
-  const double lo = axes.old_value(0);
+  const PlotAxes axes = plot_axes(before, after, alignment);
+  const double lo = std::min(axes.old_value(0), axes.new_value(0));
+  const int old_frames = alignment ? alignment->motion_frames : before.frame_count();
   const double hi =
-      std::max({axes.old_value(before.frame_count() - 1), axes.new_value(after.frame_count() - 1),
+      std::max({axes.old_value(old_frames - 1), axes.new_value(after.frame_count() - 1),
                 lo + (axes.seconds ? 0.1 : 1.0)});
   const int columns_below = legend_columns_below(width, font);
   const bool right = columns_below == 0;
@@ -152,6 +226,7 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
   scene.width = width;
   scene.height = height;
   scene.background = background;
+  scene.transparent = alignment != nullptr;  // laid over the heat map
   // About one tick per five text heights along each axis (nice_step(2 L) lies in
   // (0.8 L, 2 L]), and at least two ticks on an axis with room for two numbers.
   const auto tick_step = [&](int pixels) {
@@ -178,6 +253,15 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
         {{a + (b - a) * (s / length), a + (b - a) * (std::min(s + dash, length) / length)},
          mid,
          1.5f});
+  if (alignment) {
+    // The DTW's staircase, thin, under the curve made of it.
+    Polyline2D path{{}, mix(ink, curve_color, 0.35f), 1.0f};
+    const double common = alignment->common_frames_per_second;
+    for (const auto& [i, j] : alignment->path)
+      path.points.push_back(f.at(axes.old_value(j * axes.old_rate / common),
+                                 axes.new_value(i * axes.new_rate / common)));
+    scene.lines.push_back(path);
+  }
   Polyline2D warp{{}, curve_color, 2.5f};
   for (const WarpKnot& k : curve.knots())
     warp.points.push_back(f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame)));
@@ -207,7 +291,14 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
     scene.lines.push_back({{{p.x(), float(f.top)}, {p.x(), float(f.top + f.height)}}, ink, 1.5f});
     scene.lines.push_back(circle(p.x(), p.y(), 5.0f, ink, 2.5f));
   }
-  Image plot = to_image(renderer.render(scene), 3);
+  const Pixels& pixels = renderer.render(scene);
+  Image plot = to_image(pixels, 3);
+  if (alignment) {
+    const Image lines = to_image(pixels, 4);
+    fill(plot, {background.r, background.g, background.b});
+    paint_heat_map(plot, *alignment, axes, f.left, f.top, f.width, f.height, f.lo, f.hi);
+    composite(plot, lines);
+  }
 
   const int small = std::max(10, font * 4 / 5);
   const auto tick_text = [](double v) {
@@ -223,8 +314,10 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
     const Eigen::Vector2f y = f.at(f.lo, v);
     text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, mid, AlignX::right);
   });
-  const std::string x_title = axes.seconds ? "original (s)" : "old frame (original)";
-  const std::string y_title = axes.seconds ? "warped (s)" : "new frame (warped)";
+  const std::string x_title = alignment ? (axes.seconds ? "motion (s)" : "motion frame")
+                                        : (axes.seconds ? "original (s)" : "old frame (original)");
+  const std::string y_title = alignment ? (axes.seconds ? "reference (s)" : "reference frame")
+                                        : (axes.seconds ? "warped (s)" : "new frame (warped)");
   text(plot, f.left + f.width / 2, f.top + f.height + font * 3 - font / 3,
        fit_text_middle(x_title, font, width), font, ink, AlignX::center);
   text(plot, std::max(2, f.left - font * 4), f.top - font * 2 / 3,
@@ -233,7 +326,7 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
     if (!k.pinned) continue;
     const Eigen::Vector2f p = f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
     char s[48];  // as the pin is written on the command line, OLD:NEW
-    std::snprintf(s, sizeof s, "%g:%g", axes.first + k.old_frame, axes.first + k.new_frame);
+    std::snprintf(s, sizeof s, "%g:%g", axes.old_first + k.old_frame, axes.first + k.new_frame);
     text(plot, int(p.x()) + 9, int(p.y()) - 6, s, small, pin_color);
   }
   // Legend, right of the plot, or beneath it in columns_below columns.
@@ -250,7 +343,11 @@ Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
   };
   legend(columns_below == 1 ? "curve" : "warp curve", curve_color);
   legend(right ? "identity (dashed)" : "identity", mid);
-  legend(right ? "pins (diamonds)" : "pins", pin_color);
+  if (alignment) {
+    legend(right ? "DTW path (light: alike)" : "DTW path", mix(ink, curve_color, 0.35f));
+  } else {
+    legend(right ? "pins (diamonds)" : "pins", pin_color);
+  }
   legend(right ? "columns (dots)" : "columns", curve_color);
   return plot;
 }
@@ -430,7 +527,7 @@ Image render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& b
   }
   if (curve) {
     const Image plot = render_plot(renderer, before, after, *curve, instants, plot_width,
-                                   plot_height, font, background, ink);
+                                   plot_height, font, background, ink, options.alignment.get());
     kinema::paste(strip, margin, title_height + rows * (options.cell_height + gap_px), plot);
   }
   return strip;
@@ -555,8 +652,9 @@ Image StripAnimation::frame(int index) const {
   if (curve_) {
     const int cells = options_.overlay ? 1 : 2;
     const int plot_width = cells * options_.cell_width + (cells - 1) * gap_px;
-    const Image plot = render_plot(*renderer_, before, after, *curve_, {}, plot_width,
-                                   p.plot_height, p.font, p.clip.background, inks.ink, t);
+    const Image plot =
+        render_plot(*renderer_, before, after, *curve_, {}, plot_width, p.plot_height, p.font,
+                    p.clip.background, inks.ink, options_.alignment.get(), t);
     kinema::paste(image, 0, p.plot_top, plot);
   }
   return image;

@@ -37,6 +37,25 @@ std::string describe(const WarpRequest& warp) {
   return "";
 }
 
+// Aligns `after` to the clip's motion: the warp that does it, and the plot's view of it
+// in `options`.
+WarpCurve aligned(const Clip& clip, const Motion& after, StripOptions& options,
+                  const AlignOptions& align_options) {
+  const Clip other{clip.skeleton, after, clip.format, {}, {}};
+  Alignment alignment = align_clips(clip, other, align_options);
+  auto view = std::make_shared<StripAlignment>();
+  view->map = std::move(alignment.map);
+  view->path = alignment.path;
+  view->common_frames_per_second = alignment.common_frames_per_second;
+  view->motion_frames_per_second = after.frames_per_second;
+  view->motion_first_frame = after.first_frame;
+  view->motion_frames = after.frame_count();
+  options.alignment = view;
+  options.after_name += " aligned";
+  options.title += ", aligned by DTW";
+  return alignment_warp(alignment, clip.motion);
+}
+
 }  // namespace
 
 std::optional<VideoOptions> StripJob::video() const {
@@ -57,6 +76,9 @@ void StripJob::validate() const {
   if (warp.requested() == !after_path.empty())
     throw InputError("a strip shows either a warp of the motion or another motion, one of them",
                      "warp");
+  if (align && after_path.empty())
+    throw InputError("aligning needs another motion to align to the first", "align");
+  if (align) align_options.validate();
   if (fps_after && after_path.empty())
     throw InputError("the rate of the other motion goes with another motion", "fps_after");
   if (strip.columns < 1 || strip.columns > 64)
@@ -98,6 +120,10 @@ void StripJob::run(std::unique_ptr<Renderer>& renderer, GlBackend gl,
     options.before_name = name;
     options.after_name = std::filesystem::path(after_path).filename().string();
     options.title = options.before_name + " against " + options.after_name;
+    if (align) {
+      curve = aligned(clip, after, options, align_options);
+      after = warp_motion(skeleton, after, *curve);
+    }
   } else {
     curve = make_warp_curve(before, warp);
     after = warp_motion(skeleton, before, *curve);

@@ -173,6 +173,28 @@ TEST_F(AlignCli, BadInputExitsTwoWithOneLine) {
   EXPECT_NE(w.err.find("bad.csv:2:"), std::string::npos) << w.err;
 }
 
+TEST_F(AlignCli, StripAlignShowsTheMotionAligned) {
+  const std::string clip = q(test::sample_asf) + " " + q(test::sample_amc);
+  const std::string plain = dir + "/plain.png", aligned = dir + "/aligned.png";
+  const std::string small = " --columns 3 --cell 160x120 ";
+  const test::RunResult a =
+      run_kinema("strip " + clip + " --after " + q(warped) + small + "-o " + q(plain));
+  ASSERT_EQ(a.status, 0) << a.err;
+  const test::RunResult b = run_kinema("strip " + clip + " --after " + q(warped) + " --align" +
+                                       small + "-o " + q(aligned));
+  ASSERT_EQ(b.status, 0) << b.err;
+  // The aligned strip has a plot (the other has none), so it is taller: the PNG's IHDR.
+  const auto png_height = [](const std::string& bytes) {
+    return bytes.size() < 24 ? 0
+                             : (std::uint8_t(bytes[20]) << 24) | (std::uint8_t(bytes[21]) << 16) |
+                                   (std::uint8_t(bytes[22]) << 8) | std::uint8_t(bytes[23]);
+  };
+  EXPECT_GT(png_height(test::read_text(aligned)), png_height(test::read_text(plain)) + 100);
+  const test::RunResult c = run_kinema("strip " + clip + " --speed 2 --align -o " + q(plain));
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("--align"), std::string::npos) << c.err;
+}
+
 TEST(AlignCliCmu, RunAgainstWalkAtAnotherRate) {
   KINEMA_REQUIRE_SHARED();
   const std::string asf = test::shared_path("mocap/cmu/07-walk.asf");

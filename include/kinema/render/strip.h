@@ -8,13 +8,15 @@
 // figure drawn over a translucent ghost of the original. Under the rows, when a warp curve
 // is given, a plot of it: new frame against old frame (in seconds when the two rates
 // differ, as after --fps, so that an unchanged speed is the identity), the pins marked, the
-// identity dashed.
+// identity dashed. For an alignment (strip --align), the plot lies over the DTW's frame
+// distances as a heat map, with the DTW's path.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "kinema/align/align.h"
 #include "kinema/mocap/motion.h"
 #include "kinema/mocap/skeleton.h"
 #include "kinema/mocap/timewarp.h"
@@ -31,6 +33,17 @@ enum class StripCamera {
   fixed,
 };
 
+// What the plot shows of an alignment: the warp curve's old frames are then the aligned
+// motion's own (its rate and numbering, not the original's).
+struct StripAlignment {
+  DistanceMap map;                        // rows: reference, columns: motion (common rate)
+  std::vector<std::array<int, 2>> path;   // the DTW path, in frames of the common rate
+  double common_frames_per_second = 120;  // the rate they were compared at
+  double motion_frames_per_second = 120;  // the motion before it was aligned
+  int motion_first_frame = 1;
+  int motion_frames = 0;
+};
+
 struct StripOptions {
   int columns = 6;
   int cell_width = 320;
@@ -44,6 +57,8 @@ struct StripOptions {
   // the original's travel, so that it runs left to right.
   ClipOptions clip;
   float ghost_opacity = 0.3f;
+  // With an alignment, the plot shows it (the curve must be the alignment's warp).
+  std::shared_ptr<const StripAlignment> alignment;
 };
 
 // The instants (seconds from each motion's start) the columns show: evenly spaced from 0

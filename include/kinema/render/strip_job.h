@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "kinema/align/align.h"
 #include "kinema/mocap/clip.h"
 #include "kinema/mocap/motion.h"
 #include "kinema/mocap/positions/read_positions.h"
@@ -31,6 +32,9 @@ struct StripJob {
   WarpRequest warp;
   std::string after_path;
   std::optional<double> fps_after;
+  // With another motion: align it to the original first (align.h), and show it aligned.
+  bool align = false;
+  AlignOptions align_options;
   // How the warp is named in the title ("--map 130:190"); empty: in the library's words.
   std::string warp_label;
   MotionReadOptions reading;  // lenient reading
@@ -41,7 +45,7 @@ struct StripJob {
   std::optional<double> fps_out;
 
   // Every check that needs no file: InputError with the subject of what is wrong ("warp",
-  // "fps_after", "fps_out", "output", "columns", "cell").
+  // "align", "fps_after", "fps_out", "output", "columns", "cell").
   void validate() const;
   // The video the output names, checked (the size is checked when the strip is laid out);
   // none for an image.
