@@ -34,3 +34,8 @@ target_link_libraries(kinema_encode_floor PRIVATE kinema_image PkgConfig::OIIO)
 # reading, decoding (OpenImageIO, libspng) and comparing a pair of frames.
 add_executable(decode_compare_bench decode_compare_bench.cpp)
 target_link_libraries(decode_compare_bench PRIVATE kinema_oiio)
+
+# kinema align on two 10,000-frame motions, and the banded DTW alone at three lengths.
+add_executable(kinema_align_bench align_bench.cpp)
+target_link_libraries(kinema_align_bench PRIVATE kinema_align benchmark::benchmark)
+target_compile_definitions(kinema_align_bench PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
