@@ -282,6 +282,14 @@ Alignment align_clips(const Clip& reference, const Clip& motion, const AlignOpti
                      "window");
   result.cost = path.cost;
   result.path = std::move(path.cells);
+  for (const auto& [i, j] : result.path) {
+    const bool edge =
+        (j == band.lo[std::size_t(i)] && j > 0) || (j == band.hi[std::size_t(i)] && j < m - 1);
+    if (edge && result.window_frames < std::max(n, m)) {
+      result.band_edge_at = int(std::lround(i / (rate / reference.motion.frames_per_second)));
+      break;
+    }
+  }
   CurveFit fit;
   fit.knot_spacing = std::max(1, int(std::lround(options.smoothing_seconds * rate)));
   fit.max_speed = options.max_speed;

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include "kinema/align/align.h"
 #include "kinema/base/error.h"
@@ -28,8 +29,10 @@ std::string alignment_csv(const Alignment& alignment, const Motion& reference, c
   csv += " (squared distances in figure heights, summed over " +
          std::to_string(alignment.path.size()) + " path steps)\n";
   csv += "# joints " + std::to_string(alignment.joints.size()) + ", window ";
-  append_number(csv, alignment.window_frames / alignment.common_frames_per_second,
-                Digits::computed);
+  char window[32];
+  std::snprintf(window, sizeof window, "%.3g",
+                alignment.window_frames / alignment.common_frames_per_second);
+  csv += window;
   csv += " s, compared at ";
   append_number(csv, alignment.common_frames_per_second, Digits::computed);
   csv += " frames/s\n";
@@ -99,6 +102,15 @@ AlignJob::Result AlignJob::run() const {
   result.warnings.insert(result.warnings.end(), motion.warnings.begin(), motion.warnings.end());
   result.alignment = align_clips(reference, motion, options);
   result.summary = summarise(result.alignment, reference.motion, motion.motion);
+  if (const std::optional<int> edge = result.alignment.band_edge_at) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the match runs along the window's edge from reference frame %d: the warp "
+                  "may be wider than the window of %.3g s; widen it",
+                  reference.motion.first_frame + *edge,
+                  result.alignment.window_frames / result.alignment.common_frames_per_second);
+    result.warnings.push_back(text);
+  }
   write_file_atomic(output_path,
                     alignment_csv(result.alignment, reference.motion, motion.motion, settings));
   return result;

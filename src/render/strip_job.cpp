@@ -40,9 +40,13 @@ std::string describe(const WarpRequest& warp) {
 // Aligns `after` to the clip's motion: the warp that does it, and the plot's view of it
 // in `options`.
 WarpCurve aligned(const Clip& clip, const Motion& after, StripOptions& options,
-                  const AlignOptions& align_options) {
+                  const AlignOptions& align_options, std::vector<std::string>& warnings) {
   const Clip other{clip.skeleton, after, clip.format, {}, {}};
   Alignment alignment = align_clips(clip, other, align_options);
+  if (alignment.band_edge_at)
+    warnings.push_back("the alignment runs along its window's edge from frame " +
+                       std::to_string(clip.motion.first_frame + *alignment.band_edge_at) +
+                       ": the warp may be wider than the window ('kinema align --window')");
   auto view = std::make_shared<StripAlignment>();
   view->map = std::move(alignment.map);
   view->path = alignment.path;
@@ -121,7 +125,7 @@ void StripJob::run(std::unique_ptr<Renderer>& renderer, GlBackend gl,
     options.after_name = std::filesystem::path(after_path).filename().string();
     options.title = options.before_name + " against " + options.after_name;
     if (align) {
-      curve = aligned(clip, after, options, align_options);
+      curve = aligned(clip, after, options, align_options, warnings);
       after = warp_motion(skeleton, after, *curve);
     }
   } else {

@@ -219,6 +219,7 @@ struct Recovery {
 Recovery recover(const Clip& source, const Clip& warped, const WarpCurve& curve,
                  double motion_frames_per_new_frame) {
   const Alignment alignment = align_clips(source, warped, {});
+  EXPECT_FALSE(alignment.band_edge_at) << *alignment.band_edge_at;
   Recovery r;
   const int n = source.motion.frame_count();
   EXPECT_EQ(int(alignment.motion_frames.size()), n);
@@ -293,10 +294,16 @@ TEST(AlignRecovery, PiecewiseLinearMapIsFoundNearItsCorners) {
   const WarpCurve curve = map_warp(source.motion, pins);
   Clip warped = source;
   warped.motion = warp_motion(source.skeleton, source.motion, curve);
-  // The first pin is 60 frames off the diagonal: a band of a tenth (40 frames) misses it.
+  // The first pin is 60 frames off the diagonal: a band of a tenth (40 frames) misses it,
+  // and says so.
+  const Alignment narrow = align_clips(source, warped, {});
+  ASSERT_TRUE(narrow.band_edge_at);
+  EXPECT_GT(*narrow.band_edge_at, 20);
+  EXPECT_LT(*narrow.band_edge_at, 100);
   AlignOptions options;
   options.window_seconds = 1.0;
   const Alignment alignment = align_clips(source, warped, options);
+  EXPECT_FALSE(alignment.band_edge_at);
   for (const WarpPin& pin : pins) {
     const int reference = int(pin.old_frame) - source.motion.first_frame;
     EXPECT_NEAR(alignment.motion_frames[std::size_t(reference)],

@@ -72,6 +72,9 @@ struct Alignment {
   int window_frames = 0;            // the band's half width, in frames of the common rate
   std::vector<std::string> joints;  // the names used
   DistanceMap map;
+  // The first reference frame index (own rate) where the path runs along the band's edge,
+  // away from the motions' ends: the best match may lie outside the window. None: it never does.
+  std::optional<int> band_edge_at;
 };
 
 // Aligns `motion` to `reference`. Their skeletons may differ but must share the selected
