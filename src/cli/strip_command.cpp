@@ -30,6 +30,7 @@ void add_strip_command(CLI::App& app) {
     std::string gl = "auto";
     std::optional<double> fps_after;
     bool align = false;
+    std::optional<double> align_window;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -49,6 +50,10 @@ void add_strip_command(CLI::App& app) {
                 "align' with its defaults) and show it aligned: the bottom row plays the "
                 "matching frames, and the plot shows the warp curve over a heat map of how "
                 "alike each pair of frames is, with the DTW path");
+  cmd->add_option("--align-window", o->align_window,
+                  "With --align: the band's half width in seconds, as align's --window "
+                  "(default a tenth of the longer motion)")
+      ->check(number_in(0.0, 1e6));
   cmd->add_option("--fps-after", o->fps_after,
                   "Frames per second of the --after motion (default: what its file records, "
                   "else 120, as for the first motion; --fps-in is the first motion's alone)")
@@ -102,6 +107,7 @@ void add_strip_command(CLI::App& app) {
     job.after_path = o->after_path;
     job.fps_after = o->fps_after;
     job.align = o->align;
+    job.align_options.window_seconds = o->align_window;
     if (*o->warp.map_option) job.warp_label = "--map " + o->warp.map;
     if (*o->warp.map_file_option) job.warp_label = "--map-file " + o->warp.map_file;
     if (*o->warp.speed_option) job.warp_label = "--speed " + CLI::detail::to_string(o->warp.speed);

@@ -46,7 +46,7 @@ WarpCurve aligned(const Clip& clip, const Motion& after, StripOptions& options,
   if (alignment.band_edge_at)
     warnings.push_back("the alignment runs along its window's edge from frame " +
                        std::to_string(clip.motion.first_frame + *alignment.band_edge_at) +
-                       ": the warp may be wider than the window ('kinema align --window')");
+                       ": the warp may be wider than the window (strip --align-window)");
   auto view = std::make_shared<StripAlignment>();
   view->map = std::move(alignment.map);
   view->path = alignment.path;
@@ -83,6 +83,8 @@ void StripJob::validate() const {
   if (align && after_path.empty())
     throw InputError("aligning needs another motion to align to the first", "align");
   if (align) align_options.validate();
+  if (!align && align_options.window_seconds)
+    throw InputError("a window is for aligning (--align)", "align");
   if (fps_after && after_path.empty())
     throw InputError("the rate of the other motion goes with another motion", "fps_after");
   if (strip.columns < 1 || strip.columns > 64)

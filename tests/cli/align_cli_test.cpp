@@ -193,6 +193,10 @@ TEST_F(AlignCli, StripAlignShowsTheMotionAligned) {
   const test::RunResult c = run_kinema("strip " + clip + " --speed 2 --align -o " + q(plain));
   EXPECT_EQ(c.status, 2);
   EXPECT_NE(c.err.find("--align"), std::string::npos) << c.err;
+  const test::RunResult d = run_kinema("strip " + clip + " --after " + q(warped) +
+                                       " --align-window 1 -o " + q(plain));
+  EXPECT_EQ(d.status, 2);
+  EXPECT_NE(d.err.find("--align"), std::string::npos) << d.err;
 }
 
 TEST(AlignCliCmu, RunAgainstWalkAtAnotherRate) {
