@@ -85,7 +85,6 @@ void add_align_command(CLI::App& app) {
     bool quiet = false;
   };
   auto o = std::make_shared<Options>();
-  const AlignOptions defaults;
   CLI::App* cmd = app.add_subcommand(
       "align",
       "Find the time warp between two performances (dynamic time warping): for each frame of "

@@ -193,10 +193,26 @@ TEST_F(AlignCli, StripAlignShowsTheMotionAligned) {
   const test::RunResult c = run_kinema("strip " + clip + " --speed 2 --align -o " + q(plain));
   EXPECT_EQ(c.status, 2);
   EXPECT_NE(c.err.find("--align"), std::string::npos) << c.err;
-  const test::RunResult d = run_kinema("strip " + clip + " --after " + q(warped) +
-                                       " --align-window 1 -o " + q(plain));
+  const test::RunResult d =
+      run_kinema("strip " + clip + " --after " + q(warped) + " --align-window 1 -o " + q(plain));
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("--align"), std::string::npos) << d.err;
+}
+
+TEST_F(AlignCli, JointPositionsAgainstAnAcclaimClip) {
+  const std::string positions = dir + "/warped.csv";
+  ASSERT_EQ(run_kinema("positions " + q(test::sample_asf) + " " + q(warped) + " -o " + q(positions))
+                .status,
+            0);
+  // The sample skeleton's parents, in the positions' joint order (the ASF's bone order).
+  const std::string parents = "-1,0,1,2,3,4,0,6,7,8,9,0,11,12,13,14,13,16,17,18,13,20,21,22";
+  const test::RunResult r = run_kinema("align " + q(test::sample_asf) + " " + q(test::sample_amc) +
+                                       " " + q(positions) + " --parents " + parents + " -o - -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Rows rows = parse_rows(r.out);
+  ASSERT_EQ(rows.pairs.size(), 396u);
+  EXPECT_NEAR(rows.pairs[99][1], 130, 3.0);   // the pin 100:130
+  EXPECT_NEAR(rows.pairs[299][1], 310, 3.0);  // the pin 300:310
 }
 
 TEST(AlignCliCmu, RunAgainstWalkAtAnotherRate) {
