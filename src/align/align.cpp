@@ -273,6 +273,12 @@ Alignment align_clips(const Clip& reference, const Clip& motion, const AlignOpti
   result.window_frames = int(std::lround(std::min(window, double(std::max(n, m)))));
   const double slope = options.open_end ? 1.0 : double(m - 1) / double(n - 1);
   const DtwBand band = sakoe_chiba_band(n, m, result.window_frames, slope);
+  // A byte a cell: two hours at 120 frames/s with a band of a tenth would want 100 GB.
+  if (band.cells() > max_band_cells)
+    throw InputError("the band would hold " + std::to_string(band.cells()) + " frame pairs, over " +
+                         std::to_string(max_band_cells) + ": narrow the window (it is " +
+                         number_text(result.window_frames / rate) + " s)",
+                     "window");
   DtwPath path = banded_dtw(a, b, band, options.open_end);
   if (!path.reached)
     throw InputError("a window of " + number_text(result.window_frames / rate) +

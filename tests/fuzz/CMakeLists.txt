@@ -1,7 +1,7 @@
 # The fuzz targets. With KINEMA_BUILD_FUZZ (clang, scripts/fuzz.sh) each is a libFuzzer
 # program; otherwise each is built with a small main() that replays the seed corpus and
 # every regression input from past findings, as a ctest test with any compiler.
-set(fuzz_targets asf amc bvh options csv png positions)
+set(fuzz_targets asf amc bvh options csv png positions map_file)
 foreach(target IN LISTS fuzz_targets)
   if(KINEMA_BUILD_FUZZ)
     add_executable(${target}_fuzz ${target}_fuzz.cpp)

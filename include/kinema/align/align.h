@@ -24,6 +24,9 @@
 
 namespace kinema {
 
+// The most frame pairs a band may hold: the DTW keeps a byte for each (docs/limits.md).
+inline constexpr long long max_band_cells = 1'000'000'000;
+
 struct AlignOptions {
   // Joint names and presets ("body": every joint but the root; "arms", "legs": the joints
   // whose names say a side and an arm or leg word, align_presets()). Empty: "body".
@@ -80,7 +83,8 @@ struct Alignment {
 // Aligns `motion` to `reference`. Their skeletons may differ but must share the selected
 // joints' names (those of `reference` that `motion` has too). InputError: no joint names
 // shared ("joints"), an empty selection ("joints"), a band too narrow to join the two ends
-// ("window"), a motion with fewer than two frames ("motion").
+// ("window"), a band of more than max_band_cells ("window"), a motion with fewer than two
+// frames ("motion").
 Alignment align_clips(const Clip& reference, const Clip& motion, const AlignOptions& options);
 
 // The alignment as a warp of `motion` (WarpCurve's new frames are the reference's, at its
