@@ -79,7 +79,7 @@ TEST(Cli, UsageErrorsInKinemasWords) {
       {"postions " + clip, "kinema: unknown command 'postions'; did you mean 'positions'?"},
       {"frobnicate",
        "kinema: unknown command 'frobnicate' (the commands are help, info, "
-       "positions, render, batch, diff, warp, strip and convert)"},
+       "positions, render, batch, diff, warp, strip, convert and align)"},
       {"", "kinema: no command given (the commands are help, info, positions"},
       {"render " + clip + "--sise 64x48",
        "kinema render: unknown option '--sise'; did you mean '--size'? (see 'kinema render "
@@ -103,9 +103,9 @@ TEST(Cli, UsageErrorsInKinemasWords) {
       {"render " + clip + "--size", "kinema render: --size: needs a value"},
       {"render", "kinema render: missing SKELETON (see 'kinema render --help')"},
       {"warp " + clip, "kinema warp: missing --output"},
-      {"warp " + clip + "-o w.amc", "kinema warp: give one of --map, --speed or --fps"},
+      {"warp " + clip + "-o w.amc", "kinema warp: give one of --map, --map-file, --speed or --fps"},
       {"warp " + clip + "-o w.amc --speed 2 --fps 30",
-       "kinema warp: give only one of --map, --speed or --fps"},
+       "kinema warp: give only one of --map, --map-file, --speed or --fps"},
       {"positions " + clip + "extra", "kinema positions: unexpected argument 'extra'"},
       {"info", "kinema info: missing SKELETON (or --gl)"},
       {"--max-input-size 10Q info " + clip,
