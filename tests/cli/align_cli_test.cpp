@@ -120,6 +120,19 @@ TEST_F(AlignCli, AHandWrittenMapFileIsMapWithTheNewFrameFirst) {
                                         " --map-file " + q(csv) + " -o " + q(b));
   ASSERT_EQ(r2.status, 0) << r2.err;
   EXPECT_EQ(test::read_text(b), test::read_text(warped));
+  // render takes it as it takes --map: the same frame, pixel for pixel.
+  const std::string by_file = dir + "/file.png", by_map = dir + "/map.png";
+  const std::string frame = " --frames 200 --size 96x72 -q -o ";
+  const test::RunResult r3 =
+      run_kinema("render " + q(test::sample_asf) + " " + q(test::sample_amc) + " --map-file " +
+                 q(csv) + frame + q(by_file));
+  ASSERT_EQ(r3.status, 0) << r3.err;
+  const test::RunResult r4 =
+      run_kinema("render " + q(test::sample_asf) + " " + q(test::sample_amc) +
+                 " --map 100:130,300:310" + frame + q(by_map));
+  ASSERT_EQ(r4.status, 0) << r4.err;
+  EXPECT_EQ(test::read_text(by_file), test::read_text(by_map));
+  EXPECT_FALSE(test::read_text(by_file).empty());
 }
 
 TEST_F(AlignCli, BadInputExitsTwoWithOneLine) {
