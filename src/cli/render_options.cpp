@@ -244,7 +244,15 @@ std::string message_naming_option(const InputError& error) {
                                    {"poses", "--poses"},
                                    {"every", "--every"},
                                    {"trail", "--trail"},
-                                   {"motions", "MOTION"}};
+                                   {"motions", "MOTION"},
+
+                                   {"joints", "--joints"},
+                                   {"window", "--window"},
+                                   {"max_speed", "--max-speed"},
+                                   {"smoothing", "--smoothing"},
+                                   {"velocity_weight", "--velocity-weight"},
+                                   {"map_file", "--map-file"},
+                                   {"align", "--align"}};
   for (const Flag& flag : flags)
     if (error.subject() == flag.subject) return std::string(flag.option) + ": " + error.what();
   return error.what();

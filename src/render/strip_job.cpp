@@ -25,6 +25,8 @@ std::string describe(const WarpRequest& warp) {
   switch (warp.kind) {
     case WarpRequest::Kind::map:
       return "map " + warp.map;
+    case WarpRequest::Kind::map_file:
+      return "map file " + warp.map_file;
     case WarpRequest::Kind::speed:
       return "speed " + number_text(warp.speed);
     case WarpRequest::Kind::fps:
@@ -33,6 +35,29 @@ std::string describe(const WarpRequest& warp) {
       break;
   }
   return "";
+}
+
+// Aligns `after` to the clip's motion: the warp that does it, and the plot's view of it
+// in `options`.
+WarpCurve aligned(const Clip& clip, const Motion& after, StripOptions& options,
+                  const AlignOptions& align_options, std::vector<std::string>& warnings) {
+  const Clip other{clip.skeleton, after, clip.format, {}, {}};
+  Alignment alignment = align_clips(clip, other, align_options);
+  if (alignment.band_edge_at)
+    warnings.push_back("the alignment runs along its window's edge from frame " +
+                       std::to_string(clip.motion.first_frame + *alignment.band_edge_at) +
+                       ": the warp may be wider than the window (strip --align-window)");
+  auto view = std::make_shared<StripAlignment>();
+  view->map = std::move(alignment.map);
+  view->path = alignment.path;
+  view->common_frames_per_second = alignment.common_frames_per_second;
+  view->motion_frames_per_second = after.frames_per_second;
+  view->motion_first_frame = after.first_frame;
+  view->motion_frames = after.frame_count();
+  options.alignment = view;
+  options.after_name += " aligned";
+  options.title += ", aligned by DTW";
+  return alignment_warp(alignment, clip.motion);
 }
 
 }  // namespace
@@ -56,6 +81,11 @@ void StripJob::validate() const {
   if (warp.requested() == !after_path.empty())
     throw InputError("a strip shows either a warp of the motion or another motion, one of them",
                      "warp");
+  if (align && after_path.empty())
+    throw InputError("aligning needs another motion to align to the first", "align");
+  if (align) align_options.validate();
+  if (!align && align_options.window_seconds)
+    throw InputError("a window is for aligning (--align)", "align");
   if (fps_after && after_path.empty())
     throw InputError("the rate of the other motion goes with another motion", "fps_after");
   if (strip.columns < 1 || strip.columns > 64)
@@ -96,6 +126,10 @@ void StripJob::run(std::unique_ptr<Renderer>& renderer, const StripRun& run) con
     options.before_name = name;
     options.after_name = std::filesystem::path(after_path).filename().string();
     options.title = options.before_name + " against " + options.after_name;
+    if (align) {
+      curve = aligned(clip, after, options, align_options, warnings);
+      after = warp_motion(skeleton, after, *curve);
+    }
   } else {
     curve = make_warp_curve(before, warp);
     after = warp_motion(skeleton, before, *curve);
