@@ -13,8 +13,8 @@ packages=(
   libfreetype-dev  # text in frames, strips and plots (src/text_drawing.cpp)
   libcsv-dev  # kinema batch reads its CSV manifests with libcsv
   libpng-dev python3-pil  # tests/png_test.cpp decodes kinema's PNGs with libpng and Pillow
-  libisal-dev libspng-dev  # bench/png_candidates.cpp compares them with libdeflate; kinema diff
-  # decodes PNGs with libspng (png.h, decode_png)
+  libisal-dev  # PNG level 1 (src/image/png.cpp; optional there, libdeflate otherwise)
+  libspng-dev  # kinema diff decodes PNGs with libspng (png.h, decode_png)
   time  # scripts/bench.sh measures peak memory with /usr/bin/time
   ccache  # scripts/build.sh: the one-backend builds and rebuilds compile little again
   # tests/compare_test.cpp: JUnit reports against tests/junit/junit.xsd and read by a JUnit

@@ -2,6 +2,9 @@
 
 #include <libdeflate.h>
 #include <spng.h>
+#ifdef KINEMA_HAVE_ISAL
+#include <isa-l/igzip_lib.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -20,9 +23,12 @@ namespace {
 // "Encoding one frame"). The buffers stay as large as the largest frame the thread has
 // encoded: its rows with their filter bytes, and libdeflate's bound on them compressed.
 struct Scratch {
-  std::vector<std::uint8_t> rows;        // each row: its filter byte (0, None), then pixels
+  std::vector<std::uint8_t> rows;        // each row: its filter byte, then the filtered pixels
   std::vector<std::uint8_t> compressed;  // the zlib stream that becomes the IDAT data
   std::array<libdeflate_compressor*, max_png_level + 1> compressors{};
+#ifdef KINEMA_HAVE_ISAL
+  std::vector<std::uint8_t> isal_level_buffer;  // igzip's hash tables for level 1
+#endif
 
   Scratch() = default;
   Scratch(const Scratch&) = delete;
@@ -55,6 +61,79 @@ void append_chunk(std::string& out, const char (&type)[5], const std::uint8_t* d
   append_u32(out, libdeflate_crc32(0, out.data() + start, size + 4));
 }
 
+// Filter None on every row: what libdeflate compresses best for the time (png.h).
+void copy_rows(Scratch& scratch, const std::uint8_t* pixels, int height, std::size_t row_bytes,
+               std::ptrdiff_t row_stride_bytes) {
+  scratch.rows.resize(std::size_t(height) * (1 + row_bytes));
+  for (int y = 0; y < height; ++y) {
+    std::uint8_t* row = scratch.rows.data() + std::size_t(y) * (1 + row_bytes);
+    row[0] = 0;
+    std::memcpy(row + 1, pixels + std::ptrdiff_t(y) * row_stride_bytes, row_bytes);
+  }
+}
+
+std::size_t libdeflate_rows(Scratch& scratch, int level) {
+  libdeflate_compressor* compressor = scratch.compressor(level);
+  scratch.compressed.resize(libdeflate_zlib_compress_bound(compressor, scratch.rows.size()));
+  const std::size_t compressed_size =
+      libdeflate_zlib_compress(compressor, scratch.rows.data(), scratch.rows.size(),
+                               scratch.compressed.data(), scratch.compressed.size());
+  if (compressed_size == 0) throw std::logic_error("libdeflate: output exceeded its own bound");
+  return compressed_size;
+}
+
+#ifdef KINEMA_HAVE_ISAL
+// Filter Sub on every row (each byte less the same channel's byte one pixel to the left):
+// igzip's level 1 matches little of a None row's runs, and Sub turns flat runs into zeros.
+void sub_rows(Scratch& scratch, const std::uint8_t* pixels, int height, int channels,
+              std::size_t row_bytes, std::ptrdiff_t row_stride_bytes) {
+  scratch.rows.resize(std::size_t(height) * (1 + row_bytes));
+  for (int y = 0; y < height; ++y) {
+    std::uint8_t* row = scratch.rows.data() + std::size_t(y) * (1 + row_bytes);
+    const std::uint8_t* in = pixels + std::ptrdiff_t(y) * row_stride_bytes;
+    row[0] = 1;
+    std::memcpy(row + 1, in, std::size_t(channels));
+    for (std::size_t i = channels; i < row_bytes; ++i)
+      row[1 + i] = std::uint8_t(in[i] - in[i - channels]);
+  }
+}
+
+// igzip level 1 in one call; 0 when its output would not fit (then libdeflate stores it).
+std::size_t isal_rows(Scratch& scratch) {
+  scratch.isal_level_buffer.resize(ISAL_DEF_LVL1_DEFAULT);
+  scratch.compressed.resize(scratch.rows.size() + scratch.rows.size() / 16 + 1024);
+  isal_zstream stream;
+  isal_deflate_stateless_init(&stream);
+  stream.level = 1;
+  stream.level_buf = scratch.isal_level_buffer.data();
+  stream.level_buf_size = std::uint32_t(scratch.isal_level_buffer.size());
+  stream.gzip_flag = IGZIP_ZLIB;
+  stream.end_of_stream = 1;
+  stream.next_in = scratch.rows.data();
+  stream.avail_in = std::uint32_t(scratch.rows.size());
+  stream.next_out = scratch.compressed.data();
+  stream.avail_out = std::uint32_t(scratch.compressed.size());
+  return isal_deflate_stateless(&stream) == COMP_OK ? stream.total_out : 0;
+}
+#endif
+
+// The rows of the PNG, filtered and compressed into scratch.compressed; returns its size.
+// Level 1 is igzip's when kinema was built with ISA-L (png.h); an input of 4 GB or more,
+// or one igzip cannot fit in its buffer, goes to libdeflate.
+std::size_t compress_rows(Scratch& scratch, const std::uint8_t* pixels, int width, int height,
+                          int channels, std::ptrdiff_t row_stride_bytes, int level) {
+  const std::size_t row_bytes = std::size_t(width) * channels;
+#ifdef KINEMA_HAVE_ISAL
+  const std::size_t input = std::size_t(height) * (1 + row_bytes);
+  if (level == 1 && input < std::numeric_limits<std::uint32_t>::max() / 2) {
+    sub_rows(scratch, pixels, height, channels, row_bytes, row_stride_bytes);
+    if (const std::size_t size = isal_rows(scratch)) return size;
+  }
+#endif
+  copy_rows(scratch, pixels, height, row_bytes, row_stride_bytes);
+  return libdeflate_rows(scratch, level);
+}
+
 }  // namespace
 
 std::string encode_png(const std::uint8_t* pixels, int width, int height, int channels,
@@ -70,18 +149,8 @@ std::string encode_png(const std::uint8_t* pixels, int width, int height, int ch
   }
 
   thread_local Scratch scratch;
-  scratch.rows.resize(std::size_t(height) * (1 + row_bytes));
-  for (int y = 0; y < height; ++y) {
-    std::uint8_t* row = scratch.rows.data() + std::size_t(y) * (1 + row_bytes);
-    row[0] = 0;  // filter None: measured best for these frames, see png.h
-    std::memcpy(row + 1, pixels + std::ptrdiff_t(y) * row_stride_bytes, row_bytes);
-  }
-  libdeflate_compressor* compressor = scratch.compressor(level);
-  scratch.compressed.resize(libdeflate_zlib_compress_bound(compressor, scratch.rows.size()));
   const std::size_t compressed_size =
-      libdeflate_zlib_compress(compressor, scratch.rows.data(), scratch.rows.size(),
-                               scratch.compressed.data(), scratch.compressed.size());
-  if (compressed_size == 0) throw std::logic_error("libdeflate: output exceeded its own bound");
+      compress_rows(scratch, pixels, width, height, channels, row_stride_bytes, level);
 
   // A chunk holds at most 2^31 - 1 bytes; only a picture of gigabytes needs more than one.
   constexpr std::size_t max_chunk = std::numeric_limits<std::int32_t>::max();

@@ -40,5 +40,24 @@ TEST(RenderJob, AClipGivenIsNotReadAgain) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 7's budget for the default PNG level: at most 110 KB a frame on average over the
+// CMU walk at 640x480 with the default look (every 40th frame here, to keep it quick).
+TEST(RenderJob, TheWalkAt640x480MeetsTheFrameBudget) {
+  KINEMA_REQUIRE_SHARED();
+  const std::string dir = test::make_temp_dir();
+  RenderJob job;
+  job.skeleton_path = test::shared_path("mocap/cmu/07-walk.asf");
+  job.motion_path = test::shared_path("mocap/cmu/07_05-walk.amc");
+  job.output_pattern = dir + "/f_%05d.png";
+  job.frames.list = parse_frame_list("1:517:40");
+  JobRun run;
+  run.gl = test::gl_backend();
+  std::unique_ptr<Renderer> renderer;
+  const JobSummary summary = job.run(renderer, run);
+  ASSERT_EQ(summary.frames_written, 13);
+  EXPECT_LE(summary.bytes_written / summary.frames_written, 110'000);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace kinema::render

@@ -1,9 +1,11 @@
 // PNG files in memory, made quickly from rendered frames: 8-bit RGB or RGBA, non-interlaced,
 // sRGB; and read back quickly for comparisons. Needs no OpenGL and no OpenImageIO.
 //
-// Every row with PNG filter None, compressed by libdeflate: kinema's frames are mostly flat
-// background and floor, which DEFLATE's LZ77 already takes apart, and this was the fastest
-// encoder within the size budget (bench/RESULTS.md, "Encoding one frame").
+// The default level (1) is ISA-L's igzip on rows with PNG filter Sub when kinema is built
+// with ISA-L: the fastest encoder within the size budget, end to end too; every other level
+// (and level 1 without ISA-L) is libdeflate's on rows with filter None, since kinema's
+// frames are mostly flat background and floor, which DEFLATE's LZ77 already takes apart
+// (bench/RESULTS.md, "Encoding one frame").
 #pragma once
 
 #include <cstddef>
@@ -14,15 +16,15 @@
 
 namespace kinema {
 
-// Levels are libdeflate's, which follow zlib's scale: 0 stores the rows uncompressed
-// (DEFLATE "stored" blocks: fastest, about width * height * channels bytes), 1 is the
-// fastest compression, 9 the smallest file. libdeflate's 10 to 12 are left out: they cost
+// Levels follow zlib's scale (libdeflate's; igzip's level 1 for 1): 0 stores the rows
+// uncompressed (DEFLATE "stored" blocks: fastest, about width * height * channels bytes),
+// 1 is the fastest compression, 9 the smallest file. libdeflate's 10 to 12 are left out: they cost
 // far more time for few bytes (bench/RESULTS.md, "Encoding one frame").
 inline constexpr int min_png_level = 0;
 inline constexpr int max_png_level = 9;
 
-// Level 1: the fastest level within issue 7's budget of 110 KB a 640x480 frame, with room
-// to spare (bench/RESULTS.md, "Encoding one frame").
+// Level 1: the fastest level within issue 7's budget of 110 KB a 640x480 frame
+// (bench/RESULTS.md, "Encoding one frame").
 inline constexpr int default_png_level = 1;
 
 // The bytes of a complete PNG file (signature, IHDR, sRGB, IDAT, IEND) holding `pixels`:
