@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -16,6 +17,7 @@
 
 #include "kinema/base/error.h"
 #include "kinema/base/text.h"
+#include "kinema/base/workers.h"
 
 namespace kinema {
 namespace fs = std::filesystem;
@@ -120,6 +122,17 @@ std::string temporary_name(const fs::path& target) {
   return hidden;
 }
 
+// A worker process (workers.h) lists each temporary file it may create in the journal its
+// parent named, before creating it: a worker killed outright (SIGKILL) cannot remove its
+// own, and its parent removes what the journal lists.
+void journal_temporary(const std::string& path) {
+  static const int journal = [] {
+    const char* name = std::getenv(temporary_journal_variable);
+    return name && *name ? ::open(name, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0600) : -1;
+  }();
+  if (journal >= 0) write_all(journal, path + "\n");  // one write: O_APPEND keeps it whole
+}
+
 // Creates a temporary file named after `target` in its directory and registers it; returns
 // its path, or "" with errno set. Fails with EINTR once the process has abandoned its writes.
 std::string create_temporary(const fs::path& target, FileDescriptor& file, int access = O_WRONLY) {
@@ -131,6 +144,7 @@ std::string create_temporary(const fs::path& target, FileDescriptor& file, int a
   }
   for (int attempt = 0; attempt < 100; ++attempt) {
     const fs::path name = target.parent_path() / temporary_name(target);
+    journal_temporary(name.string());
     // O_EXCL makes open fail on any existing name, a symlink included (O_NOFOLLOW says so
     // twice); mode 0666 is reduced by the umask, as for any newly created file.
     file.fd = ::open(name.c_str(), access | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);

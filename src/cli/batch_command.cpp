@@ -315,8 +315,11 @@ void add_batch_command(CLI::App& app) {
   cmd->callback([o] {
     // The whole manifest is checked before the first job runs: a typing error on line 900
     // fails now, not after hours of rendering.
+    const bool worker = take_worker_assignment(o->run);
     const Shard shard = resolve_shard(o->run.shard, o->run.shard_count);
+    const int jobs = resolve_jobs(o->run);
     std::vector<BatchJob> all = read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
+    if (!worker && jobs > 1) return run_as_workers(o->run, WorkerSplit::in_turn, jobs);
     // Jobs in turn rather than in blocks (frames go in blocks, shard.h): neighbouring lines
     // of a manifest tend to be alike (one subject's clips, one long take split up), so
     // taking every N-th spreads the long ones over the shards; and a line appended to the

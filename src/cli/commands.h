@@ -15,6 +15,9 @@ namespace kinema::cli {
 // when images differ). Input errors are exceptions and always give 2.
 inline int exit_status = 0;
 
+// The program's argv, argv[0] included, as main() got it: what --jobs hands its workers.
+inline std::vector<std::string> program_arguments;
+
 // How every command reads its motions: --lenient (add_lenient_flag) sets it. One process
 // runs one command, so the flag has one owner (clip_loading.cpp).
 inline MotionReadOptions motion_reading;

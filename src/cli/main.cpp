@@ -38,6 +38,7 @@ namespace {
 
 int run(int argc, char** argv) {
   kinema::cli::handle_interruptions();
+  kinema::cli::program_arguments.assign(argv, argv + argc);
   // Named here: CLI11 would take argv[0], the build path, for the usage lines.
   CLI::App app{"kinema: Acclaim ASF/AMC and BVH motion capture to images, without a display",
                "kinema"};

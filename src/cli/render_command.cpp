@@ -40,8 +40,11 @@ void add_render_command(CLI::App& app) {
                   "Render only shard I of N (from 0) of the frames: a contiguous block of the "
                   "--frames list, the same pixels as in a single run");
   cmd->callback([o] {
+    const bool worker = take_worker_assignment(o->run);
     const render::RenderJob job = make_render_job(o->job, warp_choice(o->warp));
     const std::optional<render::VideoOptions> video = job.video();
+    const int jobs = resolve_jobs(o->run);
+    if (!worker && jobs > 1 && !video) return run_as_workers(o->run, WorkerSplit::blocks, jobs);
     render::JobRun run;
     run.warn = [](const std::string& warning) { print_warnings({warning}); };
     run.gl = to_gl_backend(o->run.gl);

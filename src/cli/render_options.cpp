@@ -1,5 +1,7 @@
 #include "render_options.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <vector>
 
@@ -7,6 +9,7 @@
 #include "gl_option.h"
 #include "kinema/base/error.h"
 #include "kinema/base/text.h"
+#include "kinema/base/workers.h"
 #include "size_option.h"
 #include "usage.h"
 #include "validators.h"
@@ -151,6 +154,12 @@ void add_run_options(CLI::App& cmd, RunOptions& o, const std::string& shard_help
                      "Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with --shard-count)")
       ->type_name("I/N|auto")
       ->check([](const std::string& text) { return text.empty() ? "is empty (I/N or auto)" : ""; });
+  cmd.add_option("--jobs", o.jobs,
+                 "Worker processes, each with its own OpenGL context and encoders and its "
+                 "shard of the run, which write the files one process writes; 'auto': one per "
+                 "CPU this process may use (a video from render is one process)")
+      ->type_name("N|auto")
+      ->capture_default_str();
   cmd.add_option("--shard-count", o.shard_count,
                  "The number of shards for --shard auto in a Kubernetes Indexed Job (its "
                  "completions)")
@@ -267,6 +276,59 @@ std::string clock_text(double seconds) {
   char text[32];
   std::snprintf(text, sizeof text, "%d:%02d", s / 60, s % 60);
   return text;
+}
+
+}  // namespace kinema::cli
+
+namespace kinema::cli {
+
+bool take_worker_assignment(RunOptions& options) {
+  std::optional<WorkerAssignment> worker;
+  try {
+    worker = worker_assignment();
+  } catch (const InputError& e) {
+    throw UsageError(std::string(worker_variable) + ": " + e.what());
+  }
+  if (!worker) return false;
+  options.shard = std::to_string(worker->shard.index) + "/" + std::to_string(worker->shard.count);
+  options.shard_count.clear();
+  options.threads = worker->threads;
+  options.quiet = true;
+  options.jobs = "1";
+  return true;
+}
+
+int resolve_jobs(const RunOptions& options) {
+  try {
+    return parse_jobs(options.jobs, usable_cpu_count());
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--jobs: ") + e.what());
+  }
+}
+
+void run_as_workers(const RunOptions& options, WorkerSplit split, int jobs) {
+  WorkerRun run;
+  run.arguments = program_arguments;
+  run.shard = resolve_shard(options.shard, options.shard_count);
+  run.split = split;
+  run.workers = jobs;
+  run.cpus = usable_cpu_count();
+  const auto started = std::chrono::steady_clock::now();
+  const WorkersResult result = run_workers(run);
+  // The workers escaped their own lines; several say the same (a warning on the clip).
+  for (const std::string& line : result.messages) std::fprintf(stderr, "%s\n", line.c_str());
+  for (const std::string& failure : result.failures)
+    std::fprintf(stderr, "kinema: --jobs %d: %s\n", jobs, escape_for_terminal(failure).c_str());
+  if (result.status == 1 && !result.failures.empty()) {
+    std::fprintf(stderr,
+                 "kinema: stopped the other workers and removed their temporary files; the "
+                 "files written are whole: the same command with --skip-existing resumes\n");
+  } else if (result.status == 0 && !options.quiet) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::fprintf(stderr, "kinema: %d workers (--jobs) finished in %.1f s\n", jobs, seconds);
+  }
+  exit_status = std::max(exit_status, result.status);
 }
 
 }  // namespace kinema::cli

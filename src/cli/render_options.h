@@ -11,6 +11,7 @@
 
 #include "kinema/base/cpu.h"
 #include "kinema/base/shard.h"
+#include "kinema/base/workers.h"
 #include "kinema/render/render_job.h"
 #include "warp_options.h"
 
@@ -64,8 +65,23 @@ struct RunOptions {
   bool quiet = false;
   std::string shard, shard_count;
   std::string gl = "auto";
+  // --jobs: worker processes (kinema/base/workers.h); a number or "auto".
+  std::string jobs = default_jobs;
+  static constexpr const char* default_jobs = "1";
 };
 void add_run_options(CLI::App& command, RunOptions& options, const std::string& shard_help);
+
+// When this process is a worker of another's --jobs run: sets its shard and threads in
+// `options` (and makes it quiet) and returns true; false otherwise.
+bool take_worker_assignment(RunOptions& options);
+
+// The number of workers --jobs asks for (1 in a worker). UsageError naming the option.
+int resolve_jobs(const RunOptions& options);
+
+// Runs this command as `jobs` workers, each with its shard of the run (frames in blocks,
+// batch jobs in turn), and sets exit_status from theirs: 0, 1 when one died or its jobs
+// failed (with a message naming it), 2 when they failed on bad input.
+void run_as_workers(const RunOptions& options, WorkerSplit split, int jobs);
 
 // The job `options` and `warp` describe, with every option checked that can be checked
 // without reading a file. UsageError or InputError naming the option (e.g. "--size 'abc':

@@ -1,0 +1,70 @@
+// Worker processes: one run of kinema split over several copies of the program, each with
+// its shard (shard.h) of the run's frames or jobs, so that one command uses every core a
+// machine has (a process's one render thread caps what one process can use) and the files
+// are those one process writes. The copies are this same program with the same arguments;
+// what makes each a worker is in its environment (worker_variable), so that nothing on the
+// command line is parsed twice or rewritten.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinema/base/shard.h"
+
+namespace kinema {
+
+// Set in a worker's environment: "I/N T", its shard of the parent's run and its encoder
+// threads.
+inline constexpr const char* worker_variable = "KINEMA_WORKER";
+// Set in a worker's environment: the file where it lists each temporary file before
+// creating it (file.cpp), for the parent to remove after a worker killed outright.
+inline constexpr const char* temporary_journal_variable = "KINEMA_TEMPORARY_JOURNAL";
+
+// What this process is to do as a worker, from worker_variable; nullopt when it is none.
+struct WorkerAssignment {
+  Shard shard;
+  int threads = 1;
+};
+std::optional<WorkerAssignment> worker_assignment();
+
+// How a run's shard is split among its workers. Frames go in blocks: worker i of n takes
+// shard I*n + i of N*n, whose blocks tile shard I/N's block in order. Jobs go in turn (job
+// k to shard k mod N): worker i takes shard I + N*i of N*n, the jobs of shard I/N that
+// are i mod n among them.
+enum class WorkerSplit { blocks, in_turn };
+Shard worker_shard(const Shard& run, int workers, int index, WorkerSplit split);
+
+struct WorkerRun {
+  std::vector<std::string> arguments;  // the program's own argv, argv[0] included
+  Shard shard;                         // of the whole run, which the workers split
+  WorkerSplit split = WorkerSplit::blocks;
+  int workers = 2;
+  int cpus = 1;  // the CPUs the run may use, shared out among the workers
+};
+
+// What became of the workers.
+struct WorkersResult {
+  int status = 0;  // 0: every worker succeeded; 2: one failed on bad input; else 1
+  // One line for each worker that failed (its exit status or the signal that ended it);
+  // empty when all succeeded.
+  std::vector<std::string> failures;
+  // The distinct lines the workers wrote on standard error, in the order first seen.
+  std::vector<std::string> messages;
+};
+
+// Runs `run.workers` copies of this program (/proc/self/exe) with `run.arguments`, each with
+// worker_variable set to its shard and its share of the CPUs as encoder threads, and
+// LP_NUM_THREADS (llvmpipe's rasteriser threads) sized to that share unless the caller's
+// environment sets it. When one fails (a signal, or an exit status other than 0 and 1; 1
+// is a worker's batch jobs that failed, which stop no others), the others are stopped (SIGTERM:
+// they remove their temporary files), and every temporary file a worker listed in its journal is
+// removed. The files renamed into place stay: the same run with --skip-existing resumes. Workers
+// get SIGTERM if this process dies first.
+WorkersResult run_workers(const WorkerRun& run);
+
+// `text` for --jobs: a number of workers (1 or more) or "auto"; auto is `cpus`, a worker per
+// CPU. InputError naming the text otherwise.
+int parse_jobs(const std::string& text, int cpus);
+
+}  // namespace kinema
