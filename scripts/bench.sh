@@ -4,14 +4,17 @@
 # and the encode floor (the same frames encoded from memory alone, same level, same number
 # of threads) with the ratio end-to-end / floor. Each is the median of RUNS runs (default 3;
 # machines here are shared and noisy). Record what it prints in bench/RESULTS.md.
-# Usage: scripts/bench.sh [RUNS] [all|video]   (video: only the video table, which needs no
-# Google Benchmark programs)
+# Last, issue 27's targets, each with met / not met (the "targets" table, below).
+# Usage: scripts/bench.sh [RUNS] [all|video|targets]   (video: only the video table; targets:
+# only the targets table; neither needs the Google Benchmark programs)
+# KINEMA_BENCH_BUILT=1: the build directory is up to date; skip the build.
+# KINEMA_BENCH_DATASET_MINUTES: minutes of motion in the dataset-to-video target (default 20).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 runs=${1:-3}
 tables=${2:-all}
 "$root/scripts/bootstrap.sh"
-"$root/scripts/build.sh" Release >/dev/null
+[ "${KINEMA_BENCH_BUILT:-}" = 1 ] || "$root/scripts/build.sh" Release >/dev/null
 build=${KINEMA_BUILD_DIR:-$root/build}
 asf="$root/../shared/mocap/cmu/07-walk.asf"
 amc="$root/../shared/mocap/cmu/07_05-walk.amc"
@@ -23,9 +26,9 @@ trap 'rm -rf "$work"' EXIT
 
 median() { sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
 
-[ "$tables" = video ] || printf '%-9s %8s %10s %9s %11s %7s\n' size frames/s "peak MB" KB/frame "floor f/s" ratio
+[ "$tables" = all ] && printf '%-9s %8s %10s %9s %11s %7s\n' size frames/s "peak MB" KB/frame "floor f/s" ratio
 for size in 640x480 1280x720; do
-  [ "$tables" != video ] || break
+  [ "$tables" = all ] || break
   : >"$work/fps"; : >"$work/rss"; : >"$work/floor"
   for _ in $(seq "$runs"); do
     rm -rf "$work/frames"
@@ -44,12 +47,15 @@ for size in 640x480 1280x720; do
   printf '%-9s %8.1f %10.0f %9s %11.1f %7.2f\n' "$size" "$fps" "$rss" "$kb" "$floor" \
     "$(awk -v a="$floor" -v b="$fps" 'BEGIN {print a / b}')"
 done
-[ "$tables" = video ] || echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
+[ "$tables" != all ] || echo "(medians of $runs runs; $threads threads; the whole process, start-up included)"
 
 # Video against frames (issue 8): the same 517 frames at 640x480 as PNGs and as one MP4
 # (--fps-out 120, the motion's own rate, so nothing is resampled), then the default MP4
 # (30 frames/s: 130 frames) and GIF (its default 15 frames/s: 65 frames). Runs interleaved, so that a change in the machine's load
 # touches all alike.
+targets() { "$root/scripts/bench_targets.sh" "$runs"; }
+if [ "$tables" = targets ]; then targets; exit 0; fi
+
 echo
 printf '%-22s %8s %9s %10s\n' output frames frames/s "KB total"
 : >"$work/v_png"; : >"$work/v_mp4"; : >"$work/v_mp4_30"; : >"$work/v_gif"
@@ -85,3 +91,4 @@ awk -v p="$(median <"$work/v_png")" -v m="$(median <"$work/v_mp4_30")" -v e="$(m
   'BEGIN {printf "the motion as MP4 (30 frames/s) against PNG frames: %.1f s against %.1f s, %.2fx as fast\n", m, p, p / m
           printf "frame for frame (MP4 at 120 frames/s): %.2fx the PNG frames/s\n", p / e}'
 uptime
+[ "$tables" = video ] || { echo; targets; }
