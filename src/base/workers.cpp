@@ -135,7 +135,7 @@ std::vector<std::string> lines_of(const std::string& path) {
 WorkersResult collect(const std::vector<Worker>& workers) {
   WorkersResult result;
   std::set<std::string> seen;
-  bool only_bad_input = true;
+  bool only_bad_input = true, jobs_failed = false;
   for (std::size_t i = 0; i < workers.size(); ++i) {
     const Worker& w = workers[i];
     for (const std::string& path : lines_of(w.journal)) ::unlink(path.c_str());
@@ -143,13 +143,20 @@ WorkersResult collect(const std::vector<Worker>& workers) {
       if (seen.insert(line).second) result.messages.push_back(line);
     }
     if (succeeded(w.status) || w.stopped) continue;
+    if (WIFEXITED(w.status) && WEXITSTATUS(w.status) == 1) {  // it said which jobs failed
+      jobs_failed = true;
+      continue;
+    }
     only_bad_input = only_bad_input && WIFEXITED(w.status) && WEXITSTATUS(w.status) == 2;
     result.failures.push_back("worker " + std::to_string(i + 1) + " of " +
                               std::to_string(workers.size()) + " (shard " +
                               std::to_string(w.shard.index) + "/" + std::to_string(w.shard.count) +
                               ") " + describe_end(w.status));
   }
-  if (!result.failures.empty()) result.status = only_bad_input ? 2 : 1;
+  if (!result.failures.empty())
+    result.status = only_bad_input ? 2 : 1;
+  else if (jobs_failed)
+    result.status = 1;
   return result;
 }
 

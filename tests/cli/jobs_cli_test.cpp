@@ -126,6 +126,23 @@ TEST_F(JobsCli, BatchWorkersWriteTheSingleRunsFiles) {
   EXPECT_EQ(frames("two/v/walk.mp4"), decoded);
 }
 
+// A job that fails in one worker is reported as one process reports it; the other jobs
+// and workers go on, and the run's status is 1.
+TEST_F(JobsCli, ABatchJobThatFailsInAWorkerStopsNoOther) {
+  const std::string row = sample_asf + "," + sample_amc + ",";
+  test::write_text(dir_ + "/jobs.csv",
+                   "skeleton,motion,output,frames,size\n" + row + "out/a/f_%05d.png,3:5,32x24\n" +
+                       sample_asf + ",missing.amc,out/b/f_%05d.png,,32x24\n" + row +
+                       "out/c/f_%05d.png,7:8,32x24\n" + row + "out/d/f_%05d.png,9:9,32x24\n");
+  const auto r = test::run_kinema("batch -q --jobs 2 jobs.csv", dir_);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("kinema: jobs.csv:3: job failed: missing.amc: cannot open file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("stopped the other workers"), std::string::npos) << r.err;
+  EXPECT_EQ(names_of(files_with_bytes(dir_ + "/out")).size(), 3u + 2u + 1u);
+}
+
 // --- A worker that dies ----------------------------------------------------------------
 
 pid_t start_kinema(const std::vector<std::string>& arguments, const std::string& err_path) {

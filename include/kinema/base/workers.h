@@ -45,9 +45,11 @@ struct WorkerRun {
 
 // What became of the workers.
 struct WorkersResult {
-  int status = 0;  // 0: every worker succeeded; 2: one failed on bad input; else 1
-  // One line for each worker that failed (its exit status or the signal that ended it);
-  // empty when all succeeded.
+  // 0: every worker succeeded; 2: they failed on bad input; else 1 (a worker died, or
+  // some of a worker's batch jobs failed: its status 1).
+  int status = 0;
+  // One line for each worker that failed (its exit status or the signal that ended it),
+  // but for those with status 1, which said what failed themselves.
   std::vector<std::string> failures;
   // The distinct lines the workers wrote on standard error, in the order first seen.
   std::vector<std::string> messages;
