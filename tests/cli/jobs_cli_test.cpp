@@ -178,14 +178,6 @@ std::vector<pid_t> children_of(pid_t parent) {
   return children;
 }
 
-std::vector<std::string> entries(const std::string& dir) {
-  std::vector<std::string> names;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(dir, error))
-    names.push_back(entry.path().filename().string());
-  return names;
-}
-
 TEST_F(JobsCli, AWorkerKilledFailsTheRunLeavingNoTemporaryFileAndSkipExistingResumes) {
   const std::string out = dir_ + "/two", err = dir_ + "/err";
   fs::create_directories(out);
@@ -201,7 +193,8 @@ TEST_F(JobsCli, AWorkerKilledFailsTheRunLeavingNoTemporaryFileAndSkipExistingRes
   }
   ASSERT_EQ(workers.size(), 2u);
   // Once the run is under way: some files written, more to come.
-  for (int waited_ms = 0; waited_ms < 60000 && entries(out).size() < 10; waited_ms += 2)
+  for (int waited_ms = 0; waited_ms < 60000 && test::directory_entries(out).size() < 10;
+       waited_ms += 2)
     ::usleep(2000);
   ::kill(workers[0], SIGKILL);
   int raw = 0;
@@ -211,7 +204,7 @@ TEST_F(JobsCli, AWorkerKilledFailsTheRunLeavingNoTemporaryFileAndSkipExistingRes
   const std::string message = test::read_text(err);
   EXPECT_NE(message.find("was killed by signal 9"), std::string::npos) << message;
   EXPECT_NE(message.find("--skip-existing resumes"), std::string::npos) << message;
-  const std::vector<std::string> left = entries(out);
+  const std::vector<std::string> left = test::directory_entries(out);
   EXPECT_LT(left.size(), 396u) << "it finished before the kill";
   for (const std::string& name : left) EXPECT_EQ(name.rfind("f_", 0), 0u) << name << " left behind";
 

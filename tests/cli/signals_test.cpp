@@ -48,14 +48,6 @@ bool wait_for_file(const std::string& dir, const std::string& prefix) {
   return false;
 }
 
-std::vector<std::string> entries(const std::string& dir) {
-  std::vector<std::string> names;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(dir, error))
-    names.push_back(entry.path().filename().string());
-  return names;
-}
-
 class Signals : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = test::make_temp_dir(); }
@@ -82,7 +74,7 @@ TEST_F(Signals, EveryTerminatingSignalRemovesTheTemporaryFiles) {
     ASSERT_TRUE(WIFEXITED(raw)) << "killed by the signal, not stopped by kinema";
     EXPECT_EQ(WEXITSTATUS(raw), 128 + signal_number);
     int frames = 0;
-    for (const std::string& name : entries(out)) {
+    for (const std::string& name : test::directory_entries(out)) {
       EXPECT_EQ(name.rfind("f_", 0), 0u) << name << " left behind";
       ++frames;
     }
@@ -107,7 +99,7 @@ TEST_F(Signals, AnInterruptedVideoSaysHowManyFramesWereEncoded) {
   ::waitpid(pid, &raw, 0);
   ASSERT_TRUE(WIFEXITED(raw));
   ASSERT_EQ(WEXITSTATUS(raw), 128 + SIGTERM) << "it finished before the signal";
-  EXPECT_TRUE(entries(dir_ + "/out").empty());
+  EXPECT_TRUE(test::directory_entries(dir_ + "/out").empty());
   const std::string message = test::read_text(err);
   long long encoded = -1, total = -1;
   ASSERT_EQ(std::sscanf(message.c_str(), "kinema: interrupted after %lld of %lld frames", &encoded,

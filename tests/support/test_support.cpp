@@ -101,6 +101,14 @@ std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
   return files;
 }
 
+std::vector<std::string> directory_entries(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
+    names.push_back(entry.path().filename().string());
+  return names;
+}
+
 std::set<std::string> names_of(const std::map<std::string, std::string>& files) {
   std::set<std::string> names;
   for (const auto& [name, bytes] : files) names.insert(name);

@@ -57,6 +57,8 @@ void unset_scheduler_variables();
 // Every regular file under `dir` (name relative to it) with its bytes; empty when `dir` does
 // not exist.
 std::map<std::string, std::string> files_with_bytes(const std::string& dir);
+// The names of the entries of `dir` (not below it), in no order; none when it cannot be read.
+std::vector<std::string> directory_entries(const std::string& dir);
 // The names of `files`.
 std::set<std::string> names_of(const std::map<std::string, std::string>& files);
 
