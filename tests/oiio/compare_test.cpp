@@ -274,7 +274,8 @@ TEST_F(Directories, CliExitCodesAndSummary) {
   EXPECT_EQ(run_in(root_, "diff golden nowhere").status, 2);
   const auto junit_for_files = run_in(root_, "diff golden/same.png out/same.png --junit r.xml");
   EXPECT_EQ(junit_for_files.status, 2);
-  EXPECT_NE(junit_for_files.err.find("--junit: is for comparing two directories"), std::string::npos)
+  EXPECT_NE(junit_for_files.err.find("--junit: is for comparing two directories"),
+            std::string::npos)
       << junit_for_files.err;
   EXPECT_EQ(run_in(root_, "diff golden out -o d.png").status, 2);
   EXPECT_FALSE(fs::exists(root_ + "/r.xml"));
