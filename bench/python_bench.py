@@ -81,11 +81,15 @@ def main():
         py = python_bone_transforms_per_second(clip)
         print(f"positions, round {round + 1}: Clip.positions() {py / 1e6:.1f} M bone "
               f"transforms/s, C++ forward kinematics {cxx / 1e6:.1f} M ({100 * py / cxx:.0f}%)")
-    with tempfile.TemporaryDirectory() as directory:
-        png = png_pipeline_frames_per_second(directory)
-    arrays = arrays_frames_per_second(clip)
-    print(f"640x480: Renderer.render into arrays {arrays:.1f} frames/s, PNG pipeline "
-          f"{png:.1f} frames/s ({arrays / png:.2f}x)")
+    ratios = []
+    for round in range(3):
+        with tempfile.TemporaryDirectory() as directory:
+            png = png_pipeline_frames_per_second(directory)
+        arrays = arrays_frames_per_second(clip)
+        ratios.append(arrays / png)
+        print(f"640x480, round {round + 1}: Renderer.render into arrays {arrays:.1f} frames/s, "
+              f"PNG pipeline {png:.1f} frames/s ({arrays / png:.2f}x)")
+    print(f"640x480: arrays against PNG, median {sorted(ratios)[1]:.2f}x")
     single, batch = render_frame_cost(clip)
     print(f"64x48: render_frame {1e3 * single:.3f} ms a call, render() {1e3 * batch:.3f} ms a "
           f"frame: {1e3 * (single - batch):.3f} ms overhead per call")

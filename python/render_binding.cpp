@@ -1,7 +1,12 @@
 // kinema.Renderer: a clip's frames as NumPy arrays, rendered on the process's render thread
 // (gl_worker.h) with the options of `kinema render` (keywords.h).
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <new>
 
 #include "binding.h"
 #include "gl_worker.h"
@@ -21,6 +26,23 @@ struct AnalysedClip {
   std::shared_ptr<const Clip> clip;
   ClipView view;
 };
+
+// An array for a block of frames, not filled in. Fresh memory is faulted in a page at a time
+// as it is first written, and for a block of frames that cost more than rendering them
+// (bench/RESULTS.md, "The Python module"); on transparent huge pages, asked for with
+// madvise, the faults are 512 times fewer. (One frame's array is small enough for the heap to
+// reuse.)
+py::array_t<std::uint8_t> block_array(const std::vector<py::ssize_t>& shape) {
+  std::size_t bytes = 1;
+  for (const py::ssize_t side : shape) bytes *= std::size_t(side);
+  constexpr std::size_t huge_page = std::size_t(2) << 20;
+  const std::size_t rounded = std::max(huge_page, (bytes + huge_page - 1) / huge_page * huge_page);
+  void* memory = std::aligned_alloc(huge_page, rounded);
+  if (!memory) throw std::bad_alloc();
+  ::madvise(memory, rounded, MADV_HUGEPAGE);  // a hint: without it, 4 KB pages
+  const py::capsule free_when_done(memory, [](void* p) { std::free(p); });
+  return py::array_t<std::uint8_t>(shape, static_cast<std::uint8_t*>(memory), free_when_done);
+}
 
 class PyRenderer {
  public:
@@ -68,10 +90,10 @@ class PyRenderer {
   py::array_t<std::uint8_t> render(const PyClip& clip, py::handle frames) {
     const std::shared_ptr<const AnalysedClip> a = analysed(clip);
     const std::vector<int> indices = frame_indices(*clip.clip, frames);
-    std::vector<std::uint8_t> data(indices.size() * frame_bytes());
-    render_into(*a, indices, data.data());
-    return owned_array(std::move(data),
-                       {py::ssize_t(indices.size()), options_.height, options_.width, channels()});
+    py::array_t<std::uint8_t> array =
+        block_array({py::ssize_t(indices.size()), options_.height, options_.width, channels()});
+    render_into(*a, indices, array.mutable_data());
+    return array;
   }
 
   py::array_t<std::uint8_t> render_frame(const PyClip& clip, int frame) {
