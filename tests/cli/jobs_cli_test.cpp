@@ -145,19 +145,6 @@ TEST_F(JobsCli, ABatchJobThatFailsInAWorkerStopsNoOther) {
 
 // --- A worker that dies ----------------------------------------------------------------
 
-pid_t start_kinema(const std::vector<std::string>& arguments, const std::string& err_path) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen(err_path.c_str(), "w", stderr);
-    std::vector<char*> argv{const_cast<char*>(KINEMA_BINARY)};
-    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(KINEMA_BINARY, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 // The processes whose parent is `parent` (from /proc/PID/stat).
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> children;
@@ -184,7 +171,7 @@ TEST_F(JobsCli, AWorkerKilledFailsTheRunLeavingNoTemporaryFileAndSkipExistingRes
   const std::vector<std::string> arguments = {
       "render", sample_asf, sample_amc, "--size", "160x120",
       "-q",     "--jobs",   "2",        "-o",     out + "/f_%05d.png"};
-  const pid_t pid = start_kinema(arguments, err);
+  const pid_t pid = test::start_kinema(arguments, err);
   ASSERT_GT(pid, 0);
   std::vector<pid_t> workers;
   for (int waited_ms = 0; waited_ms < 60000 && workers.size() < 2; waited_ms += 2) {

@@ -21,22 +21,6 @@ namespace fs = std::filesystem;
 using test::sample_amc;
 using test::sample_asf;
 
-// Starts kinema directly (not through a shell, which would make a background job ignore
-// some signals) with `arguments` after the binary and its stderr in `err_path`.
-pid_t start_kinema(const std::vector<std::string>& arguments, const std::string& err_path) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen(err_path.c_str(), "w", stderr);
-    ::unsetenv("DISPLAY");
-    std::vector<char*> argv{const_cast<char*>(KINEMA_BINARY)};
-    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(KINEMA_BINARY, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 // Waits up to a minute for a file whose name starts with `prefix` in `dir`.
 bool wait_for_file(const std::string& dir, const std::string& prefix) {
   for (int waited_ms = 0; waited_ms < 60000; waited_ms += 2) {
@@ -63,9 +47,9 @@ TEST_F(Signals, EveryTerminatingSignalRemovesTheTemporaryFiles) {
     const std::string out = dir_ + "/out" + std::to_string(signal_number);
     const std::string err = out + ".err";
     fs::create_directories(out);
-    const pid_t pid = start_kinema({"render", sample_asf, sample_amc, "--size", "160x120", "-q",
-                                    "--threads", "2", "-o", out + "/f_%05d.png"},
-                                   err);
+    const pid_t pid = test::start_kinema({"render", sample_asf, sample_amc, "--size", "160x120",
+                                          "-q", "--threads", "2", "-o", out + "/f_%05d.png"},
+                                         err);
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(wait_for_file(out, "f_00002.png"));
     ::kill(pid, signal_number);
@@ -88,9 +72,9 @@ TEST_F(Signals, AnInterruptedVideoSaysHowManyFramesWereEncoded) {
   const std::string err = dir_ + "/err";
   const std::string video = dir_ + "/out/walk.mp4";
   fs::create_directories(dir_ + "/out");
-  const pid_t pid = start_kinema({"render", sample_asf, sample_amc, "--size", "160x120", "-q",
-                                  "--fps-out", "240", "-o", video},
-                                 err);
+  const pid_t pid = test::start_kinema({"render", sample_asf, sample_amc, "--size", "160x120", "-q",
+                                        "--fps-out", "240", "-o", video},
+                                       err);
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(wait_for_file(dir_ + "/out", ".walk.mp4.kinema-"));
   ::usleep(300000);

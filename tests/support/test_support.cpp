@@ -1,8 +1,10 @@
 #include "support/test_support.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +101,20 @@ std::map<std::string, std::string> files_with_bytes(const std::string& dir) {
     if (entry.is_regular_file())
       files[fs::relative(entry.path(), dir).string()] = read_text(entry.path().string());
   return files;
+}
+
+pid_t start_kinema(const std::vector<std::string>& arguments, const std::string& err_path) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(err_path.c_str(), "w", stderr);
+    ::unsetenv("DISPLAY");
+    std::vector<char*> argv{const_cast<char*>(KINEMA_BINARY)};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(KINEMA_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
 }
 
 std::vector<std::string> directory_entries(const std::string& dir) {

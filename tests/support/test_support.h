@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/types.h>
 
 #include <map>
 #include <set>
@@ -57,6 +58,10 @@ void unset_scheduler_variables();
 // Every regular file under `dir` (name relative to it) with its bytes; empty when `dir` does
 // not exist.
 std::map<std::string, std::string> files_with_bytes(const std::string& dir);
+// kinema started as a child process (fork and exec, not a shell, so that its pid is the
+// binary's and a test can signal it) with `arguments` after the binary, without DISPLAY, its
+// stderr in `err_path`.
+pid_t start_kinema(const std::vector<std::string>& arguments, const std::string& err_path);
 // The names of the entries of `dir` (not below it), in no order; none when it cannot be read.
 std::vector<std::string> directory_entries(const std::string& dir);
 // The names of `files`.
