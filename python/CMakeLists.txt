@@ -6,7 +6,7 @@
 set(KINEMA_PYTHON_PACKAGE "${PROJECT_BINARY_DIR}/python/kinema")
 pybind11_add_module(kinema_python MODULE NO_EXTRAS
   module.cpp gl_worker.cpp errors.cpp keywords.cpp clip_binding.cpp render_binding.cpp
-  jobs_binding.cpp positions_binding.cpp)
+  jobs_binding.cpp positions_binding.cpp align_binding.cpp)
 target_link_libraries(kinema_python PRIVATE kinema_render ${CMAKE_DL_LIBS})
 # The modules call back into their host for kinema's own functions, as into the program.
 kinema_host_modules(kinema_python)

@@ -57,5 +57,6 @@ void bind_positions(py::class_<PyClip>& clip);
 void bind_clip(py::module_& module);
 void bind_renderer(py::module_& module);
 void bind_jobs(py::module_& module);
+void bind_align(py::module_& module);
 
 }  // namespace kinema::python

@@ -1,7 +1,8 @@
-// kinema.render, kinema.strip and kinema.diff: the library's jobs (RenderJob, StripJob,
-// DiffJob), which `kinema render`, `kinema strip` and `kinema diff` run, so that they write
-// the same files.
+// kinema.render, kinema.still, kinema.strip and kinema.diff: the library's jobs (RenderJob
+// and SceneJob, StillJob, StripJob, DiffJob), which `kinema render`, `kinema still`,
+// `kinema strip` and `kinema diff` run, so that they write the same files.
 #include <filesystem>
+#include <tuple>
 
 #include "binding.h"
 #include "gl_worker.h"
@@ -37,6 +38,12 @@ Shard to_shard(py::handle shard) {
   }
 }
 
+// Lenient reading's and the scene's warnings, as Python warnings (the GIL held).
+void warn_in_python(const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
+}
+
 py::dict summary_dict(const render::JobSummary& s) {
   py::dict d;
   d["frames_to_render"] = s.frames_to_render;
@@ -47,16 +54,61 @@ py::dict summary_dict(const render::JobSummary& s) {
   return d;
 }
 
-py::dict render_to_files(const PyClip& clip, const std::string& output, py::handle threads,
+// `clips`: a Clip, or a sequence of them (one: as a Clip; more: one scene).
+std::vector<PyClip> to_clips(const char* argument, py::handle clips) {
+  if (py::isinstance<PyClip>(clips)) return {clips.cast<PyClip>()};
+  if (!PySequence_Check(clips.ptr()) || PyUnicode_Check(clips.ptr()))
+    raise_value_error(argument, "expected a Clip or a sequence of them, not " +
+                                    std::string(py::repr(clips)));
+  std::vector<PyClip> list;
+  for (py::handle clip : py::reinterpret_borrow<py::sequence>(clips)) {
+    if (!py::isinstance<PyClip>(clip))
+      raise_value_error(argument, "expected Clips, not " + std::string(py::repr(clip)));
+    list.push_back(clip.cast<PyClip>());
+  }
+  if (list.empty()) raise_value_error(argument, "no clip to render");
+  return list;
+}
+
+// Each named as the CLI names a motion: by its file's stem.
+std::vector<render::SceneInput> scene_inputs(const std::vector<PyClip>& clips) {
+  std::vector<render::SceneInput> inputs;
+  for (const PyClip& clip : clips)
+    inputs.push_back({"", "", clip.clip, std::filesystem::path(clip.name).stem().string()});
+  return inputs;
+}
+
+// The keywords `table` has, taken out of `kwargs`.
+template <class Target>
+py::kwargs take_keywords(py::kwargs& kwargs, const Keywords<Target>& table) {
+  py::kwargs taken;
+  for (const Keyword<Target>& keyword : table)
+    if (kwargs.contains(keyword.name)) {
+      taken[keyword.name] = kwargs[keyword.name];
+      PyDict_DelItemString(kwargs.ptr(), keyword.name);
+    }
+  return taken;
+}
+
+py::dict render_to_files(py::handle clips, const std::string& output, py::handle threads,
                          py::handle shard, const std::string& gl, const py::object& progress,
-                         const py::kwargs& kwargs) {
-  render::RenderJob job;
-  job.source = clip.clip;
+                         py::kwargs kwargs) {
+  const std::vector<PyClip> list = to_clips("clip", clips);
+  const py::kwargs scene_kwargs = take_keywords(kwargs, scene_keywords());
+  render::SceneJob scene;
+  scene.motions = scene_inputs(list);
+  apply_keywords(scene_kwargs, scene, "render", {&scene_keywords()});
+  render::RenderJob& job = scene.output;
+  job.source = list.front().clip;
   job.output_pattern = output;
   apply_keywords(kwargs, job, "render", {&view_keywords(), &render_keywords()});
   if (kwargs.contains("start_number") && !job.frames.number_by_index)
     raise_value_error("start_number", "goes with number='index'");
-  job.validate();
+  const bool one = list.size() == 1;
+  if (one)
+    job.validate();
+  else
+    scene.validate();
   render::JobRun run;
   run.gl = to_backend(gl);
   run.threads = to_threads(threads);
@@ -69,11 +121,33 @@ py::dict render_to_files(const PyClip& clip, const std::string& output, py::hand
     py::gil_scoped_acquire locked;
     progress(now.frames_written, todo);
   };
+  std::vector<std::string> warnings;
+  run.warn = [&](const std::string& w) { warnings.push_back(w); };
   render::JobSummary summary;
   run_on_render_thread(run.gl, [&](std::unique_ptr<render::Renderer>& renderer) {
-    summary = job.run(renderer, run);
+    summary = one ? job.run(renderer, run) : scene.run(renderer, run);
   });
+  warn_in_python(warnings);
   return summary_dict(summary);
+}
+
+py::none still_to_file(py::handle clips, const std::string& output, const std::string& gl,
+                       const py::kwargs& kwargs) {
+  render::StillJob job;
+  job.motions = scene_inputs(to_clips("clip", clips));
+  job.output_path = output;
+  std::tie(job.still.clip.width, job.still.clip.height) =
+      render::default_still_size(int(job.motions.size()));
+  apply_keywords(kwargs, job, "still", {&still_keywords()});
+  job.validate();
+  const render::GlBackend backend = to_backend(gl);
+  std::vector<std::string> warnings;
+  run_on_render_thread(backend, [&](std::unique_ptr<render::Renderer>& renderer) {
+    check_interrupted();
+    job.run(renderer, backend, [&](const std::string& w) { warnings.push_back(w); });
+  });
+  warn_in_python(warnings);
+  return py::none();
 }
 
 void strip_to_file(const PyClip& clip, const std::string& output, const std::string& gl,
@@ -97,8 +171,7 @@ void strip_to_file(const PyClip& clip, const std::string& output, const std::str
   };
   run_on_render_thread(
       run.gl, [&](std::unique_ptr<render::Renderer>& renderer) { job.run(renderer, run); });
-  for (const std::string& warning : warnings)
-    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
+  warn_in_python(warnings);
 }
 
 py::dict outcome_dict(const DiffOutcome& o, bool directories) {
@@ -160,8 +233,12 @@ void bind_jobs(py::module_& m) {
       "Renders `clip` to files as `kinema render` does, through the same job (RenderJob): "
       "one image per frame (output a pattern with a %d field, e.g. 'out/frame_%05d.png'; "
       ".png, .jpg, .tif, .exr) or one video (.mp4, .mkv, .webm, .gif), whole or not at all. "
-      "Keywords, with their defaults:\n\n" +
+      "`clip` may be a list of clips: ground truth first, then predictions, drawn together "
+      "and synchronised by time, as `kinema render gt.bvh pred.bvh` draws them (SceneJob; "
+      "each is resampled to the video's fps_out, or for frames to the first clip's rate, "
+      "and frames are then counted from 0). Keywords, with their defaults:\n\n" +
       describe_keywords(view_keywords()) + describe_keywords(render_keywords()) +
+      "With several clips:\n" + describe_keywords(scene_keywords()) +
       "  threads: encoder and writer threads (default: the CPUs this process may use)\n"
       "  shard=None: 'I/N', render only that block of the frames\n"
       "  gl='auto': the OpenGL backend\n"
@@ -174,6 +251,16 @@ void bind_jobs(py::module_& m) {
   m.def("render", &render_to_files, py::arg("clip"), py::arg("output"), py::kw_only(),
         py::arg("threads") = usable_cpu_count(), py::arg("shard") = py::none(),
         py::arg("gl") = "auto", py::arg("progress") = py::none(), render_doc.c_str());
+  const std::string still_doc =
+      "Writes one picture of a whole motion as `kinema still` does (StillJob): its poses "
+      "strobed along the path or laid out as a filmstrip, for a paper's figure; a list of "
+      "clips makes a row each, at one scale. An image (.png or any format kinema writes). "
+      "Keywords:\n\n" +
+      describe_keywords(still_keywords()) +
+      "  gl='auto': the OpenGL backend\n\n"
+      "Runs on the process's render thread, the GIL released.";
+  m.def("still", &still_to_file, py::arg("clip"), py::arg("output"), py::kw_only(),
+        py::arg("gl") = "auto", still_doc.c_str());
   const std::string strip_doc =
       "Writes a before/after strip of `clip` as `kinema strip` does (StripJob): an image "
       "(.png or any format kinema writes) or a video (.mp4, .mkv, .webm, .gif). One of "

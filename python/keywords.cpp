@@ -10,6 +10,8 @@ namespace kinema::python {
 namespace {
 
 using render::RenderJob;
+using render::SceneJob;
+using render::StillJob;
 using render::StripJob;
 
 std::string number_text(double value) { return py::repr(py::float_(value)); }
@@ -77,6 +79,30 @@ std::string default_size() {
 
 std::string rate_text(render::VideoFormat format) {
   return number_text(render::default_frames_per_second(format));
+}
+
+// Each motion's caption, in the order of the clips.
+template <class Job>
+void set_names(Job& job, py::handle value) {
+  const std::vector<std::string> names = to_text_list("names", value);
+  if (names.size() != job.motions.size())
+    raise_value_error("names", std::to_string(names.size()) + " names for " +
+                                   std::to_string(job.motions.size()) + " clips");
+  for (std::size_t m = 0; m < names.size(); ++m) job.motions[m].name = names[m];
+}
+
+// A view keyword of kinema.render, setting a still's picture as it sets a render's.
+Keyword<StillJob> still_view(const char* name) {
+  for (const Keyword<RenderJob>& keyword : view_keywords())
+    if (std::string_view(keyword.name) == name)
+      return {keyword.name, keyword.default_text, keyword.help,
+              [set = keyword.set](StillJob& j, py::handle v) {
+                RenderJob view;
+                view.clip = j.still.clip;
+                set(view, v);
+                j.still.clip = view.clip;
+              }};
+  throw std::logic_error(std::string("no view keyword ") + name);
 }
 
 }  // namespace
@@ -255,6 +281,101 @@ const Keywords<StripJob>& strip_keywords() {
   return table;
 }
 
+const Keywords<SceneJob>& scene_keywords() {
+  static const render::SceneOptions scene;
+  static const Keywords<SceneJob> table = {
+      {"names", "None", "the clips' captions with label=True (None: their files' names)",
+       [](SceneJob& j, py::handle v) {
+         if (!v.is_none()) set_names(j, v);
+       }},
+      {"layout", quoted(render::to_string(scene.layout)),
+       "'overlay': every figure in one world, one camera framing them all, each clip in its "
+       "own colours; 'side': each in its own panel, all panels seen by one camera",
+       [](SceneJob& j, py::handle v) {
+         const std::string name = to_text("layout", v);
+         const auto layout = render::scene_layout_from_name(name);
+         if (!layout) raise_value_error("layout", quoted(name) + " is not 'overlay' or 'side'");
+         j.scene.layout = *layout;
+       }},
+      {"columns", "None", "layout='side': panels per row (None: one row)",
+       [](SceneJob& j, py::handle v) {
+         j.scene.columns = v.is_none() ? 0 : to_int("columns", v);
+         if (!v.is_none() && j.scene.columns < 1) raise_value_error("columns", "must be 1 or more");
+       }},
+      {"offset", number_text(scene.offset),
+       "layout='overlay': shift each next figure this far (length units) along the camera's "
+       "right axis",
+       [](SceneJob& j, py::handle v) { j.scene.offset = to_double("offset", v); }},
+      {"align_end", "False", "let the clips end together instead of starting together",
+       [](SceneJob& j, py::handle v) { j.scene.align_end = to_bool("align_end", v); }},
+  };
+  return table;
+}
+
+const Keywords<StillJob>& still_keywords() {
+  static const render::StillOptions still;
+  static const Keywords<StillJob> table = {
+      {"style", quoted(render::to_string(still.style)),
+       "'strobe': the poses in place along the path, earlier ones lighter; 'filmstrip': "
+       "spread out at even spacing",
+       [](StillJob& j, py::handle v) {
+         const std::string name = to_text("style", v);
+         const auto style = render::still_style_from_name(name);
+         if (!style) raise_value_error("style", quoted(name) + " is not 'strobe' or 'filmstrip'");
+         j.still.style = *style;
+       }},
+      {"poses", "None", "this many poses, evenly spaced (None: from the motion's length)",
+       [](StillJob& j, py::handle v) { j.still.poses = v.is_none() ? 0 : to_int("poses", v); }},
+      {"every", "None", "instead: a pose every this many seconds",
+       [](StillJob& j, py::handle v) {
+         j.still.every_seconds = v.is_none() ? 0.0 : to_positive("every", v);
+       }},
+      {"frames", "None", "instead: these frames (a text as --frames takes it, or frame numbers)",
+       [](StillJob& j, py::handle v) {
+         try {
+           j.still.frames = parse_frame_list(frame_list_text(v));
+         } catch (const InputError& e) {
+           throw InputError(e.what(), "frames");
+         }
+       }},
+      {"trail", "None", "joint names whose path is drawn, or 'root' for the path on the ground",
+       [](StillJob& j, py::handle v) {
+         j.still.trail.clear();
+         if (v.is_none()) return;
+         if (PyUnicode_Check(v.ptr()))
+           j.still.trail = {to_text("trail", v)};
+         else
+           j.still.trail = to_text_list("trail", v);
+       }},
+      {"names", "None", "the rows' names with label=True (None: the clips' files' names)",
+       [](StillJob& j, py::handle v) {
+         if (!v.is_none()) set_names(j, v);
+       }},
+      still_view("size"),
+      still_view("view"),
+      still_view("azimuth"),
+      still_view("elevation"),
+      {"background", quoted(render::to_hex(still.clip.background)),
+       "'#rrggbb', a colour name, or 'none' for a transparent one",
+       [](StillJob& j, py::handle v) {
+         const std::string text = to_text("background", v);
+         j.still.clip.transparent = text == "none";
+         if (j.still.clip.transparent) return;
+         try {
+           j.still.clip.background = render::parse_color(text);
+         } catch (const InputError& e) {
+           throw InputError(e.what(), "background");
+         }
+       }},
+      still_view("bone_radius"),
+      still_view("up"),
+      {"label", "False", "a time tick under each pose, and each row's name",
+       [](StillJob& j, py::handle v) { j.still.clip.label = to_bool("label", v); }},
+      still_view("ground"),
+  };
+  return table;
+}
+
 void bind_keywords(py::module_& m) {
   const auto names = [](const auto& table) {
     py::list list;
@@ -265,6 +386,8 @@ void bind_keywords(py::module_& m) {
   keywords["view"] = names(view_keywords());
   keywords["render"] = names(render_keywords());
   keywords["strip"] = names(strip_keywords());
+  keywords["scene"] = names(scene_keywords());
+  keywords["still"] = names(still_keywords());
   m.attr("_keywords") = keywords;
 }
 

@@ -1,15 +1,18 @@
-// The keyword arguments of kinema.Renderer, kinema.render and kinema.strip: one table per
+// The keyword arguments of kinema.Renderer, kinema.render, kinema.strip and kinema.still: one table per
 // kind of option, each entry its name (`kinema render`'s flag without the dashes, or the
 // library's field), its default as help() shows it (taken from the library's option
 // structs, so that Python and the CLI cannot drift apart), its help, and how it sets the
 // job. A keyword not given leaves the struct's default.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "binding.h"
 #include "kinema/render/render_job.h"
+#include "kinema/render/scene_job.h"
+#include "kinema/render/still.h"
 #include "kinema/render/strip_job.h"
 
 namespace kinema::python {
@@ -19,7 +22,7 @@ struct Keyword {
   const char* name;
   std::string default_text;
   std::string help;
-  void (*set)(Target& target, py::handle value);
+  std::function<void(Target& target, py::handle value)> set;
 };
 template <class Target>
 using Keywords = std::vector<Keyword<Target>>;
@@ -30,6 +33,10 @@ const Keywords<render::RenderJob>& view_keywords();
 const Keywords<render::RenderJob>& render_keywords();
 // `kinema strip`'s options.
 const Keywords<render::StripJob>& strip_keywords();
+// kinema.render of several clips: `kinema render`'s options for several motions.
+const Keywords<render::SceneJob>& scene_keywords();
+// `kinema still`'s options (the view's among them as view_keywords() sets them).
+const Keywords<render::StillJob>& still_keywords();
 
 // Sets `target` from `kwargs` through the tables, each keyword once; a TypeError names a
 // keyword none of them has, as Python does for `function`.

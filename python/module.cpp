@@ -49,12 +49,13 @@ PYBIND11_MODULE(_kinema, m) {
   namespace kp = kinema::python;
   m.doc() =
       "kinema's library from Python: clips read from ASF+AMC and BVH, their joint positions, "
-      "warps, frames rendered into NumPy arrays, and the render, strip and diff jobs of the "
-      "kinema program.";
+      "warps and alignments, frames rendered into NumPy arrays, and the render, still, strip "
+      "and diff jobs of the kinema program.";
   kp::host_the_modules();
   kp::bind_errors(m);
   kp::bind_clip(m);
   kp::bind_renderer(m);
   kp::bind_jobs(m);
+  kp::bind_align(m);
   kp::bind_keywords(m);
 }

@@ -86,8 +86,10 @@ def read(
     parents: Optional[Sequence[int]] = None,
     names: Optional[Sequence[str]] = None,
 ) -> Clip: ...
+Clips = Union[Clip, Sequence[Clip]]
+
 def render(
-    clip: Clip,
+    clip: Clips,
     output: str,
     *,
     threads: int = ...,
@@ -120,6 +122,43 @@ def render(
     speed: Optional[float] = None,
     map: Optional[str] = None,
     fps: Optional[float] = None,
+    names: Optional[Sequence[str]] = None,
+    layout: str = ...,
+    columns: Optional[int] = None,
+    offset: float = ...,
+    align_end: bool = False,
+) -> dict: ...
+def still(
+    clip: Clips,
+    output: str,
+    *,
+    gl: str = "auto",
+    style: str = ...,
+    poses: Optional[int] = None,
+    every: Optional[float] = None,
+    frames: Frames = None,
+    trail: Union[None, str, Sequence[str]] = None,
+    names: Optional[Sequence[str]] = None,
+    size: Tuple[int, int] = ...,
+    view: str = ...,
+    azimuth: Optional[float] = None,
+    elevation: Optional[float] = None,
+    background: str = ...,
+    bone_radius: Optional[float] = None,
+    up: Optional[str] = None,
+    label: bool = False,
+    ground: bool = True,
+) -> None: ...
+def align(
+    reference: Clip,
+    motion: Clip,
+    *,
+    joints: Union[None, str, Sequence[str]] = None,
+    velocity_weight: float = ...,
+    window: Optional[float] = None,
+    open_end: bool = False,
+    max_speed: float = ...,
+    smoothing: float = ...,
 ) -> dict: ...
 def strip(
     clip: Clip,

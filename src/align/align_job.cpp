@@ -64,6 +64,17 @@ AlignSummary summarise(const Alignment& alignment, const Motion& reference, cons
   return summary;
 }
 
+std::optional<std::string> band_edge_warning(const Alignment& alignment, const Motion& reference) {
+  if (!alignment.band_edge_at) return std::nullopt;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "the match runs along the window's edge from reference frame %d: the warp "
+                "may be wider than the window of %.3g s; widen it",
+                reference.first_frame + *alignment.band_edge_at,
+                alignment.window_frames / alignment.common_frames_per_second);
+  return text;
+}
+
 namespace {
 
 bool positions_path(const std::string& path) {
@@ -102,15 +113,8 @@ AlignJob::Result AlignJob::run() const {
   result.warnings.insert(result.warnings.end(), motion.warnings.begin(), motion.warnings.end());
   result.alignment = align_clips(reference, motion, options);
   result.summary = summarise(result.alignment, reference.motion, motion.motion);
-  if (const std::optional<int> edge = result.alignment.band_edge_at) {
-    char text[200];
-    std::snprintf(text, sizeof text,
-                  "the match runs along the window's edge from reference frame %d: the warp "
-                  "may be wider than the window of %.3g s; widen it",
-                  reference.motion.first_frame + *edge,
-                  result.alignment.window_frames / result.alignment.common_frames_per_second);
-    result.warnings.push_back(text);
-  }
+  if (const std::optional<std::string> edge = band_edge_warning(result.alignment, reference.motion))
+    result.warnings.push_back(*edge);
   write_file_atomic(output_path,
                     alignment_csv(result.alignment, reference.motion, motion.motion, settings));
   return result;

@@ -1,6 +1,7 @@
 // kinema still: one picture of a whole motion (or of several, a row each) for a paper.
 #include <memory>
 #include <string>
+#include <tuple>
 
 #include "commands.h"
 #include "gl_option.h"
@@ -96,10 +97,9 @@ render::StillJob make_job(const Options& o) {
     throw UsageError(std::string("--frames: ") + e.what());
   }
   if (!o.trail.empty()) still.trail = split_commas(o.trail);
-  const int rows = int(job.motions.size());
-  const std::string size =
-      o.size.empty() ? "1200x" + std::to_string(rows == 1 ? 400 : 300 * rows) : o.size;
-  parse_size("--size", size, still.clip.width, still.clip.height);
+  std::tie(still.clip.width, still.clip.height) =
+      render::default_still_size(int(job.motions.size()));
+  if (!o.size.empty()) parse_size("--size", o.size, still.clip.width, still.clip.height);
   still.clip.transparent = o.background == "none";
   if (!o.background.empty() && !still.clip.transparent) {
     try {

@@ -69,13 +69,16 @@ def test_the_stub_keywords_are_the_tables(kinema):
     keywords = kinema._kinema._keywords
     assert stub_parameters(init) == ["gl"] + keywords["view"]
     assert stub_parameters(top["render"]) == ["clip", "output", "threads", "shard", "gl",
-                                              "progress"] + keywords["view"] + keywords["render"]
+                                              "progress"] + keywords["view"] + keywords[
+                                                  "render"] + keywords["scene"]
+    assert stub_parameters(top["still"]) == ["clip", "output", "gl"] + keywords["still"]
     assert stub_parameters(top["strip"]) == ["clip", "output", "gl", "lenient",
                                           "progress"] + keywords["strip"]
-    for name in ("read", "diff"):
+    for name in ("read", "diff", "align"):
         assert stub_parameters(top[name]) == signature_parameters(getattr(kinema, name)), name
     assert stub_parameters(top["render"])[:6] == signature_parameters(kinema.render)
     assert stub_parameters(top["strip"])[:5] == signature_parameters(kinema.strip)
+    assert stub_parameters(top["still"])[:3] == signature_parameters(kinema.still)
 
 
 def test_every_function_has_help(kinema):

@@ -107,6 +107,10 @@ struct AlignSummary {
 };
 AlignSummary summarise(const Alignment& alignment, const Motion& reference, const Motion& motion);
 
+// A warning when the path runs along the band's edge (Alignment::band_edge_at): the best
+// match may lie outside the window, which should be widened. None when it does not.
+std::optional<std::string> band_edge_warning(const Alignment& alignment, const Motion& reference);
+
 // `kinema align`: reads both motions, aligns them and writes the CSV (atomically, or to
 // standard output for "-").
 struct AlignJob {

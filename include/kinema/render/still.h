@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinema/base/frame_list.h"
@@ -37,6 +38,10 @@ struct StillOptions {
 // The most poses a still shows: a figure of more is a grey smear (and --every 1e-6 would
 // have made millions).
 inline constexpr int max_still_poses = 100;
+
+// The picture's width and height when none is asked for: wide for a row of poses, each
+// further row adding less than the first, so that a grid of rows stays a page's width.
+std::pair<int, int> default_still_size(int rows);
 
 // The number of poses a motion of `seconds` gets by default: one per 0.4 s and its ends,
 // 3 to 8.
