@@ -5,8 +5,9 @@
 # of threads) with the ratio end-to-end / floor. Each is the median of RUNS runs (default 3;
 # machines here are shared and noisy). Record what it prints in bench/RESULTS.md.
 # Last, issue 27's targets, each with met / not met (the "targets" table, below).
-# Usage: scripts/bench.sh [RUNS] [all|video|targets]   (video: only the video table; targets:
-# only the targets table; neither needs the Google Benchmark programs)
+# Usage: scripts/bench.sh [RUNS] [all|video|scenes|targets]   (video: only the video table;
+# scenes: only several motions against one; targets: only the targets table; none of these
+# needs the Google Benchmark programs)
 # KINEMA_BENCH_BUILT=1: the build directory is up to date; skip the build.
 # KINEMA_BENCH_DATASET_MINUTES: minutes of motion in the dataset-to-video target (default 20).
 set -euo pipefail
@@ -56,6 +57,41 @@ done
 targets() { "$root/scripts/bench_targets.sh" "$runs"; }
 if [ "$tables" = targets ]; then targets; exit 0; fi
 
+# Several motions in one picture (issue 25: three overlaid at least a third of one motion's
+# rate): the walk, and two retimings of it at other rates (1.25x at 30 frames/s, 0.8x at 60),
+# overlaid, against the walk alone; PNG frames and a 30 frames/s MP4, interleaved.
+scenes() {
+  local name speed rate
+  for name in fast:1.25:30 slow:0.8:60; do
+    IFS=: read -r name speed rate <<<"$name"
+    "$build/kinema" warp "$asf" "$amc" --speed "$speed" -o "$work/$name-120.amc"
+    "$build/kinema" warp "$asf" "$work/$name-120.amc" --fps "$rate" -o "$work/$name.amc"
+  done
+  local three=("$asf" "$amc" "$asf" "$work/fast.amc" "$asf" "$work/slow.amc")
+  : >"$work/s1_png"; : >"$work/s3_png"; : >"$work/s1_mp4"; : >"$work/s3_mp4"
+  for _ in $(seq "$runs"); do
+    for kind in 1_png 3_png 1_mp4 3_mp4; do
+      local count=${kind%%_*} out=${kind##*_} args=("$asf" "$amc")
+      [ "$count" = 3 ] && args=("${three[@]}")
+      rm -rf "$work/scene"
+      local target="$work/scene/f_%05d.png"; [ "$out" = mp4 ] && target="$work/scene/v.mp4"
+      /usr/bin/time -f '%e' -o "$work/time" "$build/kinema" render "${args[@]}" -q -o "$target"
+      local made=1; [ "$out" = png ] && made=$(find "$work/scene" -name '*.png' | wc -l)
+      [ "$out" = mp4 ] && made=$(ffprobe -v error -count_frames -select_streams v:0 \
+        -show_entries stream=nb_read_frames -of csv=p=0 "$target")
+      awk -v f="$made" -v s="$(cat "$work/time")" 'BEGIN {print f / s}' >>"$work/s$kind"
+    done
+  done
+  printf '%-24s %12s %12s %7s\n' output "one f/s" "three f/s" ratio
+  for out in png mp4; do
+    local one three_fps; one=$(median <"$work/s1_$out"); three_fps=$(median <"$work/s3_$out")
+    printf '%-24s %12.1f %12.1f %7.2f\n' "$out, 640x480" "$one" "$three_fps" \
+      "$(awk -v a="$three_fps" -v b="$one" 'BEGIN {print a / b}')"
+  done
+  echo "(medians of $runs interleaved runs, the whole process; the target: ratio at least 0.33)"
+}
+if [ "$tables" = scenes ]; then scenes; exit 0; fi
+
 echo
 printf '%-22s %8s %9s %10s\n' output frames frames/s "KB total"
 : >"$work/v_png"; : >"$work/v_mp4"; : >"$work/v_mp4_30"; : >"$work/v_gif"
@@ -91,4 +127,4 @@ awk -v p="$(median <"$work/v_png")" -v m="$(median <"$work/v_mp4_30")" -v e="$(m
   'BEGIN {printf "the motion as MP4 (30 frames/s) against PNG frames: %.1f s against %.1f s, %.2fx as fast\n", m, p, p / m
           printf "frame for frame (MP4 at 120 frames/s): %.2fx the PNG frames/s\n", p / e}'
 uptime
-[ "$tables" = video ] || { echo; targets; }
+[ "$tables" = video ] || { echo; scenes; echo; targets; }
