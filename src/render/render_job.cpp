@@ -75,7 +75,9 @@ JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<R
   video.progress = run.progress;
   summary.frames_to_render = view.frame_count();
   if (run.started) run.started(summary.frames_to_render);
-  return summary_of(summary, video_module().render_video(view, *renderer, video));
+  const ClipFrames source(view);
+  return summary_of(summary, video_module().render_video({source, view.frame_count(), view.options()},
+                                                         *renderer, video));
 }
 
 }  // namespace

@@ -133,14 +133,8 @@ JobSummary SceneJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run)
   JobSummary summary;
   summary.frames_to_render = view->frame_count();
   if (run.started) run.started(summary.frames_to_render);
-  Pixels pixels;
-  const SequenceSummary done = video_module().write_video(
-      options, output.clip.width, output.clip.height, view->frame_count(), [&](int frame) {
-        view->render(*renderer, frame, pixels);
-        Image image;
-        view->finish(frame, pixels, image);
-        return image;
-      });
+  const SequenceSummary done = video_module().render_video(
+      {*view, view->frame_count(), view->options()}, *renderer, options);
   summary.frames_written = done.frames_written;
   summary.bytes_written = done.bytes_written;
   summary.seconds = done.seconds;

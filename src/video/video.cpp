@@ -490,20 +490,20 @@ struct Slot {
 // A rendered frame into `slot.frame`: RGB24 for a GIF, or through `scaler` to YUV. Only a
 // labelled frame goes through an image (the label is drawn into it, image.h); the others are
 // converted straight from the renderer's RGBA, which saves a copy of every pixel.
-void convert(const ClipView& view, Slot& slot, SwsContext* scaler) {
+void convert(const VideoFrames& frames, Slot& slot, SwsContext* scaler) {
   AVFrame* frame = slot.frame.get();
   // The encoder may still hold a reference to the frame's last contents.
   if (const int result = av_frame_make_writable(frame); result < 0)
     throw std::runtime_error("cannot allocate a video frame: " + av_error_text(result));
   frame->pts = slot.frame_index;
   const int width = slot.pixels.width, height = slot.pixels.height;
-  if (scaler && !view.options().label) {
+  if (scaler && !frames.picture.label) {
     const std::uint8_t* rgba = slot.pixels.rgba.data();
     const int stride = width * 4;
     sws_scale(scaler, &rgba, &stride, 0, height, frame->data, frame->linesize);
     return;
   }
-  finish_frame(view, slot.frame_index, slot.pixels, slot.image);
+  frames.source.finish(slot.frame_index, slot.pixels, slot.image);
   const std::uint8_t* rgb = slot.image.data.data();
   const int stride = width * 3;
   if (scaler) {
@@ -599,17 +599,17 @@ class Stages : public FrameSlots<Slot> {
   bool encoder_done_ = false;
 };
 
-FramePtr make_palette(const ClipView& view, Renderer& renderer, AVRational time_base) {
-  const int count = view.frame_count();
-  const int width = view.options().width, height = view.options().height;
+FramePtr make_palette(const VideoFrames& frames, Renderer& renderer, AVRational time_base) {
+  const int count = frames.frame_count;
+  const int width = frames.picture.width, height = frames.picture.height;
   PaletteMaker maker(width, height, time_base);
   Slot slot;
   slot.frame = make_frame(AV_PIX_FMT_RGB24, width, height);
   const int samples = std::min(count, palette_sample_frames);
   for (int k = 0; k < samples; ++k) {
     slot.frame_index = samples > 1 ? int((long long)k * (count - 1) / (samples - 1)) : 0;
-    renderer.render(view.scene(slot.frame_index), slot.pixels);
-    convert(view, slot, nullptr);
+    frames.source.render(renderer, slot.frame_index, slot.pixels);
+    convert(frames, slot, nullptr);
     maker.add(slot.frame.get());
   }
   return maker.palette();
@@ -617,11 +617,11 @@ FramePtr make_palette(const ClipView& view, Renderer& renderer, AVRational time_
 
 }  // namespace
 
-SequenceSummary render_video(const ClipView& view, Renderer& renderer,
+SequenceSummary render_video(const VideoFrames& frames, Renderer& renderer,
                              const VideoOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("render_video: threads must be >= 1");
-  const int width = view.options().width, height = view.options().height;
-  check_video_options(options, width, height, view.options().transparent);
+  const int width = frames.picture.width, height = frames.picture.height;
+  check_video_options(options, width, height, frames.picture.transparent);
   const auto started = std::chrono::steady_clock::now();
   av_log_set_level(AV_LOG_ERROR);  // FFmpeg's own chatter stays off kinema's stderr
 
@@ -629,14 +629,14 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
   const AVRational time_base = av_inv_q(frame_rate_of(options.frames_per_second));
   Output output(options);
   Encoder encoder(options, width, height, output);
-  encoder.write_header(options, view.frame_count());
+  encoder.write_header(options, frames.frame_count);
   std::unique_ptr<PaletteMapper> mapper;
   if (gif) {
-    const FramePtr palette = make_palette(view, renderer, time_base);
+    const FramePtr palette = make_palette(frames, renderer, time_base);
     mapper = std::make_unique<PaletteMapper>(width, height, time_base, palette.get());
   }
 
-  const int count = view.frame_count();
+  const int count = frames.frame_count;
   Stages stages(count, 2 * options.threads + 2, options, output);
   for (Slot& slot : stages.slots())
     slot.frame = make_frame(gif ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P, width, height);
@@ -666,9 +666,9 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
         const ScalerPtr scaler =
             gif ? nullptr
                 : make_scaler(width, height,
-                              view.options().label ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_RGBA);
+                              frames.picture.label ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_RGBA);
         while (Slot* slot = stages.take_rendered()) {
-          convert(view, *slot, scaler.get());
+          convert(frames, *slot, scaler.get());
           stages.converted(slot);
         }
       } catch (...) {
@@ -681,7 +681,7 @@ SequenceSummary render_video(const ClipView& view, Renderer& renderer,
       Slot* slot = stages.take_free();
       if (!slot) break;  // a later stage failed: render nothing more
       slot->frame_index = index;
-      renderer.render(view.scene(index), slot->pixels);
+      frames.source.render(renderer, index, slot->pixels);
       stages.rendered(slot);
     }
   } catch (...) {

@@ -27,15 +27,26 @@
 
 namespace kinema::render {
 
-// Renders every frame of `view`, in order, into the video `options.path`. The first error,
+// The frames of one video: what draws them (ClipFrames for one clip, a SceneView for several
+// motions), how many there are, and the picture they make: its size, whether it is
+// transparent, and whether finish() draws on it (the label), so that a frame must be
+// converted from its finished image rather than straight from the rendered pixels.
+struct VideoFrames {
+  const FrameSource& source;
+  int frame_count = 0;
+  const ClipOptions& picture;
+};
+
+// Renders every frame of `frames`, in order, into the video `options.path`. The first error,
 // in rendering, converting, encoding or writing, stops the run and is rethrown here; the
 // temporary file is removed then, and the final name is never touched. A write error is
 // InputError "path: cannot write: <reason>" (e.g. "No space left on device").
-SequenceSummary render_video(const ClipView& view, Renderer& renderer, const VideoOptions& options);
+SequenceSummary render_video(const VideoFrames& frames, Renderer& renderer,
+                             const VideoOptions& options);
 
 // The frames `frame_at` draws, 8-bit RGB of width x height, into the video `options.path`:
 // frame i is frame_at(i), asked for in order on the calling thread (and, for a GIF, for a
-// sample of frames first, for the palette). For pictures that are not one clip's frames
+// sample of frames first, for the palette). For pictures that are not a FrameSource's
 // (kinema strip's video); written atomically and checked as render_video, but serially.
 SequenceSummary write_video(const VideoOptions& options, int width, int height, int frame_count,
                             const std::function<Image(int)>& frame_at);

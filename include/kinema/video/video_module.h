@@ -19,9 +19,9 @@ namespace kinema::render {
 struct VideoModule {
   // Raised when this table changes, so that a program never calls into a module of
   // another build.
-  static constexpr int current_version = 1;
+  static constexpr int current_version = 2;
   int version = current_version;
-  SequenceSummary (*render_video)(const ClipView& view, Renderer& renderer,
+  SequenceSummary (*render_video)(const VideoFrames& frames, Renderer& renderer,
                                   const VideoOptions& options);
   SequenceSummary (*write_video)(const VideoOptions& options, int width, int height,
                                  int frame_count, const std::function<Image(int)>& frame_at);
