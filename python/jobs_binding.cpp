@@ -58,8 +58,8 @@ py::dict summary_dict(const render::JobSummary& s) {
 std::vector<PyClip> to_clips(const char* argument, py::handle clips) {
   if (py::isinstance<PyClip>(clips)) return {clips.cast<PyClip>()};
   if (!PySequence_Check(clips.ptr()) || PyUnicode_Check(clips.ptr()))
-    raise_value_error(argument, "expected a Clip or a sequence of them, not " +
-                                    std::string(py::repr(clips)));
+    raise_value_error(argument,
+                      "expected a Clip or a sequence of them, not " + std::string(py::repr(clips)));
   std::vector<PyClip> list;
   for (py::handle clip : py::reinterpret_borrow<py::sequence>(clips)) {
     if (!py::isinstance<PyClip>(clip))

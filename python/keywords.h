@@ -1,5 +1,5 @@
-// The keyword arguments of kinema.Renderer, kinema.render, kinema.strip and kinema.still: one table per
-// kind of option, each entry its name (`kinema render`'s flag without the dashes, or the
+// The keyword arguments of kinema.Renderer, kinema.render, kinema.strip and kinema.still: one table
+// per kind of option, each entry its name (`kinema render`'s flag without the dashes, or the
 // library's field), its default as help() shows it (taken from the library's option
 // structs, so that Python and the CLI cannot drift apart), its help, and how it sets the
 // job. A keyword not given leaves the struct's default.

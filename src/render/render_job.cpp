@@ -76,8 +76,8 @@ JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<R
   summary.frames_to_render = view.frame_count();
   if (run.started) run.started(summary.frames_to_render);
   const ClipFrames source(view);
-  return summary_of(summary, video_module().render_video({source, view.frame_count(), view.options()},
-                                                         *renderer, video));
+  return summary_of(summary, video_module().render_video(
+                                 {source, view.frame_count(), view.options()}, *renderer, video));
 }
 
 }  // namespace

@@ -149,9 +149,7 @@ std::optional<StillStyle> still_style_from_name(std::string_view name) {
   return std::nullopt;
 }
 
-std::pair<int, int> default_still_size(int rows) {
-  return {1200, rows == 1 ? 400 : 300 * rows};
-}
+std::pair<int, int> default_still_size(int rows) { return {1200, rows == 1 ? 400 : 300 * rows}; }
 
 int default_pose_count(double seconds) {
   return std::clamp(1 + int(std::lround(seconds / 0.4)), 3, 8);

@@ -374,9 +374,9 @@ TEST_F(Video, AProgressCallbackThatThrowsStopsTheVideoAndLeavesNothing) {
     options.progress = [&](const SequenceProgress& now) {
       if (now.frames_written >= after) throw Cancelled{};
     };
-    EXPECT_THROW(render_video({ClipFrames(view), view.frame_count(), view.options()}, renderer,
-                              options),
-                 Cancelled);
+    EXPECT_THROW(
+        render_video({ClipFrames(view), view.frame_count(), view.options()}, renderer, options),
+        Cancelled);
     EXPECT_EQ(entries(dir_), std::vector<std::string>{});
   }
 }
