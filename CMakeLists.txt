@@ -96,7 +96,7 @@ message(STATUS "OpenGL backends: ${KINEMA_GL_BACKENDS}")
 # and does the rest.
 kinema_optional(OIIO "The OpenImageIO module (libopenimageio-dev)" OpenImageIO)
 kinema_optional(VIDEO "The FFmpeg video module (libav*-dev)"
-                libavformat libavcodec libavfilter libswscale libavutil)
+                libavformat libavcodec libavfilter libswscale libswresample libavutil)
 message(STATUS "Modules: OpenImageIO ${KINEMA_OIIO}, video ${KINEMA_VIDEO}")
 
 # The Python module (python/): pybind11 from Debian's pybind11-dev, for Debian's own

@@ -21,7 +21,7 @@ packages=(
   # consumer; the HTML report in a real browser (headless)
   libxml2-utils python3-junitparser chromium
   # Video output (src/render/video.cpp); ffmpeg's ffprobe checks it in tests/video_test.cpp
-  libavformat-dev libavcodec-dev libavfilter-dev libswscale-dev libavutil-dev ffmpeg
+  libavformat-dev libavcodec-dev libavfilter-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   # The Python module (python/) for Debian's /usr/bin/python3, and its tests (tests/python)
   pybind11-dev python3-dev python3-numpy python3-pytest
 )

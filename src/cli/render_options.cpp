@@ -132,7 +132,48 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                         render::default_h264_preset +
                         ": faster than writing PNG frames, files about 7% larger than "
                         "medium's)");
+  video
+      ->add_option("--audio", o.audio,
+                   "A sound file to mux into the video (any that FFmpeg reads: WAV, FLAC, MP3, "
+                   "Ogg, ...; AAC in .mp4 and .mkv, Opus in .webm), heard from the first frame "
+                   "and cut or padded with silence to the video's length. With several "
+                   "motions, once per motion in their order (fewer is fine: the first's only)")
+      ->type_name("FILE");
+  video
+      ->add_option("--audio-offset", o.audio_offset,
+                   "Seconds to shift the audio by: positive, it starts that much later "
+                   "(silence first); negative, its first seconds are left out. Once for every "
+                   "--audio, or once per --audio")
+      ->type_name("S")
+      ->check(number_in());
+  video
+      ->add_option("--audio-channels", o.audio_channels,
+                   "With several --audio: mix sums them into one track; split puts the first "
+                   "motion's on the left channel and the second's on the right (a dyadic "
+                   "conversation: main agent and interlocutor)")
+      ->check(CLI::IsMember({"mix", "split"}))
+      ->capture_default_str();
 }
+
+namespace {
+// The --audio files with their --audio-offset (one for all, or one each).
+std::vector<render::AudioInput> audio_inputs(const RenderOptions& o) {
+  if (o.audio.empty() && !o.audio_offset.empty())
+    throw UsageError("--audio-offset shifts the --audio: give --audio FILE");
+  if (o.audio_offset.size() > 1 && o.audio_offset.size() != o.audio.size())
+    throw UsageError("--audio-offset: " + counted(long(o.audio_offset.size()), "offset") + " for " +
+                     counted(long(o.audio.size()), "--audio file") +
+                     " (give one for all, or one each)");
+  std::vector<render::AudioInput> inputs;
+  for (std::size_t k = 0; k < o.audio.size(); ++k) {
+    const double offset = o.audio_offset.empty()       ? 0.0
+                          : o.audio_offset.size() == 1 ? o.audio_offset[0]
+                                                       : o.audio_offset[k];
+    inputs.push_back({o.audio[k], offset});
+  }
+  return inputs;
+}
+}  // namespace
 
 void add_look_at_option(CLI::App& cmd, std::string& joint) {
   cmd.add_option("--look-at", joint,
@@ -204,6 +245,8 @@ render::RenderJob make_render_job(const RenderOptions& o, const WarpRequest& war
   job.fps_out = o.fps_out;
   job.crf = o.crf;
   job.preset = o.preset;
+  job.audio = audio_inputs(o);
+  job.audio_channels = render::audio_channels_from_name(o.audio_channels).value();
   try {
     job.frames.list = parse_frame_list(o.frames);
   } catch (const InputError& e) {
@@ -228,6 +271,9 @@ std::string message_naming_option(const InputError& error) {
                                    {"preset", "--preset"},
                                    {"crf", "--crf"},
                                    {"fps_out", "--fps-out"},
+                                   {"audio", "--audio"},
+                                   {"audio_offset", "--audio-offset"},
+                                   {"audio_channels", "--audio-channels"},
                                    {"size", "--size"},
                                    {"transparent", "--transparent"},
                                    {"shard", "--shard"},

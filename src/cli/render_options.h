@@ -44,6 +44,11 @@ struct RenderOptions {
   std::optional<double> fps_out;
   std::optional<int> crf;
   std::string preset;
+  // Video output only: sound files, one per motion (--audio), their offsets in seconds
+  // (--audio-offset: one for all, or one each) and their placement (--audio-channels).
+  std::vector<std::string> audio;
+  std::vector<double> audio_offset;
+  std::string audio_channels = render::to_string(render::RenderJob{}.audio_channels);
   BvhTranslation bvh_translation = MotionReadOptions{}.bvh_translation;
   ChainOptions chain;  // of joint positions
 };

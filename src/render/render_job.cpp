@@ -92,6 +92,11 @@ std::vector<int> FrameSpec::resolve(const Motion& motion) const {
 std::optional<VideoOptions> RenderJob::video() const {
   const std::optional<VideoFormat> format = video_format_for_path(output_pattern);
   if (!format) {
+    if (!audio.empty())
+      throw InputError(
+          "audio goes into a video: write NAME.mp4, .mkv or .webm (image frames have no sound; "
+          "mux the audio with their video yourself)",
+          "audio");
     if (fps_out || crf || !preset.empty())
       throw InputError(
           "a frame rate, crf and preset are for video output (NAME.mp4, .mkv, .webm, .gif); "
@@ -122,6 +127,8 @@ std::optional<VideoOptions> RenderJob::video() const {
   video.frames_per_second = fps_out.value_or(default_frames_per_second(*format));
   video.crf = crf.value_or(-1);
   video.preset = preset;
+  video.audio = audio;
+  video.audio_channels = audio_channels;
   check_video_options(video, clip.width, clip.height, clip.transparent);
   return video;
 }
@@ -165,6 +172,7 @@ Clip RenderJob::read_clip(const JobRun& run) const {
 
 JobSummary RenderJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run) const {
   validate();
+  check_audio_count(*this, 1);
   if (const std::optional<VideoOptions> video_options = video())
     return run_video(*this, *video_options, renderer, run);
   // Every check that can fail comes before the first file is written.
@@ -213,6 +221,14 @@ JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameS
   sequence.progress = run.progress;
   if (run.started) run.started(plan.summary.frames_to_render);
   return summary_of(plan.summary, render_sequence(source, *renderer, plan.frame_indices, sequence));
+}
+
+void check_audio_count(const RenderJob& job, std::size_t motion_count) {
+  if (job.audio.size() > motion_count)
+    throw InputError(counted(long(job.audio.size()), "audio input") + " for " +
+                         counted(long(motion_count), "motion") +
+                         " (one per motion at most, in the motions' order)",
+                     "audio");
 }
 
 void check_video_run(const VideoOptions& video, const JobRun& run) {

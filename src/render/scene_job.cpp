@@ -100,6 +100,7 @@ void SceneJob::validate() const {
   if (output.warp.requested())
     throw InputError("a warp is of one motion; warp each file first (kinema warp)", "warp");
   check_scene_options(scene);
+  check_audio_count(output, motions.size());
   if (output.video() && !output.frames.list.every_frame())
     throw InputError(
         "a list of frames does not go with the video of several motions (it has every frame)",

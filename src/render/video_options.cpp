@@ -45,9 +45,38 @@ const char* video_format_name(VideoFormat format) {
   return "video";
 }
 
+std::optional<AudioChannels> audio_channels_from_name(std::string_view name) {
+  if (name == "mix") return AudioChannels::mix;
+  if (name == "split") return AudioChannels::split;
+  return std::nullopt;
+}
+
+const char* to_string(AudioChannels channels) {
+  return channels == AudioChannels::split ? "split" : "mix";
+}
+
+namespace {
+void check_audio(const VideoOptions& options) {
+  if (options.audio.empty()) return;
+  if (options.format == VideoFormat::gif)
+    fail_at(options.path, 0, "a GIF has no sound; write .mp4, .mkv or .webm for the audio",
+            "audio");
+  for (const AudioInput& input : options.audio)
+    if (!std::isfinite(input.offset_seconds))
+      fail_at(input.path, 0, "the audio's offset must be a number of seconds", "audio_offset");
+  if (options.audio_channels == AudioChannels::split && options.audio.size() > 2)
+    fail_at(options.path, 0,
+            "split places two audio inputs, the first on the left channel and the second on "
+            "the right, not " +
+                std::to_string(options.audio.size()) + " (mix them instead)",
+            "audio_channels");
+}
+}  // namespace
+
 void check_video_options(const VideoOptions& options, int width, int height, bool transparent) {
   const std::string& path = options.path;
   const std::string format = video_format_name(options.format);
+  check_audio(options);
   if (transparent)
     fail_at(path, 0, format + " output has no transparency; use .png frames", "transparent");
   if (!(options.frames_per_second > 0) || !std::isfinite(options.frames_per_second))

@@ -2,7 +2,7 @@
 # program does not link FFmpeg (loading it is slow, kinema/video/video_module.h): these
 # objects go into the module kinema_video.so beside the program, loaded when a video is
 # written (src/render/video_module_loader.cpp). Tests link the static library kinema_video.
-add_library(kinema_video_objects OBJECT video.cpp)
+add_library(kinema_video_objects OBJECT video.cpp audio_track.cpp)
 set_target_properties(kinema_video_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(kinema_video_objects PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(kinema_video_objects PUBLIC PkgConfig::VIDEO Eigen3::Eigen)

@@ -29,6 +29,7 @@ extern "C" {
 #include <thread>
 #include <vector>
 
+#include "audio_track.h"
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
 #include "kinema/render/frame_slots.h"
@@ -267,6 +268,12 @@ class Encoder {
       av_dict_set(&settings, "final_delay",
                   std::to_string(hundredths(frame_count) - hundredths(frame_count - 1)).c_str(), 0);
     }
+    // The audio's stream comes second, so that a video without audio is the same bytes as
+    // one made before audio was added; its inputs are opened (and refused) here, before the
+    // first frame is rendered.
+    if (!options.audio.empty())
+      audio_ =
+          std::make_unique<AudioTrack>(options, output_.context(), codec_->time_base, frame_count);
     const int result = avformat_write_header(output_.context(), &settings);
     av_dict_free(&settings);
     output_.check(result, "header");
@@ -293,18 +300,28 @@ class Encoder {
                           av_rescale_q(pts, codec_->time_base, stream_->time_base);
       output_.check(av_interleaved_write_frame(output_.context(), packet_.get()), "frame");
     }
+    // The audio heard up to the next frame: the muxer interleaves the two by time.
+    if (audio_ && frame) audio_->encode_until(frame->pts + 1, write_audio());
   }
 
   void finish() {
     send(nullptr);
+    if (audio_) audio_->finish(write_audio());
     output_.check(av_write_trailer(output_.context()), "trailer");
   }
 
  private:
+  AudioTrack::Writer write_audio() {
+    return [this](AVPacket* packet) {
+      output_.check(av_interleaved_write_frame(output_.context(), packet), "audio");
+    };
+  }
+
   Output& output_;
   CodecPtr codec_;
   PacketPtr packet_;
   AVStream* stream_ = nullptr;
+  std::unique_ptr<AudioTrack> audio_;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -86,10 +86,13 @@ struct RenderJob {
   std::optional<double> fps_out;
   std::optional<int> crf;
   std::string preset;
+  // The video's audio (video.h): one input per motion, in the motions' order (here one).
+  std::vector<AudioInput> audio;
+  AudioChannels audio_channels = AudioChannels::mix;
 
   // Every check that needs no file: InputError with the subject of what is wrong ("frames",
   // "start_number", "warp", "png_level", "fps_out", "crf", "preset", "size", "transparent",
-  // "output"), in the library's words.
+  // "output", "audio", "audio_offset", "audio_channels"), in the library's words.
   void validate() const;
   // The video the output names, checked; none for frames.
   std::optional<VideoOptions> video() const;
@@ -119,6 +122,8 @@ FramePlan plan_frames(const RenderJob& job, const std::vector<int>& resolved, in
 // Renders the plan's frames of `source` to the job's files (the renderer made on first use).
 JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameSource& source,
                        std::unique_ptr<Renderer>& renderer, const JobRun& run);
+// One audio input per motion at most: InputError (subject "audio") for more.
+void check_audio_count(const RenderJob& job, std::size_t motion_count);
 // A video is one file: InputError (subject "shard") for a run split into shards.
 void check_video_run(const VideoOptions& video, const JobRun& run);
 // With skip_existing, when the video's file exists: the summary of a run that skipped it.

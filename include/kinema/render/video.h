@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "kinema/render/sequence.h"
 
@@ -48,6 +49,26 @@ inline constexpr int gif_palette_colours = 128;
 // show a delay under 2/100 s as 1/10 s, so faster GIFs would play slower.
 inline constexpr double max_gif_frames_per_second = 50.0;
 
+// Speech beside the motion (gesture research: GENEA's main agent and interlocutor): sound
+// files muxed into the video as one audio track. MP4 and MKV take AAC (FFmpeg's own
+// encoder: every build has it, and every player plays AAC in MP4), WebM takes Opus (its only
+// audio codec beside Vorbis; libopus when FFmpeg has it, else FFmpeg's own). A GIF has no
+// sound.
+struct AudioInput {
+  std::string path;  // any file FFmpeg's demuxers read (WAV, FLAC, MP3, Ogg, ...): its audio
+  // Sample 0 of the file is heard with the video's first frame, shifted by this: positive,
+  // the audio starts this many seconds later (silence before it); negative, its first
+  // -offset_seconds are left out.
+  double offset_seconds = 0.0;
+};
+
+enum class AudioChannels {
+  mix,    // the inputs summed into one track: mono when every input is, else stereo
+  split,  // stereo: the first input (downmixed to mono) on the left, the second on the right
+};
+std::optional<AudioChannels> audio_channels_from_name(std::string_view name);  // "mix", "split"
+const char* to_string(AudioChannels channels);
+
 struct VideoOptions {
   std::string path;
   VideoFormat format = VideoFormat::mp4;
@@ -64,13 +85,19 @@ struct VideoOptions {
   // and once at the end. frames_written counts frames handed to the encoder, bytes_written
   // the bytes written to the file so far.
   std::function<void(const SequenceProgress&)> progress;
+  // The audio track, none when empty: cut, or padded with silence, to the video's length.
+  std::vector<AudioInput> audio;
+  AudioChannels audio_channels = AudioChannels::mix;
 };
 
 // Throws InputError ("path: what is wrong", in the library's words) for what the format
 // cannot hold: an odd width or height for H.264 and VP9 (yuv420p halves the colour
 // resolution, so both must be even: kinema refuses rather than change the picture's size),
 // transparency (none of these has an alpha channel kinema writes), a GIF above
-// max_gif_frames_per_second, a crf outside the codec's range, an unknown preset.
+// max_gif_frames_per_second, a crf outside the codec's range, an unknown preset, audio for a
+// GIF (subject "audio"), an offset that is not a finite number ("audio_offset"), more than
+// two inputs to split into left and right ("audio_channels"). Whether the files are sound
+// is FFmpeg's to say: the writers check that before the first frame is rendered.
 void check_video_options(const VideoOptions& options, int width, int height, bool transparent);
 
 }  // namespace kinema::render

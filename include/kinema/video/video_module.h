@@ -19,7 +19,7 @@ namespace kinema::render {
 struct VideoModule {
   // Raised when this table changes, so that a program never calls into a module of
   // another build.
-  static constexpr int current_version = 1;
+  static constexpr int current_version = 2;  // 2: VideoOptions::audio
   int version = current_version;
   SequenceSummary (*render_video)(const ClipView& view, Renderer& renderer,
                                   const VideoOptions& options);
