@@ -68,6 +68,36 @@ void set_warp(WarpRequest& warp, WarpRequest::Kind kind, py::handle value) {
   if (kind == WarpRequest::Kind::fps) warp.fps = to_positive(name, value);
 }
 
+// A path as a str: a str or an os.PathLike.
+std::string to_path(const char* argument, py::handle value) {
+  if (!PyUnicode_Check(value.ptr()) && !PyObject_HasAttrString(value.ptr(), "__fspath__"))
+    raise_value_error(argument, "expected a path, not " + std::string(py::repr(value)));
+  const py::object path = py::reinterpret_steal<py::object>(PyOS_FSPath(value.ptr()));
+  if (!path) throw py::error_already_set();
+  return to_text(argument, path);
+}
+
+// audio=: a path, or one item per clip, each a path or (path, offset in seconds).
+std::vector<render::AudioInput> to_audio(py::handle value) {
+  if (value.is_none()) return {};
+  const auto item = [](py::handle v) -> render::AudioInput {
+    if (PyTuple_Check(v.ptr()) && py::len(v) == 2) {
+      const py::tuple pair = py::reinterpret_borrow<py::tuple>(v);
+      return {to_path("audio", pair[0]), to_double("audio", pair[1])};
+    }
+    return {to_path("audio", v), 0.0};
+  };
+  if (PyUnicode_Check(value.ptr()) || PyTuple_Check(value.ptr()) ||
+      PyObject_HasAttrString(value.ptr(), "__fspath__"))
+    return {item(value)};
+  if (!PySequence_Check(value.ptr()))
+    raise_value_error("audio", "expected a path or a list of paths or (path, offset) pairs, not " +
+                                   std::string(py::repr(value)));
+  std::vector<render::AudioInput> inputs;
+  for (py::handle v : py::reinterpret_borrow<py::sequence>(value)) inputs.push_back(item(v));
+  return inputs;
+}
+
 render::ClipOptions& clip_of(RenderJob& job) { return job.clip; }
 
 std::string default_size() {
@@ -182,6 +212,20 @@ const Keywords<RenderJob>& render_keywords() {
       {"preset", "None",
        std::string("x264's preset for .mp4 and .mkv (None: ") + render::default_h264_preset + ")",
        [](RenderJob& j, py::handle v) { j.preset = v.is_none() ? "" : to_text("preset", v); }},
+      {"audio", "None",
+       "sound files to mux into the video (.mp4, .mkv, .webm): a path, or one per clip, each a "
+       "path or (path, offset in seconds: positive starts it later, negative skips its start)",
+       [](RenderJob& j, py::handle v) { j.audio = to_audio(v); }},
+      {"audio_channels", quoted(render::to_string(RenderJob{}.audio_channels)),
+       "'mix' sums the audio into one track; 'split' puts the first clip's on the left channel "
+       "and the second's on the right",
+       [](RenderJob& j, py::handle v) {
+         const std::string name = to_text("audio_channels", v);
+         const auto channels = render::audio_channels_from_name(name);
+         if (!channels)
+           raise_value_error("audio_channels", quoted(name) + " is not 'mix' or 'split'");
+         j.audio_channels = *channels;
+       }},
       {"speed", "None", "render the clip warped to this speed",
        [](RenderJob& j, py::handle v) { set_warp(j.warp, WarpRequest::Kind::speed, v); }},
       {"map", "None", "render the clip warped by these pins, 'OLD:NEW,...'",

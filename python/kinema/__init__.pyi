@@ -1,12 +1,16 @@
 # Type stub for the package kinema (the extension kinema._kinema). tests/python/test_stub.py
 # keeps its names equal to the module's, and the keywords listed here equal the tables the
 # extension takes them from (python/keywords.cpp), whose defaults are the library's.
+import os
 from typing import Callable, Iterator, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
 
 Frames = Union[None, str, Sequence[int]]
+# A sound file, or one per clip, each a path or (path, offset in seconds).
+AudioFile = Union[str, "os.PathLike[str]"]
+Audio = Union[None, AudioFile, Tuple[AudioFile, float], Sequence[Union[AudioFile, Tuple[AudioFile, float]]]]
 
 class InputError(ValueError):
     subject: Optional[str]
@@ -117,6 +121,8 @@ def render(
     fps_out: Optional[float] = None,
     crf: Optional[int] = None,
     preset: Optional[str] = None,
+    audio: Audio = None,
+    audio_channels: str = ...,
     speed: Optional[float] = None,
     map: Optional[str] = None,
     fps: Optional[float] = None,

@@ -9,7 +9,9 @@
 // skeleton or the motion cell with the other empty (or its column absent), so that a manifest
 // mixes ASF/AMC, BVH and joint-position lines under one header. An empty option cell
 // keeps the default: the option as given on batch's command line, or render's own. Relative paths
-// are taken from the manifest's directory, so a manifest moves with its data.
+// are taken from the manifest's directory, so a manifest moves with its data. A line of
+// several motions lists them in a 'motions' cell, separated by ';', and their sound files
+// (render's --audio) and offsets in 'audio' and 'audio-offset' cells likewise.
 #include <unistd.h>
 
 #include <algorithm>
@@ -51,6 +53,24 @@ constexpr const char* motion_column = "motion";
 constexpr const char* output_column = "output";
 // Several motions drawn together (render's MORE...), separated by ';'.
 constexpr const char* motions_column = "motions";
+// Their sound files (render's --audio), and the offsets, separated by ';' likewise.
+constexpr const char* audio_column = "audio";
+constexpr const char* audio_offset_column = "audio-offset";
+
+// "a;b;;c" as {"a", "b", "c"}: the cells that list one item per motion.
+std::vector<std::string> split_list(const std::string& cell) {
+  std::vector<std::string> items;
+  std::string item;
+  for (const char c : cell + ";") {
+    if (c != ';') {
+      item += c;
+    } else if (!item.empty()) {
+      items.push_back(item);
+      item.clear();
+    }
+  }
+  return items;
+}
 
 struct BatchJob {
   int line = 0;           // in the manifest
@@ -260,15 +280,12 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
       } else if (column == motion_column) {
         if (!cell.empty()) motion = from_manifest(cell);
       } else if (column == motions_column) {
-        std::string file;
-        for (const char c : cell + ";") {
-          if (c != ';') {
-            file += c;
-          } else if (!file.empty()) {
-            motions.push_back(from_manifest(file));
-            file.clear();
-          }
-        }
+        for (const std::string& file : split_list(cell)) motions.push_back(from_manifest(file));
+      } else if (column == audio_column || column == audio_offset_column) {
+        // One per motion, in the 'motions' cell's order.
+        for (const std::string& item : split_list(cell))
+          arguments.push_back("--" + column + "=" +
+                              (column == audio_column ? from_manifest(item) : item));
       } else if (!cell.empty()) {
         // The --name=value form: a value may start with '-' or hold spaces.
         arguments.push_back("--" + column + "=" +

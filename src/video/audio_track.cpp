@@ -4,6 +4,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/audio_fifo.h>
 #include <libavutil/channel_layout.h>
+#include <libavutil/opt.h>
 #include <libswresample/swresample.h>
 }
 
@@ -118,6 +119,9 @@ class Source {
                                          decoder_->sample_fmt, decoder_->sample_rate, 0, nullptr);
     av_channel_layout_uninit(&from);
     resampler_.reset(resampler);
+    // A downmix whose gains add up to at most 1: a stereo file of the same speech in both
+    // channels comes out of split's mono as loud as it went in, not 3 dB louder.
+    if (made >= 0) av_opt_set_double(resampler, "rematrix_maxval", 1.0, 0);
     if (made < 0 || swr_init(resampler) < 0)
       fail_at(path_, 0, "cannot convert its audio to " + std::to_string(track_rate) + " Hz");
     channels_ = layout.nb_channels;
