@@ -10,7 +10,9 @@ import numpy.typing as npt
 Frames = Union[None, str, Sequence[int]]
 # A sound file, or one per clip, each a path or (path, offset in seconds).
 AudioFile = Union[str, "os.PathLike[str]"]
-Audio = Union[None, AudioFile, Tuple[AudioFile, float], Sequence[Union[AudioFile, Tuple[AudioFile, float]]]]
+Audio = Union[
+    None, AudioFile, Tuple[AudioFile, float], Sequence[Union[AudioFile, Tuple[AudioFile, float]]]
+]
 
 class InputError(ValueError):
     subject: Optional[str]

@@ -138,13 +138,15 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                    "Ogg, ...; AAC in .mp4 and .mkv, Opus in .webm), heard from the first frame "
                    "and cut or padded with silence to the video's length. With several "
                    "motions, once per motion in their order (fewer is fine: the first's only)")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->allow_extra_args(false);  // one file each time: the motions may follow
   video
       ->add_option("--audio-offset", o.audio_offset,
                    "Seconds to shift the audio by: positive, it starts that much later "
                    "(silence first); negative, its first seconds are left out. Once for every "
                    "--audio, or once per --audio")
       ->type_name("S")
+      ->allow_extra_args(false)
       ->check(number_in());
   video
       ->add_option("--audio-channels", o.audio_channels,

@@ -51,7 +51,8 @@ void expect_both_streams(const std::string& path, int channels) {
 
 TEST_F(AudioCli, OneMotionsSpeechIsCutToTheVideo) {
   KINEMA_REQUIRE_FFMPEG();
-  const auto r = run("render agent.bvh -o walk.mp4 --size 160x120 -q --audio agent.wav");
+  // --audio takes one file: the motion after it is the motion.
+  const auto r = run("render --audio agent.wav agent.bvh -o walk.mp4 --size 160x120 -q");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_both_streams(dir + "/walk.mp4", 1);
   const test::DecodedAudio audio = test::decode_audio(dir + "/walk.mp4", 1);

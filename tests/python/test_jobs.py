@@ -49,6 +49,40 @@ def test_render_a_video(kinema, sample, tmp_path):
     assert probe == f"64,{summary['frames_written']}"
 
 
+def write_sine_wav(path, seconds, frequency=440.0, rate=16000):
+    import math
+    import struct
+    import wave
+
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes(b"".join(
+            struct.pack("<h", int(16000 * math.sin(2 * math.pi * frequency * i / rate)))
+            for i in range(int(seconds * rate))))
+
+
+def test_render_a_video_with_speech(kinema, sample, tmp_path):
+    speech = tmp_path / "speech.wav"
+    write_sine_wav(speech, 1.0)
+    for name, audio in (("a.mp4", str(speech)), ("b.webm", [(speech, 0.5)])):
+        out = tmp_path / name
+        kinema.render(sample, str(out), size=(64, 48), audio=audio)
+        probe = subprocess.run(["ffprobe", "-v", "error", "-show_entries",
+                                "stream=codec_type,codec_name", "-of", "csv=p=0", str(out)],
+                               capture_output=True, text=True, check=True).stdout.split()
+        assert probe == ["h264,video" if name.endswith("mp4") else "vp9,video",
+                         "aac,audio" if name.endswith("mp4") else "opus,audio"]
+    with pytest.raises(kinema.InputError, match="^audio: audio goes into a video"):
+        kinema.render(sample, str(tmp_path / "f_%05d.png"), audio=str(speech))
+    with pytest.raises(kinema.InputError, match="not a sound file"):
+        kinema.render(sample, str(tmp_path / "c.mp4"), size=(64, 48), audio=__file__)
+    with pytest.raises(ValueError, match="^audio_channels:"):
+        kinema.render(sample, str(tmp_path / "c.mp4"), audio=str(speech), audio_channels="left")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.mp4", "b.webm", "speech.wav"]
+
+
 def test_render_other_formats_through_the_oiio_module(kinema, sample, tmp_path):
     kinema.render(sample, str(tmp_path / "f_%05d.tif"), size=(32, 24), frames=[1])
     assert (tmp_path / "f_00001.tif").stat().st_size > 0
