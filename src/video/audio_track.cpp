@@ -296,8 +296,8 @@ void AudioTrack::State::open_encoder(VideoFormat format, AVFormatContext* contai
   encoder->sample_rate = track_rate;
   av_channel_layout_default(&encoder->ch_layout, channels);
   encoder->time_base = track_time_base;
-  // Speech: AAC at 64 kb/s a channel and Opus at 48 kb/s a channel are past where speech
-  // sounds the same as the file, in a track far smaller than the video's.
+  // Speech, not music: 64 kb/s a channel for AAC and 48 kb/s for Opus, well above what
+  // speech needs to stay clear, and a small part of the video's bytes.
   encoder->bit_rate = std::int64_t(format == VideoFormat::webm ? 48000 : 64000) * channels;
   encoder->flags |= AV_CODEC_FLAG_BITEXACT;                     // the same file for the same inputs
   encoder->strict_std_compliance = FF_COMPLIANCE_EXPERIMENTAL;  // FFmpeg's own Opus

@@ -1,5 +1,6 @@
 // A clip rendered to one video file (MP4, MKV, WebM) or animated GIF through FFmpeg's own
-// libraries (libavformat, libavcodec, libswscale, libavfilter), never an ffmpeg binary.
+// libraries (libavformat, libavcodec, libswscale, libavfilter; libswresample for the audio,
+// audio_track.h), never an ffmpeg binary. Audio (VideoOptions::audio) is a second stream.
 // Its own library (kinema_video), so that the rest of kinema stays free of FFmpeg.
 //
 // The pipeline is render_sequence's with an encoder at its end: the calling thread renders
