@@ -177,9 +177,10 @@ void bind_jobs(py::module_& m) {
   const std::string strip_doc =
       "Writes a before/after strip of `clip` as `kinema strip` does (StripJob): an image "
       "(.png or any format kinema writes) or a video (.mp4, .mkv, .webm, .gif). One of "
-      "speed=, map=, fps= (a warp of the clip) or after= (another motion file). Keywords:\n\n" +
+      "speed=, map=, fps= (a warp of the clip) or after= (other motions, a row each). "
+      "Keywords:\n\n" +
       describe_keywords(strip_keywords()) +
-      "  gl='auto': the OpenGL backend\n  lenient=False: read the after motion leniently\n"
+      "  gl='auto': the OpenGL backend\n  lenient=False: read the after motions leniently\n"
       "  progress=None: called as progress(done, total) as each video frame, or the one "
       "image, is made, on kinema's render thread, with the GIL\n\n"
       "Runs on the process's render thread (serialised with other renders), the GIL "

@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include <filesystem>
+
 #include "kinema/base/cpu.h"
 #include "kinema/base/error.h"
 #include "kinema/base/shard.h"
@@ -66,6 +68,36 @@ void set_warp(WarpRequest& warp, WarpRequest::Kind kind, py::handle value) {
   if (kind == WarpRequest::Kind::map) warp.map = to_text(name, value);
   if (kind == WarpRequest::Kind::speed) warp.speed = to_positive(name, value);
   if (kind == WarpRequest::Kind::fps) warp.fps = to_positive(name, value);
+}
+
+// strip's after=: a path, a Clip, or a sequence of them.
+render::SceneInput to_other_motion(py::handle value) {
+  if (py::isinstance<PyClip>(value)) {
+    const PyClip& clip = value.cast<const PyClip&>();
+    return {"", "", clip.clip, std::filesystem::path(clip.name).stem().string()};
+  }
+  return {"", to_text("after", value), nullptr, ""};
+}
+
+std::vector<render::SceneInput> to_other_motions(py::handle value) {
+  if (value.is_none()) return {};
+  if (PyUnicode_Check(value.ptr()) || !PySequence_Check(value.ptr()))
+    return {to_other_motion(value)};
+  std::vector<render::SceneInput> motions;
+  for (py::handle item : py::reinterpret_borrow<py::sequence>(value))
+    motions.push_back(to_other_motion(item));
+  return motions;
+}
+
+// None, a number, or a sequence of numbers.
+std::vector<double> to_rates(const char* argument, py::handle value) {
+  if (value.is_none()) return {};
+  if (!PySequence_Check(value.ptr()) || PyUnicode_Check(value.ptr()))
+    return {to_double(argument, value)};
+  std::vector<double> rates;
+  for (py::handle item : py::reinterpret_borrow<py::sequence>(value))
+    rates.push_back(to_double(argument, item));
+  return rates;
 }
 
 render::ClipOptions& clip_of(RenderJob& job) { return job.clip; }
@@ -201,10 +233,21 @@ const Keywords<StripJob>& strip_keywords() {
        [](StripJob& j, py::handle v) { set_warp(j.warp, WarpRequest::Kind::map, v); }},
       {"fps", "None", "show the clip against itself resampled to this rate",
        [](StripJob& j, py::handle v) { set_warp(j.warp, WarpRequest::Kind::fps, v); }},
-      {"after", "None", "compare with this motion file instead of a warp (.amc, or a .bvh)",
-       [](StripJob& j, py::handle v) { j.after_path = v.is_none() ? "" : to_text("after", v); }},
-      {"fps_after", "None", "frames per second of the after motion (None: what its file records)",
-       [](StripJob& j, py::handle v) { j.fps_after = to_optional_double("fps_after", v); }},
+      {"after", "None",
+       "compare with these motions instead of a warp, a row each: a path (a motion of the "
+       "clip's skeleton: an .amc of its ASF, a .bvh of its joints, joint positions of its "
+       "chain), a Clip (any skeleton), or a list of them",
+       [](StripJob& j, py::handle v) { j.after = to_other_motions(v); }},
+      {"fps_after", "None",
+       "frames per second of the after motions: one for all, or a list, one each (None: what "
+       "each file records)",
+       [](StripJob& j, py::handle v) { j.fps_after = to_rates("fps_after", v); }},
+      {"names", "None",
+       "the rows' names, the clip's first (None: the files' stems; for a warp, 'original' and "
+       "'warped')",
+       [](StripJob& j, py::handle v) {
+         j.names = v.is_none() ? std::vector<std::string>{} : to_text_list("names", v);
+       }},
       {"columns", std::to_string(strip.columns), "instants shown, 1 to 64",
        [](StripJob& j, py::handle v) { j.strip.columns = to_int("columns", v); }},
       {"cell",

@@ -1,6 +1,7 @@
-// kinema strip: a before/after picture of a time warp (or of two motions).
+// kinema strip: a before/after picture of a time warp, or of a motion against others.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "gl_option.h"
@@ -14,65 +15,103 @@
 
 namespace kinema::cli {
 
+namespace {
+
+struct StripArguments {
+  std::string skeleton_path, motion_path, output_path;
+  std::vector<std::string> after_paths;
+  std::string names;
+  WarpOptions warp;
+  std::string cell = std::to_string(render::StripOptions{}.cell_width) + "x" +
+                     std::to_string(render::StripOptions{}.cell_height);
+  std::string background = render::to_hex(render::ClipOptions{}.background);
+  std::optional<double> azimuth, elevation;
+  std::string look_at;
+  int columns = render::StripOptions{}.columns;
+  bool overlay = false;
+  std::string camera = "column";
+  std::optional<double> fps_out;
+  std::string gl = "auto";
+  std::vector<double> fps_after;
+  bool align = false;
+  std::optional<double> align_window;
+};
+
+// The first motion and the --after ones, paired as render's MORE are: an AMC takes the
+// nearest ASF before it, the first motion's or one given with --after.
+void set_motions(render::StripJob& job, const StripArguments& o) {
+  job.skeleton_path = o.skeleton_path;
+  job.motion_path = o.motion_path;
+  if (o.after_paths.empty()) return;
+  std::vector<std::string> files{o.skeleton_path};
+  if (!o.motion_path.empty()) files.push_back(o.motion_path);
+  files.insert(files.end(), o.after_paths.begin(), o.after_paths.end());
+  const std::vector<render::SceneInput> motions = pair_motion_files(files);
+  job.skeleton_path = motions[0].skeleton_path;
+  job.motion_path = motions[0].motion_path;
+  job.after.assign(motions.begin() + 1, motions.end());
+}
+
+}  // namespace
+
 void add_strip_command(CLI::App& app) {
-  struct Options {
-    std::string skeleton_path, motion_path, after_path, output_path;
-    WarpOptions warp;
-    std::string cell = std::to_string(render::StripOptions{}.cell_width) + "x" +
-                       std::to_string(render::StripOptions{}.cell_height);
-    std::string background = render::to_hex(render::ClipOptions{}.background);
-    std::optional<double> azimuth, elevation;
-    std::string look_at;
-    int columns = render::StripOptions{}.columns;
-    bool overlay = false;
-    std::string camera = "column";
-    std::optional<double> fps_out;
-    std::string gl = "auto";
-    std::optional<double> fps_after;
-    bool align = false;
-    std::optional<double> align_window;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<StripArguments>();
   CLI::App* cmd = app.add_subcommand(
       "strip",
       "Before/after comparison strip of a time warp: the original over the warped motion at "
-      "the same instants, and a plot of the warp curve");
+      "the same instants, and a plot of the warp curve; or of a motion against others (ground "
+      "truth over predictions), a row each");
   add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
   add_reading_options(*cmd);
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
   warp->add_option(
-      "--after", o->after_path,
-      "Compare with this motion (.amc, or a .bvh with the same joints) instead of a warp "
-      "of the clip");
+          "--after", o->after_paths,
+          "Compare with this motion instead of a warp of the clip; once per motion, a row each "
+          "under the first in its own colours (those of 'kinema render' with several motions). "
+          "Each may have a skeleton of its own: a BVH file, joint positions (with --chain, which "
+          "goes to every file of joint positions), or an AMC motion, which takes the nearest "
+          "ASF skeleton before it ('a.asf 1.amc --after 2.amc' is two motions of a.asf; "
+          "'--after b.asf --after 3.amc' a motion of b.asf). Motions are synchronised by time "
+          "(each at its own rate); a column shows each at its frame nearest the instant")
+      ->allow_extra_args(false);
   warp->require_option(1);
   cmd->add_flag("--align", o->align,
-                "Align the --after motion to the first one (dynamic time warping, as 'kinema "
-                "align' with its defaults) and show it aligned: the bottom row plays the "
-                "matching frames, and the plot shows the warp curve over a heat map of how "
-                "alike each pair of frames is, with the DTW path");
+                "Align each --after motion to the first one (dynamic time warping, as 'kinema "
+                "align' with its defaults) and show it aligned: its row plays the matching "
+                "frames. With one --after, the plot shows the warp curve over a heat map of "
+                "how alike each pair of frames is, with the DTW path; with more, there is no "
+                "plot (each has a curve of its own: strip one at a time to see it)");
   cmd->add_option("--align-window", o->align_window,
                   "With --align: the band's half width in seconds, as align's --window "
                   "(default a tenth of the longer motion)")
       ->check(number_in(0.0, 1e6));
   cmd->add_option("--fps-after", o->fps_after,
-                  "Frames per second of the --after motion (default: what its file records, "
-                  "else 120, as for the first motion; --fps-in is the first motion's alone)")
-      ->check(frame_rate());
+                  "Frames per second of the --after motions: once for all of them, or once per "
+                  "--after in their order (default: what each file records, else 120, as for "
+                  "the first motion; --fps-in is the first motion's alone)")
+      ->check(frame_rate())
+      ->allow_extra_args(false);
+  cmd->add_option("--names", o->names,
+                  "The rows' names in the left margin, separated by commas, the first motion's "
+                  "first (default: the files' stems; for a warp, original and warped)")
+      ->type_name("LIST");
   cmd->add_option("-o,--output", o->output_path,
                   "The strip image (.png, or any image format), or a video of the comparison "
-                  "(.mp4, .mkv, .webm, .gif): both motions side by side (or the overlay) at the "
-                  "same instant, the warp curve beneath with a cursor at that instant")
+                  "(.mp4, .mkv, .webm, .gif): the motions side by side, a cell each (or the "
+                  "overlay), at the same instant, the warp curve beneath with a cursor at that "
+                  "instant")
       ->required();
   cmd->add_option("--columns", o->columns, "Number of instants shown")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--cell", o->cell, "Size of one cell WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--overlay", o->overlay,
-                "One row: the warped figure over a translucent ghost of the original");
+                "One row: the warped figure (or every --after motion, in its colours) over a "
+                "translucent ghost of the original");
   cmd->add_option("--camera", o->camera,
-                  "column: one camera per column, shared by both rows, framing the two figures "
-                  "at that instant; fixed: one camera for every cell, framing both whole "
-                  "motions (a video always uses fixed)")
+                  "column: one camera per column, shared by every row, framing their figures "
+                  "at that instant; fixed: one camera for every cell, framing every whole "
+                  "motion (a video always uses fixed)")
       ->check(CLI::IsMember({"column", "fixed"}))
       ->capture_default_str();
   const auto rate_text = [](render::VideoFormat format) {
@@ -83,7 +122,7 @@ void add_strip_command(CLI::App& app) {
                   "(default " +
                       rate_text(render::VideoFormat::mp4) + ", a GIF " +
                       rate_text(render::VideoFormat::gif) +
-                      " and at most 50); it lasts as long as the longer motion")
+                      " and at most 50); it lasts as long as the longest motion")
       ->check(number_in(1.0, 240.0));
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
@@ -105,8 +144,9 @@ void add_strip_command(CLI::App& app) {
     job.skeleton_path = o->skeleton_path;
     job.motion_path = o->motion_path;
     job.warp = warp_choice(o->warp);
-    job.after_path = o->after_path;
+    set_motions(job, *o);
     job.fps_after = o->fps_after;
+    if (!o->names.empty()) job.names = split_commas(o->names);
     job.align = o->align;
     job.align_options.window_seconds = o->align_window;
     if (*o->warp.map_option) job.warp_label = "--map " + o->warp.map;
@@ -132,6 +172,8 @@ void add_strip_command(CLI::App& app) {
       run.warn = [](const std::string& warning) { print_warnings({warning}); };
       job.run(run);
     } catch (const InputError& e) {
+      if (e.subject() == "names" || e.subject() == "after")
+        throw UsageError("--" + e.subject() + ": " + e.what());
       rethrow_naming_option(e);
     }
   });

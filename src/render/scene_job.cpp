@@ -79,10 +79,10 @@ SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& vi
 
 }  // namespace
 
-std::vector<std::string> SceneJob::names() const {
+std::vector<std::string> input_names(const std::vector<SceneInput>& inputs) {
   std::vector<std::string> out;
-  for (std::size_t m = 0; m < motions.size(); ++m) {
-    const SceneInput& input = motions[m];
+  for (std::size_t m = 0; m < inputs.size(); ++m) {
+    const SceneInput& input = inputs[m];
     if (!input.name.empty()) {
       out.push_back(input.name);
       continue;
@@ -93,6 +93,8 @@ std::vector<std::string> SceneJob::names() const {
   }
   return out;
 }
+
+std::vector<std::string> SceneJob::names() const { return input_names(motions); }
 
 void SceneJob::validate() const {
   if (motions.empty()) throw InputError("no motion to render", "motions");

@@ -1,6 +1,7 @@
 #include "kinema/render/strip.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -17,14 +18,6 @@ namespace kinema::render {
 namespace {
 
 constexpr int gap_px = 4;  // between cells, rows and the plot
-
-// The two motions one after the other: a clip of both, so that one view holds every pose
-// either row shows, and one floor lies under both.
-Motion both_motions(const Motion& before, const Motion& after) {
-  Motion both = before;
-  both.channels.insert(both.channels.end(), after.channels.begin(), after.channels.end());
-  return both;
-}
 
 // The azimuth that puts the camera at the right side of the original's travel, so that the
 // figure moves left to right: the default three-quarter view (camera.h: the figure's left
@@ -371,22 +364,381 @@ ClipOptions cell_clip_options(const Skeleton& skeleton, const Motion& before,
   return clip;
 }
 
-// A camera for one column: the view's fixed camera made to frame just `frames` (indices
-// into the view's clip), at the view's angles, so that the figures fill the cell.
-Camera framing(const ClipView& view, const std::vector<int>& frames) {
+// Whether two skeletons pose alike: the same bones, channels and rest geometry, so that a
+// frame drawn on either gives the same figure (forward_kinematics reads nothing else).
+bool same_bones(const Skeleton& a, const Skeleton& b) {
+  if (&a == &b) return true;
+  if (a.bones.size() != b.bones.size() || a.channel_count != b.channel_count) return false;
+  for (std::size_t i = 0; i < a.bones.size(); ++i) {
+    const Bone &x = a.bones[i], &y = b.bones[i];
+    if (x.name != y.name || x.parent != y.parent || x.dofs != y.dofs || x.offset != y.offset ||
+        x.direction != y.direction || x.length != y.length || x.axis != y.axis ||
+        x.rotations_about_own_axes != y.rotations_about_own_axes ||
+        x.forced_rotations != y.forced_rotations || x.channel_offset != y.channel_offset)
+      return false;
+  }
+  return true;
+}
+
+// Every row's motion in one clip, so that one view lays one floor under all of them and a
+// camera can frame any of their poses: the rows' frames one row after the other (row k's
+// frame i is frame start[k] + i). Rows of one skeleton share it, as a motion and its warp
+// do. Rows of different skeletons stand in a merged one, a group of bones each, and every
+// frame poses each group at that frame's instant (held at its ends), so that the floor and
+// the fixed camera take all of them in; a row is drawn from its own bones.
+struct StripClip {
+  Skeleton skeleton;
+  Motion motion;
+  std::vector<int> start, first_bone, bone_count;
+  bool merged = false;
+};
+
+void shared_clip(std::span<const StripRow> rows, StripClip& out) {
+  out.skeleton = *rows[0].skeleton;
+  out.motion = *rows[0].motion;
+  out.motion.channels.clear();
+  for (const StripRow& row : rows) {
+    out.start.push_back(out.motion.frame_count());
+    out.first_bone.push_back(0);
+    out.bone_count.push_back(int(out.skeleton.bones.size()));
+    const std::vector<double>& channels = row.motion->channels;
+    out.motion.channels.insert(out.motion.channels.end(), channels.begin(), channels.end());
+  }
+}
+
+void merged_clip(std::span<const StripRow> rows, StripClip& out) {
+  out.merged = true;
+  out.skeleton = *rows[0].skeleton;
+  out.skeleton.bones.clear();
+  out.skeleton.channel_count = 0;
+  for (const StripRow& row : rows) {
+    const int base = int(out.skeleton.bones.size());
+    out.first_bone.push_back(base);
+    out.bone_count.push_back(int(row.skeleton->bones.size()));
+    for (Bone bone : row.skeleton->bones) {
+      if (bone.parent >= 0) bone.parent += base;
+      bone.channel_offset += out.skeleton.channel_count;
+      out.skeleton.bones.push_back(std::move(bone));
+    }
+    out.skeleton.channel_count += row.skeleton->channel_count;
+  }
+  out.motion.first_frame = rows[0].motion->first_frame;
+  out.motion.frames_per_second = rows[0].motion->frames_per_second;
+  out.motion.channel_count = out.skeleton.channel_count;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Motion& own = *rows[k].motion;
+    out.start.push_back(out.motion.frame_count());
+    for (int i = 0; i < own.frame_count(); ++i)
+      for (std::size_t j = 0; j < rows.size(); ++j) {
+        const Motion& motion = *rows[j].motion;
+        const int at = j == k ? i : frame_index_at(motion, i / own.frames_per_second);
+        const std::span<const double> frame = motion.frame(at);
+        out.motion.channels.insert(out.motion.channels.end(), frame.begin(), frame.end());
+      }
+  }
+}
+
+// What every picture of a strip draws from: the rows' clip and its view, the options of a
+// cell, frame 0's stage (the fixed camera and the floor of every cell) and each row's colours.
+struct StripStage {
+  std::vector<StripRow> rows;
+  StripClip clip;
+  ClipOptions cell;
+  std::optional<ClipView> view;
+  Scene first;
+  std::vector<FigureStyle> styles;
+  FigureStyle ghost;  // the first row's, under the others in the overlay
+};
+
+void check_rows(std::span<const StripRow> rows, const WarpCurve* curve) {
+  if (rows.size() < 2) throw InputError("a strip compares two motions or more", "motions");
+  if (curve && rows.size() != 2)
+    throw InputError("a warp curve is of one motion to another: it goes with two rows", "motions");
+  for (const StripRow& row : rows)
+    if (row.motion->frame_count() == 0)
+      throw InputError(row.name + ": the motion has no frames to show", "motions");
+}
+
+// The heavy step, once: the view of every row's motion. On the heap, since the view refers
+// to the clip beside it.
+std::unique_ptr<StripStage> make_stage(std::span<const StripRow> rows,
+                                       const StripOptions& options) {
+  auto stage = std::make_unique<StripStage>();
+  StripStage& s = *stage;
+  s.rows.assign(rows.begin(), rows.end());
+  const Skeleton& skeleton = *rows[0].skeleton;
+  const bool shared = std::all_of(rows.begin(), rows.end(), [&](const StripRow& row) {
+    return same_bones(skeleton, *row.skeleton);
+  });
+  if (shared)
+    shared_clip(rows, s.clip);
+  else
+    merged_clip(rows, s.clip);
+  s.cell = cell_clip_options(skeleton, *rows[0].motion, options);
+  // The first row's up, as a scene takes it: merged figures may stand far apart.
+  if (s.clip.merged && !s.cell.up) s.cell.up = up_axis(skeleton, *rows[0].motion, s.cell);
+  s.view.emplace(ClipView::analyse(s.clip.skeleton, s.clip.motion, s.cell));
+  s.first = s.view->stage(0);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    s.styles.push_back(rows[k].style.value_or(scene_style(s.cell.figure, int(k))));
+  s.ghost = s.styles[0];
+  s.ghost.left = s.ghost.right = s.ghost.centre =
+      mix(s.styles[0].centre, Inks(s.cell.background).ink, 0.25f);
+  s.ghost.opacity = options.ghost_opacity;
+  return stage;
+}
+
+// The frame of the view that shows row `row` at `seconds`.
+int view_frame(const StripStage& s, int row, double seconds) {
+  return s.clip.start[std::size_t(row)] + frame_index_at(*s.rows[std::size_t(row)].motion, seconds);
+}
+
+bool row_on(const StripStage& s, int row, double seconds) {
+  return !ended_at(*s.rows[std::size_t(row)].motion, seconds);
+}
+
+Figure row_figure(const StripStage& s, int row, double seconds, const FigureStyle& style) {
+  const std::size_t k = std::size_t(row);
+  return s.view->figure(s.view->pose(view_frame(s, row, seconds)), style, s.clip.first_bone[k],
+                        s.clip.bone_count[k]);
+}
+
+// Row `row`'s pose at view frame `frame` alone: in a merged clip the other groups' bones sit
+// at its root, inside the box of its figure, so that a camera frames it and not them.
+Pose row_pose(const StripStage& s, int row, int frame) {
+  Pose pose = s.view->pose(frame);
+  if (!s.clip.merged) return pose;
+  const std::size_t first = std::size_t(s.clip.first_bone[std::size_t(row)]);
+  const std::size_t end = first + std::size_t(s.clip.bone_count[std::size_t(row)]);
+  const Eigen::Vector3d root = pose.start[first];
+  for (std::size_t i = 0; i < pose.tip.size(); ++i)
+    if (i < first || i >= end) pose.start[i] = pose.tip[i] = root;
+  return pose;
+}
+
+// A camera for one column: the view's fixed camera made to frame just the rows playing at
+// `seconds`, at the view's angles, so that their figures fill the cells.
+Camera framing(const StripStage& s, double seconds) {
   std::vector<Pose> poses;
   std::vector<double> grounds;
-  for (int f : frames) {
-    poses.push_back(view.pose(f));
-    grounds.push_back(view.ground_height(f));
+  for (int row = 0; row < int(s.rows.size()); ++row) {
+    if (!row_on(s, row, seconds)) continue;
+    const int frame = view_frame(s, row, seconds);
+    poses.push_back(row_pose(s, row, frame));
+    grounds.push_back(s.view->ground_height(frame));
   }
+  if (poses.empty()) return s.first.camera;
+  const ClipView& view = *s.view;
   const ClipOptions& o = view.options();
   // A fixed camera's first frame is the one framed as described (see camera.cpp's NB).
   const CameraPath path = camera_path(
-      int(frames.size()), [&](int i) -> const Pose& { return poses[std::size_t(i)]; }, view.up(),
+      int(poses.size()), [&](int i) -> const Pose& { return poses[std::size_t(i)]; }, view.up(),
       grounds, view.figure_height(), 1.0, double(o.width) / o.height,
       view.bone_radius() * o.figure.joint_radius_scale, o.camera, view.camera_subject());
   return path.camera(0);
+}
+
+// The rows of the overlay: every one but the first over its ghost.
+std::string overlay_name(const StripStage& s) {
+  std::string names;
+  for (std::size_t k = 1; k < s.rows.size(); ++k) names += (k > 1 ? ", " : "") + s.rows[k].name;
+  return names + " over " + s.rows[0].name;
+}
+
+// An overlay cell's label: the instant (with one motion over the ghost, its frame), and the
+// motions that have ended.
+std::string overlay_label(const StripStage& s, double seconds) {
+  const Motion& after = *s.rows[1].motion;
+  if (s.rows.size() == 2)
+    return row_on(s, 1, seconds) ? cell_label(after, seconds) : ended_text(after);
+  std::string label = seconds_text(seconds);
+  for (int row = 1; row < int(s.rows.size()); ++row)
+    if (!row_on(s, row, seconds)) label += "  " + s.rows[std::size_t(row)].name + " ended";
+  return label;
+}
+
+// The figures of the overlay at `seconds`: the other rows', then the first's ghost.
+std::vector<Figure> overlay_figures(const StripStage& s, double seconds) {
+  std::vector<Figure> figures;
+  for (int row = 1; row < int(s.rows.size()); ++row)
+    if (row_on(s, row, seconds))
+      figures.push_back(row_figure(s, row, seconds, s.styles[std::size_t(row)]));
+  if (row_on(s, 0, seconds)) figures.push_back(row_figure(s, 0, seconds, s.ghost));
+  return figures;
+}
+
+// The strip's size and where its parts go.
+struct StripGrid {
+  int font = 12, margin = 0, title_height = 0, rows = 1, cell_height = 0;
+  int grid_width = 0, plot_height = 0, width = 0, height = 0;
+  int row_y(int row) const { return title_height + row * (cell_height + gap_px); }
+  int column_x(int column, int cell_width) const { return margin + column * (cell_width + gap_px); }
+};
+
+StripGrid strip_grid(const StripOptions& options, int rows, bool plot) {
+  StripGrid g;
+  g.font = std::clamp(options.cell_height / 15, 12, 28);
+  g.margin = g.font * 9;
+  g.title_height = options.title.empty() ? 0 : g.font * 2;
+  g.rows = options.overlay ? 1 : rows;
+  g.cell_height = options.cell_height;
+  g.grid_width = options.columns * options.cell_width + (options.columns - 1) * gap_px;
+  // As wide as the cells: the plot's layout adapts (legend_columns_below).
+  g.plot_height = plot ? plot_height_for(options.cell_height, g.grid_width, g.font) : 0;
+  g.width = g.margin + g.grid_width + gap_px;
+  g.height = g.row_y(g.rows) + (plot ? g.plot_height + gap_px : 0);
+  if (g.width > Renderer::max_size || g.height > Renderer::max_size)
+    throw InputError("the strip would be " + std::to_string(g.width) + "x" +
+                     std::to_string(g.height) + " pixels, over " +
+                     std::to_string(Renderer::max_size) +
+                     ": use fewer columns or smaller cells (or fewer motions)");
+  return g;
+}
+
+// A cell's picture with its label, pasted into the strip.
+void paste_cell(Image& strip, Renderer& renderer, const Scene& scene, const std::string& label,
+                int x, int y) {
+  Image cell = to_image(renderer.render(scene), 3);
+  draw_label(cell, label, luminance(scene.background));
+  kinema::paste(strip, x, y, cell);
+}
+
+// A motion's first cell past its end: the background and the time it ended, once.
+void paste_ended(Image& strip, const Motion& motion, int x, int y, const StripOptions& options,
+                 const Inks& inks) {
+  Image cell(options.cell_width, options.cell_height, 3);
+  fill(cell, {inks.background.r, inks.background.g, inks.background.b});
+  const std::string s = ended_text(motion);
+  const LabelLayout layout = label_layout(options.cell_width, options.cell_height, s);
+  text(cell, options.cell_width / 2, options.cell_height / 2, layout.text, layout.size_px,
+       mix(inks.background, inks.ink, 0.7f), AlignX::center, AlignY::center);
+  kinema::paste(strip, x, y, cell);
+}
+
+// One column of the strip at `seconds`: a cell per row, or the overlay's one. `ended` keeps
+// the rows that have said so already.
+void draw_column(Image& strip, Renderer& renderer, const StripStage& s, const StripGrid& g,
+                 const StripOptions& options, double seconds, int x, std::vector<bool>& ended) {
+  const Camera camera = options.camera == StripCamera::fixed ? s.first.camera : framing(s, seconds);
+  const auto scene_at = [&](int frame, std::vector<Figure> figures) {
+    Scene scene = s.view->stage(frame);
+    scene.camera = camera;
+    scene.ground = s.first.ground;
+    scene.figures = std::move(figures);
+    return scene;
+  };
+  const int rows = int(s.rows.size());
+  if (options.overlay) {
+    int shown = -1;  // whose frame the stage is of: the first playing after-row, else the first
+    for (int row = rows - 1; row >= 0; --row)
+      if (row_on(s, row, seconds) && (row > 0 || shown < 0)) shown = row;
+    if (shown < 0) return;
+    paste_cell(strip, renderer,
+               scene_at(view_frame(s, shown, seconds), overlay_figures(s, seconds)),
+               overlay_label(s, seconds), x, g.row_y(0));
+    return;
+  }
+  const Inks inks(s.cell.background);
+  for (int row = 0; row < rows; ++row) {
+    const Motion& motion = *s.rows[std::size_t(row)].motion;
+    if (row_on(s, row, seconds)) {
+      const int frame = view_frame(s, row, seconds);
+      paste_cell(strip, renderer,
+                 scene_at(frame, {row_figure(s, row, seconds, s.styles[std::size_t(row)])}),
+                 cell_label(motion, seconds), x, g.row_y(row));
+    } else if (!ended[std::size_t(row)]) {
+      ended[std::size_t(row)] = true;
+      paste_ended(strip, motion, x, g.row_y(row), options, inks);
+    }
+  }
+}
+
+// The row's name at the right of the left margin, then smaller lines beneath it.
+void row_label(Image& strip, const StripGrid& g, int row, const std::string& name,
+               std::initializer_list<std::string> details, const Inks& inks) {
+  const int small = std::max(10, g.font * 4 / 5);
+  const int room = g.margin - g.font - g.font / 2;
+  int y = g.row_y(row) + g.cell_height / 2;
+  text(strip, g.margin - g.font, y, fit_text_middle(name, g.font, room), g.font, inks.ink,
+       AlignX::right);
+  for (const std::string& detail : details) {
+    y += g.font * 3 / 2;
+    text(strip, g.margin - g.font, y, fit_text_middle(detail, small, room), small,
+         mix(inks.page, inks.ink, 0.6f), AlignX::right);
+  }
+}
+
+// The overlay of several motions over the first's ghost: each one's name beside its colours,
+// then what they lie over.
+void overlay_legend(Image& strip, const StripGrid& g, const StripStage& s, const Inks& inks) {
+  const int line = g.font * 3 / 2, swatch = g.font * 3 / 4;
+  const int right = g.margin - g.font;
+  const int room = g.margin - g.font - g.font / 2 - 2 * swatch - g.font / 2;
+  const int lines = int(s.rows.size()) + 1;
+  int y = g.row_y(0) + g.cell_height / 2 - (lines - 1) * line / 2;
+  for (std::size_t k = 1; k < s.rows.size(); ++k, y += line) {
+    const std::string name = fit_text_middle(s.rows[k].name, g.font, room);
+    text(strip, right, y, name, g.font, inks.ink, AlignX::right);
+    const int x = right - text_width(name, g.font) - g.font / 2 - 2 * swatch;
+    const FigureStyle& style = s.styles[k];
+    fill(strip, {style.left.r, style.left.g, style.left.b}, {x, y - swatch, x + swatch, y});
+    fill(strip, {style.right.r, style.right.g, style.right.b},
+         {x + swatch, y - swatch, x + 2 * swatch, y});
+  }
+  const int small = std::max(10, g.font * 4 / 5);
+  for (const std::string& detail : {"over " + s.rows[0].name, std::string("(ghost)")}) {
+    text(strip, right, y, fit_text_middle(detail, small, room), small,
+         mix(inks.page, inks.ink, 0.6f), AlignX::right);
+    y += line;
+  }
+}
+
+void label_rows(Image& strip, const StripGrid& g, const StripStage& s,
+                const StripOptions& options) {
+  const Inks inks(s.cell.background);
+  const auto frames_detail = [](const Motion& m) { return counted(m.frame_count(), "frame"); };
+  if (!options.overlay) {
+    for (std::size_t k = 0; k < s.rows.size(); ++k)
+      row_label(strip, g, int(k), s.rows[k].name, {frames_detail(*s.rows[k].motion)}, inks);
+  } else if (s.rows.size() == 2) {
+    row_label(strip, g, 0, s.rows[1].name, {"over " + s.rows[0].name, "(ghost)"}, inks);
+  } else {
+    overlay_legend(strip, g, s, inks);
+  }
+}
+
+// The longest of the rows' motions, in seconds.
+double longest_seconds(std::span<const StripRow> rows) {
+  double seconds = 0;
+  for (const StripRow& row : rows) seconds = std::max(seconds, row.motion->duration_seconds());
+  return seconds;
+}
+
+// The frames of a video of `seconds` at `frames_per_second`, checked before it becomes an
+// integer (lround of 1e300 is undefined), with render's cap: a video as long as the warped
+// motion render may make.
+int video_frames(double seconds, double frames_per_second) {
+  if (!(frames_per_second > 0) || !std::isfinite(frames_per_second))
+    throw InputError("the video's frame rate must be a positive number");
+  const double frames = std::round(seconds * frames_per_second);
+  if (!(frames <= WarpCurve::max_warped_frames)) {
+    std::string message = "the video would have ";
+    append_number(message, frames);
+    message += " frames (";
+    append_number(message, seconds);
+    message += " s at ";
+    append_number(message, frames_per_second);
+    throw InputError(message + " frames per second), more than " +
+                     std::to_string(WarpCurve::max_warped_frames));
+  }
+  return std::max(1, int(frames));
+}
+
+// The two rows of a motion before and after a warp, in the clip's own colours.
+std::array<StripRow, 2> warp_rows(const Skeleton& skeleton, const Motion& before,
+                                  const Motion& after, const StripOptions& options) {
+  return {StripRow{&skeleton, &before, "original", options.clip.figure},
+          StripRow{&skeleton, &after, "warped", options.clip.figure}};
 }
 
 }  // namespace
@@ -400,259 +752,136 @@ int frame_index_at(const Motion& motion, double seconds) {
   return int(std::clamp<long>(index, 0, motion.frame_count() - 1));
 }
 
-std::vector<double> strip_instants(const Motion& before, const Motion& after, int columns) {
-  const double end = std::max(before.duration_seconds(), after.duration_seconds());
+std::vector<double> strip_instants(double end_seconds, int columns) {
   std::vector<double> instants;
   for (int c = 0; c < columns; ++c)
-    instants.push_back(columns == 1 ? 0.0 : end * c / (columns - 1));
+    instants.push_back(columns == 1 ? 0.0 : end_seconds * c / (columns - 1));
   return instants;
+}
+
+std::vector<double> strip_instants(const Motion& before, const Motion& after, int columns) {
+  return strip_instants(std::max(before.duration_seconds(), after.duration_seconds()), columns);
+}
+
+Image render_strip(Renderer& renderer, std::span<const StripRow> rows, const WarpCurve* curve,
+                   const StripOptions& options) {
+  if (options.columns < 1 || options.columns > 64) throw InputError("columns must be 1 to 64");
+  check_rows(rows, curve);
+  const StripGrid g = strip_grid(options, int(rows.size()), curve != nullptr);
+  const std::unique_ptr<StripStage> stage = make_stage(rows, options);
+  const StripStage& s = *stage;
+  const Inks inks(s.cell.background);
+  Image strip(g.width, g.height, 3);
+  fill(strip, {inks.page.r, inks.page.g, inks.page.b});
+  if (g.title_height)
+    text(strip, g.font / 2, g.font * 3 / 2,
+         fit_text_middle(options.title, g.font, g.width - g.font), g.font, inks.ink);
+  const std::vector<double> instants = strip_instants(longest_seconds(rows), options.columns);
+  std::vector<bool> ended(rows.size(), false);
+  for (int c = 0; c < options.columns; ++c)
+    draw_column(strip, renderer, s, g, options, instants[std::size_t(c)],
+                g.column_x(c, options.cell_width), ended);
+  label_rows(strip, g, s, options);
+  if (curve) {
+    const Image plot =
+        render_plot(renderer, *rows[0].motion, *rows[1].motion, *curve, instants, g.grid_width,
+                    g.plot_height, g.font, inks.background, inks.ink, options.alignment.get());
+    kinema::paste(strip, g.margin, g.row_y(g.rows), plot);
+  }
+  return strip;
 }
 
 Image render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
                    const Motion& after, const WarpCurve* curve, const StripOptions& options) {
-  if (options.columns < 1 || options.columns > 64) throw InputError("columns must be 1 to 64");
-  const ClipOptions clip = cell_clip_options(skeleton, before, options);
-  // One view of both motions, one after the other, so that one floor lies under both and a
-  // camera can frame any of their poses. Frame b of `before` is its frame b, frame a of
-  // `after` its frame after_start + a. The fixed camera takes frame 0's camera, which every
-  // frame of a fixed camera_path shares.
-  const Motion both = both_motions(before, after);
-  const ClipView view = ClipView::analyse(skeleton, both, clip);
-  const Scene frame_scene = view.scene(0);
-  const int after_start = before.frame_count();
-
-  const std::vector<double> instants = strip_instants(before, after, options.columns);
-  const Inks inks(clip.background);
-  const Color &background = inks.background, &ink = inks.ink, &page = inks.page;
-  const int font = std::clamp(options.cell_height / 15, 12, 28);
-  const int margin = font * 9;
-  const int title_height = options.title.empty() ? 0 : font * 2;
-  const int rows = options.overlay ? 1 : 2;
-  const int grid_width = options.columns * options.cell_width + (options.columns - 1) * gap_px;
-  // As wide as the cells: the plot's layout adapts (legend_columns_below).
-  const int plot_width = grid_width;
-  const int plot_height = curve ? plot_height_for(options.cell_height, plot_width, font) : 0;
-  const int width = margin + grid_width + gap_px;
-  const int height =
-      title_height + rows * (options.cell_height + gap_px) + (curve ? plot_height + gap_px : 0);
-  if (width > Renderer::max_size || height > Renderer::max_size)
-    throw InputError("the strip would be " + std::to_string(width) + "x" + std::to_string(height) +
-                     " pixels, over " + std::to_string(Renderer::max_size) +
-                     ": use fewer columns or smaller cells");
-
-  Image strip(width, height, 3);
-  fill(strip, {page.r, page.g, page.b});
-  if (title_height)
-    text(strip, font / 2, font * 3 / 2, fit_text_middle(options.title, font, width - font), font,
-         ink);
-
-  FigureStyle ghost_style = clip.figure;
-  ghost_style.left = ghost_style.right = ghost_style.centre = mix(clip.figure.centre, ink, 0.25f);
-  ghost_style.opacity = options.ghost_opacity;
-
-  const auto paste = [&](const Scene& scene, const std::string& label, int x, int y) {
-    Image cell = to_image(renderer.render(scene), 3);
-    draw_label(cell, label, luminance(background));
-    kinema::paste(strip, x, y, cell);
-  };
-  // A motion's first cell past its end: the background and the time it ended, once.
-  const auto ended_cell = [&](const Motion& motion, int x, int y) {
-    Image cell(options.cell_width, options.cell_height, 3);
-    fill(cell, {background.r, background.g, background.b});
-    const std::string s = ended_text(motion);
-    const LabelLayout layout = label_layout(options.cell_width, options.cell_height, s);
-    text(cell, options.cell_width / 2, options.cell_height / 2, layout.text, layout.size_px,
-         mix(background, ink, 0.7f), AlignX::center, AlignY::center);
-    kinema::paste(strip, x, y, cell);
-  };
-  const int small = std::max(10, font * 4 / 5);
-  const int title_room = margin - font - font / 2;
-  // The row's name, then one or more smaller lines beneath it.
-  const auto row_label = [&](int row, const std::string& name,
-                             std::initializer_list<std::string> details) {
-    int y = title_height + row * (options.cell_height + gap_px) + options.cell_height / 2;
-    text(strip, margin - font, y, fit_text_middle(name, font, title_room), font, ink,
-         AlignX::right);
-    for (const std::string& detail : details) {
-      y += font * 3 / 2;
-      text(strip, margin - font, y, fit_text_middle(detail, small, title_room), small,
-           mix(page, ink, 0.6f), AlignX::right);
-    }
-  };
-  const auto frames_detail = [](const Motion& m) { return counted(m.frame_count(), "frame"); };
-
-  bool before_ended = false, after_ended = false;  // said so already
-  for (int c = 0; c < options.columns; ++c) {
-    const double t = instants[std::size_t(c)];
-    const int x = margin + c * (options.cell_width + gap_px);
-    const int b = frame_index_at(before, t), a = frame_index_at(after, t);
-    const bool b_on = !ended_at(before, t), a_on = !ended_at(after, t);
-    std::vector<int> shown;
-    if (b_on) shown.push_back(b);
-    if (a_on) shown.push_back(after_start + a);
-    const Camera camera = options.camera == StripCamera::fixed || shown.empty()
-                              ? frame_scene.camera
-                              : framing(view, shown);
-    const auto scene_at = [&](int frame) {
-      Scene scene = view.scene(frame);
-      scene.camera = camera;
-      scene.ground = frame_scene.ground;
-      return scene;
-    };
-    if (options.overlay) {
-      if (!a_on && !b_on) continue;
-      Scene scene = scene_at(a_on ? after_start + a : b);
-      if (!a_on) scene.figures.clear();
-      if (b_on) scene.figures.push_back(view.figure(b, ghost_style));
-      paste(scene, a_on ? cell_label(after, t) : ended_text(after), x, title_height);
-      continue;
-    }
-    const int y_after = title_height + options.cell_height + gap_px;
-    if (b_on)
-      paste(scene_at(b), cell_label(before, t), x, title_height);
-    else if (!std::exchange(before_ended, true))
-      ended_cell(before, x, title_height);
-    if (a_on)
-      paste(scene_at(after_start + a), cell_label(after, t), x, y_after);
-    else if (!std::exchange(after_ended, true))
-      ended_cell(after, x, y_after);
-  }
-  if (options.overlay) {
-    row_label(0, options.after_name, {"over " + options.before_name, "(ghost)"});
-  } else {
-    row_label(0, options.before_name, {frames_detail(before)});
-    row_label(1, options.after_name, {frames_detail(after)});
-  }
-  if (curve) {
-    const Image plot = render_plot(renderer, before, after, *curve, instants, plot_width,
-                                   plot_height, font, background, ink, options.alignment.get());
-    kinema::paste(strip, margin, title_height + rows * (options.cell_height + gap_px), plot);
-  }
-  return strip;
+  return render_strip(renderer, warp_rows(skeleton, before, after, options), curve, options);
 }
 
 // ---------------------------------------------------------------------------------------------
 // The strip as a video.
 
 struct StripAnimation::Parts {
-  Motion both;
-  ClipOptions clip;
-  std::optional<ClipView> view;
-  Camera camera;
-  std::optional<Ground> ground;
-  FigureStyle ghost_style;
-  int font = 12, title_height = 0, plot_top = 0, plot_height = 0, after_x = 0;
+  std::unique_ptr<StripStage> stage;
+  int font = 12, title_height = 0, plot_top = 0, plot_height = 0, cells = 1, cells_width = 0;
 };
 
 StripAnimation::StripAnimation(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
                                const Motion& after, const WarpCurve* curve,
                                const StripOptions& options, double frames_per_second)
+    : StripAnimation(renderer, warp_rows(skeleton, before, after, options), curve, options,
+                     frames_per_second) {}
+
+StripAnimation::StripAnimation(Renderer& renderer, std::span<const StripRow> rows,
+                               const WarpCurve* curve, const StripOptions& options,
+                               double frames_per_second)
     : renderer_(&renderer),
-      before_(&before),
-      after_(&after),
       curve_(curve),
       options_(options),
       frames_per_second_(frames_per_second),
       parts_(std::make_unique<Parts>()) {
-  if (!(frames_per_second > 0) || !std::isfinite(frames_per_second))
-    throw InputError("the video's frame rate must be a positive number");
+  check_rows(rows, curve);
+  frame_count_ = video_frames(longest_seconds(rows), frames_per_second);
   Parts& p = *parts_;
-  p.both = both_motions(before, after);
-  p.clip = cell_clip_options(skeleton, before, options);
-  p.view.emplace(ClipView::analyse(skeleton, p.both, p.clip));
-  const Scene first = p.view->scene(0);
-  p.camera = first.camera;
-  p.ground = first.ground;
-  p.ghost_style = p.clip.figure;
-  p.ghost_style.left = p.ghost_style.right = p.ghost_style.centre =
-      mix(p.clip.figure.centre, Inks(p.clip.background).ink, 0.25f);
-  p.ghost_style.opacity = options.ghost_opacity;
-
-  const double seconds = std::max(before.duration_seconds(), after.duration_seconds());
-  // Checked before it becomes an integer (lround of 1e300 is undefined), with render's cap:
-  // a video as long as the warped motion render may make.
-  const double frames = std::round(seconds * frames_per_second);
-  if (!(frames <= WarpCurve::max_warped_frames)) {
-    std::string message = "the video would have ";
-    append_number(message, frames);
-    message += " frames (";
-    append_number(message, seconds);
-    message += " s at ";
-    append_number(message, frames_per_second);
-    throw InputError(message + " frames per second), more than " +
-                     std::to_string(WarpCurve::max_warped_frames));
-  }
-  frame_count_ = std::max(1, int(frames));
   p.font = std::clamp(options.cell_height / 15, 12, 28);
   p.title_height = options.title.empty() ? 0 : p.font * 2;
-  const int cells = options.overlay ? 1 : 2;
-  const int cells_width = cells * options.cell_width + (cells - 1) * gap_px;
-  p.after_x = options.cell_width + gap_px;
+  p.cells = options.overlay ? 1 : int(rows.size());
+  p.cells_width = p.cells * options.cell_width + (p.cells - 1) * gap_px;
   p.plot_top = p.title_height + options.cell_height + gap_px;
-  p.plot_height = curve ? plot_height_for(options.cell_height * 2 / 3, cells_width, p.font) : 0;
-  width_ = cells_width;
+  p.plot_height = curve ? plot_height_for(options.cell_height * 2 / 3, p.cells_width, p.font) : 0;
+  width_ = p.cells_width;
   height_ = p.plot_top + p.plot_height;
   width_ += width_ % 2, height_ += height_ % 2;  // yuv420p halves both
   if (width_ > Renderer::max_size || height_ > Renderer::max_size)
     throw InputError("the video would be " + std::to_string(width_) + "x" +
                      std::to_string(height_) + " pixels, over " +
                      std::to_string(Renderer::max_size) + ": use smaller cells");
+  p.stage = make_stage(rows, options);
 }
 
 StripAnimation::~StripAnimation() = default;
 
 Image StripAnimation::frame(int index) const {
   const Parts& p = *parts_;
-  const Motion &before = *before_, &after = *after_;
-  const Inks inks(p.clip.background);
+  const StripStage& s = *p.stage;
+  const Inks inks(s.cell.background);
   const double t = index / frames_per_second_;
-  const int after_start = before.frame_count();
   Image image(width_, height_, 3);
   fill(image, {inks.page.r, inks.page.g, inks.page.b});
   if (p.title_height)
     text(image, p.font / 2, p.font * 3 / 2,
          fit_text_middle(options_.title, p.font, width_ - p.font), p.font, inks.ink);
-
-  const bool b_on = !ended_at(before, t), a_on = !ended_at(after, t);
-  const int b = frame_index_at(before, t), a = after_start + frame_index_at(after, t);
   const auto cell = [&](std::vector<Figure> figures, const std::string& name,
                         const std::string& label, int x) {
     Scene scene;
     scene.width = options_.cell_width;
     scene.height = options_.cell_height;
-    scene.background = p.clip.background;
-    scene.camera = p.camera;
-    scene.ground = p.ground;
+    scene.background = s.cell.background;
+    scene.camera = s.first.camera;
+    scene.ground = s.first.ground;
     scene.figures = std::move(figures);
     Image picture = to_image(renderer_->render(scene), 3);
-    draw_label(picture, label, luminance(p.clip.background));
+    draw_label(picture, label, luminance(s.cell.background));
     const LabelLayout layout = label_layout(options_.cell_width, options_.cell_height, name);
     draw_text(picture, layout.margin_px, layout.margin_px + layout.size_px,
               fit_text_middle(name, layout.size_px, options_.cell_width - 2 * layout.margin_px),
               layout.size_px, to_rgb(inks.ink));
     kinema::paste(image, x, p.title_height, picture);
   };
-  const auto figures = [&](bool on, int frame) {
-    return on ? std::vector<Figure>{p.view->figure(frame, p.clip.figure)} : std::vector<Figure>{};
-  };
-  const auto label = [&](bool on, const Motion& m) {
-    return on ? cell_label(m, t) : ended_text(m);
-  };
   if (options_.overlay) {
-    std::vector<Figure> both = figures(a_on, a);
-    if (b_on) both.push_back(p.view->figure(b, p.ghost_style));
-    cell(std::move(both), options_.after_name + " over " + options_.before_name, label(a_on, after),
-         0);
+    cell(overlay_figures(s, t), overlay_name(s), overlay_label(s, t), 0);
   } else {
-    cell(figures(b_on, b), options_.before_name, label(b_on, before), 0);
-    cell(figures(a_on, a), options_.after_name, label(a_on, after), p.after_x);
+    for (int row = 0; row < p.cells; ++row) {
+      const StripRow& r = s.rows[std::size_t(row)];
+      const bool on = row_on(s, row, t);
+      std::vector<Figure> figures;
+      if (on) figures.push_back(row_figure(s, row, t, s.styles[std::size_t(row)]));
+      cell(std::move(figures), r.name, on ? cell_label(*r.motion, t) : ended_text(*r.motion),
+           row * (options_.cell_width + gap_px));
+    }
   }
   if (curve_) {
-    const int cells = options_.overlay ? 1 : 2;
-    const int plot_width = cells * options_.cell_width + (cells - 1) * gap_px;
-    const Image plot =
-        render_plot(*renderer_, before, after, *curve_, {}, plot_width, p.plot_height, p.font,
-                    p.clip.background, inks.ink, options_.alignment.get(), t);
+    const Image plot = render_plot(*renderer_, *s.rows[0].motion, *s.rows[1].motion, *curve_, {},
+                                   p.cells_width, p.plot_height, p.font, s.cell.background,
+                                   inks.ink, options_.alignment.get(), t);
     kinema::paste(image, 0, p.plot_top, plot);
   }
   return image;

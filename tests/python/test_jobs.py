@@ -102,6 +102,34 @@ def test_strip_writes_the_cli_strip(kinema, sample, tmp_path):
     assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
 
 
+def test_strip_of_several_motions_writes_the_cli_strip(kinema, sample, tmp_path):
+    slow, at30 = tmp_path / "slow.amc", tmp_path / "at30.amc"
+    run_kinema("warp", SAMPLE_ASF, SAMPLE_AMC, "--speed", "0.5", "-o", slow)
+    run_kinema("warp", SAMPLE_ASF, SAMPLE_AMC, "--fps", "30", "-o", at30)
+    bvh = os.path.join(os.path.dirname(SAMPLE_ASF), "..", "tests", "data", "bvh_dialects",
+                       "rokoko.bvh")
+    small = ["--columns", "3", "--cell", "80x60"]
+    run_kinema("strip", SAMPLE_ASF, SAMPLE_AMC, "--after", slow, "--after", at30, *small,
+               "--names", "gt,half speed,30 fps", "-o", tmp_path / "cli.png")
+    kinema.strip(sample, str(tmp_path / "py.png"), after=[str(slow), str(at30)], columns=3,
+                 cell=(80, 60), names=["gt", "half speed", "30 fps"])
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    # Clips of any skeleton, by their files' stems; a rate for each.
+    run_kinema("strip", SAMPLE_ASF, SAMPLE_AMC, "--after", slow, "--after", bvh, *small,
+               "--fps-after", "60", "--fps-after", "30", "-o", tmp_path / "cli2.png")
+    kinema.strip(sample, str(tmp_path / "py2.png"),
+                 after=[kinema.read(SAMPLE_ASF, str(slow)), kinema.read(bvh)], columns=3,
+                 cell=(80, 60), fps_after=[60, 30])
+    assert (tmp_path / "py2.png").read_bytes() == (tmp_path / "cli2.png").read_bytes()
+    with pytest.raises(ValueError, match="^names: 2 names for 3 motions"):
+        kinema.strip(sample, str(tmp_path / "no.png"), after=[str(slow), str(at30)],
+                     names=["a", "b"])
+    with pytest.raises(ValueError, match="^fps_after:"):
+        kinema.strip(sample, str(tmp_path / "no.png"), after=[str(slow), str(at30)],
+                     fps_after=[30, 60, 90])
+    assert not (tmp_path / "no.png").exists()
+
+
 def test_strip_of_a_warp(kinema, sample, tmp_path):
     kinema.strip(sample, str(tmp_path / "warp.png"), speed=2, columns=2, cell=(64, 48))
     pixels = png_pixels(tmp_path / "warp.png")

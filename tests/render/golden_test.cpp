@@ -279,6 +279,32 @@ TEST(StripGolden, CmuWalkMapRows) {
                map_strip(cmu("07-walk.asf", "07_05-walk.amc"), {{300, 350}}, false));
 }
 
+// A strip of three motions (issue 25), a row each in the scene's colours: the walker at 120
+// frames/s (ground truth), a wider-swinging, lagging one at 30, and a faster one at 60 that
+// ends at 1.25 s, whose skeleton is another's (its head named otherwise): each row its own
+// skeleton and rate, each column one instant, one camera per column framing all three.
+TEST(StripGolden, ThreeMotionsOfTwoSkeletonsAndThreeRates) {
+  test::Walker gt, wide, fast;
+  gt.frames_per_second = 120;
+  wide.frames_per_second = 30, wide.swing_deg = 40, wide.phase_s = 0.1;
+  fast.frames_per_second = 60, fast.seconds = 1.25, fast.speed = 100;
+  std::string other = test::walker_bvh(fast);
+  other.replace(other.find("JOINT Head"), 10, "JOINT Skull");
+  const kinema::Clip clips[] = {parse_bvh(test::walker_bvh(gt), "gt.bvh"),
+                                parse_bvh(test::walker_bvh(wide), "wide.bvh"),
+                                parse_bvh(other, "fast.bvh")};
+  const char* names[] = {"ground truth", "wide", "fast"};
+  std::vector<StripRow> rows;
+  for (int k = 0; k < 3; ++k) rows.push_back({&clips[k].skeleton, &clips[k].motion, names[k], {}});
+  StripOptions options;
+  options.columns = 6;  // 0.4 s apart: a stride lasts 1 s
+  options.cell_width = 160;
+  options.cell_height = 120;
+  options.title = "golden";
+  check_golden("strip_3_rows_walkers_mixed_rates",
+               to_image_buf(render_strip(renderer(), rows, nullptr, options)));
+}
+
 // Several motions in one picture (issue 25): a walk at 120 frames/s (ground truth), a
 // wider-swinging, lagging one at 30 and a faster, shorter one at 60 (it ends at 1.25 s),
 // 1.5 s in, resampled to 120 frames/s as a scene's motions are.

@@ -10,10 +10,13 @@
 
 #include "kinema/base/error.h"
 #include "kinema/mocap/acclaim/acclaim.h"
+#include "kinema/mocap/bvh/bvh.h"
 #include "kinema/oiio/image_oiio.h"
+#include "kinema/render/strip_job.h"
 #include "support/prlimit_support.h"
 #include "support/render_support.h"
 #include "support/test_support.h"
+#include "support/walker_support.h"
 
 namespace kinema::render {
 namespace {
@@ -188,11 +191,11 @@ TEST_F(StripRender, LongNamesAreShortenedInTheMiddleNotCutAtTheLeft) {
   options.columns = 2;
   options.cell_width = 160;
   options.cell_height = 120;
-  options.before_name = "an_extremely_long_motion_capture_file_name_that_goes_on_and_on.amc";
-  options.after_name = options.before_name;
+  const std::string name = "an_extremely_long_motion_capture_file_name_that_goes_on_and_on.amc";
   const WarpCurve curve = speed_warp(motion, 1.5);
-  const OIIO::ImageBuf strip = to_image_buf(render_strip(
-      renderer(), skeleton, motion, warp_motion(skeleton, motion, curve), nullptr, options));
+  const Motion warped = warp_motion(skeleton, motion, curve);
+  const StripRow rows[] = {{&skeleton, &motion, name, {}}, {&skeleton, &warped, name, {}}};
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(renderer(), rows, nullptr, options));
   // The left edge of the margin is page colour in every row: no text runs off it.
   EXPECT_TRUE(uniform(strip, OIIO::ROI(0, 4, 0, strip.spec().height)));
 }
@@ -259,6 +262,166 @@ TEST_F(StripRender, PlotOfAnFpsWarpIsInSecondsAndShowsTheIdentity) {
   const OIIO::ROI red = saturated_box(strip, area);
   ASSERT_TRUE(red.defined());
   EXPECT_GT(red.height(), 0.8 * (plot_height - font * 5));
+}
+
+// The walker (walker_support.h) at `rate`, its head named `head` (another skeleton when it
+// is not "Head").
+Clip walker_at(double rate, double seconds = 2.0, const std::string& head = "Head",
+               double phase_s = 0.0) {
+  test::Walker w;
+  w.frames_per_second = rate;
+  w.seconds = seconds;
+  w.phase_s = phase_s;
+  std::string bvh = test::walker_bvh(w);
+  bvh.replace(bvh.find("JOINT Head"), 10, "JOINT " + head);
+  return parse_bvh(bvh, "walker.bvh");
+}
+
+// Which pixels of a cell show a figure: those off the plain background (no floor), above
+// the label's band.
+std::vector<bool> figure_mask(const Image& image, int x0, int y0, int width, int height,
+                              const Color& background) {
+  std::vector<bool> mask;
+  const int bg[3] = {to_level(background.r), to_level(background.g), to_level(background.b)};
+  for (int y = y0; y < y0 + height - 24; ++y)
+    for (int x = x0; x < x0 + width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      int off = 0;
+      for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(int(p[c]) - bg[c]));
+      mask.push_back(off > 60);
+    }
+  return mask;
+}
+
+// The share of the figure's pixels (in either mask) where the two masks disagree.
+double mismatch(const std::vector<bool>& a, const std::vector<bool>& b) {
+  int either = 0, differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    either += a[i] || b[i];
+    differ += a[i] != b[i];
+  }
+  return either ? double(differ) / either : 1.0;
+}
+
+// The same walk captured at 120, 30 and 60 frames/s, a row each: every column shows one
+// instant in every row (0, 0.67, 1.33 and 2 s, frames 0, 80, 160, 240 of the first and 0,
+// 20, 40, 60 of the second), not one frame number. With the third row of another skeleton
+// the rows are merged side by side: still one instant per column, and each framed alike.
+TEST_F(StripRender, MotionsAtDifferentRatesShowTheSameInstantInEachColumn) {
+  for (const char* head : {"Head", "Skull"}) {
+    const Clip clips[] = {walker_at(120), walker_at(30), walker_at(60, 2.0, head)};
+    std::vector<StripRow> rows;  // in one style: the masks then compare shapes alone
+    for (const Clip& clip : clips)
+      rows.push_back({&clip.skeleton, &clip.motion, "walker", FigureStyle{}});
+    StripOptions options;
+    options.columns = 4;
+    options.cell_width = 160;
+    options.cell_height = 120;
+    options.clip.ground = false;
+    const Image strip = render_strip(renderer(), rows, nullptr, options);
+    ASSERT_EQ(strip.height, 3 * (120 + 4));
+    const auto mask = [&](int row, int column) {
+      return figure_mask(strip, margin_at_small_cells + column * 164, row * 124, 160, 120,
+                         options.clip.background);
+    };
+    for (int c = 0; c < 4; ++c)
+      for (int row : {1, 2})
+        EXPECT_LT(mismatch(mask(0, c), mask(row, c)), 0.03)
+            << head << ": row " << row << ", column " << c;
+    EXPECT_GT(mismatch(mask(0, 0), mask(0, 1)), 0.2) << head << ": the walker moved";
+  }
+}
+
+// Three rows: a row each, each in the scene's colours (the first keeps the clip's), and the
+// overlay of the other two over the first's ghost, in theirs (the third lags a quarter of a
+// stride, so that it does not hide behind the second).
+TEST_F(StripRender, ThreeRowsAndTheirOverlay) {
+  const Clip clips[] = {walker_at(120), walker_at(30), walker_at(60, 1.0, "Skull", 0.25)};
+  std::vector<StripRow> rows;
+  for (const Clip& clip : clips) rows.push_back({&clip.skeleton, &clip.motion, "walker", {}});
+  StripOptions options;
+  options.columns = 3;
+  options.cell_width = 160;
+  options.cell_height = 120;
+  const OIIO::ImageBuf strip = to_image_buf(render_strip(renderer(), rows, nullptr, options));
+  EXPECT_EQ(strip.spec().height, 3 * 124);
+  const auto has_colour = [&](const OIIO::ImageBuf& image, OIIO::ROI roi, const Color& colour) {
+    float p[3];
+    for (int y = roi.ybegin; y < roi.yend; ++y)
+      for (int x = roi.xbegin; x < roi.xend; ++x) {
+        image.getpixel(x, y, p, 3);
+        if (std::abs(p[0] - colour.r) + std::abs(p[1] - colour.g) + std::abs(p[2] - colour.b) <
+            0.12f)
+          return true;
+      }
+    return false;
+  };
+  const auto cell = [](int row, int column) {
+    return OIIO::ROI(margin_at_small_cells + column * 164,
+                     margin_at_small_cells + column * 164 + 160, row * 124, row * 124 + 120);
+  };
+  const FigureStyle base, second = scene_style(base, 1), third = scene_style(base, 2);
+  EXPECT_TRUE(has_colour(strip, cell(0, 0), base.right));
+  EXPECT_FALSE(has_colour(strip, cell(0, 0), second.right));
+  EXPECT_TRUE(has_colour(strip, cell(1, 0), second.right));
+  EXPECT_FALSE(has_colour(strip, cell(1, 0), base.right));
+  EXPECT_TRUE(has_colour(strip, cell(2, 0), third.left));
+  // The third ended at 1 s: its last cell (at 2 s) says so, with no figure.
+  EXPECT_FALSE(has_colour(strip, cell(2, 2), third.left));
+  options.overlay = true;
+  const OIIO::ImageBuf overlay = to_image_buf(render_strip(renderer(), rows, nullptr, options));
+  EXPECT_EQ(overlay.spec().height, 124);
+  EXPECT_TRUE(has_colour(overlay, cell(0, 0), second.right));
+  EXPECT_TRUE(has_colour(overlay, cell(0, 0), third.left));
+  EXPECT_FALSE(has_colour(overlay, cell(0, 0), base.right));  // the first is a ghost
+  EXPECT_FALSE(has_colour(overlay, cell(0, 2), third.left));  // ended
+  const WarpCurve curve = speed_warp(clips[0].motion, 2);
+  EXPECT_THROW(render_strip(renderer(), rows, &curve, options), InputError);  // of two rows
+}
+
+// The video of three rows: a cell each side by side, as many frames as the longest lasts.
+TEST_F(StripRender, AnimationOfThreeRows) {
+  const Clip clips[] = {walker_at(120), walker_at(30, 1.0), walker_at(60, 1.5, "Skull")};
+  std::vector<StripRow> rows;
+  for (const Clip& clip : clips) rows.push_back({&clip.skeleton, &clip.motion, "walker", {}});
+  StripOptions options;
+  options.cell_width = 161;
+  options.cell_height = 120;
+  const StripAnimation animation(renderer(), rows, nullptr, options, 25);
+  EXPECT_EQ(animation.frame_count(), 50);
+  EXPECT_EQ(animation.width(), 3 * 161 + 2 * 4 + 1);  // even
+  EXPECT_EQ(animation.height(), 120 + 4);
+  const Image last = animation.frame(49);
+  EXPECT_EQ(last.width, animation.width());
+  EXPECT_EQ(last.height, animation.height());
+}
+
+TEST(StripJobChecks, NamesAndRatesAreOneForEachMotion) {
+  StripJob job;
+  job.skeleton_path = "gt.bvh";
+  job.after = {{"a.bvh", "", nullptr, ""}, {"b.bvh", "", nullptr, ""}};
+  job.output_path = "s.png";
+  EXPECT_NO_THROW(job.validate());
+  EXPECT_EQ(job.row_names(), (std::vector<std::string>{"gt", "a", "b"}));
+  job.names = {"ground truth", "model A"};
+  try {
+    job.validate();
+    ADD_FAILURE() << "two names for three motions";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.subject(), "names");
+    EXPECT_STREQ(e.what(), "2 names for 3 motions");
+  }
+  job.names.push_back("model B");
+  EXPECT_EQ(job.row_names()[2], "model B");
+  job.fps_after = {30};
+  EXPECT_NO_THROW(job.validate());
+  job.fps_after = {30, 60, 120};
+  try {
+    job.validate();
+    ADD_FAILURE() << "three rates for two motions";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.subject(), "fps_after");
+  }
 }
 
 TEST_F(StripRender, TooLargeIsAnInputError) {
@@ -343,6 +506,67 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   std::filesystem::remove_all(dir);
+}
+
+// Ground truth against two predictions from the command line (issue 25): BVH files of their
+// own rates, and an ASF/AMC pair, whose AMC takes the nearest ASF before it.
+class StripMotionsCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir = test::make_temp_dir();
+    test::Walker gt, slow, shorter;
+    gt.frames_per_second = 60, gt.seconds = 1.0;
+    slow.frames_per_second = 30, slow.seconds = 1.0, slow.swing_deg = 40;
+    shorter.frames_per_second = 24, shorter.seconds = 0.5;
+    test::write_text(dir + "/gt.bvh", test::walker_bvh(gt));
+    test::write_text(dir + "/pred1.bvh", test::walker_bvh(slow));
+    test::write_text(dir + "/pred2.bvh", test::walker_bvh(shorter));
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  test::RunResult run(const std::string& arguments) { return test::run_kinema(arguments, dir); }
+  void expect_refused(const std::string& arguments, const std::string& text) {
+    const test::RunResult r = run(arguments);
+    EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
+    EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
+  }
+  std::string dir;
+};
+
+TEST_F(StripMotionsCli, ThreeMotionsAsAVideoOfThreeCells) {
+  const auto r = run("strip gt.bvh --after pred1.bvh --after pred2.bvh --cell 160x120 -o s.gif");
+  ASSERT_EQ(r.status, 0) << r.err;
+  OIIO::ImageBuf gif(dir + "/s.gif");
+  ASSERT_TRUE(gif.read()) << gif.geterror();
+  // 1 s at a GIF's 15 frames/s; three cells of 160 and two gaps, the title over them.
+  EXPECT_EQ(gif.nsubimages(), 15);
+  EXPECT_EQ(gif.spec().width, 3 * 160 + 2 * 4);
+  EXPECT_EQ(gif.spec().height, 24 + 120 + 4);
+}
+
+TEST_F(StripMotionsCli, AsfAmcPairsBesideBvhFiles) {
+  const std::string pair = " --after '" + sample_asf + "' --after '" + sample_amc + "'";
+  const auto r = run("strip gt.bvh" + pair + " --after pred2.bvh --names 'gt,sample,short' " +
+                     "--columns 3 --cell 80x60 -o s.png");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_image("" + dir + "/s.png").spec().height, 3 * (60 + 4) + 24);
+  // The first motion's ASF pairs with an AMC after it.
+  const auto same = run("strip '" + sample_asf + "' '" + sample_amc + "' --after '" + sample_amc +
+                        "' --after gt.bvh --columns 2 --cell 80x60 -o t.png");
+  EXPECT_EQ(same.status, 0) << same.err;
+}
+
+TEST_F(StripMotionsCli, BadMotionsAreOneLineAndStatusTwo) {
+  const std::string three = "strip gt.bvh --after pred1.bvh --after pred2.bvh -o s.png ";
+  expect_refused(three + "--names 'a,b'", "--names: 2 names for 3 motions");
+  expect_refused(three + "--fps-after 30 --fps-after 60 --fps-after 24",
+                 "--fps-after: 3 rates for 2 other motions");
+  expect_refused("strip gt.bvh --after '" + sample_amc + "' -o s.png",
+                 "an AMC motion needs its ASF skeleton before it");
+  expect_refused("strip gt.bvh --after '" + sample_asf + "' -o s.png",
+                 "an ASF skeleton with no AMC motion after it");
+  expect_refused("strip gt.bvh --speed 2 --names 'a,b,c' -o s.png", "--names: 3 names for 2 rows");
 }
 
 // A video strip has render's cap on frames (WarpCurve::max_warped_frames, 1,000,000), checked

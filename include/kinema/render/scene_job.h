@@ -21,6 +21,11 @@ struct SceneInput {
   std::string name;  // empty: the motion file's stem (the skeleton's for a BVH file)
 };
 
+// The names of `inputs` as captions show them: each input's, or its file's stem (the motion's,
+// else the skeleton's: a BVH file), or "motion N" for one held in memory or read from standard
+// input.
+std::vector<std::string> input_names(const std::vector<SceneInput>& inputs);
+
 struct SceneJob {
   std::vector<SceneInput> motions;  // the first is the ground truth, drawn first
   RenderJob output;                 // what a one-motion render would take, but the clip

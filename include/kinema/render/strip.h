@@ -1,11 +1,14 @@
-// Before/after comparison strips: what a time warp did, in one picture.
+// Before/after comparison strips: what a time warp did, or how motions compare (ground truth
+// and predictions), in one picture.
 //
-// Rows mode: the top row is the original motion, the bottom row the warped one, both
-// sampled at the same N instants (columns), so that the motion reads left to right and a
-// column compares the two at one moment. Both rows of a column share one camera (see
-// StripCamera). A motion that has ended by a column's instant says so once, in its first
-// cell past the end, and leaves the later ones empty. Overlay mode: one row, the warped
-// figure drawn over a translucent ghost of the original. Under the rows, when a warp curve
+// Rows mode: a row per motion, the original (or ground truth) first, each sampled at the same
+// N instants (columns), so that the motion reads left to right and a column compares them at
+// one moment. Every row of a column shares one camera (see StripCamera). A motion that has
+// ended by a column's instant says so once, in its first cell past the end, and leaves the
+// later ones empty. Overlay mode: one row, every other figure drawn over a translucent ghost
+// of the first. Rows may have different skeletons and frame rates: a column shows each at
+// its frame nearest the instant, in its own colours (scene_style, as a scene of the same
+// motions draws them). Under the rows, when a warp curve
 // is given, a plot of it: new frame against old frame (in seconds when the two rates
 // differ, as after --fps, so that an unchanged speed is the identity), the pins marked, the
 // identity dashed. For an alignment (strip --align), the plot lies over the DTW's frame
@@ -13,6 +16,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,14 +27,15 @@
 #include "kinema/mocap/timewarp.h"
 #include "kinema/render/clip_view.h"
 #include "kinema/render/renderer.h"
+#include "kinema/render/scene_view.h"
 
 namespace kinema::render {
 
 enum class StripCamera {
-  // One camera per column, shared by both rows: it frames the two figures at that
-  // instant, so that they fill the cell and before and after stay comparable.
+  // One camera per column, shared by every row: it frames their figures at that instant, so
+  // that they fill the cell and the rows stay comparable.
   column,
-  // One camera for every cell, framing both whole motions (where they go over the clip).
+  // One camera for every cell, framing every whole motion (where they go over the clip).
   fixed,
 };
 
@@ -49,8 +55,6 @@ struct StripOptions {
   int cell_width = 320;
   int cell_height = 240;
   bool overlay = false;
-  std::string before_name = "original";  // row labels in the left margin
-  std::string after_name = "warped";
   std::string title;  // a line over the rows; empty for none
   StripCamera camera = StripCamera::column;
   // Style, background, camera angles. With no azimuth given the camera looks at the side of
@@ -61,8 +65,17 @@ struct StripOptions {
   std::shared_ptr<const StripAlignment> alignment;
 };
 
+// One row of a strip: a motion and its skeleton, which must outlive the strip.
+struct StripRow {
+  const Skeleton* skeleton = nullptr;
+  const Motion* motion = nullptr;
+  std::string name;                  // in the left margin (a video: in its cell)
+  std::optional<FigureStyle> style;  // none: scene_style() of its place, from the clip's
+};
+
 // The instants (seconds from each motion's start) the columns show: evenly spaced from 0
-// to the end of the longer of the two motions.
+// to `end_seconds`, the end of the longest motion.
+std::vector<double> strip_instants(double end_seconds, int columns);
 std::vector<double> strip_instants(const Motion& before, const Motion& after, int columns);
 
 // The frame index of `motion` shown at `seconds` (nearest frame, clamped to the motion).
@@ -71,19 +84,28 @@ int frame_index_at(const Motion& motion, double seconds);
 // Whether `motion` has ended by `seconds`: its last frame is more than half a frame before.
 bool ended_at(const Motion& motion, double seconds);
 
-// Renders the strip as one 8-bit RGB image. `curve` may be null (e.g. comparing with
-// another recorded motion): then there is no plot.
-Image render_strip(render::Renderer& renderer, const Skeleton& skeleton, const Motion& before,
+// Renders the strip of `rows` (at least two) as one 8-bit RGB image. `curve` may be null
+// (e.g. comparing with other recorded motions): then there is no plot. A curve is of the
+// first row to the second, and goes with two rows only. InputError when the strip would be
+// too large.
+Image render_strip(Renderer& renderer, std::span<const StripRow> rows, const WarpCurve* curve,
+                   const StripOptions& options);
+// A motion before and after a warp: rows "original" and "warped" of one skeleton, both in
+// the clip's own colours (options.clip.figure).
+Image render_strip(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
                    const Motion& after, const WarpCurve* curve, const StripOptions& options);
 
-// The comparison as a video: the two motions side by side (or the overlay), each cell
-// labelled with its name and the instant, both at the same instant in every frame, seen
-// by one fixed camera (a camera that moved with each instant would pump in and out), and
-// the warp curve beneath with a cursor at the current instant. Frame i shows i /
-// frames_per_second seconds; there are as many frames as last the longer motion
+// The comparison as a video: the motions side by side, a cell each in the strip's order (or
+// the overlay), each cell labelled with its name and the instant, all at the same instant in
+// every frame, seen by one fixed camera (a camera that moved with each instant would pump in
+// and out), and the warp curve beneath with a cursor at the current instant. Frame i shows
+// i / frames_per_second seconds; there are as many frames as last the longest motion
 // (Motion::duration_seconds). Width and height are even, as H.264 needs.
 class StripAnimation {
  public:
+  StripAnimation(Renderer& renderer, std::span<const StripRow> rows, const WarpCurve* curve,
+                 const StripOptions& options, double frames_per_second);
+  // A motion before and after a warp, as render_strip's two-row form.
   StripAnimation(Renderer& renderer, const Skeleton& skeleton, const Motion& before,
                  const Motion& after, const WarpCurve* curve, const StripOptions& options,
                  double frames_per_second);
@@ -101,13 +123,11 @@ class StripAnimation {
  private:
   struct Parts;
   Renderer* renderer_;
-  const Motion* before_;
-  const Motion* after_;
   const WarpCurve* curve_;
   StripOptions options_;
   double frames_per_second_;
   int width_ = 0, height_ = 0, frame_count_ = 0;
-  std::unique_ptr<Parts> parts_;  // the view of both motions and the layout
+  std::unique_ptr<Parts> parts_;  // the rows, the view of their motions and the layout
 };
 
 }  // namespace kinema::render
