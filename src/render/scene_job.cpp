@@ -37,10 +37,10 @@ double figure_size(const Clip& clip) {
   return (box.max - box.min).maxCoeff();
 }
 
-// Figures of very different sizes share one camera and floor: most likely their files are
-// in different length units (centimetres beside metres), which the caller should know.
+}  // namespace
+
 void warn_of_sizes(const std::vector<Clip>& clips, const std::vector<std::string>& names,
-                   const JobRun& run) {
+                   const std::function<void(const std::string&)>& warn) {
   std::size_t small = 0, large = 0;
   std::vector<double> sizes;
   for (const Clip& clip : clips) sizes.push_back(figure_size(clip));
@@ -48,12 +48,14 @@ void warn_of_sizes(const std::vector<Clip>& clips, const std::vector<std::string
     if (sizes[m] < sizes[small]) small = m;
     if (sizes[m] > sizes[large]) large = m;
   }
-  if (!run.warn || !(sizes[large] > 3.0 * sizes[small])) return;
+  if (!warn || !(sizes[large] > 3.0 * sizes[small])) return;
   char ratio[32];
   std::snprintf(ratio, sizeof ratio, "%.0f", sizes[large] / std::max(sizes[small], 1e-12));
-  run.warn(names[large] + " is " + ratio + " times the size of " + names[small] +
-           ": different length units? Both are drawn at their own size in one world");
+  warn(names[large] + " is " + ratio + " times the size of " + names[small] +
+       ": different length units? Both are drawn at their own size in one world");
 }
+
+namespace {
 
 // Rate of the scene: the video's, else the ground truth's.
 SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& video,
@@ -71,7 +73,7 @@ SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& vi
     if (clip.motion.frames_per_second != rate)
       clip.motion = warp_motion(clip.skeleton, clip.motion, fps_warp(clip.motion, rate));
   }
-  warn_of_sizes(scene.clips, names, run);
+  warn_of_sizes(scene.clips, names, run.warn);
   for (std::size_t m = 0; m < scene.clips.size(); ++m)
     scene.members.push_back({&scene.clips[m].skeleton, &scene.clips[m].motion, names[m], {}});
   return scene;

@@ -174,6 +174,8 @@ StripMotions read_motions(const StripJob& job) {
     m.clips.push_back(
         read_other(job, m.clips[0], job.after[k], rate, takes_chain(k + 1), m.warnings));
   }
+  warn_of_sizes(m.clips, m.names,
+                [&](const std::string& warning) { m.warnings.push_back(warning); });
   m.options.title = against(m.names);
   if (job.align) align_others(job, m);
   return m;

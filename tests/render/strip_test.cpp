@@ -550,11 +550,25 @@ TEST_F(StripMotionsCli, AsfAmcPairsBesideBvhFiles) {
   const auto r = run("strip gt.bvh" + pair + " --after pred2.bvh --names 'gt,sample,short' " +
                      "--columns 3 --cell 80x60 -o s.png");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(read_image("" + dir + "/s.png").spec().height, 3 * (60 + 4) + 24);
+  EXPECT_EQ(read_image(dir + "/s.png").spec().height, 3 * (60 + 4) + 24);
   // The first motion's ASF pairs with an AMC after it.
   const auto same = run("strip '" + sample_asf + "' '" + sample_amc + "' --after '" + sample_amc +
                         "' --after gt.bvh --columns 2 --cell 80x60 -o t.png");
   EXPECT_EQ(same.status, 0) << same.err;
+}
+
+// Joint positions of the walker (a .npy, with its chain) under the BVH they came from: the
+// chain goes to the file of joint positions, not to the BVH.
+TEST_F(StripMotionsCli, JointPositionsWithAChainUnderABvh) {
+  ASSERT_EQ(run("positions gt.bvh -o p.npy").status, 0);
+  const std::string parents = " --parents -1,0,1,2,3,1,5,6,1,8,9,0,11,12,0,14,15";
+  const auto r = run("strip gt.bvh --after p.npy" + parents + " --columns 2 --cell 80x60 -o s.png");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_image(dir + "/s.png").spec().height, 2 * (60 + 4) + 24);
+  // With no file of joint positions, the first says the chain is not for it.
+  std::filesystem::remove(dir + "/s.png");
+  expect_refused("strip gt.bvh --after pred1.bvh" + parents + " -o s.png",
+                 "a chain is for joint positions");
 }
 
 TEST_F(StripMotionsCli, BadMotionsAreOneLineAndStatusTwo) {

@@ -5,6 +5,7 @@
 // one.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,12 @@ struct SceneInput {
 // else the skeleton's: a BVH file), or "motion N" for one held in memory or read from standard
 // input.
 std::vector<std::string> input_names(const std::vector<SceneInput>& inputs);
+
+// Figures of very different sizes share one camera and floor: most likely their files are
+// in different length units (centimetres beside metres), which the caller should know. One
+// warning through `warn` (when set) naming the largest and the smallest.
+void warn_of_sizes(const std::vector<Clip>& clips, const std::vector<std::string>& names,
+                   const std::function<void(const std::string&)>& warn);
 
 struct SceneJob {
   std::vector<SceneInput> motions;  // the first is the ground truth, drawn first
