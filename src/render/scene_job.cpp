@@ -1,10 +1,13 @@
 #include "kinema/render/scene_job.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
+#include "kinema/mocap/io/read_clip.h"
 #include "kinema/video/video_module.h"
 
 namespace kinema::render {
@@ -16,10 +19,11 @@ struct SceneClips {
   std::vector<SceneMember> members;
 };
 
-Clip read_input(const SceneJob& job, const SceneInput& input, const JobRun& run) {
-  Clip clip = input.source
-                  ? *input.source
-                  : read_clip(input.skeleton_path, input.motion_path, job.output.read_options());
+Clip read_input(const SceneJob& job, const SceneInput& input, bool with_chain, const JobRun& run) {
+  ReadOptions options = job.output.read_options();
+  if (!with_chain) options.chain = {};
+  Clip clip =
+      input.source ? *input.source : read_clip(input.skeleton_path, input.motion_path, options);
   if (run.warn)
     for (const std::string& warning : clip.warnings) run.warn(warning);
   return clip;
@@ -37,7 +41,27 @@ double figure_size(const Clip& clip) {
   return (box.max - box.min).maxCoeff();
 }
 
+// Whether the file at `path` holds joint positions, by its name or its first bytes
+// (standard input cannot be looked at before it is read: no).
+bool holds_positions(const std::string& path) {
+  if (path == "-") return false;
+  std::ifstream in(path, std::ios::binary);
+  std::string start(4096, '\0');
+  in.read(start.data(), std::streamsize(start.size()));
+  start.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
+  return is_joint_positions(path, start);
+}
+
 }  // namespace
+
+std::vector<bool> chain_takers(const std::vector<SceneInput>& inputs) {
+  std::vector<bool> takes;
+  for (const SceneInput& input : inputs)
+    takes.push_back(!input.source && !input.skeleton_path.empty() &&
+                    holds_positions(input.skeleton_path));
+  if (!takes.empty() && std::find(takes.begin(), takes.end(), true) == takes.end()) takes[0] = true;
+  return takes;
+}
 
 void warn_of_sizes(const std::vector<Clip>& clips, const std::vector<std::string>& names,
                    const std::function<void(const std::string&)>& warn) {
@@ -62,7 +86,9 @@ SceneClips read_scene(const SceneJob& job, const std::optional<VideoOptions>& vi
                       const JobRun& run) {
   SceneClips scene;
   scene.clips.reserve(job.motions.size());
-  for (const SceneInput& input : job.motions) scene.clips.push_back(read_input(job, input, run));
+  const std::vector<bool> takers = chain_takers(job.motions);
+  for (std::size_t m = 0; m < job.motions.size(); ++m)
+    scene.clips.push_back(read_input(job, job.motions[m], takers[m], run));
   const double rate =
       video ? video->frames_per_second : scene.clips.front().motion.frames_per_second;
   const std::vector<std::string> names = job.names();

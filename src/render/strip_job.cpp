@@ -62,25 +62,11 @@ Aligned aligned(const Clip& clip, const Clip& other, const AlignOptions& align_o
   return {alignment_warp(alignment, clip.motion), view};
 }
 
-// Whether the file at `path` holds joint positions, by its name or its first bytes
-// (standard input cannot be looked at before it is read: no).
-bool holds_positions(const std::string& path) {
-  if (path == "-") return false;
-  std::ifstream in(path, std::ios::binary);
-  std::string start(4096, '\0');
-  in.read(start.data(), std::streamsize(start.size()));
-  start.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
-  return is_joint_positions(path, start);
-}
-
-// The files a chain goes to (StripJob::chain): those of joint positions, else the first.
+// The files a chain goes to (StripJob::chain), as in a scene: the first, then the others.
 std::vector<bool> chain_takers(const StripJob& job) {
-  std::vector<bool> takes{holds_positions(job.skeleton_path)};
-  for (const SceneInput& input : job.after)
-    takes.push_back(!input.source && !input.skeleton_path.empty() &&
-                    holds_positions(input.skeleton_path));
-  if (std::find(takes.begin(), takes.end(), true) == takes.end()) takes[0] = true;
-  return takes;
+  std::vector<SceneInput> inputs{{job.skeleton_path, job.motion_path, job.source, ""}};
+  inputs.insert(inputs.end(), job.after.begin(), job.after.end());
+  return render::chain_takers(inputs);
 }
 
 Clip read_first(const StripJob& job, bool with_chain) {

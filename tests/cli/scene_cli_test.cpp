@@ -88,6 +88,19 @@ TEST_F(SceneCli, JointPositionFilesWithAChain) {
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
+// A prediction's joint positions beside the BVH of the ground truth: the chain goes to the
+// file of joint positions only (the BVH would refuse it), as in a strip.
+TEST_F(SceneCli, JointPositionsWithAChainBesideABvh) {
+  ASSERT_EQ(run("positions gt.bvh -o p.npy").status, 0);
+  const std::string parents = " --parents -1,0,1,2,3,1,5,6,1,8,9,0,11,12,0,14,15";
+  const auto r = run("render gt.bvh p.npy" + parents + " --fps-in 60 --layout side --frames 0,30 " +
+                     "--size 320x120 -o f_%02d.png -q");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/f_30.png"));
+  expect_refused("render gt.bvh pred1.bvh" + parents + " -o g_%02d.png",
+                 "a chain is for joint positions");
+}
+
 TEST_F(SceneCli, BadInputIsOneLineAndStatusTwo) {
   expect_refused("render gt.bvh pred1.bvh walk.amc -o x.mp4",
                  "'walk.amc': an AMC motion needs its ASF skeleton before it");

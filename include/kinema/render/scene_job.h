@@ -27,6 +27,11 @@ struct SceneInput {
 // input.
 std::vector<std::string> input_names(const std::vector<SceneInput>& inputs);
 
+// Which of `inputs` a chain (ChainOptions: the joints of files of joint positions) goes to:
+// those whose file holds joint positions, by its name or its first bytes, or, with none, the
+// first, which refuses it as one motion's file does.
+std::vector<bool> chain_takers(const std::vector<SceneInput>& inputs);
+
 // Figures of very different sizes share one camera and floor: most likely their files are
 // in different length units (centimetres beside metres), which the caller should know. One
 // warning through `warn` (when set) naming the largest and the smallest.
