@@ -6,7 +6,7 @@
 file(GLOB KINEMA_SHADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/shaders/*.glsl")
 add_library(kinema_render STATIC
   gl.cpp gl_backend.cpp context.cpp shader.cpp framebuffer.cpp scene.cpp renderer.cpp camera.cpp figure.cpp
-  clip_view.cpp scene_view.cpp scene_job.cpp still.cpp sequence.cpp strip.cpp render_job.cpp strip_job.cpp video_options.cpp video_module_loader.cpp)
+  clip_view.cpp trail.cpp scene_view.cpp scene_job.cpp still.cpp sequence.cpp strip.cpp render_job.cpp strip_job.cpp video_options.cpp video_module_loader.cpp)
 kinema_embed_files(kinema_render shader_sources.h kinema::render embedded_shader ${KINEMA_SHADERS})
 target_include_directories(kinema_render PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(kinema_render PUBLIC kinema_mocap_io kinema_align kinema_image)

@@ -181,7 +181,16 @@ double figure_height(const Skeleton& skeleton, const Motion& motion, const Eigen
 
 ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
                            const ClipOptions& options) {
+  return analyse(skeleton, motion, options, render::trail_joints(skeleton, options.trail));
+}
+
+ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
+                           const ClipOptions& options, std::vector<TrailJoint> trail) {
+  if (!trail.empty() && !(options.trail_seconds > 0))
+    throw InputError("a trail lasts more than 0 seconds", "trail_seconds");
   ClipView view(skeleton, motion, options);
+  view.trail_joints_ = std::move(trail);
+  view.trail_window_ = int(std::floor(options.trail_seconds * motion.frames_per_second + 1e-9));
   const int n = view.frame_count();
   Pose scratch;
   const PoseAt pose_at = forward_kinematics_of(skeleton, motion, scratch);
@@ -214,6 +223,8 @@ ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
   for (int f = 0; f < n; ++f) {
     const Pose& pose = pose_at(f);
     extend(all, pose);
+    for (const TrailJoint& joint : view.trail_joints_)
+      view.trail_tips_.push_back(pose.tip[std::size_t(joint.bone)].cast<float>());
     double& low = lowest[std::size_t(f)];
     for (const Capsule& c : view.figure(pose, options.figure).capsules) {
       low =
@@ -276,7 +287,40 @@ Pose ClipView::pose(int frame_index) const {
 
 std::size_t ClipView::summary_bytes() const {
   return ground_heights_.capacity() * sizeof(double) +
-         camera_path_.targets.capacity() * sizeof(Eigen::Vector3d);
+         camera_path_.targets.capacity() * sizeof(Eigen::Vector3d) +
+         trail_tips_.capacity() * sizeof(Eigen::Vector3f);
+}
+
+std::vector<int> ClipView::trail_frames(int frame_index) const {
+  return trail_frame_indices(frame_index, trail_window_);
+}
+
+Figure ClipView::trails(int frame_index, const FigureStyle& style, int first, int count) const {
+  Figure out;
+  out.opacity = style.opacity;
+  out.casts_shadow = false;
+  if (count <= 0) return out;
+  const std::vector<int> frames = trail_frames(frame_index);
+  const std::size_t joints = trail_joints_.size();
+  const double ground = ground_height(frame_index);
+  std::vector<float> ages;
+  for (int g : frames) ages.push_back(float(frame_index - g) / float(std::max(trail_window_, 1)));
+  std::vector<Eigen::Vector3f> points(frames.size());
+  // Thinner than a bone, so that the line never hides the limb it leaves.
+  const float radius = float(0.45 * bone_radius_);
+  for (int j = first; j < first + count; ++j) {
+    const TrailJoint& joint = trail_joints_[std::size_t(j)];
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const Eigen::Vector3f& tip = trail_tips_[std::size_t(frames[k]) * joints + std::size_t(j)];
+      points[k] = trail_point(tip.cast<double>(), joint, up_, ground).cast<float>();
+    }
+    const BodySide side = joint.on_ground ? BodySide::centre : sides_[std::size_t(joint.bone)];
+    const Color& color = side == BodySide::left    ? style.left
+                         : side == BodySide::right ? style.right
+                                                   : style.centre;
+    append_fading_trail(points, ages, color, options_.background, radius, out);
+  }
+  return out;
 }
 
 Figure ClipView::figure(const Pose& pose, const FigureStyle& style) const {
@@ -306,6 +350,8 @@ Figure ClipView::figure(int frame_index, const FigureStyle& style) const {
 Scene ClipView::scene(int frame_index) const {
   Scene scene = stage(frame_index);
   scene.figures.push_back(figure(frame_index, options_.figure));
+  if (!trail_joints_.empty())
+    scene.figures.push_back(trails(frame_index, options_.figure, 0, int(trail_joints_.size())));
   return scene;
 }
 

@@ -526,13 +526,14 @@ struct Renderer::Impl {
     gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
 
-  // Shadow casters: every capsule of every figure, fainter for ghosts, leaving out those
-  // too high above the floor to leave a visible mark. The blurred ones are computed into
-  // the shadow map; the sharp ones are listed per tile for the floor shadows' shader.
+  // Shadow casters: every capsule of every figure that casts one, fainter for ghosts, leaving out
+  // those too high above the floor to leave a visible mark. The blurred ones are computed into the
+  // shadow map; the sharp ones are listed per tile for the floor shadows' shader.
   void prepare_shadows(const Scene& scene, const Plane& plane) {
     const Eigen::Vector3d& up = plane.up;
     double tallest = 0.0;
     for (const Figure& figure : scene.figures) {
+      if (!figure.casts_shadow) continue;
       for (const Capsule& capsule : figure.capsules) {
         tallest = std::max({tallest, up.dot(capsule.start.cast<double>()) - plane.height,
                             up.dot(capsule.end.cast<double>()) - plane.height});
@@ -547,6 +548,7 @@ struct Renderer::Impl {
     caster_reach.clear();
     Eigen::AlignedBox2d box;
     for (const Figure& figure : scene.figures) {
+      if (!figure.casts_shadow) continue;
       for (const Capsule& capsule : figure.capsules) {
         if (int(caster_reach.size()) >= max_casters) break;
         const Eigen::Vector3d s = capsule.start.cast<double>(), e = capsule.end.cast<double>();

@@ -172,13 +172,27 @@ void SceneView::build(std::span<const SceneMember> members, const ClipOptions& c
   skeleton_ = merged_skeleton(members, shifts, first_bone_);
   motion_ = merged_motion(members, lead_, longest, skeleton_.channel_count);
   ClipOptions panel = clip;
+  // Each motion's trails, of the joints its own skeleton names.
+  std::vector<TrailJoint> trail;
+  for (int m = 0; m < count; ++m) {
+    const SceneMember& member = members[std::size_t(m)];
+    try {
+      for (TrailJoint joint : trail_joints(*member.skeleton, clip.trail)) {
+        joint.bone += first_bone_[std::size_t(m)];
+        trail.push_back(joint);
+      }
+    } catch (const InputError& e) {
+      throw InputError((member.name.empty() ? "" : member.name + ": ") + e.what(), e.subject());
+    }
+  }
+  panel.trail.clear();
   // The first motion's up: figures spread far apart (an offset, a filmstrip) would read as
   // a figure lying along the spread.
   if (!panel.up) panel.up = detect_up_axis(*members[0].skeleton, *members[0].motion);
   panel.width = panels_[0].width;
   panel.height = panels_[0].height;
   panel.label = false;  // the scene's own captions (finish)
-  view_.emplace(ClipView::analyse(skeleton_, motion_, panel));
+  view_.emplace(ClipView::analyse(skeleton_, motion_, panel, std::move(trail)));
 }
 
 int SceneView::frame_count() const { return motion_.frame_count(); }
@@ -203,6 +217,8 @@ Scene SceneView::scene(int frame, int panel) const {
     if (!playing(m, frame)) style.opacity = options_.dimmed_opacity;
     const int bones = int(members_[std::size_t(m)].skeleton->bones.size());
     scene.figures.push_back(view_->figure(pose, style, first_bone_[std::size_t(m)], bones));
+    const int trails = int(clip_.trail.size());
+    if (trails > 0) scene.figures.push_back(view_->trails(frame, style, m * trails, trails));
   }
   return scene;
 }

@@ -105,6 +105,7 @@ Row make_row(const Clip& clip, const StillOptions& options, int index, int row_h
   view.camera.mode = CameraMode::fixed;
   view.camera.orthographic = true;
   view.label = false;
+  view.trail.clear();  // the still's own, trail_figure
   view.up = up;
   row.view = pose_view(row, options, index, view, 0.0);
   row.scene = row.view->scene(0, 0);
@@ -192,23 +193,6 @@ std::vector<int> still_frames(const Motion& motion, const StillOptions& options)
 namespace kinema::render {
 namespace {
 
-// The joints a trail follows: "root" is bone 0, on the ground.
-std::vector<int> trail_joints(const Skeleton& skeleton, const std::vector<std::string>& names) {
-  std::vector<int> joints;
-  for (const std::string& name : names) {
-    if (name == "root") {
-      joints.push_back(-1);
-      continue;
-    }
-    try {
-      joints.push_back(find_joint(skeleton, name));
-    } catch (const InputError& e) {
-      throw InputError(e.what(), "trail");
-    }
-  }
-  return joints;
-}
-
 // The pose index at frame f, between the poses' frames (a filmstrip's trail moves with them).
 double pose_place(const std::vector<int>& frames, int f) {
   for (std::size_t j = 0; j + 1 < frames.size(); ++j)
@@ -220,7 +204,7 @@ double pose_place(const std::vector<int>& frames, int f) {
 // The paths of the trail's joints from the first pose to the last, as thin capsules in the
 // row's world (a filmstrip's shifted as its poses are).
 Figure trail_figure(const Clip& clip, const Row& row, const StillOptions& options, int index) {
-  const std::vector<int> joints = trail_joints(clip.skeleton, options.trail);
+  const std::vector<TrailJoint> joints = trail_joints(clip.skeleton, options.clip.trail);
   const Eigen::Vector3d up =
       row.view->options().up
           ? Eigen::Vector3d::Unit(int(*row.view->options().up))
@@ -246,12 +230,12 @@ Figure trail_figure(const Clip& clip, const Row& row, const StillOptions& option
                                flat(pose.tip[0] - root_ref, up))
              : Eigen::Vector3d::Zero();
     for (std::size_t j = 0; j < joints.size(); ++j) {
-      Eigen::Vector3d p = joints[j] < 0 ? Eigen::Vector3d(flat(pose.tip[0], up) + up * ground)
-                                        : pose.tip[std::size_t(joints[j])];
-      p += shift;
+      const Eigen::Vector3d p =
+          trail_point(pose.tip[std::size_t(joints[j].bone)], joints[j], up, ground) + shift;
       if (f > frames.front())
-        trail.capsules.push_back({last[j].cast<float>(), p.cast<float>(), float(0.5 * radius),
-                                  joints[j] < 0 ? style.centre : mix(style.left, {0, 0, 0}, 0.2f)});
+        trail.capsules.push_back(
+            {last[j].cast<float>(), p.cast<float>(), float(0.5 * radius),
+             joints[j].on_ground ? style.centre : mix(style.left, {0, 0, 0}, 0.2f)});
       last[j] = p;
     }
   }
@@ -311,7 +295,7 @@ Image render_still(Renderer& renderer, const std::vector<const Clip*>& clips,
   double ortho = 0.0;
   for (int r = 0; r < rows; ++r) {
     made.push_back(make_row(*clips[std::size_t(r)], options, r, row_height));
-    if (!options.trail.empty())
+    if (!options.clip.trail.empty())
       made.back().scene.figures.push_back(
           trail_figure(*clips[std::size_t(r)], made.back(), options, r));
     ortho = std::max(ortho, made.back().scene.camera.ortho_height);

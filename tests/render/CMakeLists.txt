@@ -4,7 +4,7 @@ kinema_add_tests(kinema_render_tests
   SOURCES render_test.cpp camera_test.cpp bvh_render_test.cpp dialect_render_test.cpp
           golden_test.cpp strip_test.cpp label_test.cpp render_safety_test.cpp
           smoothing_test.cpp sequence_test.cpp transparency_test.cpp gl_backend_test.cpp
-          render_job_test.cpp scene_test.cpp still_test.cpp
+          render_job_test.cpp scene_test.cpp still_test.cpp trail_test.cpp
           translated_joints_test.cpp
   LIBRARIES kinema_render kinema_oiio LABELS render)
 # smoothing_test.cpp tests a header private to src/render.

@@ -279,6 +279,14 @@ TEST(StripGolden, CmuWalkMapRows) {
                map_strip(cmu("07-walk.asf", "07_05-walk.amc"), {{300, 350}}, false));
 }
 
+// Trails (issue 25): the sample walk's hands and its root's path on the ground, each hand's
+// line in the colour of its side, the last second of each fading towards the background.
+TEST(TrailGolden, HandsAndRootOfTheSample) {
+  ClipOptions o = options(320, 240, CameraMode::follow, true);
+  o.trail = {"lhand", "rhand", "root"};
+  check_golden("sample_trails_follow_320x240_label_f0200", render(sample(), o, 200));
+}
+
 // Several motions in one picture (issue 25): a walk at 120 frames/s (ground truth), a
 // wider-swinging, lagging one at 30 and a faster, shorter one at 60 (it ends at 1.25 s),
 // 1.5 s in, resampled to 120 frames/s as a scene's motions are.
@@ -325,6 +333,14 @@ TEST(SceneGolden, SideBySideInTwoColumns) {
   check_golden("scene_side_2_columns_320x240_label_f0180", render_scene(scene, 320, 240));
 }
 
+TEST(SceneGolden, OverlayWithTrails) {
+  ClipOptions clip = options(320, 240, CameraMode::follow, true);
+  clip.trail = {"LeftForeArm", "root"};
+  const auto view = SceneView::analyse(scene_clips().members, clip, {});
+  check_golden("scene_overlay_trails_320x240_label_f0180",
+               to_image_buf(view->render_image(renderer(), 180)));
+}
+
 TEST(SceneGolden, OffsetAlongTheCamerasRight) {
   SceneOptions scene;
   scene.offset = 70;
@@ -338,7 +354,7 @@ TEST(StillGolden, StrobeWithTrails) {
   StillOptions still;
   still.clip = options(320, 160, CameraMode::fixed, true);
   still.poses = 5;
-  still.trail = {"root", "LeftForeArm"};
+  still.clip.trail = {"root", "LeftForeArm"};
   check_golden("still_strobe_trails_320x160_label",
                to_image_buf(render_still(renderer(), {&scene_clips().clips[0]}, {"gt"}, still)));
 }

@@ -15,6 +15,7 @@
 #include "kinema/render/figure.h"
 #include "kinema/render/renderer.h"
 #include "kinema/render/scene.h"
+#include "kinema/render/trail.h"
 
 namespace kinema::render {
 
@@ -32,6 +33,11 @@ struct ClipOptions {
   // from it with fps_warp (a video at --fps-out): the label then shows that motion's frame
   // nearest the instant, not the clip's own index. 0: the clip's own frames.
   double label_frames_per_second = 0.0;
+  // Joints whose path is drawn (trail.h): names as find_joint takes them, "root" the root's
+  // path on the ground. A frame draws each one's last trail_seconds as a fading line in the
+  // colour of its side; a still (still.h), its path from the first pose to the last.
+  std::vector<std::string> trail;
+  double trail_seconds = 1.0;
 };
 
 // The axis a clip is drawn with up: options.up, or detect_up_axis (kinematics.h).
@@ -46,11 +52,16 @@ class ClipView {
  public:
   // The heavy step, done once: forward kinematics of every frame, in a few passes that
   // keep no pose, for the floor under the feet and the camera path. What is kept is a
-  // small summary per frame (the floor's height, the camera's target); a frame's pose is
-  // worked out again when it is drawn. The view refers to `skeleton` and `motion`, which
-  // must outlive it.
+  // small summary per frame (the floor's height, the camera's target, the trails' joints);
+  // a frame's pose is worked out again when it is drawn. InputError (subject "trail") for a
+  // trail's joint the skeleton does not have, before any pass. The view refers to `skeleton` and
+  // `motion`, which must outlive it.
   static ClipView analyse(const Skeleton& skeleton, const Motion& motion,
                           const ClipOptions& options);
+  // The same with the trails' joints given rather than options.trail's names: a scene's
+  // motions merged into one clip (scene_view.h), each naming joints of its own skeleton.
+  static ClipView analyse(const Skeleton& skeleton, const Motion& motion,
+                          const ClipOptions& options, std::vector<TrailJoint> trail);
   static ClipView analyse(const Skeleton&, Motion&&, const ClipOptions&) = delete;
   static ClipView analyse(Skeleton&&, const Motion&, const ClipOptions&) = delete;
 
@@ -77,7 +88,16 @@ class ClipView {
   // The bones first_bone to first_bone + bone_count - 1 of `pose` only: one motion of a
   // scene whose motions are merged into one clip (scene_view.h), each drawn in its style.
   Figure figure(const Pose& pose, const FigureStyle& style, int first_bone, int bone_count) const;
-  // Everything for one picture: background, camera, ground, the clip's figure.
+  // The joints whose trails the view follows, and the frames of the motion a trail at
+  // `frame_index` runs through, oldest first (the last trail_seconds: trail_frame_indices).
+  const std::vector<TrailJoint>& trail_joints() const { return trail_joints_; }
+  std::vector<int> trail_frames(int frame_index) const;
+  // The trails of trail_joints() first to first + count - 1 at `frame_index`, a segment
+  // between each two of trail_frames(): the tips of forward kinematics there (on the floor
+  // of `frame_index` for the root's), in `style`'s colour of each joint's side, fading
+  // towards the background (append_fading_trail). They cast no shadow.
+  Figure trails(int frame_index, const FigureStyle& style, int first, int count) const;
+  // Everything for one picture: background, camera, ground, the clip's figure and trails.
   Scene scene(int frame_index) const;
   // The same without the figure: what a scene of several motions draws them in.
   Scene stage(int frame_index) const;
@@ -104,6 +124,9 @@ class ClipView {
   Eigen::Vector3d fixed_ground_centre_ = Eigen::Vector3d::Zero();
   double fixed_fade_radius_ = 1.0;
   CameraPath camera_path_;
+  std::vector<TrailJoint> trail_joints_;
+  int trail_window_ = 0;                     // frames in trail_seconds
+  std::vector<Eigen::Vector3f> trail_tips_;  // each frame's tips of trail_joints_
 };
 
 // The index of the joint named `name` (CameraOptions::look_at), in any case when only one

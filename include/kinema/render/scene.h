@@ -45,10 +45,12 @@ struct Capsule {
 };
 
 // One figure: its capsules and how opaque it is (1: solid; less: a ghost drawn over the
-// solid figures, only its front-most surface blended).
+// solid figures, only its front-most surface blended). A figure that casts no shadow (a
+// video's trail, trail.h) leaves the floor's shadows as the bodies alone make them.
 struct Figure {
   std::vector<Capsule> capsules;
   float opacity = 1.0f;
+  bool casts_shadow = true;
 };
 
 // The background of every picture unless asked otherwise: #f3f2ee, a warm light grey.

@@ -26,11 +26,11 @@ struct StillOptions {
   int poses = 0;
   double every_seconds = 0.0;
   FrameList frames;
-  // Joints whose path is drawn ("root": the root's path on the ground).
-  std::vector<std::string> trail;
   // Width and height of the whole picture (rows share the height), background (transparent
   // for none), figure style, camera angles; label: a time tick under each pose and each
-  // row's name. The camera is fixed and orthographic: sizes and spacing read true.
+  // row's name; trail: the joints whose path is drawn from the first pose to the last
+  // (trail_seconds unused). The camera is fixed and orthographic: sizes and spacing read
+  // true.
   ClipOptions clip;
 };
 
