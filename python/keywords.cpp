@@ -70,6 +70,20 @@ void set_warp(WarpRequest& warp, WarpRequest::Kind kind, py::handle value) {
 
 render::ClipOptions& clip_of(RenderJob& job) { return job.clip; }
 
+// None, "root,lwrist" as --trail takes it, or a sequence of names.
+std::vector<std::string> trail_names(py::handle value) {
+  if (value.is_none()) return {};
+  if (!PyUnicode_Check(value.ptr())) return to_text_list("trail", value);
+  std::vector<std::string> names(1);
+  for (char c : to_text("trail", value)) {
+    if (c == ',')
+      names.emplace_back();
+    else
+      names.back() += c;
+  }
+  return names;
+}
+
 std::string default_size() {
   const render::ClipOptions clip;
   return "(" + std::to_string(clip.width) + ", " + std::to_string(clip.height) + ")";
@@ -134,6 +148,12 @@ const Keywords<RenderJob>& view_keywords() {
        }},
       {"up", "None", "the data's up axis, 'x', 'y' or 'z' (None: detected)",
        [](RenderJob& j, py::handle v) { set_up(j.clip, v); }},
+      {"trail", "None",
+       "joints that leave a fading line of their last trail_seconds, by name ('root': the "
+       "root's path on the ground), as 'root,lwrist' or a list",
+       [](RenderJob& j, py::handle v) { j.clip.trail = trail_names(v); }},
+      {"trail_seconds", number_text(clip.trail_seconds), "how much of the past a trail shows",
+       [](RenderJob& j, py::handle v) { j.clip.trail_seconds = to_positive("trail_seconds", v); }},
       {"label", "False", "burn the frame number and time into a corner",
        [](RenderJob& j, py::handle v) { j.clip.label = to_bool("label", v); }},
       {"transparent", "False", "transparent background: RGBA images",

@@ -159,6 +159,8 @@ py::dict options_dict(const ClipOptions& o) {
   d["bone_radius"] = o.figure.bone_radius > 0 ? py::object(py::float_(o.figure.bone_radius))
                                               : py::object(py::none());
   d["up"] = o.up ? py::object(py::str(std::string(1, char('x' + int(*o.up))))) : py::none();
+  d["trail"] = o.trail.empty() ? py::object(py::none()) : py::object(py::cast(o.trail));
+  d["trail_seconds"] = o.trail_seconds;
   d["label"] = o.label;
   d["transparent"] = o.transparent;
   d["ground"] = o.ground;

@@ -17,6 +17,7 @@
 #include "kinema/render/sequence.h"
 #include "kinema/render/video.h"
 #include "render_options.h"
+#include "still_options.h"
 #include "validators.h"
 
 namespace kinema::cli {
@@ -28,7 +29,70 @@ struct Options {
   WarpOptions warp;
   RunOptions run;
   SceneChoice scene;
+  bool still = false;
+  StillRequest still_choice;  // --style, --poses, --every
 };
+
+// The options `kinema still` has (and --still, and --transparent for its --background none):
+// what `render --still` takes.
+std::vector<std::string> still_option_names() {
+  CLI::App app;
+  StillRequest request;
+  add_still_options(app, request);
+  std::vector<std::string> names{"--still",  "--transparent", "--help",
+                                 "SKELETON", "MOTION",        "MORE"};
+  for (const CLI::Option* option : app.get_options()) names.push_back(option->get_name());
+  return names;
+}
+
+// A command's options, those of its option groups (nameless subcommands to CLI11) too.
+std::vector<const CLI::Option*> every_option(const CLI::App& cmd) {
+  std::vector<const CLI::Option*> options = cmd.get_options();
+  for (const CLI::App* group : cmd.get_subcommands({}))
+    if (group->get_name().empty()) {
+      const std::vector<const CLI::Option*> more = every_option(*group);
+      options.insert(options.end(), more.begin(), more.end());
+    }
+  return options;
+}
+
+// `kinema render --still`: the still `kinema still` makes of the same options, through the
+// same job. Only `kinema still`'s options go with it, so that the two cannot differ.
+void render_still(const CLI::App& cmd, const Options& o) {
+  const std::vector<std::string> allowed = still_option_names();
+  for (const CLI::Option* option : every_option(cmd)) {
+    const std::string name = option->get_name();
+    if (option->count() > 0 && std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+      throw UsageError(name +
+                       " does not go with --still, which takes what `kinema still` takes "
+                       "(kinema still --help)");
+  }
+  if (cmd.count("--output") == 0) throw UsageError("--still: give the picture's file with -o");
+  StillRequest still = o.still_choice;
+  still.files = {o.job.skeleton_path};
+  if (!o.job.motion_path.empty()) still.files.push_back(o.job.motion_path);
+  still.files.insert(still.files.end(), o.scene.more.begin(), o.scene.more.end());
+  still.output_path = o.job.output_pattern;
+  if (cmd.count("--size")) still.size = o.job.size;
+  still.frames = o.job.frames;
+  still.trail = o.job.trail;
+  still.names = o.scene.names;
+  still.view = o.job.view;
+  if (o.job.transparent)
+    still.background = "none";
+  else if (cmd.count("--background"))
+    still.background = o.job.background;
+  still.up = o.job.up;
+  still.azimuth = o.job.azimuth;
+  still.elevation = o.job.elevation;
+  still.bone_radius = o.job.bone_radius;
+  still.label = o.job.label;
+  still.no_ground = o.job.no_ground;
+  still.bvh_translation = o.job.bvh_translation;
+  still.chain = o.job.chain;
+  still.gl = o.run.gl;
+  run_still(still);
+}
 
 }  // namespace
 
@@ -42,7 +106,19 @@ void add_render_command(CLI::App& app) {
   add_run_options(*cmd, o->run,
                   "Render only shard I of N (from 0) of the frames: a contiguous block of the "
                   "--frames list, the same pixels as in a single run");
-  cmd->callback([o] {
+  CLI::Option_group* still = cmd->add_option_group(
+      "Still",
+      "--still: one picture of the whole motion, as `kinema still` makes it (the same job and "
+      "bytes). It takes what `kinema still` takes and no other option: the motions, -o, "
+      "--size (default 1200x400, 300 high a row for more motions), --frames, --trail, "
+      "--label, --names, --background (--transparent for none), --view, --azimuth, "
+      "--elevation, --bone-radius, --up, --no-ground, the reading options, --gl, and these");
+  still->add_flag("--still", o->still, "One picture of the whole motion instead of frames");
+  add_still_choice_options(*cmd, o->still_choice, still);
+  cmd->callback([cmd, o] {
+    if (o->still) return render_still(*cmd, *o);
+    for (const char* name : {"--style", "--poses", "--every"})
+      if (cmd->count(name)) throw UsageError(std::string(name) + " goes with --still");
     const bool worker = take_worker_assignment(o->run);
     const render::RenderJob job = make_render_job(o->job, warp_choice(o->warp));
     const std::optional<render::SceneJob> scene =

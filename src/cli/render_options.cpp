@@ -86,6 +86,17 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   add_bvh_translation_option(cmd, o.bvh_translation);
   add_chain_options(cmd, o.chain);
   add_warp_options(cmd, warp, /*required=*/false);
+  cmd.add_option(
+         "--trail", o.trail,
+         "Joints that leave a fading line of their last --trail-seconds, each in the "
+         "colour of its side (names as `kinema info` lists them), or 'root': the "
+         "root's path on the ground, e.g. root,lwrist,rwrist (CMU). With several motions, "
+         "each motion's in its colours; with --still, the whole path from the first pose to "
+         "the last")
+      ->type_name("root|JOINT,...");
+  cmd.add_option("--trail-seconds", o.trail_seconds, "How much of the past a --trail shows")
+      ->check(positive_number())
+      ->capture_default_str();
   cmd.add_flag("--label", o.label, "Burn the frame number and time into a corner");
   cmd.add_flag("--transparent", o.transparent,
                "Transparent background (RGBA). Composited over the --background colour, a\n"
@@ -189,6 +200,8 @@ render::RenderJob make_render_job(const RenderOptions& o, const WarpRequest& war
   if (o.bone_radius) clip.figure.bone_radius = *o.bone_radius;
   if (!o.up.empty()) clip.up = Axis(o.up[0] - 'x');
   clip.label = o.label;
+  if (!o.trail.empty()) clip.trail = split_commas(o.trail);
+  clip.trail_seconds = o.trail_seconds;
   clip.transparent = o.transparent;
   clip.ground = !o.no_ground;
   job.frames.number_by_index = o.number == "index";
@@ -253,6 +266,7 @@ std::string message_naming_option(const InputError& error) {
                                    {"poses", "--poses"},
                                    {"every", "--every"},
                                    {"trail", "--trail"},
+                                   {"trail_seconds", "--trail-seconds"},
                                    {"motions", "MOTION"},
 
                                    {"joints", "--joints"},

@@ -36,6 +36,8 @@ struct RenderOptions {
   std::string background = render::to_hex(render::ClipOptions{}.background);
   std::string up;
   bool label = false, transparent = false, no_ground = false, skip_existing = false;
+  std::string trail;  // --trail root,JOINT,...
+  double trail_seconds = render::ClipOptions{}.trail_seconds;
   std::string number = "frame";     // --number: what the %d field counts
   std::optional<int> start_number;  // --start-number, with --number index
   std::optional<int> png_level;     // default_png_level; frames only

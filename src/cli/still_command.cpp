@@ -8,42 +8,19 @@
 #include "kinema/render/still.h"
 #include "render_options.h"
 #include "size_option.h"
+#include "still_options.h"
 #include "validators.h"
 
 namespace kinema::cli {
-namespace {
 
-struct Options {
-  std::vector<std::string> files;
-  std::string output_path;
-  std::string size;  // default: 1200 wide, 400 high for one motion, 300 a row for more
-  std::string style = render::to_string(render::StillStyle::strobe);
-  int poses = 0;
-  double every = 0.0;
-  std::string frames, trail, names, view = "side", background, up, gl = "auto";
-  std::optional<double> azimuth, elevation, bone_radius;
-  bool label = false, no_ground = false;
-  BvhTranslation bvh_translation = MotionReadOptions{}.bvh_translation;
-};
-
-void add_options(CLI::App& cmd, Options& o) {
+void add_still_options(CLI::App& cmd, StillRequest& o) {
   cmd.add_option("MOTION", o.files,
                  "The motions, a row each: a BVH file or joint positions alone, or an AMC after "
                  "its ASF (an AMC takes the nearest ASF before it, as in render)")
       ->required();
   cmd.add_option("-o,--output", o.output_path, "The picture (.png; any format kinema writes)")
       ->required();
-  cmd.add_option("--style", o.style,
-                 "strobe: the poses in place along the path, earlier ones lighter; filmstrip: "
-                 "spread along the camera's right at even spacing, the travel taken out")
-      ->check(CLI::IsMember({"strobe", "filmstrip"}))
-      ->capture_default_str();
-  cmd.add_option("--poses", o.poses,
-                 "Poses evenly spaced from the first frame to the last (default: one per 0.4 s "
-                 "and the ends, 3 to 8)")
-      ->check(CLI::Range(2, 100));
-  cmd.add_option("--every", o.every, "Instead: a pose every this many seconds from the start")
-      ->check(positive_number());
+  add_still_choice_options(cmd, o);
   cmd.add_option("--frames", o.frames, "Instead: these frames (as render's --frames)");
   cmd.add_option("--trail", o.trail,
                  "Draw the path of these joints (names as `kinema info` lists them), or of "
@@ -71,11 +48,13 @@ void add_options(CLI::App& cmd, Options& o) {
   cmd.add_flag("--no-ground", o.no_ground, "Leave out the ground grid and the shadow");
   add_bvh_translation_option(cmd, o.bvh_translation);
   add_lenient_flag(cmd);
-  add_chain_options(cmd, chain_reading);
+  add_chain_options(cmd, o.chain);
   add_gl_option(cmd, o.gl);
 }
 
-render::StillJob make_job(const Options& o) {
+namespace {
+
+render::StillJob make_job(const StillRequest& o) {
   render::StillJob job;
   job.motions = pair_motion_files(o.files);
   if (!o.names.empty()) {
@@ -95,7 +74,7 @@ render::StillJob make_job(const Options& o) {
   } catch (const InputError& e) {
     throw UsageError(std::string("--frames: ") + e.what());
   }
-  if (!o.trail.empty()) still.trail = split_commas(o.trail);
+  if (!o.trail.empty()) still.clip.trail = split_commas(o.trail);
   const int rows = int(job.motions.size());
   const std::string size =
       o.size.empty() ? "1200x" + std::to_string(rows == 1 ? 400 : 300 * rows) : o.size;
@@ -117,30 +96,49 @@ render::StillJob make_job(const Options& o) {
   still.clip.label = o.label;
   job.reading = motion_reading;
   job.reading.bvh_translation = o.bvh_translation;
-  job.chain = chain_reading;
+  job.chain = o.chain;
   return job;
 }
 
 }  // namespace
 
+void add_still_choice_options(CLI::App& cmd, StillRequest& o, CLI::Option_group* group) {
+  const auto add = [&](const std::string& name, auto& value, const std::string& help) {
+    return group ? group->add_option(name, value, help) : cmd.add_option(name, value, help);
+  };
+  add("--style", o.style,
+      "strobe: the poses in place along the path, earlier ones lighter; filmstrip: "
+      "spread along the camera's right at even spacing, the travel taken out")
+      ->check(CLI::IsMember({"strobe", "filmstrip"}))
+      ->capture_default_str();
+  add("--poses", o.poses,
+      "Poses evenly spaced from the first frame to the last (default: one per 0.4 s "
+      "and the ends, 3 to 8)")
+      ->check(CLI::Range(2, render::max_still_poses));
+  add("--every", o.every, "Instead: a pose every this many seconds from the start")
+      ->check(positive_number());
+}
+
+void run_still(const StillRequest& request) {
+  const render::StillJob job = make_job(request);
+  std::unique_ptr<render::Renderer> renderer;
+  try {
+    job.validate();
+    job.run(renderer, to_gl_backend(request.gl),
+            [](const std::string& warning) { print_warnings({warning}); });
+  } catch (const InputError& e) {
+    rethrow_naming_option(e);
+  }
+}
+
 void add_still_command(CLI::App& app) {
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<StillRequest>();
   CLI::App* cmd = app.add_subcommand(
       "still",
       "One picture of a whole motion: its poses strobed along the path or laid out as "
       "a filmstrip; several motions a row each, at one scale");
-  add_options(*cmd, *o);
-  cmd->callback([o] {
-    const render::StillJob job = make_job(*o);
-    std::unique_ptr<render::Renderer> renderer;
-    try {
-      job.validate();
-      job.run(renderer, to_gl_backend(o->gl),
-              [](const std::string& warning) { print_warnings({warning}); });
-    } catch (const InputError& e) {
-      rethrow_naming_option(e);
-    }
-  });
+  add_still_options(*cmd, *o);
+  cmd->callback([o] { run_still(*o); });
 }
 
 }  // namespace kinema::cli

@@ -139,6 +139,57 @@ TEST_F(SceneCli, StillOfSeveralMotionsTransparent) {
   EXPECT_EQ(run("still gt.bvh --style strobe --poses 4 -o strobe.png").status, 0);
 }
 
+TEST_F(SceneCli, RenderStillIsTheStill) {
+  for (const char* args :
+       {"gt.bvh --style strobe --poses 4 --trail root,LeftForeArm --label",
+        "gt.bvh pred1.bvh --style filmstrip --every 0.5 --names a,b --label --size 400x300",
+        "gt.bvh --frames 0,20,40 --view front --elevation 20 --no-ground"}) {
+    ASSERT_EQ(run(std::string("still ") + args + " -o still.png").status, 0) << args;
+    const auto r = run(std::string("render ") + args + " --still -o render.png");
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+    EXPECT_EQ(test::read_text(dir + "/render.png"), test::read_text(dir + "/still.png")) << args;
+  }
+  ASSERT_EQ(run("still gt.bvh --background none -o still.png").status, 0);
+  ASSERT_EQ(run("render gt.bvh --still --transparent -o render.png").status, 0);
+  EXPECT_EQ(test::read_text(dir + "/render.png"), test::read_text(dir + "/still.png"));
+}
+
+TEST_F(SceneCli, RenderStillTakesOnlyWhatStillTakes) {
+  expect_refused("render gt.bvh --still --camera fixed -o s.png",
+                 "--camera does not go with --still");
+  expect_refused("render gt.bvh --still --layout side -o s.png",
+                 "--layout does not go with --still");
+  expect_refused("render gt.bvh --still --trail-seconds 2 -o s.png",
+                 "--trail-seconds does not go with --still");
+  expect_refused("render gt.bvh --still", "--still: give the picture's file with -o");
+  expect_refused("render gt.bvh --poses 3 -o s.png", "--poses goes with --still");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
+}
+
+TEST_F(SceneCli, TrailsInRenderAndBatch) {
+  ASSERT_EQ(run("render gt.bvh --frames 30 -o plain.png -q").status, 0);
+  auto r = run("render gt.bvh --frames 30 --trail root,LeftForeArm -o trail.png -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(test::read_text(dir + "/trail.png"), test::read_text(dir + "/plain.png"));
+  r = run("render gt.bvh pred1.bvh --frames 30 --trail LeftForeArm -o scene.png -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  test::write_text(dir + "/jobs.csv",
+                   "skeleton,output,trail,trail_seconds,frames\n"
+                   "gt.bvh,batch.png,\"root,LeftForeArm\",1,30\n");
+  r = run("batch -q jobs.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::read_text(dir + "/batch.png"), test::read_text(dir + "/trail.png"));
+}
+
+TEST_F(SceneCli, ATrailOfAJointNotThereIsOneLineAndStatusTwo) {
+  expect_refused("render gt.bvh --trail LeftHandd --frames 30 -o t.png",
+                 "--trail: no joint named 'LeftHandd'; the nearest names: ");
+  expect_refused("render gt.bvh pred1.bvh --trail root,Lefthandd --frames 30 -o t.png",
+                 "--trail: gt: no joint named 'Lefthandd'");
+  expect_refused("render gt.bvh --trail root --trail-seconds 0 -o t.png", "--trail-seconds");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/t.png"));
+}
+
 TEST_F(SceneCli, BadStillsAreOneLineAndStatusTwo) {
   test::Walker one;
   one.seconds = 0.0;

@@ -15,6 +15,8 @@ CASES = [
     ({"ortho": True, "ground": False, "bone_radius": 0.3, "up": "y"}, ["--ortho", "--no-ground", "--bone-radius", "0.3", "--up", "y"]),
     ({"view": "top", "distance": 60.0}, ["--view", "top", "--distance", "60"]),
     ({"look_at": "head", "distance": 20.0}, ["--look-at", "head", "--distance", "20"]),
+    ({"trail": "lhand,root", "trail_seconds": 0.5}, ["--trail", "lhand,root", "--trail-seconds", "0.5"]),
+    ({"trail": ["rhand"]}, ["--trail", "rhand"]),
 ]
 
 
@@ -57,6 +59,7 @@ def test_options_give_the_defaults_of_the_library(kinema):
     assert o["size"] == (640, 480)
     assert o["camera"] == "follow" and o["view"] == "side"
     assert o["ground"] is True and o["transparent"] is False
+    assert o["trail"] is None and o["trail_seconds"] == 1.0
     help_text = run_kinema("render", "--help").stdout
     assert o["background"] in help_text
     assert f"{o['fov']:g}" in help_text
@@ -86,6 +89,10 @@ BAD_OPTIONS = [
     ("label", "yes"),
     ("transparent", None),
     ("ground", 0),
+    ("trail", 3),
+    ("trail", [1]),
+    ("trail_seconds", 0),
+    ("trail_seconds", "1"),
 ]
 
 
@@ -102,6 +109,8 @@ def test_options_checked_with_the_clip(kinema, sample):
         kinema.Renderer(bone_radius=1e6).render_frame(sample, 1)
     with pytest.raises(kinema.InputError, match="^distance:"):
         kinema.Renderer(distance=1e12).render_frame(sample, 1)
+    with pytest.raises(kinema.InputError, match="^trail: no joint named 'lhandd'"):
+        kinema.Renderer(trail="root,lhandd").render_frame(sample, 1)
 
 
 def test_bad_call_arguments(kinema, sample):
