@@ -292,7 +292,8 @@ std::size_t ClipView::summary_bytes() const {
 }
 
 std::vector<int> ClipView::trail_frames(int frame_index) const {
-  return trail_frame_indices(frame_index, trail_window_);
+  return trail_frame_indices(frame_index, trail_window_,
+                             trail_frame_step(motion_->frames_per_second));
 }
 
 Figure ClipView::trails(int frame_index, const FigureStyle& style, int first, int count) const {

@@ -1,6 +1,7 @@
 #include "kinema/render/trail.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "kinema/base/error.h"
 #include "kinema/render/clip_view.h"
@@ -23,16 +24,16 @@ std::vector<TrailJoint> trail_joints(const Skeleton& skeleton, std::span<const s
   return joints;
 }
 
-std::vector<int> trail_frame_indices(int frame, int window) {
+int trail_frame_step(double frames_per_second) {
+  return std::max(1, int(std::lround(frames_per_second / trail_points_per_second)));
+}
+
+std::vector<int> trail_frame_indices(int frame, int window, int step) {
   const int first = std::max(0, frame - std::max(window, 0));
-  const int step = (frame - first + max_trail_segments - 1) / max_trail_segments;
-  std::vector<int> frames;
-  if (step <= 1) {
-    for (int g = first; g <= frame; ++g) frames.push_back(g);
-    return frames;
-  }
-  for (int g = (first + step - 1) / step * step; g < frame; g += step) frames.push_back(g);
-  frames.push_back(frame);
+  step = std::max({step, 1, (frame - first + max_trail_segments - 1) / max_trail_segments});
+  std::vector<int> frames{first};
+  for (int g = first / step * step + step; g < frame; g += step) frames.push_back(g);
+  if (frame > first) frames.push_back(frame);
   return frames;
 }
 

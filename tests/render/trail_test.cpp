@@ -40,6 +40,16 @@ TEST(TrailFrames, TheLastWindowOfFramesOldestFirst) {
   EXPECT_EQ(trail_frame_indices(10, 4), (std::vector<int>{6, 7, 8, 9, 10}));
   EXPECT_EQ(trail_frame_indices(2, 4), (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(trail_frame_indices(0, 4), (std::vector<int>{0}));
+  EXPECT_EQ(trail_frame_indices(13, 8, 4), (std::vector<int>{5, 8, 12, 13}));
+  EXPECT_EQ(trail_frame_indices(12, 8, 4), (std::vector<int>{4, 8, 12}));
+}
+
+TEST(TrailFrames, SomeThirtyPointsASecond) {
+  EXPECT_EQ(trail_frame_step(120), 4);
+  EXPECT_EQ(trail_frame_step(60), 2);
+  EXPECT_EQ(trail_frame_step(30), 1);
+  EXPECT_EQ(trail_frame_step(24), 1);
+  EXPECT_EQ(trail_frame_step(1), 1);
 }
 
 TEST(TrailFrames, ALongWindowIsSteppedAtFixedFrames) {
@@ -50,39 +60,41 @@ TEST(TrailFrames, ALongWindowIsSteppedAtFixedFrames) {
   EXPECT_GE(a.front(), 4000);
   const int step = a[1] - a[0];
   EXPECT_GT(step, 1);
-  // The points before the newest are at multiples of the step, so that they stay where they
-  // were a frame earlier: b's older points are a's, but for a's oldest, now out of the window.
-  for (std::size_t k = 0; k + 1 < b.size(); ++k) EXPECT_EQ(b[k] % step, 0) << k;
+  // The points between the window's ends are at multiples of the step, so that they stay
+  // where they were a frame earlier: b's are a's, but for a's oldest, now out of the window.
+  for (std::size_t k = 1; k + 1 < b.size(); ++k) EXPECT_EQ(b[k] % step, 0) << k;
+  EXPECT_EQ(b.front(), 4001);
   for (int g : std::vector<int>(a.begin() + 1, a.end()))
     EXPECT_NE(std::find(b.begin(), b.end(), g), b.end()) << g;
 }
 
-// At 120 frames/s, 0.5 s is 60 frames: 60 segments from frame 140 to frame 200, each joining
-// the forward kinematics of two frames in turn.
+// At 120 frames/s, 0.5 s is 60 frames, a point every 4th: 16 segments from frame 141 to
+// frame 201, each joining the forward kinematics of two of those frames in turn.
 TEST(ClipViewTrail, CapsulesJoinTheJointsPositionsOfTheLastSeconds) {
   const ClipView view = trail_view({"lhand", "root"});
-  const int f = 200;
-  EXPECT_EQ(view.trail_frames(f).front(), 140);
+  const int f = 201;
+  std::vector<int> frames{141};  // from f - 60
+  for (int g = 144; g < f; g += 4) frames.push_back(g);
+  frames.push_back(f);
+  EXPECT_EQ(view.trail_frames(f), frames);
   const Figure hand = view.trails(f, view.options().figure, 0, 1);
-  ASSERT_EQ(hand.capsules.size(), 60u);
+  ASSERT_EQ(hand.capsules.size(), frames.size() - 1);
   const int bone = sample().skeleton.find_bone("lhand");
-  for (int k = 0; k < 60; ++k) {
-    const Capsule& c = hand.capsules[std::size_t(k)];
-    EXPECT_TRUE(c.start.isApprox(view.pose(140 + k).tip[std::size_t(bone)].cast<float>(), 1e-5f))
-        << k;
-    EXPECT_TRUE(c.end.isApprox(view.pose(141 + k).tip[std::size_t(bone)].cast<float>(), 1e-5f))
-        << k;
+  const auto tip = [&](int g) { return view.pose(g).tip[std::size_t(bone)].cast<float>(); };
+  for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
+    EXPECT_TRUE(hand.capsules[k].start.isApprox(tip(frames[k]), 1e-5f)) << k;
+    EXPECT_TRUE(hand.capsules[k].end.isApprox(tip(frames[k + 1]), 1e-5f)) << k;
   }
   EXPECT_FALSE(hand.casts_shadow);
   // The root's path lies on the floor of frame f, under the root.
   const Figure root = view.trails(f, view.options().figure, 1, 1);
-  ASSERT_EQ(root.capsules.size(), 60u);
+  ASSERT_EQ(root.capsules.size(), frames.size() - 1);
   const Eigen::Vector3f up = view.up().cast<float>();
-  for (int k = 0; k < 60; ++k) {
-    const Eigen::Vector3f tip = view.pose(141 + k).tip[0].cast<float>();
-    const Eigen::Vector3f& end = root.capsules[std::size_t(k)].end;
+  for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
+    const Eigen::Vector3f root_tip = view.pose(frames[k + 1]).tip[0].cast<float>();
+    const Eigen::Vector3f& end = root.capsules[k].end;
     EXPECT_NEAR(up.dot(end), view.ground_height(f), 1e-3);
-    EXPECT_LT((end - up * up.dot(end) - (tip - up * up.dot(tip))).norm(), 1e-3f);
+    EXPECT_LT((end - up * up.dot(end) - (root_tip - up * up.dot(root_tip))).norm(), 1e-3f);
   }
 }
 
@@ -109,7 +121,7 @@ TEST(ClipViewTrail, TheSceneHasTheTrailsAfterTheFigure) {
   const Scene scene = trail_view({"lhand", "rhand", "root"}).scene(100);
   ASSERT_EQ(scene.figures.size(), 2u);
   EXPECT_TRUE(scene.figures[0].casts_shadow);
-  EXPECT_EQ(scene.figures[1].capsules.size(), 3u * 60u);
+  EXPECT_EQ(scene.figures[1].capsules.size(), 3u * 15u);  // 0.5 s from 40 to 100, every 4th
   // The first frame has no past: nothing drawn yet.
   EXPECT_TRUE(trail_view({"lhand"}).scene(0).figures[1].capsules.empty());
 }
@@ -142,7 +154,7 @@ TEST(SceneViewTrail, EachMotionsTrailInItsColours) {
   ASSERT_EQ(scene.figures.size(), 4u);  // a figure and its trail each
   const Figure& trail_a = scene.figures[1];
   const Figure& trail_b = scene.figures[3];
-  ASSERT_EQ(trail_a.capsules.size(), 30u);  // 1 s at 30 frames/s
+  ASSERT_EQ(trail_a.capsules.size(), 30u);  // 1 s at 30 frames/s, every frame
   const auto near = [](const Color& a, const Color& b) {
     return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b) < 0.05f;
   };

@@ -89,7 +89,8 @@ class ClipView {
   // scene whose motions are merged into one clip (scene_view.h), each drawn in its style.
   Figure figure(const Pose& pose, const FigureStyle& style, int first_bone, int bone_count) const;
   // The joints whose trails the view follows, and the frames of the motion a trail at
-  // `frame_index` runs through, oldest first (the last trail_seconds: trail_frame_indices).
+  // `frame_index` runs through, oldest first (the last trail_seconds, some 30 a second:
+  // trail_frame_indices, trail_frame_step).
   const std::vector<TrailJoint>& trail_joints() const { return trail_joints_; }
   std::vector<int> trail_frames(int frame_index) const;
   // The trails of trail_joints() first to first + count - 1 at `frame_index`, a segment

@@ -36,15 +36,23 @@ inline Eigen::Vector3d trail_point(const Eigen::Vector3d& tip, const TrailJoint&
   return tip - up * up.dot(tip) + up * ground_height;
 }
 
-// The most segments a video's trail draws: the points of a longer window are taken every
-// few frames (at frame numbers that are multiples of the step, so that the line does not
-// crawl from one frame to the next).
+// A video's trail goes through the joint's place every so many frames rather than at
+// each: some trail_points_per_second, the frame step rounded from the rate (every 4th
+// frame at 120 frames/s). The capsules of a thin line a frame apart are mostly their
+// overlapping caps, and llvmpipe runs the fragment shader over all of each one's
+// rectangle: a point each frame cost the frame rate more than the 10% a trail may
+// (bench/RESULTS.md, "Several motions in one picture"), and at 30 points a second a hand's
+// line still bends smoothly. A long trail_seconds is capped at max_trail_segments.
+inline constexpr double trail_points_per_second = 30.0;
 inline constexpr int max_trail_segments = 240;
+int trail_frame_step(double frames_per_second);
 
 // The frame indices a trail of `window` frames goes through at frame `frame`, oldest first:
-// every frame from frame - window (or 0) to `frame`, or every step-th with `frame` last when
-// there are more than max_trail_segments + 1.
-std::vector<int> trail_frame_indices(int frame, int window);
+// frame - window (or 0), the multiples of `step` after it (or of a larger step, when the
+// window would have more than max_trail_segments), then `frame` itself. At multiples, so
+// that the line's points stay put from one frame to the next rather than crawl; its ends
+// are the window's, so that it covers exactly the last trail_seconds.
+std::vector<int> trail_frame_indices(int frame, int window, int step = 1);
 
 // A fading line through `points` (oldest first), one capsule a segment appended to
 // `figure`. `ages` are the points' ages as fractions of the trail's length (0: now, 1: its
