@@ -11,6 +11,9 @@
 // (with `offset`, each next figure shifted along the camera's right axis, as fairmotion's
 // side-by-side); side draws each motion in its own panel, a row or a grid, every panel seen
 // by the same camera at each frame, so that their speeds and places compare.
+//
+// Trails (ClipOptions::trail): each motion's, of the joints its own skeleton names, in its
+// colours (ClipView::trails of the merged clip).
 #pragma once
 
 #include <memory>
