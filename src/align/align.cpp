@@ -23,12 +23,6 @@ std::string number_text(double value) {
   return text;
 }
 
-std::string lowercase(std::string_view name) {
-  std::string s(name);
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 bool has_word(std::string_view name, std::initializer_list<std::string_view> words) {
   const std::string s = lowercase(name);
   return std::any_of(words.begin(), words.end(),

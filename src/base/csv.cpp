@@ -6,6 +6,7 @@
 #include <new>
 
 #include "kinema/base/error.h"
+#include "kinema/base/line_reader.h"
 
 namespace kinema {
 namespace {
@@ -59,18 +60,13 @@ std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& path)
   if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI) != 0) throw std::bad_alloc();
   const std::unique_ptr<csv_parser, void (*)(csv_parser*)> owner(&parser, csv_free);
   Records records;
-  // A UTF-8 byte order mark, which Excel writes at the start of "CSV UTF-8", is not part of
-  // the first cell.
-  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   // Fed a line at a time, so that each record knows where it started and an error where it
-  // is; libcsv keeps its state across the calls (a quoted cell may span lines).
-  int line = 0;
-  for (std::size_t begin = 0; begin < text.size();) {
-    const std::size_t newline = text.find('\n', begin);
-    const std::size_t end = newline == std::string_view::npos ? text.size() : newline + 1;
-    const std::string_view physical = text.substr(begin, end - begin);
-    begin = end;
-    records.current_line = ++line;
+  // is; libcsv keeps its state across the calls (a quoted cell may span lines, and keeps
+  // its line breaks).
+  for (LineReader lines(text); lines.next();) {
+    const std::string_view physical = lines.line_with_break();
+    const int line = lines.number();
+    records.current_line = line;
     if (!records.open) {
       if (physical.starts_with('#') || blank(physical)) continue;
       records.open = true;

@@ -385,8 +385,7 @@ bool looks_whole(const std::string& path) {
   };
   const std::string head = bytes_at(0, 16);
   const std::string tail = bytes_at(size - std::min<std::size_t>(size, 12), 12);
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = lowercase(fs::path(path).extension().string());
   const auto starts = [&](std::string_view signature, std::size_t at = 0) {
     return head.size() >= at + signature.size() &&
            head.compare(at, signature.size(), signature) == 0;

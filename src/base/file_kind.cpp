@@ -5,6 +5,7 @@
 
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/text.h"
 
 namespace kinema {
@@ -65,7 +66,7 @@ FileKind sniff_file_kind(std::string_view text) {
   for (const Signature& s : signatures)
     if (text.substr(0, s.bytes.size()) == s.bytes) return s.kind;
   if (text.substr(0, 4096).find('\0') != std::string_view::npos) return FileKind::binary;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = without_byte_order_mark(text);
   const std::string_view token = first_token(text);
   if (equal_ignoring_case(token, "HIERARCHY")) return FileKind::bvh;
   for (std::string_view k : asf_keywords)
@@ -185,9 +186,7 @@ std::string start_of(std::string_view token) {
 void check_file_kind(std::string_view text, const std::string& path, FileKind expected) {
   const FileKind kind = sniff_file_kind(text);
   if (kind == FileKind::unknown) {
-    std::string_view body = text;
-    if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);
-    const std::string_view token = first_token(body);
+    const std::string_view token = first_token(without_byte_order_mark(text));
     if (may_begin(token, expected)) return;
     fail_at(path, 0,
             "this is not " + std::string(file_kind_name(expected)) + " (it starts with " +

@@ -8,6 +8,7 @@
 
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/number_format.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/rotation.h"
@@ -105,18 +106,13 @@ std::vector<WarpPin> parse_warp_pins(std::string_view text) {
   auto bad = [&](std::string_view what) -> std::vector<WarpPin> {
     fail("warp map: expected OLD:NEW[,OLD:NEW...] (e.g. 328:300), got " + quote(what));
   };
-  auto trim = [](std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-  };
   auto parse_frame = [&](std::string_view s, double& value) {
-    return parse_number(trim(s), value) && std::isfinite(value);
+    return parse_number(trim_blanks(s), value) && std::isfinite(value);
   };
 
   std::vector<WarpPin> pins;
   std::string_view rest = text;
-  if (trim(rest).empty()) return bad(text);
+  if (trim_blanks(rest).empty()) return bad(text);
   while (true) {
     const std::size_t comma = rest.find(',');
     const std::string_view item = rest.substr(0, comma);
@@ -124,7 +120,7 @@ std::vector<WarpPin> parse_warp_pins(std::string_view text) {
     WarpPin pin;
     if (colon == std::string_view::npos || !parse_frame(item.substr(0, colon), pin.old_frame) ||
         !parse_frame(item.substr(colon + 1), pin.new_frame))
-      return bad(trim(item).empty() ? text : trim(item));
+      return bad(trim_blanks(item).empty() ? text : trim_blanks(item));
     pins.push_back(pin);
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);
@@ -170,14 +166,6 @@ WarpCurve map_warp(const Motion& motion, std::span<const WarpPin> pins) {
 
 namespace {
 
-std::string_view trim_blanks(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
 std::vector<std::string_view> split_fields(std::string_view line) {
   std::vector<std::string_view> fields;
   while (true) {
@@ -189,11 +177,7 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 }
 
 bool names_old_column(std::string_view name) {
-  const std::string lower = [&] {
-    std::string s(name);
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  }();
+  const std::string lower = lowercase(name);
   return lower.find("motion") != std::string::npos || lower.find("old") != std::string::npos;
 }
 
@@ -207,12 +191,9 @@ std::vector<WarpPin> parse_warp_map_file(std::string_view text, const std::strin
   std::optional<double> new_first;  // the first column's first frame number
   bool swapped = false, data = false, header_allowed = true;
   std::vector<WarpPin> pins;
-  int line_number = 0;
-  for (std::size_t start = 0; start < text.size();) {
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string_view line = trim_blanks(text.substr(start, end - start));
-    start = end + 1;
-    ++line_number;
+  for (LineReader lines(text); lines.next();) {
+    const std::string_view line = trim_blanks(lines.line());
+    const int line_number = lines.number();
     if (line.empty()) continue;
     if (line.front() == '#') {
       constexpr std::string_view key = "reference first frame:";

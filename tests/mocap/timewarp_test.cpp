@@ -227,6 +227,20 @@ TEST(WarpCurve, ParsesPins) {
   }
 }
 
+// A map file saved by a Windows editor: its byte order mark is not part of the first row
+// (it was, and made that row of numbers a header, losing its pin), and CRLF ends a line.
+TEST(WarpCurve, MapFileWithAByteOrderMarkKeepsItsFirstRow) {
+  const std::vector<WarpPin> pins = parse_warp_map_file(
+      "\xEF\xBB\xBF"
+      "1,1\r\n5,9\r\n",
+      "map.csv", 1);
+  ASSERT_EQ(pins.size(), 2u);
+  EXPECT_EQ(pins[0].old_frame, 1);
+  EXPECT_EQ(pins[0].new_frame, 1);
+  EXPECT_EQ(pins[1].old_frame, 9);
+  EXPECT_EQ(pins[1].new_frame, 5);
+}
+
 TEST(WarpCurve, RejectsBadPinsAndSpeeds) {
   {
     // Lengths that cannot be meant, or held: an error, not an allocation failure.

@@ -23,6 +23,12 @@ bool parse_byte_size(std::string_view text, std::uint64_t& bytes);
 // Whether `a` and `b` are the same but for the case of ASCII letters (file keywords).
 bool equal_ignoring_case(std::string_view a, std::string_view b);
 
+// `text` without the blanks (spaces, tabs, CRs) at either end.
+std::string_view trim_blanks(std::string_view text);
+
+// `text` with its ASCII letters in lower case (names compared without regard to case).
+std::string lowercase(std::string_view text);
+
 // `text` made safe to print on one terminal line: control bytes (ESC, BEL, newlines...),
 // the C1 controls (U+0080-U+009F, CSI among them), bidi overrides and isolates, the line
 // separators, and bytes that are not UTF-8 become \xNN escapes, byte by byte. Backslashes

@@ -14,6 +14,7 @@
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
 #include "kinema/base/file_kind.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/acclaim/acclaim.h"
 #include "kinema/mocap/skeleton_builder.h"
@@ -142,17 +143,8 @@ class Line {
 // Calls f(line) for every line of `text`, numbered from 1.
 template <typename F>
 void for_each_line(std::string_view text, const std::string& path, F&& f) {
-  int number = 0;
   std::vector<std::string_view> tokens;
-  // A UTF-8 byte order mark, as some Windows editors write, is not part of the first line.
-  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    ++number;
-    f(Line(path, number, text.substr(start, end - start), tokens));
-    start = end + 1;
-  }
+  for (LineReader lines(text); lines.next();) f(Line(path, lines.number(), lines.line(), tokens));
 }
 
 bool parse_axis_order(std::string_view token, std::array<Axis, 3>& order) {
@@ -290,11 +282,7 @@ class AsfReader {
     }
   }
 
-  void documentation(const Line& line) {
-    std::string_view t = line.text();
-    if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
-    documentation_.emplace_back(t);
-  }
+  void documentation(const Line& line) { documentation_.emplace_back(line.text()); }
 
   void units(const Line& line) {
     const std::string_view key = line[0];
@@ -568,13 +556,9 @@ std::string frame_ranges_text(const std::vector<std::pair<int, int>>& ranges, in
 bool amc_forces_all_joints_3dof(std::string_view text) {
   bool found = false;
   bool in_header = true;
-  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-  while (in_header && start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
+  for (LineReader lines(text); in_header && lines.next();) {
     // Only the header's keyword lines: a frame line ends the search.
-    std::string_view line = text.substr(start, std::min<std::size_t>(end - start, 4096));
-    start = end + 1;
+    const std::string_view line = lines.line().substr(0, 4096);
     const std::size_t first = line.find_first_not_of(" \t\r,()");
     if (first == std::string_view::npos || line[first] == '#') continue;
     if (line[first] != ':') {

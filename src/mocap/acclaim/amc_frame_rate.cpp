@@ -12,12 +12,6 @@ constexpr std::string_view prefix = "# kinema: frames-per-second";
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
 }  // namespace
 
 std::string frame_rate_comment(double frames_per_second) {
@@ -30,11 +24,11 @@ std::string frame_rate_comment(double frames_per_second) {
 
 std::optional<double> read_frame_rate_comment(std::string_view line, const std::string& path,
                                               int line_number) {
-  line = trim(line);
+  line = trim_blanks(line);
   if (!line.starts_with(prefix)) return std::nullopt;
   const std::string_view rest = line.substr(prefix.size());
   if (!rest.empty() && !is_blank(rest.front())) return std::nullopt;  // another comment
-  const std::string_view value = trim(rest);
+  const std::string_view value = trim_blanks(rest);
   double rate = 0;
   if (!parse_number(value, rate) || !Motion::valid_frames_per_second(rate)) {
     std::string range;

@@ -11,6 +11,7 @@
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
 #include "kinema/base/file_kind.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/bvh/bvh.h"
 #include "kinema/mocap/skeleton_builder.h"
@@ -105,10 +106,7 @@ class BvhReader {
  public:
   BvhReader(std::string_view text, const std::string& path, const MotionReadOptions& options,
             std::vector<std::string>* warnings)
-      : path_(path),
-        options_(options),
-        warnings_(warnings),
-        text_(text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text) {
+      : path_(path), options_(options), warnings_(warnings), lines_(text) {
     document_.path = path;
     document_.angles_in_degrees = true;
   }
@@ -129,16 +127,10 @@ class BvhReader {
     fail_at(path_, line, message);
   }
 
-  // Moves to the next line holding a token; false at the end of the text. Lines are found
-  // one at a time in the text, never all listed: 100 MB of blank lines cost no more memory
-  // than their bytes.
+  // Moves to the next line holding a token; false at the end of the text.
   bool next_line() {
-    while (next_line_start_ < text_.size()) {
-      std::size_t end = text_.find('\n', next_line_start_);
-      if (end == std::string_view::npos) end = text_.size();
-      line_ = text_.substr(next_line_start_, end - next_line_start_);
-      next_line_start_ = end + 1;
-      ++line_number_;
+    while (lines_.next()) {
+      line_ = lines_.line();
       if (has_token()) return true;
     }
     line_ = {};
@@ -146,8 +138,8 @@ class BvhReader {
     return false;
   }
   // The current line's number; past the end, the number after the last line.
-  int line_number() const { return line_number_ + (at_end_ ? 1 : 0); }
-  int line_count() const { return line_number_; }  // once at the end
+  int line_number() const { return lines_.number() + (at_end_ ? 1 : 0); }
+  int line_count() const { return lines_.number(); }  // once at the end
   bool has_token() const {
     return std::any_of(line_.begin(), line_.end(), [](char c) { return !is_space(c); });
   }
@@ -362,8 +354,8 @@ class BvhReader {
 
     // Grown row by row: a `Frames:` line is not a reason to allocate more than the text
     // can hold (a value takes at least two bytes).
-    motion.channels.reserve(
-        std::min(std::size_t(frames) * std::size_t(skeleton.channel_count), text_.size() / 2 + 1));
+    motion.channels.reserve(std::min(std::size_t(frames) * std::size_t(skeleton.channel_count),
+                                     lines_.text().size() / 2 + 1));
     long long row = 0;
     while (next_line()) {
       const int line = line_number();
@@ -422,11 +414,9 @@ class BvhReader {
   const std::string& path_;
   const MotionReadOptions& options_;
   std::vector<std::string>* warnings_;
-  std::string_view text_;            // after any UTF-8 byte order mark
-  std::size_t next_line_start_ = 0;  // where the line after the current one starts
-  int line_number_ = 0;              // of the current line, from 1
-  bool at_end_ = false;              // past the last line
-  std::string_view line_;            // what is left of the current line
+  LineReader lines_;
+  bool at_end_ = false;    // past the last line
+  std::string_view line_;  // what is left of the current line
   SkeletonDocument document_;
   std::vector<DocumentLink> end_sites_;  // named once every joint's name is known
 };

@@ -2,6 +2,7 @@
 
 #include "kinema/base/csv.h"
 #include "kinema/base/error.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/joint_positions.h"
 #include "kinema/mocap/positions/npy.h"
@@ -184,7 +185,7 @@ CsvPositions read_csv_rows(std::string_view text, const std::string& path) {
 }  // namespace
 
 bool is_positions_csv(std::string_view text) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = without_byte_order_mark(text);
   if (text.substr(0, csv_header.size()) != csv_header) return false;
   text.remove_prefix(csv_header.size());
   return text.empty() || text[0] == '\n' || text.substr(0, 2) == "\r\n";
