@@ -593,55 +593,151 @@ Skeleton force_all_joints_3dof(Skeleton skeleton) {
   return skeleton;
 }
 
-Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
-                 const MotionReadOptions& options, std::vector<std::string>* warnings) {
-  check_file_kind(text, path, FileKind::amc);
-  Motion motion;
-  motion.channel_count = skeleton.channel_count;
-  std::unordered_map<std::string_view, int> bone_index;
-  for (std::size_t i = 0; i < skeleton.bones.size(); ++i)
-    bone_index.emplace(skeleton.bones[i].name, int(i));
-  // Which channels hold angles, to scale them once per frame.
-  std::vector<char> is_angle(skeleton.channel_count, 0);
-  for (const Bone& bone : skeleton.bones)
-    for (std::size_t d = 0; d < bone.dofs.size(); ++d)
-      is_angle[bone.channel_offset + d] = is_rotation(bone.dofs[d]);
-  std::vector<BoneLayout> layouts = bone_layouts(skeleton, false);
+namespace {
 
-  double angle_scale = skeleton.angles_in_degrees ? deg_to_rad : 1.0;
-  int angle_keyword_line = 0;  // where :DEGREES or :RADIANS was, if anywhere
-  bool in_frames = false;
-  int frame_number = 0;
-  std::vector<int> frame_lines;                               // each frame number's line
-  std::vector<int> seen_in_frame(skeleton.bones.size(), -1);  // last frame index a bone appeared
-  // Per bone, the frames (index ranges) it is missing from, gathered as each frame closes.
-  std::vector<std::vector<std::pair<int, int>>> missing(skeleton.bones.size());
-  const auto close_frame = [&] {
-    const int index = int(frame_lines.size()) - 1;
-    for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
-      if (skeleton.bones[b].dofs.empty() || seen_in_frame[b] == index) continue;
-      auto& ranges = missing[b];
-      if (!ranges.empty() && ranges.back().second == index - 1)
-        ranges.back().second = index;
-      else
-        ranges.push_back({index, index});
-    }
-  };
-  motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
-
-  // The last line with anything on it: with options.lenient, a file cut there loses the line.
+// The line number of the last line with anything on it (0 when there is none): with
+// MotionReadOptions::lenient, a file cut there loses that line.
+int last_content_line(std::string_view text) {
   const std::size_t content_end = text.find_last_not_of(" \t\r\n");
-  const int last_content_line =
-      content_end == std::string_view::npos
-          ? 0
-          : int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
+  if (content_end == std::string_view::npos) return 0;
+  return int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
+}
 
-  // A bone's line in frame `frame`.
-  const auto read_bone_line = [&](const Line& file_line, int frame, int bone_index_in_skeleton) {
-    Line line = file_line;  // a copy, to name the frame
-    line.set_frame(frame);
-    const Bone& bone = skeleton.bones[std::size_t(bone_index_in_skeleton)];
-    const BoneLayout& layout = layouts[std::size_t(bone_index_in_skeleton)];
+// Reads an AMC against its skeleton line by line: the header's keywords, the frame numbers
+// and the bones' lines each in a function of their own, then the bones missing from some
+// frames (an error, or held at their previous values when lenient).
+class AmcReader {
+ public:
+  AmcReader(std::string_view text, const std::string& path, const Skeleton& skeleton,
+            const MotionReadOptions& options, std::vector<std::string>* warnings)
+      : path_(path),
+        skeleton_(skeleton),
+        options_(options),
+        warnings_(warnings),
+        layouts_(bone_layouts(skeleton, false)),
+        angle_scale_(skeleton.angles_in_degrees ? deg_to_rad : 1.0),
+        seen_in_frame_(skeleton.bones.size(), -1),
+        missing_(skeleton.bones.size()),
+        last_content_line_(last_content_line(text)) {
+    motion_.channel_count = skeleton.channel_count;
+    for (std::size_t i = 0; i < skeleton.bones.size(); ++i)
+      bone_index_.emplace(skeleton.bones[i].name, int(i));
+    is_angle_.assign(std::size_t(skeleton.channel_count), 0);
+    for (const Bone& bone : skeleton.bones)
+      for (std::size_t d = 0; d < bone.dofs.size(); ++d)
+        is_angle_[std::size_t(bone.channel_offset) + d] = is_rotation(bone.dofs[d]);
+    motion_.channels.reserve(std::min(text.size() / 8, max_motion_values));
+  }
+
+  void line(const Line& line) {
+    if (!options_.lenient || line.number() != last_content_line_) return read_line(line);
+    try {
+      read_line(line);
+    } catch (const InputError& e) {
+      leave_out_last_line(line, e);
+    }
+  }
+
+  Motion finish() {
+    if (!in_frames_) fail_at(path_, 0, "no frames in motion");
+    close_frame();
+    const int worst_bone = check_missing_bones();
+    if (worst_bone >= 0 && !options_.lenient) fail_missing_bone(worst_bone);
+    return std::move(motion_);
+  }
+
+ private:
+  void read_line(const Line& line) {
+    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
+      if (const auto rate = read_frame_rate_comment(line.text(), path_, line.number()))
+        motion_.frames_per_second = *rate;
+      return;
+    }
+    const std::string_view key = line[0];
+    if (key[0] == ':') return keyword(line);
+    const bool numeric =
+        std::isdigit(static_cast<unsigned char>(key[0])) || (key[0] == '-' && key.size() > 1);
+    if (line.size() == 1 && numeric) return frame_number(line);
+    const auto it = bone_index_.find(key);
+    if (it == bone_index_.end()) {
+      if (numeric) line.fail("a frame number stands alone on its line");
+      line.fail("bone " + quote(key) + " is not in the skeleton " + skeleton_.path);
+    }
+    if (!in_frames_) line.fail("bone data before the first frame number");
+    Line in_frame = line;  // a copy, to name the frame
+    in_frame.set_frame(frame_number_);
+    bone_line(in_frame, it->second);
+  }
+
+  // The last line, cut short (lenient): left out, with a warning that says why.
+  void leave_out_last_line(const Line& line, const InputError& e) {
+    if (!warnings_) return;
+    std::string why = e.what();
+    const std::string prefix = path_ + ":" + std::to_string(line.number()) + ": ";
+    if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+    warnings_->push_back(prefix + "the last line, cut short, is left out (" + why + ")");
+  }
+
+  // A line starting with ':', before the first frame.
+  void keyword(const Line& line) {
+    const std::string_view key = line[0];
+    if (in_frames_) line.fail("keyword " + quote(key) + " after the first frame");
+    line.expect_values(0);
+    const bool degrees = equal_ignoring_case(key, ":DEGREES");
+    if (equal_ignoring_case(key, ":FULLY-SPECIFIED")) {
+    } else if (equal_ignoring_case(key, force_3dof_keyword)) {
+      layouts_ = bone_layouts(skeleton_, true);
+    } else if (degrees || equal_ignoring_case(key, ":RADIANS")) {
+      if (angle_keyword_line_)
+        line.fail("second angle unit (the first is on line " + std::to_string(angle_keyword_line_) +
+                  ")");
+      angle_keyword_line_ = line.number();
+      angle_scale_ = degrees ? deg_to_rad : 1.0;
+    } else {
+      line.fail("unknown keyword " + quote(key));
+    }
+  }
+
+  // A frame number alone on its line: the frame before it closes, this one starts at zeros.
+  void frame_number(const Line& line) {
+    const int number = line.integer_at(0);
+    if (number < -max_frame_number || number > max_frame_number)
+      line.fail("frame number " + std::string(line[0]) + " is out of range (at most " +
+                std::to_string(max_frame_number) + " either side of 0)");
+    if (in_frames_ && number != frame_number_ + 1)
+      line.fail("frame " + std::to_string(number) + " follows frame " +
+                std::to_string(frame_number_) + " (frame numbers must increase by one)");
+    const int channels = skeleton_.channel_count;
+    if (motion_.channels.size() + std::size_t(channels) > max_motion_values)
+      line.fail("the motion is too long: more than " +
+                std::to_string(max_motion_values / std::size_t(std::max(channels, 1))) +
+                " frames of " + std::to_string(channels) + " channels");
+    if (in_frames_) close_frame();
+    if (!in_frames_) motion_.first_frame = number;
+    in_frames_ = true;
+    frame_number_ = number;
+    frame_lines_.push_back(line.number());
+    motion_.channels.resize(motion_.channels.size() + std::size_t(channels), 0.0);
+  }
+
+  // A bone's line in the current frame. Read whole before anything is stored, so that a
+  // line given up (lenient) leaves no trace.
+  void bone_line(const Line& line, int bone_index) {
+    const Bone& bone = skeleton_.bones[std::size_t(bone_index)];
+    const BoneLayout& layout = layouts_[std::size_t(bone_index)];
+    check_value_count(line, bone, layout);
+    const int frame_index = frame_number_ - motion_.first_frame;
+    if (seen_in_frame_[std::size_t(bone_index)] == frame_index)
+      line.fail("bone " + quote(bone.name) + " appears twice in this frame");
+    const std::array<double, 8> values = channel_values(line, bone, layout);
+    check_unused_values(line, bone, layout);
+    seen_in_frame_[std::size_t(bone_index)] = frame_index;
+    double* out = motion_.channels.data() + motion_.channels.size() -
+                  std::size_t(skeleton_.channel_count) + bone.channel_offset;
+    std::copy(values.begin(), values.begin() + layout.channels, out);
+  }
+
+  void check_value_count(const Line& line, const Bone& bone, const BoneLayout& layout) const {
     const int values = line.size() - 1;
     // A value cut short ("thorax 5.77392 -") is a bad number before it is a short count.
     if (values != layout.values)
@@ -653,164 +749,148 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       line.fail(std::string(values < layout.values ? "too few" : "too many") + " values for bone " +
                 quote(bone.name) + ": expected " + std::to_string(layout.values) + ", found " +
                 std::to_string(values));
-    const int frame_index = frame - motion.first_frame;
-    if (seen_in_frame[bone_index_in_skeleton] == frame_index)
-      line.fail("bone " + quote(bone.name) + " appears twice in this frame");
-    // Read whole before anything is stored, so that a line given up (lenient) leaves no trace.
+  }
+
+  // The values of the bone's channels, angles in radians.
+  std::array<double, 8> channel_values(const Line& line, const Bone& bone,
+                                       const BoneLayout& layout) const {
     std::array<double, 8> read{};
     for (int v = 0; v < layout.channels; ++v) {
-      if (!is_angle[bone.channel_offset + v]) {
+      if (!is_angle_[std::size_t(bone.channel_offset + v)]) {
         read[std::size_t(v)] = line.bounded_at(v + 1);
         continue;
       }
       // Bounded in degrees whatever the file's unit, so that the writer can give it back
       // in either unit.
-      read[std::size_t(v)] = line.number_at(v + 1) * angle_scale;
+      read[std::size_t(v)] = line.number_at(v + 1) * angle_scale_;
       if (std::abs(read[std::size_t(v)]) > max_magnitude * deg_to_rad)
         line.fail(quote(line[v + 1]) +
                   " is out of range: angles are at most 1e12 degrees either side of 0");
     }
-    for (int v = layout.channels; v < values; ++v) {
+    return read;
+  }
+
+  // The values past the bone's channels: zero, or an error naming what they would set.
+  void check_unused_values(const Line& line, const Bone& bone, const BoneLayout& layout) const {
+    for (int v = layout.channels; v < line.size() - 1; ++v) {
       if (std::abs(line.number_at(v + 1)) <= max_unused_value) continue;
       if (bone.dofs.empty())
-        line.fail("bone " + quote(bone.name) + " has no DOFs in " + skeleton.path +
+        line.fail("bone " + quote(bone.name) + " has no DOFs in " + skeleton_.path +
                   ", but is given " + quote(line[v + 1]) + " (only zeros are accepted)");
       line.fail("bone " + quote(bone.name) + " has no " +
-                std::string(missing_rotation_name(bone, v)) + " in " + skeleton.path + ", but " +
+                std::string(missing_rotation_name(bone, v)) + " in " + skeleton_.path + ", but " +
                 std::string(force_3dof_keyword) + " gives it " + quote(line[v + 1]) +
                 " (read the skeleton through force_all_joints_3dof to keep it)");
     }
-    seen_in_frame[bone_index_in_skeleton] = frame_index;
-    double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
-                  bone.channel_offset;
-    std::copy(read.begin(), read.begin() + layout.channels, out);
-  };
+  }
 
-  const auto read_line = [&](const Line& line) {
-    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
-      if (const auto rate = read_frame_rate_comment(line.text(), path, line.number()))
-        motion.frames_per_second = *rate;
-      return;
+  // Adds the current frame to the ranges of the bones with DOFs it did not give.
+  void close_frame() {
+    const int index = int(frame_lines_.size()) - 1;
+    for (std::size_t b = 0; b < skeleton_.bones.size(); ++b) {
+      if (skeleton_.bones[b].dofs.empty() || seen_in_frame_[b] == index) continue;
+      auto& ranges = missing_[b];
+      if (!ranges.empty() && ranges.back().second == index - 1)
+        ranges.back().second = index;
+      else
+        ranges.push_back({index, index});
     }
-    const std::string_view key = line[0];
-    if (key[0] == ':') {
-      if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");
-      line.expect_values(0);
-      const bool degrees = equal_ignoring_case(key, ":DEGREES");
-      if (equal_ignoring_case(key, ":FULLY-SPECIFIED")) {
-      } else if (equal_ignoring_case(key, force_3dof_keyword)) {
-        layouts = bone_layouts(skeleton, true);
-      } else if (degrees || equal_ignoring_case(key, ":RADIANS")) {
-        if (angle_keyword_line)
-          line.fail("second angle unit (the first is on line " +
-                    std::to_string(angle_keyword_line) + ")");
-        angle_keyword_line = line.number();
-        angle_scale = degrees ? deg_to_rad : 1.0;
-      } else {
-        line.fail("unknown keyword " + quote(key));
-      }
-      return;
-    }
-    const bool numeric =
-        std::isdigit(static_cast<unsigned char>(key[0])) || (key[0] == '-' && key.size() > 1);
-    if (line.size() == 1 && numeric) {
-      const int number = line.integer_at(0);
-      if (number < -max_frame_number || number > max_frame_number)
-        line.fail("frame number " + std::string(key) + " is out of range (at most " +
-                  std::to_string(max_frame_number) + " either side of 0)");
-      if (in_frames && number != frame_number + 1)
-        line.fail("frame " + std::to_string(number) + " follows frame " +
-                  std::to_string(frame_number) + " (frame numbers must increase by one)");
-      if (motion.channels.size() + skeleton.channel_count > max_motion_values)
-        line.fail("the motion is too long: more than " +
-                  std::to_string(max_motion_values / std::max(skeleton.channel_count, 1)) +
-                  " frames of " + std::to_string(skeleton.channel_count) + " channels");
-      if (in_frames) close_frame();
-      if (!in_frames) motion.first_frame = number;
-      in_frames = true;
-      frame_number = number;
-      frame_lines.push_back(line.number());
-      motion.channels.resize(motion.channels.size() + skeleton.channel_count, 0.0);
-      return;
-    }
-    const auto it = bone_index.find(key);
-    if (it == bone_index.end()) {
-      if (numeric) line.fail("a frame number stands alone on its line");
-      line.fail("bone " + quote(key) + " is not in the skeleton " + skeleton.path);
-    }
-    if (!in_frames) line.fail("bone data before the first frame number");
-    read_bone_line(line, frame_number, it->second);
-  };
-  for_each_line(text, path, [&](const Line& line) {
-    if (!options.lenient || line.number() != last_content_line) return read_line(line);
-    try {
-      read_line(line);
-    } catch (const InputError& e) {
-      if (!warnings) return;
-      std::string why = e.what();
-      const std::string prefix = path + ":" + std::to_string(line.number()) + ": ";
-      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
-      warnings->push_back(prefix + "the last line, cut short, is left out (" + why + ")");
-    }
-  });
-  if (!in_frames) fail_at(path, 0, "no frames in motion");
-  close_frame();
+  }
 
   // A bone absent from every frame rests (some exporters never list the bones they do not
-  // animate); one missing from some frames only is damaged data.
-  const int frames = motion.frame_count();
-  int worst_bone = -1;                   // the bone missing from the earliest frame
-  std::vector<std::vector<int>> groups;  // damaged bones with the same missing frames
-  std::map<std::vector<std::pair<int, int>>, std::size_t> group_of;  // their index in groups
-  for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
-    auto& ranges = missing[b];
-    if (ranges.empty() || (ranges.size() == 1 && ranges[0] == std::pair{0, frames - 1})) continue;
-    if (worst_bone < 0 || ranges[0].first < missing[std::size_t(worst_bone)][0].first)
-      worst_bone = int(b);
-    if (!options.lenient) continue;
-    // Held at its previous values (its first, in the frames before it appears), not zero.
-    const Bone& bone = skeleton.bones[b];
+  // animate); one missing from some frames only is damaged data. Lenient, such a bone is
+  // held and warned about; returns the bone missing from the earliest frame (-1: none).
+  int check_missing_bones() {
+    const int frames = motion_.frame_count();
+    int worst_bone = -1;
+    std::vector<std::vector<int>> groups;  // damaged bones with the same missing frames
+    std::map<std::vector<std::pair<int, int>>, std::size_t> group_of;  // their index in groups
+    for (std::size_t b = 0; b < skeleton_.bones.size(); ++b) {
+      const auto& ranges = missing_[b];
+      if (ranges.empty() || (ranges.size() == 1 && ranges[0] == std::pair{0, frames - 1})) continue;
+      if (worst_bone < 0 || ranges[0].first < missing_[std::size_t(worst_bone)][0].first)
+        worst_bone = int(b);
+      if (!options_.lenient) continue;
+      hold_missing(skeleton_.bones[b], ranges);
+      const auto [group, added] = group_of.emplace(ranges, groups.size());
+      if (added) groups.emplace_back();
+      groups[group->second].push_back(int(b));
+    }
+    if (warnings_)
+      for (const std::vector<int>& group : groups) warn_missing(group);
+    return worst_bone;
+  }
+
+  // The bone's values in the frames it is missing from: its previous ones (its first, in
+  // the frames before it appears), not zero.
+  void hold_missing(const Bone& bone, const std::vector<std::pair<int, int>>& ranges) {
     const auto channels = std::size_t(bone.dofs.size());
     for (const auto& [first, last] : ranges) {
       const int from = first > 0 ? first - 1 : last + 1;
-      const double* source = motion.frame(from).data() + bone.channel_offset;
+      const double* source = motion_.frame(from).data() + bone.channel_offset;
       for (int f = first; f <= last; ++f)
-        std::copy(source, source + channels, motion.frame(f).data() + bone.channel_offset);
+        std::copy(source, source + channels, motion_.frame(f).data() + bone.channel_offset);
     }
-    const auto [group, added] = group_of.emplace(ranges, groups.size());
-    if (added) groups.emplace_back();
-    groups[group->second].push_back(int(b));
   }
-  // One warning for each set of frames (a file cut in its last frame leaves many bones out
-  // of that frame), naming at most three bones.
-  for (const std::vector<int>& group : warnings ? groups : std::vector<std::vector<int>>{}) {
-    const auto& ranges = missing[std::size_t(group[0])];
+
+  // One warning for a set of bones missing from the same frames (a file cut in its last
+  // frame leaves many bones out of that frame), naming at most three bones.
+  void warn_missing(const std::vector<int>& group) const {
+    const auto& ranges = missing_[std::size_t(group[0])];
     std::string names;
     for (std::size_t i = 0; i < group.size() && i < 3; ++i) {
       if (i) names += i + 1 == group.size() ? " and " : ", ";
-      names += quote(skeleton.bones[std::size_t(group[i])].name);
+      names += quote(skeleton_.bones[std::size_t(group[i])].name);
     }
     if (group.size() > 3) names += " and " + std::to_string(group.size() - 3) + " more";
     const bool one = group.size() == 1;
-    warnings->push_back(path + ": " + (one ? "bone " : "bones ") + names + (one ? " is" : " are") +
-                        " missing from frame" +
-                        (ranges.size() > 1 || ranges[0].second > ranges[0].first ? "s " : " ") +
-                        frame_ranges_text(ranges, motion.first_frame) + ": held at " +
-                        (one ? "its" : "their") + " previous values");
+    warnings_->push_back(path_ + ": " + (one ? "bone " : "bones ") + names +
+                         (one ? " is" : " are") + " missing from frame" +
+                         (ranges.size() > 1 || ranges[0].second > ranges[0].first ? "s " : " ") +
+                         frame_ranges_text(ranges, motion_.first_frame) + ": held at " +
+                         (one ? "its" : "their") + " previous values");
   }
-  if (worst_bone >= 0 && !options.lenient) {
-    const int index = missing[std::size_t(worst_bone)][0].first;
-    const std::string bone = quote(skeleton.bones[std::size_t(worst_bone)].name);
-    const int line = frame_lines[std::size_t(index)];
-    if (index == frames - 1)
-      fail_at(path, line,
-              "the last frame, " + std::to_string(motion.frame_number(index)) +
+
+  [[noreturn]] void fail_missing_bone(int bone_index) const {
+    const int index = missing_[std::size_t(bone_index)][0].first;
+    const std::string bone = quote(skeleton_.bones[std::size_t(bone_index)].name);
+    const int line = frame_lines_[std::size_t(index)];
+    if (index == motion_.frame_count() - 1)
+      fail_at(path_, line,
+              "the last frame, " + std::to_string(motion_.frame_number(index)) +
                   ", is cut short: bone " + bone + " is missing");
-    fail_at(path, line,
+    fail_at(path_, line,
             "bone " + bone + " is missing from frame " +
-                std::to_string(motion.frame_number(index)) + ", though other frames give it");
+                std::to_string(motion_.frame_number(index)) + ", though other frames give it");
   }
-  return motion;
+
+  const std::string& path_;
+  const Skeleton& skeleton_;
+  const MotionReadOptions& options_;
+  std::vector<std::string>* warnings_;
+  std::vector<BoneLayout> layouts_;
+  std::unordered_map<std::string_view, int> bone_index_;  // bone name → skeleton index
+  std::vector<char> is_angle_;  // which channels hold angles, to scale them as read
+  double angle_scale_;
+  int angle_keyword_line_ = 0;  // where :DEGREES or :RADIANS was, if anywhere
+  bool in_frames_ = false;
+  int frame_number_ = 0;
+  std::vector<int> frame_lines_;    // each frame number's line
+  std::vector<int> seen_in_frame_;  // per bone, the last frame index it appeared in
+  // Per bone, the frames (index ranges) it is missing from, gathered as each frame closes.
+  std::vector<std::vector<std::pair<int, int>>> missing_;
+  int last_content_line_;
+  Motion motion_;
+};
+
+}  // namespace
+
+Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
+                 const MotionReadOptions& options, std::vector<std::string>* warnings) {
+  check_file_kind(text, path, FileKind::amc);
+  AmcReader reader(text, path, skeleton, options, warnings);
+  for_each_line(text, path, [&](const Line& line) { reader.line(line); });
+  return reader.finish();
 }
 
 Skeleton read_asf(const std::string& path) { return parse_asf(read_file(path), path); }
