@@ -1,13 +1,14 @@
 // kinema.read and kinema.Clip: a clip read from its files, its joints' world positions,
 // warps of it, and writing it back.
-#include <cctype>
 #include <filesystem>
 
 #include "binding.h"
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
+#include "kinema/base/text.h"
 #include "kinema/mocap/acclaim/acclaim.h"
 #include "kinema/mocap/bvh/bvh.h"
+#include "kinema/mocap/io/clip_jobs.h"
 #include "kinema/mocap/io/read_clip.h"
 #include "kinema/mocap/kinematics.h"
 #include "kinema/mocap/timewarp.h"
@@ -73,11 +74,10 @@ PyClip warp(const PyClip& self, py::handle speed, py::handle map, py::handle fps
   if (!speed.is_none()) request.speed = to_double("speed", speed);
   if (!map.is_none()) request.map = to_text("map", map);
   if (!fps.is_none()) request.fps = to_double("fps", fps);
-  Clip warped = *self.clip;
+  Clip warped;
   {
     py::gil_scoped_release unlocked;
-    warped.motion =
-        warp_motion(warped.skeleton, warped.motion, make_warp_curve(self.clip->motion, request));
+    warped = warp_clip(*self.clip, request);
   }
   return {std::make_shared<const Clip>(std::move(warped)), self.name};
 }
@@ -87,18 +87,13 @@ PyClip warp(const PyClip& self, py::handle speed, py::handle map, py::handle fps
 void save(const PyClip& self, const std::string& path) {
   const Clip& clip = *self.clip;
   const bool bvh = is_bvh(path, "");
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = lowercase(std::filesystem::path(path).extension().string());
   if (extension == ".npy") return save_npy(clip, path);
   if (bvh && clip.format == ClipFormat::positions)
     throw InputError(
         path + ": joint positions have no rotations to write as BVH; save them as .npy", "path");
   py::gil_scoped_release unlocked;
-  if (bvh && clip.format == ClipFormat::bvh) return write_bvh(path, clip.skeleton, clip.motion);
-  if (bvh) {
-    const Clip converted = bvh_from_acclaim(clip.skeleton, clip.motion);
-    return write_bvh(path, converted.skeleton, converted.motion);
-  }
+  if (bvh) return write_clip_as_bvh(path, clip, clip.motion);
   if (extension != ".amc")
     throw InputError(path + ": save writes .amc (an Acclaim clip's motion), .bvh or .npy", "path");
   if (clip.format != ClipFormat::acclaim)

@@ -74,25 +74,18 @@ void add_reading_options(CLI::App& command) {
   add_chain_options(command, chain_reading);
 }
 
-void print_warnings(const std::vector<std::string>& warnings) {
-  for (const std::string& w : warnings)
-    std::fprintf(stderr, "kinema: warning: %s\n", escape_for_terminal(w).c_str());
+void print_warning(const std::string& warning) {
+  std::fprintf(stderr, "kinema: warning: %s\n", escape_for_terminal(warning).c_str());
 }
 
-Clip load_clip(const std::string& first_path, const std::string& second_path, ReadOptions options) {
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) print_warning(w);
+}
+
+ReadOptions reading_options(ReadOptions options) {
   options.motion = motion_reading;
   options.chain = chain_reading;
-  Clip clip = read_clip(first_path, second_path, options);
-  print_warnings(clip.warnings);
-  return clip;
-}
-
-Motion load_other_motion(const Clip& clip, const std::string& path,
-                         std::optional<double> frames_per_second) {
-  std::vector<std::string> warnings;
-  Motion motion = read_other_motion(clip, path, frames_per_second, motion_reading, &warnings);
-  print_warnings(warnings);
-  return motion;
+  return options;
 }
 
 }  // namespace kinema::cli

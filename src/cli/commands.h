@@ -34,13 +34,11 @@ void add_chain_options(CLI::App& command, ChainOptions& chain);
 // motion_reading and the chain options into chain_reading.
 void add_reading_options(CLI::App& command);
 
-// read_clip and read_other_motion with motion_reading, their warnings printed on stderr
-// (escaped). The commands read their clips through these.
-// `options.motion` is replaced by motion_reading, `options.chain` by chain_reading.
-Clip load_clip(const std::string& first_path, const std::string& second_path,
-               ReadOptions options = {});
-Motion load_other_motion(const Clip& clip, const std::string& path,
-                         std::optional<double> frames_per_second = {});
+// `options` with motion_reading and chain_reading: how a command over one clip reads it
+// (its job's ReadOptions).
+ReadOptions reading_options(ReadOptions options = {});
+// Warnings of lenient reading on stderr (escaped), as the jobs report them.
+void print_warning(const std::string& warning);
 void print_warnings(const std::vector<std::string>& warnings);
 
 // The SKELETON and MOTION arguments every command over a clip takes: an ASF skeleton and
@@ -73,12 +71,5 @@ void add_strip_command(CLI::App& app);
 void add_still_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_align_command(CLI::App& app);
-
-// Writes `motion` of `clip` as BVH: as it is for a BVH clip, through bvh_from_acclaim for an
-// ASF one (convert_command.cpp). `digits`: Digits::computed for a warp's output (number_format.h).
-void write_clip_as_bvh(const std::string& path, const Clip& clip, const Motion& motion,
-                       Digits digits = Digits::exact);
-// Whether an output path names a BVH file (.bvh).
-bool is_bvh_path(const std::string& path);
 
 }  // namespace kinema::cli

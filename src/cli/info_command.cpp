@@ -14,7 +14,7 @@
 #include "kinema/base/file.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/bvh/bvh.h"
-#include "kinema/mocap/io/read_clip.h"
+#include "kinema/mocap/io/clip_jobs.h"
 #include "kinema/mocap/kinematics.h"
 #include "kinema/render/renderer.h"
 #include "validators.h"
@@ -110,6 +110,37 @@ void print_translation_rules(const BvhTranslationCount& count) {
               bvh_translation_name(motion_reading.bvh_translation));
 }
 
+// The clip's skeleton, its bones and, when it has frames, its motion. `motion_path`: the
+// AMC, if one was given.
+void print_clip(const InfoJob::Result& read, const std::string& motion_path) {
+  const Clip& clip = read.clip;
+  const Skeleton& skeleton = clip.skeleton;
+  // Names come from the file: escaped, as in error messages.
+  const auto text = [](std::string_view s) { return escape_for_terminal(s); };
+  std::printf("skeleton %s\n", text(skeleton.path).c_str());
+  if (!skeleton.name.empty()) std::printf("name     %s\n", text(skeleton.name).c_str());
+  if (clip.format == ClipFormat::positions) {
+    std::printf("joints   %zu positions per frame, no rotations\n", skeleton.bones.size());
+  } else {
+    std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit, skeleton.length_unit,
+                skeleton.angles_in_degrees ? "deg" : "rad");
+    std::printf("bones    %zu (%d channels per frame)\n", skeleton.bones.size(),
+                skeleton.channel_count);
+  }
+  print_translation_rules(clip.bvh_translation);
+  print_bones(clip);
+  if (!read.bounds) return;
+  const Bounds& box = *read.bounds;
+  const Motion& motion = clip.motion;
+  std::printf("\nmotion   %s\n", text(display_path(motion_path)).c_str());
+  std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
+              motion.frame_number(motion.frame_count() - 1));
+  std::printf("fps      %g\n", motion.frames_per_second);
+  std::printf("duration %.3f s\n", motion.duration_seconds());
+  std::printf("bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)\n", box.min.x(), box.min.y(),
+              box.min.z(), box.max.x(), box.max.y(), box.max.z());
+}
+
 }  // namespace
 
 void add_info_command(CLI::App& app) {
@@ -140,47 +171,20 @@ void add_info_command(CLI::App& app) {
       throw CLI::RequiredError("SKELETON (or --gl)");  // a usage error, as when required
     // Both files read, and every figure worked out, before the first line is printed: a
     // failure prints nothing on stdout.
-    std::optional<Clip> read;
-    std::optional<Bounds> box;
+    std::optional<InfoJob::Result> read;
     if (!options->skeleton_path.empty()) {
-      ReadOptions how;
-      how.motion_required = false;
-      if (options->fps > 0) how.frames_per_second = options->fps;
-      read = load_clip(options->skeleton_path, options->motion_path, how);
-      if (read->motion.frame_count() > 0) box = bounds(read->skeleton, read->motion);
+      InfoJob job{options->skeleton_path, options->motion_path, {}};
+      if (options->fps > 0) job.reading.frames_per_second = options->fps;
+      job.reading = reading_options(job.reading);
+      read = job.run(print_warning);
     }
     if (!options->gl.empty()) {
       print_gl(options->gl);
       if (!read) return;
       std::printf("\n");
     }
-    const Clip& clip = *read;
-    const Skeleton& skeleton = clip.skeleton;
-    // Names come from the file: escaped, as in error messages.
-    const auto text = [](std::string_view s) { return escape_for_terminal(s); };
-    std::printf("skeleton %s\n", text(skeleton.path).c_str());
-    if (!skeleton.name.empty()) std::printf("name     %s\n", text(skeleton.name).c_str());
-    if (clip.format == ClipFormat::positions) {
-      std::printf("joints   %zu positions per frame, no rotations\n", skeleton.bones.size());
-    } else {
-      std::printf("units    mass %g, length %g, angle %s\n", skeleton.mass_unit,
-                  skeleton.length_unit, skeleton.angles_in_degrees ? "deg" : "rad");
-      std::printf("bones    %zu (%d channels per frame)\n", skeleton.bones.size(),
-                  skeleton.channel_count);
-    }
-    print_translation_rules(clip.bvh_translation);
-    print_bones(clip);
-    if (!box) return;
-    const Motion& motion = clip.motion;
-    const std::string& motion_path =
-        clip.format == ClipFormat::acclaim ? options->motion_path : options->skeleton_path;
-    std::printf("\nmotion   %s\n", text(display_path(motion_path)).c_str());
-    std::printf("frames   %d (%d to %d)\n", motion.frame_count(), motion.first_frame,
-                motion.frame_number(motion.frame_count() - 1));
-    std::printf("fps      %g\n", motion.frames_per_second);
-    std::printf("duration %.3f s\n", motion.duration_seconds());
-    std::printf("bounds   min (%.4g, %.4g, %.4g)  max (%.4g, %.4g, %.4g)\n", box->min.x(),
-                box->min.y(), box->min.z(), box->max.x(), box->max.y(), box->max.z());
+    print_clip(*read, read->clip.format == ClipFormat::acclaim ? options->motion_path
+                                                               : options->skeleton_path);
   });
 }
 

@@ -1,19 +1,14 @@
 // kinema positions: every bone tip's world position at every frame, as CSV.
-#include <cstdio>
 #include <memory>
 #include <string>
 
 #include "commands.h"
-#include "kinema/mocap/io/read_clip.h"
-#include "kinema/mocap/positions/write_positions.h"
+#include "kinema/mocap/io/clip_jobs.h"
 
 namespace kinema::cli {
 
 void add_positions_command(CLI::App& app) {
-  struct Options {
-    std::string skeleton_path, motion_path, output_path;
-  };
-  auto options = std::make_shared<Options>();
+  auto job = std::make_shared<PositionsJob>();
   CLI::App* cmd = app.add_subcommand(
       "positions",
       "Write each bone tip's world position per frame as CSV (frame,bone,x,y,z), or as a "
@@ -22,15 +17,15 @@ void add_positions_command(CLI::App& app) {
       "... when a joint has that name), frames numbered from 0. A name with a comma or a "
       "quote is quoted (RFC 4180); one starting with = + - or @ gets a leading ' so that no "
       "spreadsheet takes it for a formula");
-  add_clip_arguments(*cmd, options->skeleton_path, options->motion_path);
+  add_clip_arguments(*cmd, job->skeleton_path, job->motion_path);
   add_reading_options(*cmd);
-  cmd->add_option("-o,--output", options->output_path,
+  cmd->add_option("-o,--output", job->output_path,
                   "CSV file (or .npy) to write, or '-' (the default) for standard output (CSV); a "
                   "file appears whole or not at all");
-  cmd->callback([options] {
-    const Clip clip = load_clip(options->skeleton_path, options->motion_path);
-    write_positions(options->output_path.empty() ? "-" : options->output_path, clip.skeleton,
-                    clip.motion);
+  cmd->callback([job] {
+    if (job->output_path.empty()) job->output_path = "-";
+    job->reading = reading_options();
+    job->run(print_warning);
   });
 }
 

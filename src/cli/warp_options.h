@@ -96,19 +96,4 @@ inline WarpRequest warp_choice(const WarpOptions& options) {
   return choice;
 }
 
-// The clip's frame rate is --fps-in's when given: read_clip sets it once
-// (kinema/mocap/io/read_clip.h).
-inline ReadOptions read_options(const WarpRequest& choice) {
-  ReadOptions options;
-  options.frames_per_second = choice.fps_in;
-  return options;
-}
-inline ReadOptions read_options(const WarpOptions& options) {
-  return read_options(warp_choice(options));
-}
-
-inline WarpCurve make_warp_curve(const Motion& motion, const WarpOptions& options) {
-  return make_warp_curve(motion, warp_choice(options));
-}
-
 }  // namespace kinema::cli

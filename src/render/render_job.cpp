@@ -143,15 +143,6 @@ void RenderJob::validate() const {
   video();
 }
 
-ReadOptions job_read_options(const WarpRequest& warp, const MotionReadOptions& reading,
-                             const ChainOptions& chain) {
-  ReadOptions options;
-  options.frames_per_second = warp.fps_in;
-  options.motion = reading;
-  options.chain = chain;
-  return options;
-}
-
 ReadOptions RenderJob::read_options() const { return job_read_options(warp, reading, chain); }
 
 Clip RenderJob::read_clip(const JobRun& run) const {

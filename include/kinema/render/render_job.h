@@ -15,6 +15,7 @@
 #include "kinema/base/frame_list.h"
 #include "kinema/base/shard.h"
 #include "kinema/image/png.h"
+#include "kinema/mocap/io/clip_jobs.h"
 #include "kinema/mocap/io/read_clip.h"
 #include "kinema/mocap/timewarp.h"
 #include "kinema/render/clip_view.h"
@@ -60,11 +61,6 @@ struct JobSummary {
   long long bytes_written = 0;
   double seconds = 0.0;  // rendering and writing, not reading and analysing the clip
 };
-
-// How a job reads its clip's paths: the input rate (--fps-in, warp.fps_in), the reading and
-// the chain options. One owner, so that render, strip and batch read a clip alike.
-ReadOptions job_read_options(const WarpRequest& warp, const MotionReadOptions& reading,
-                             const ChainOptions& chain);
 
 struct RenderJob {
   std::string skeleton_path, motion_path;  // as read_clip takes them
