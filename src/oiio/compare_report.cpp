@@ -99,21 +99,32 @@ std::string escape_xml(std::string_view text) {
   return out;
 }
 
-std::string junit_report(const DirectoryComparison& c, bool allow_new) {
-  int failures = 0, skipped = 0;
-  for (const PairResult& pair : c.pairs) {
-    if (pair.status == PairStatus::failed || pair.status == PairStatus::missing) ++failures;
-    if (pair.status == PairStatus::added) ++(allow_new ? skipped : failures);
-  }
+namespace {
+
+// This machine's name and the time now in UTC (ISO 8601), for the test suite's attributes.
+std::string host_name() {
   char host[256] = "localhost";
   if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "localhost");
   host[sizeof host - 1] = '\0';
+  return host;
+}
+
+std::string utc_timestamp() {
   char timestamp[32];
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   ::gmtime_r(&now, &utc);
   std::strftime(timestamp, sizeof timestamp, "%Y-%m-%dT%H:%M:%S", &utc);
+  return timestamp;
+}
 
+// The opening of the report: <testsuites>, <testsuite> with its counts and properties.
+std::string junit_opening(const DirectoryComparison& c, bool allow_new) {
+  int failures = 0, skipped = 0;
+  for (const PairResult& pair : c.pairs) {
+    if (pair.status == PairStatus::failed || pair.status == PairStatus::missing) ++failures;
+    if (pair.status == PairStatus::added) ++(allow_new ? skipped : failures);
+  }
   const std::string suite = "kinema diff " + c.expected_dir + " " + c.actual_dir;
   const std::string counts = " tests=\"" + std::to_string(c.pairs.size()) + "\" failures=\"" +
                              std::to_string(failures) + "\" errors=\"0\"";
@@ -121,8 +132,8 @@ std::string junit_report(const DirectoryComparison& c, bool allow_new) {
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   xml += "<testsuites name=\"kinema diff\"" + counts + time + ">\n";
   xml += "  <testsuite name=\"" + escape_xml(suite) + "\"" + counts + " skipped=\"" +
-         std::to_string(skipped) + "\"" + time + " timestamp=\"" + timestamp + "\" hostname=\"" +
-         escape_xml(host) + "\">\n";
+         std::to_string(skipped) + "\"" + time + " timestamp=\"" + utc_timestamp() +
+         "\" hostname=\"" + escape_xml(host_name()) + "\">\n";
   xml += "    <properties>\n";
   const auto property = [&](const std::string& name, const std::string& value) {
     xml += "      <property name=\"" + name + "\" value=\"" + escape_xml(value) + "\"/>\n";
@@ -131,40 +142,53 @@ std::string junit_report(const DirectoryComparison& c, bool allow_new) {
   property("actual", c.actual_dir);
   property("thresholds", thresholds_text(c.thresholds));
   xml += "    </properties>\n";
-  for (const PairResult& pair : c.pairs) {
-    // Jenkins groups test cases by class name: the pair's directory, dotted.
-    std::string group = fs::path(pair.relative_path).parent_path().generic_string();
-    std::replace(group.begin(), group.end(), '/', '.');
-    xml += "    <testcase name=\"" + escape_xml(pair.relative_path) + "\" classname=\"" +
-           escape_xml(group.empty() ? "images" : "images." + group) + "\" time=\"" +
-           number(pair.seconds, "%.3f") + "\"";
-    const std::string message = escape_xml(pair_message(pair, c.thresholds, c));
-    if (pair.status == PairStatus::passed && !(pair.compared && pair.comparison.warned)) {
-      xml += "/>\n";
-      continue;
-    }
-    xml += ">\n";
-    if (pair.status == PairStatus::passed) {
-      xml += "      <system-out>WARN " + message + "</system-out>\n";
-    } else if (pair.status == PairStatus::added && allow_new) {
-      xml += "      <skipped message=\"" + message + "\"/>\n";
-    } else {
-      const char* type = pair.status == PairStatus::missing ? "MissingImage"
-                         : pair.status == PairStatus::added ? "NewImage"
-                         : pair.compared                    ? "ImageDiffers"
-                                                            : "ImageUnreadableOrResized";
-      std::string body = message + "\n";
-      if (pair.status == PairStatus::failed) {
-        body = escape_xml(c.expected_dir + "/" + pair.relative_path) + " against " +
-               escape_xml(c.actual_dir + "/" + pair.relative_path) + "\n";
-        body += pair.compared ? escape_xml(format_comparison(pair.comparison, c.thresholds))
-                              : message + "\n";
-      }
-      xml += "      <failure type=\"" + std::string(type) + "\" message=\"" + message + "\">" +
-             body + "</failure>\n";
-    }
-    xml += "    </testcase>\n";
+  return xml;
+}
+
+// A pair that did not pass, inside its <testcase>: skipped (new, allowed) or a failure.
+std::string junit_outcome(const PairResult& pair, const DirectoryComparison& c, bool allow_new,
+                          const std::string& message) {
+  if (pair.status == PairStatus::added && allow_new)
+    return "      <skipped message=\"" + message + "\"/>\n";
+  const char* type = pair.status == PairStatus::missing ? "MissingImage"
+                     : pair.status == PairStatus::added ? "NewImage"
+                     : pair.compared                    ? "ImageDiffers"
+                                                        : "ImageUnreadableOrResized";
+  std::string body = message + "\n";
+  if (pair.status == PairStatus::failed) {
+    body = escape_xml(c.expected_dir + "/" + pair.relative_path) + " against " +
+           escape_xml(c.actual_dir + "/" + pair.relative_path) + "\n";
+    body += pair.compared ? escape_xml(format_comparison(pair.comparison, c.thresholds))
+                          : message + "\n";
   }
+  return "      <failure type=\"" + std::string(type) + "\" message=\"" + message + "\">" + body +
+         "</failure>\n";
+}
+
+// One pair's <testcase>, closed at once when it passed without a warning.
+std::string junit_test_case(const PairResult& pair, const DirectoryComparison& c, bool allow_new) {
+  // Jenkins groups test cases by class name: the pair's directory, dotted.
+  std::string group = fs::path(pair.relative_path).parent_path().generic_string();
+  std::replace(group.begin(), group.end(), '/', '.');
+  std::string xml = "    <testcase name=\"" + escape_xml(pair.relative_path) + "\" classname=\"" +
+                    escape_xml(group.empty() ? "images" : "images." + group) + "\" time=\"" +
+                    number(pair.seconds, "%.3f") + "\"";
+  const std::string message = escape_xml(pair_message(pair, c.thresholds, c));
+  if (pair.status == PairStatus::passed && !(pair.compared && pair.comparison.warned))
+    return xml + "/>\n";
+  xml += ">\n";
+  if (pair.status == PairStatus::passed)
+    xml += "      <system-out>WARN " + message + "</system-out>\n";
+  else
+    xml += junit_outcome(pair, c, allow_new, message);
+  return xml + "    </testcase>\n";
+}
+
+}  // namespace
+
+std::string junit_report(const DirectoryComparison& c, bool allow_new) {
+  std::string xml = junit_opening(c, allow_new);
+  for (const PairResult& pair : c.pairs) xml += junit_test_case(pair, c, allow_new);
   xml += "  </testsuite>\n</testsuites>\n";
   return xml;
 }

@@ -338,18 +338,7 @@ class AsfReader {
 
   void bone_data(const Line& line) {
     const std::string_view key = line[0];
-    if (!in_bone_) {
-      if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
-      line.expect_values(0);
-      in_bone_ = true;
-      if (int(document_.bones.size()) >= max_skeleton_bones)
-        line.fail("more than " + std::to_string(max_skeleton_bones) + " bones");
-      document_.bones.emplace_back();
-      document_.bones.back().line = line.number();
-      has_name_ = has_direction_ = has_length_ = false;
-      limits_pending_ = 0;
-      return;
-    }
+    if (!in_bone_) return begin_bone(line);
     DocumentBone& b = document_.bones.back();
     if (limits_pending_ > 0 && key != "end" &&
         (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
@@ -362,25 +351,46 @@ class AsfReader {
     }
     if (limits_pending_ > 0)
       line.fail("too few limits: " + std::to_string(limits_pending_) + " (min max) pairs missing");
-    if (key == "end") {
-      line.expect_values(0);
-      const std::string& path = document_.path;
-      if (!has_name_) fail_at(path, b.line, "bone without a 'name'");
-      if (!has_direction_)
-        fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
-      if (!has_length_) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
-      // Here rather than only in the builder: :hierarchy names bones, and must not find the
-      // wrong one of two.
-      if (b.bone.name == "root" || index_.count(b.bone.name))
-        fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
-      index_.emplace(b.bone.name, int(document_.bones.size() - 1));
-      in_bone_ = false;
-    } else if (key == "id") {
+    if (key == "end") return end_bone(line, b);
+    bone_keyword(line, b.bone);
+  }
+
+  void begin_bone(const Line& line) {
+    if (line[0] != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(line[0]));
+    line.expect_values(0);
+    in_bone_ = true;
+    if (int(document_.bones.size()) >= max_skeleton_bones)
+      line.fail("more than " + std::to_string(max_skeleton_bones) + " bones");
+    document_.bones.emplace_back();
+    document_.bones.back().line = line.number();
+    has_name_ = has_direction_ = has_length_ = false;
+    limits_pending_ = 0;
+  }
+
+  void end_bone(const Line& line, const DocumentBone& b) {
+    line.expect_values(0);
+    const std::string& path = document_.path;
+    if (!has_name_) fail_at(path, b.line, "bone without a 'name'");
+    if (!has_direction_)
+      fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
+    if (!has_length_) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
+    // Here rather than only in the builder: :hierarchy names bones, and must not find the
+    // wrong one of two.
+    if (b.bone.name == "root" || index_.count(b.bone.name))
+      fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
+    index_.emplace(b.bone.name, int(document_.bones.size() - 1));
+    in_bone_ = false;
+  }
+
+  // A keyword line of the open bone, between `begin` and `end`.
+  void bone_keyword(const Line& line, Bone& bone) {
+    const std::string_view key = line[0];
+    if (key == "id") {
       line.expect_values(1);
-      b.bone.id = line.integer_at(1);
+      bone.id = line.integer_at(1);
     } else if (key == "name") {
       line.expect_values(1);
-      b.bone.name = line[1];
+      bone.name = line[1];
       has_name_ = true;
     } else if (key == "direction") {
       line.expect_values(3);
@@ -389,44 +399,48 @@ class AsfReader {
       // group others): its tip is its start, so it passes its parent's transform on.
       const Eigen::Vector3d d = line.vector_at(1);
       const double scale = d.cwiseAbs().maxCoeff();
-      b.bone.direction =
+      bone.direction =
           scale > 0 ? Eigen::Vector3d(d / scale).normalized() : Eigen::Vector3d::Zero();
       has_direction_ = true;
     } else if (key == "length") {
       line.expect_values(1);
-      b.bone.length = line.bounded_at(1);
-      if (b.bone.length < 0) line.fail("negative bone length");
+      bone.length = line.bounded_at(1);
+      if (bone.length < 0) line.fail("negative bone length");
       has_length_ = true;
     } else if (key == "axis") {
       line.expect_values(4);
-      b.bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians by the builder
-      if (!parse_axis_order(line[4], b.bone.axis_order))
+      bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians by the builder
+      if (!parse_axis_order(line[4], bone.axis_order))
         line.fail(quote(line[4]) + " is not an axis order like XYZ");
     } else if (key == "dof") {
-      if (line.size() < 2) line.fail("too few values for 'dof'");
-      if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
-      b.bone.dofs.clear();
-      for (int i = 1; i < line.size(); ++i) {
-        Dof dof;
-        if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
-        if (std::find(b.bone.dofs.begin(), b.bone.dofs.end(), dof) != b.bone.dofs.end())
-          line.fail("dof " + quote(line[i]) + " given twice");
-        b.bone.dofs.push_back(dof);
-      }
+      dofs(line, bone);
     } else if (key == "limits") {
-      if (b.bone.dofs.empty()) line.fail("'limits' before 'dof'");
-      if (!b.bone.limits.empty()) line.fail("second 'limits'");
+      if (bone.dofs.empty()) line.fail("'limits' before 'dof'");
+      if (!bone.limits.empty()) line.fail("second 'limits'");
       if (line.size() != 3) line.fail("a limits line holds one (min max) pair");
-      b.bone.limits.push_back(limit_pair(line, 1));
-      limits_pending_ = int(b.bone.dofs.size()) - 1;
+      bone.limits.push_back(limit_pair(line, 1));
+      limits_pending_ = int(bone.dofs.size()) - 1;
     } else if (key == "bodymass") {
       line.expect_values(1);
-      b.bone.body_mass = line.number_at(1);
+      bone.body_mass = line.number_at(1);
     } else if (key == "cofmass") {
       line.expect_values(1);
-      b.bone.center_of_mass = b.bone.direction * line.bounded_at(1);
+      bone.center_of_mass = bone.direction * line.bounded_at(1);
     } else {
       line.fail("unknown keyword " + quote(key) + " in bone data");
+    }
+  }
+
+  void dofs(const Line& line, Bone& bone) {
+    if (line.size() < 2) line.fail("too few values for 'dof'");
+    if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
+    bone.dofs.clear();
+    for (int i = 1; i < line.size(); ++i) {
+      Dof dof;
+      if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
+      if (std::find(bone.dofs.begin(), bone.dofs.end(), dof) != bone.dofs.end())
+        line.fail("dof " + quote(line[i]) + " given twice");
+      bone.dofs.push_back(dof);
     }
   }
 

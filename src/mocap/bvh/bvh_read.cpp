@@ -309,11 +309,19 @@ class BvhReader {
     motion.first_frame = 0;
     motion.channel_count = skeleton.channel_count;
     if (has_token()) fail(line_number(), "MOTION stands alone on its line");
+    const long long frames = frame_count(skeleton);
+    const int frames_line = line_number();
+    motion.frames_per_second = frame_rate();
+    frame_rows(skeleton, frames, frames_line, motion);
+    return motion;
+  }
 
+  // `Frames: N`, N checked against what a motion may hold.
+  long long frame_count(const Skeleton& skeleton) {
     if (!next_line()) fail(line_number(), "missing 'Frames:' after MOTION");
     const int frames_line = line_number();
     long long frames = 0;
-    std::string_view words[3];
+    std::string_view words[2];
     if (take_line(words, 2) != 2 || !equal_ignoring_case(words[0], "Frames:"))
       fail(frames_line, "expected 'Frames: N' after MOTION");
     if (!parse_number(words[1], frames) || frames < 0)
@@ -324,29 +332,37 @@ class BvhReader {
       fail(frames_line, "the motion is too long: more than " +
                             std::to_string(max_motion_values / skeleton.channel_count) +
                             " frames of " + std::to_string(skeleton.channel_count) + " channels");
+    return frames;
+  }
 
+  // `Frame Time: T` as frames per second, a near-whole rate made whole.
+  double frame_rate() {
     if (!next_line()) fail(line_number(), "missing 'Frame Time:' after 'Frames:'");
+    std::string_view words[3];
     if (take_line(words, 3) != 3 || !equal_ignoring_case(words[0], "Frame") ||
         !equal_ignoring_case(words[1], "Time:"))
       fail(line_number(), "expected 'Frame Time: SECONDS' after 'Frames:'");
     double frame_time = 0;
     if (!parse_number(words[2], frame_time) || !std::isfinite(frame_time) || !(frame_time > 0))
       fail(line_number(), quote(words[2]) + " is not a frame time in seconds");
-    motion.frames_per_second = 1.0 / frame_time;
+    double rate = 1.0 / frame_time;
     // `.0083333` means 120: a rate within 0.01% of a whole number is that number.
-    const double whole = std::round(motion.frames_per_second);
-    if (std::abs(motion.frames_per_second - whole) <= 1e-4 * whole)
-      motion.frames_per_second = whole;
+    const double whole = std::round(rate);
+    if (std::abs(rate - whole) <= 1e-4 * whole) rate = whole;
     // The rates --fps-in takes (motion.h): a Frame Time of 1e300 s is no more a capture than
     // --fps-in 1e-300, and would make a video of the motion last for ever.
-    if (!Motion::valid_frames_per_second(motion.frames_per_second)) {
+    if (!Motion::valid_frames_per_second(rate)) {
       std::string message = quote(words[2]) + " is not a frame time in seconds giving ";
       append_number(message, Motion::min_frames_per_second);
       message += " to ";
       append_number(message, Motion::max_frames_per_second);
       fail(line_number(), message + " frames per second");
     }
+    return rate;
+  }
 
+  // The `frames` rows of values after `Frame Time:` into `motion`, angles in radians.
+  void frame_rows(const Skeleton& skeleton, long long frames, int frames_line, Motion& motion) {
     std::vector<char> is_angle(std::size_t(skeleton.channel_count), 0);
     for (const Bone& bone : skeleton.bones)
       for (std::size_t d = 0; d < bone.dofs.size(); ++d)
@@ -367,15 +383,7 @@ class BvhReader {
       const std::size_t channels = std::size_t(skeleton.channel_count);
       const std::size_t values = count_tokens(line_, channels);
       if (values != channels) {
-        // A value that is no number says more than a count: "-" is what a row cut inside
-        // its last number ends with.
-        const std::string_view bad = first_non_number(line_, channels + 1);
-        const std::string why =
-            !bad.empty()
-                ? quote(bad) + " is not a number in frame " + std::to_string(row)
-                : std::string(values < channels ? "too few" : "too many") + " values in frame " +
-                      std::to_string(row) + ": expected " + std::to_string(channels) + ", found " +
-                      (values < channels ? std::to_string(values) : "more");
+        const std::string why = what_is_wrong_with_row(row, values, channels);
         // A file cut in its last row (a copy or a capture stopped early) loses that row.
         if (options_.lenient && values < channels && !next_line()) {
           warn(line, "the last frame row, cut short, is left out (" + why + ")");
@@ -391,18 +399,32 @@ class BvhReader {
       }
       ++row;
     }
-    if (row != frames) {
-      const std::string rows = "'Frames: " + std::to_string(frames) + "' but " +
-                               std::to_string(row) + " frame row" +
-                               (row == 1 ? " follows" : "s follow");
-      if (!options_.lenient || row == 0) fail(frames_line, rows);
-      const std::string missing = row + 1 == frames ? "frame " + std::to_string(row) + " is"
-                                                    : "frames " + std::to_string(row) + "-" +
-                                                          std::to_string(frames - 1) + " are";
-      warn(frames_line,
-           rows + ": " + missing + " missing, the motion ends at frame " + std::to_string(row - 1));
-    }
-    return motion;
+    if (row != frames) too_few_rows(frames, row, frames_line);
+  }
+
+  // Of the current row, which holds `values` of `channels` values.
+  std::string what_is_wrong_with_row(long long row, std::size_t values,
+                                     std::size_t channels) const {
+    // A value that is no number says more than a count: "-" is what a row cut inside its
+    // last number ends with.
+    const std::string_view bad = first_non_number(line_, channels + 1);
+    if (!bad.empty()) return quote(bad) + " is not a number in frame " + std::to_string(row);
+    return std::string(values < channels ? "too few" : "too many") + " values in frame " +
+           std::to_string(row) + ": expected " + std::to_string(channels) + ", found " +
+           (values < channels ? std::to_string(values) : "more");
+  }
+
+  // Fewer rows than `Frames:` gives: an error, or (lenient, with one row at least) a warning.
+  void too_few_rows(long long frames, long long rows, int frames_line) const {
+    const std::string given = "'Frames: " + std::to_string(frames) + "' but " +
+                              std::to_string(rows) + " frame row" +
+                              (rows == 1 ? " follows" : "s follow");
+    if (!options_.lenient || rows == 0) fail(frames_line, given);
+    const std::string missing = rows + 1 == frames ? "frame " + std::to_string(rows) + " is"
+                                                   : "frames " + std::to_string(rows) + "-" +
+                                                         std::to_string(frames - 1) + " are";
+    warn(frames_line,
+         given + ": " + missing + " missing, the motion ends at frame " + std::to_string(rows - 1));
   }
 
   // A warning at `line` (0: none), when they are collected.
