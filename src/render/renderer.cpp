@@ -530,6 +530,22 @@ struct Renderer::Impl {
   // too high above the floor to leave a visible mark. The blurred ones are computed into
   // the shadow map; the sharp ones are listed per tile for the floor shadows' shader.
   void prepare_shadows(const Scene& scene, const Plane& plane) {
+    // A body a quarter of the figure's height above the floor casts a shadow e times fainter
+    // than one touching it.
+    const double falloff = std::max(0.25 * tallest_above(scene, plane), 1e-6);
+    const Eigen::AlignedBox2d box = list_casters(scene, plane, falloff);
+    floor_shadow_program.use();
+    gl::Uniform1f(floor_shadow_uniforms.falloff, float(falloff));
+    shadow_tiles = 0;
+    if (caster_reach.empty()) return;
+    keep_sharp_casters(box.sizes().maxCoeff() / shadow_map_size);
+    fill_shadow_map(box, float(falloff));
+    const int tiles = tile_sharp_casters(box);
+    upload_sharp_casters(box, tiles);
+  }
+
+  // How far the highest capsule end of the scene is above the plane.
+  static double tallest_above(const Scene& scene, const Plane& plane) {
     const Eigen::Vector3d& up = plane.up;
     double tallest = 0.0;
     for (const Figure& figure : scene.figures) {
@@ -538,9 +554,13 @@ struct Renderer::Impl {
                             up.dot(capsule.end.cast<double>()) - plane.height});
       }
     }
-    // A body a quarter of the figure's height above the floor casts a shadow e times fainter
-    // than one touching it.
-    const double falloff = std::max(0.25 * tallest, 1e-6);
+    return tallest;
+  }
+
+  // Every caster into caster_start, caster_end and caster_reach (its footprint on the plane
+  // as far as its shadow reaches); returns the box of all footprints.
+  Eigen::AlignedBox2d list_casters(const Scene& scene, const Plane& plane, double falloff) {
+    const Eigen::Vector3d& up = plane.up;
     const double strength = scene.ground->shadow_strength;
     caster_start.clear();  // every caster, for now
     caster_end.clear();
@@ -572,14 +592,12 @@ struct Renderer::Impl {
                           {float(b.x()), float(b.y()), float(he), std::min(figure.opacity, 1.0f)});
       }
     }
-    floor_shadow_program.use();
-    const auto& u = floor_shadow_uniforms;
-    gl::Uniform1f(u.falloff, float(falloff));
-    shadow_tiles = 0;
-    if (caster_reach.empty()) return;
-    // Blurred casters to the map, the others kept (in order) for the exact lists.
-    const Eigen::Vector2d size = box.sizes();
-    const double texel = size.maxCoeff() / shadow_map_size;
+    return box;
+  }
+
+  // Blurred casters to map_caster_data (for the map of `texel` units a texel), the others
+  // kept, in order, for the exact lists.
+  void keep_sharp_casters(double texel) {
     map_caster_data.clear();
     std::size_t kept = 0;
     for (std::size_t i = 0; i < caster_reach.size(); ++i) {
@@ -596,10 +614,13 @@ struct Renderer::Impl {
       }
     }
     caster_reach.resize(kept);
-    fill_shadow_map(box, float(falloff));
+  }
 
-    // The finest tiling whose lists fit.
-    const int casters = int(kept);
+  // The sharp casters listed per tile of `box` into tile_lists and tile_casters, in the
+  // finest tiling whose lists fit; returns the tiles per side.
+  int tile_sharp_casters(const Eigen::AlignedBox2d& box) {
+    const Eigen::Vector2d size = box.sizes();
+    const int casters = int(caster_reach.size());
     int tiles = max_tiles_per_side;
     const auto tile_box = [&](int tiles, int tx, int ty) {
       const Eigen::Vector2d step = size / tiles;
@@ -622,6 +643,14 @@ struct Renderer::Impl {
       if (int(tile_casters.size()) <= max_tile_entries || tiles == 1) break;
     }
     tile_casters.resize((tile_casters.size() + 3) / 4 * 4, 0);
+    return tiles;
+  }
+
+  // The sharp casters and their tile lists to the floor shadows' uniforms.
+  void upload_sharp_casters(const Eigen::AlignedBox2d& box, int tiles) {
+    const auto& u = floor_shadow_uniforms;
+    const Eigen::Vector2d size = box.sizes();
+    const int casters = int(caster_reach.size());
     if (casters > 0) {
       gl::Uniform4fv(u.caster_start, casters, caster_start.data());
       gl::Uniform4fv(u.caster_end, casters, caster_end.data());
