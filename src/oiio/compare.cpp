@@ -166,32 +166,35 @@ std::vector<std::string> list_images(const std::string& directory) {
   return paths;
 }
 
-DirectoryComparison compare_directories(const std::string& expected_dir,
-                                        const std::string& actual_dir,
-                                        const DirectoryCompareOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  DirectoryComparison result;
-  result.expected_dir = expected_dir;
-  result.actual_dir = actual_dir;
-  result.thresholds = options.thresholds;
-  // Every path of either side, in order, with where it was found.
+namespace {
+
+// Every path of either side, in order: a pair for each, missing or added when one side
+// lacks it, to be compared (passed, for now) when both hold it.
+std::vector<PairResult> pair_paths(const std::string& expected_dir, const std::string& actual_dir) {
   std::map<std::string, int> sides;  // 1: expected, 2: actual, 3: both
   for (const std::string& path : list_images(expected_dir)) sides[path] |= 1;
   for (const std::string& path : list_images(actual_dir)) sides[path] |= 2;
+  std::vector<PairResult> pairs;
   for (const auto& [path, side] : sides) {
     PairResult pair;
     pair.relative_path = path;
     if (side == 1) pair.status = PairStatus::missing;
     if (side == 2) pair.status = PairStatus::added;
-    result.pairs.push_back(std::move(pair));
+    pairs.push_back(std::move(pair));
   }
+  return pairs;
+}
 
+// Compares the pairs on up to options.threads threads, each taking the next pair as it is
+// done, within the memory budget.
+void compare_pairs(const std::string& expected_dir, const std::string& actual_dir,
+                   const DirectoryCompareOptions& options, std::vector<PairResult>& pairs) {
   std::atomic<std::size_t> next{0};
   MemoryBudget budget(options.max_memory_bytes);
   const auto work = [&] {
     Storage storage;
-    for (std::size_t i = next++; i < result.pairs.size(); i = next++) {
-      PairResult& pair = result.pairs[i];
+    for (std::size_t i = next++; i < pairs.size(); i = next++) {
+      PairResult& pair = pairs[i];
       Reservation reservation(budget);  // given back after on_pair, with the images
       std::optional<OIIO::ImageBuf> expected, actual;
       const auto pair_started = std::chrono::steady_clock::now();
@@ -218,13 +221,13 @@ DirectoryComparison compare_directories(const std::string& expected_dir,
     }
   };
   const int threads = int(std::clamp<std::size_t>(std::size_t(std::max(options.threads, 1)), 1,
-                                                  std::max<std::size_t>(result.pairs.size(), 1)));
-  {
-    std::vector<std::jthread> workers;
-    for (int t = 1; t < threads; ++t) workers.emplace_back(work);
-    work();
-  }  // joined here
+                                                  std::max<std::size_t>(pairs.size(), 1)));
+  std::vector<std::jthread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+}  // the workers joined here
 
+void count_outcomes(DirectoryComparison& result) {
   for (const PairResult& pair : result.pairs) {
     switch (pair.status) {
       case PairStatus::passed:
@@ -242,6 +245,21 @@ DirectoryComparison compare_directories(const std::string& expected_dir,
         break;
     }
   }
+}
+
+}  // namespace
+
+DirectoryComparison compare_directories(const std::string& expected_dir,
+                                        const std::string& actual_dir,
+                                        const DirectoryCompareOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  DirectoryComparison result;
+  result.expected_dir = expected_dir;
+  result.actual_dir = actual_dir;
+  result.thresholds = options.thresholds;
+  result.pairs = pair_paths(expected_dir, actual_dir);
+  compare_pairs(expected_dir, actual_dir, options, result.pairs);
+  count_outcomes(result);
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

@@ -301,26 +301,15 @@ std::vector<Eigen::Vector3d> joint_path(int n, const PoseAt& pose_at, int joint)
   return path;
 }
 
-}  // namespace
-
-CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vector3d& up,
-                       std::span<const double> ground_heights, double figure_height,
-                       double frames_per_second, double aspect, double pad,
-                       const CameraOptions& options, const CameraSubject& subject) {
-  const int n = frame_count;
-  CameraPath path;
-  if (n == 0) return path;
-
-  Survey s = survey(n, pose_at, up, ground_heights, subject);
-  const int followed = followed_joint(n, pose_at, up, s, subject, figure_height);
-  std::vector<Eigen::Vector3d> centre =
-      followed == 0 ? std::move(s.root) : joint_path(n, pose_at, followed);
-  s.root = {};
-  const bool look_at = subject.look_at >= 0;
-
-  std::vector<Eigen::Vector3d>& targets = path.targets;
-  targets.resize(static_cast<std::size_t>(n));
-  if (look_at) {
+// Where the camera aims at each of the `n` frames: the --look-at joint, or the figure (the
+// followed joint's path `centre`, or the survey's box) at a fixed height above the floor.
+std::vector<Eigen::Vector3d> camera_targets(int n, const PoseAt& pose_at, const Eigen::Vector3d& up,
+                                            std::span<const double> ground_heights,
+                                            double frames_per_second, const CameraOptions& options,
+                                            const CameraSubject& subject, const Survey& s,
+                                            const std::vector<Eigen::Vector3d>& centre) {
+  std::vector<Eigen::Vector3d> targets(static_cast<std::size_t>(n));
+  if (subject.look_at >= 0) {
     // The joint itself, at its own height: a face seen from --distance stays in view.
     if (options.mode == CameraMode::follow) {
       const std::vector<Eigen::Vector3d> aim = joint_path(n, pose_at, subject.look_at);
@@ -351,6 +340,43 @@ CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vect
         horizontal(0.5 * (s.box.min + s.box.max), up) + up * (ground_heights[0] + 0.5 * s.extent);
     std::fill(targets.begin(), targets.end(), middle);
   }
+  return targets;
+}
+
+// The view's axes and lens for a camera looking from `azimuth` and `elevation` (degrees).
+ViewFrame view_frame(const Eigen::Vector3d& up, double azimuth, double elevation, double aspect,
+                     const CameraOptions& options, int followed) {
+  ViewFrame v;
+  v.back = view_direction(up, azimuth, elevation);
+  v.right = up.cross(view_direction(up, azimuth, 0.0)).normalized();
+  v.screen_up = screen_up(up, azimuth, v.back);
+  v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * view_margin;
+  v.tan_x = v.tan_y * aspect;
+  v.orthographic = options.orthographic;
+  v.first_bone = followed == 0 ? 0 : 1;
+  return v;
+}
+
+}  // namespace
+
+CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vector3d& up,
+                       std::span<const double> ground_heights, double figure_height,
+                       double frames_per_second, double aspect, double pad,
+                       const CameraOptions& options, const CameraSubject& subject) {
+  const int n = frame_count;
+  CameraPath path;
+  if (n == 0) return path;
+
+  Survey s = survey(n, pose_at, up, ground_heights, subject);
+  const int followed = followed_joint(n, pose_at, up, s, subject, figure_height);
+  std::vector<Eigen::Vector3d> centre =
+      followed == 0 ? std::move(s.root) : joint_path(n, pose_at, followed);
+  s.root = {};
+  const bool look_at = subject.look_at >= 0;
+
+  std::vector<Eigen::Vector3d>& targets = path.targets;
+  targets = camera_targets(n, pose_at, up, ground_heights, frames_per_second, options, subject, s,
+                           centre);
 
   // The way the figure faces: its body's, else its travel from the first frame to the last
   // (none when it stays put, or in a clip of one frame).
@@ -362,14 +388,7 @@ CameraPath camera_path(int frame_count, const PoseAt& pose_at, const Eigen::Vect
       options.azimuth_deg ? *options.azimuth_deg : view_azimuth_deg(options.view, forward, up);
   const double elevation =
       options.elevation_deg ? *options.elevation_deg : view_elevation_deg(options.view);
-  ViewFrame v;
-  v.back = view_direction(up, azimuth, elevation);
-  v.right = up.cross(view_direction(up, azimuth, 0.0)).normalized();
-  v.screen_up = screen_up(up, azimuth, v.back);
-  v.tan_y = std::tan(0.5 * options.fov_deg * degrees) * view_margin;
-  v.tan_x = v.tan_y * aspect;
-  v.orthographic = options.orthographic;
-  v.first_bone = followed == 0 ? 0 : 1;
+  const ViewFrame v = view_frame(up, azimuth, elevation, aspect, options, followed);
 
   // Orthographic: the eye where the perspective fit would put it, a figure height further
   // back, so that everything is well in front of it; the view's size is fitted instead.
