@@ -13,7 +13,6 @@
 #include "validators.h"
 
 namespace kinema::cli {
-
 namespace {
 
 bool is_asf(const std::string& path) {
@@ -74,38 +73,28 @@ std::vector<std::string> joint_list(const std::string& text) {
   return names;
 }
 
-}  // namespace
+// The command's values, as parsed.
+struct Options {
+  std::vector<std::string> inputs;
+  std::string output_path, joints;
+  std::optional<double> fps_reference, fps_motion;
+  AlignJob job;
+  bool quiet = false;
+};
 
-void add_align_command(CLI::App& app) {
-  struct Options {
-    std::vector<std::string> inputs;
-    std::string output_path, joints;
-    std::optional<double> fps_reference, fps_motion;
-    AlignJob job;
-    bool quiet = false;
-  };
-  auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "align",
-      "Find the time warp between two performances (dynamic time warping): for each frame of "
-      "REFERENCE, the frame of MOTION that matches it, as CSV for --map-file. The path DTW "
-      "finds is a staircase (frames held, frames skipped); it is made a smooth curve: "
-      "least-squares parabolas fitted every --smoothing seconds, joined by a monotone cubic "
-      "(Fritsch-Carlson), whose slope stays within 1/--max-speed to --max-speed. Monotone, "
-      "because a plain cubic spline overshoots at a held pose and would play frames "
-      "backwards; smooth, so that warp's slerp gives a motion without stutter");
-  cmd->add_option("INPUTS", o->inputs,
-                  "REFERENCE then MOTION, each a BVH file, joint positions (.npy or positions "
-                  "CSV, with --chain), or an ASF skeleton and its AMC; an AMC alone after the "
-                  "reference's pair shares its ASF. The two may have different skeletons with "
-                  "the same joint names")
-      ->required()
-      ->expected(2, 4);
-  cmd->add_option("-o,--output", o->output_path,
-                  "The warp as CSV: reference_frame,motion_frame in each motion's own frame "
-                  "numbers (AMC's, from 0 for BVH), one row per reference frame, after '#' "
-                  "lines with the cost and the settings; '-' writes it to standard output")
-      ->required();
+// The summary line: how far the motion is from the reference, on average and at most.
+void print_summary(const AlignSummary& s) {
+  char where[64];
+  std::snprintf(where, sizeof where, "%.2f s", s.largest_at_seconds);
+  std::fprintf(stderr,
+               "kinema align: %d reference frames; the motion is %s from the reference on "
+               "average, %s at most (reference frame %d, %s)\n",
+               s.frames, seconds(s.mean_offset_seconds).c_str(),
+               seconds(s.largest_offset_seconds).c_str(), s.largest_at_frame, where);
+}
+
+// What is compared, and the curve made of the match.
+void add_curve_options(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   std::string presets;
   for (const auto& [name, what] : align_presets())
     presets += (presets.empty() ? "" : "; ") + name + ": " + what;
@@ -135,12 +124,45 @@ void add_align_command(CLI::App& app) {
                   "Seconds between the curve's knots, and the reach of each knot's fit")
       ->check(number_in(0.001, 10.0))
       ->capture_default_str();
+}
+
+// The two motions' rates.
+void add_rate_options(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_option("--fps-reference", o->fps_reference,
                   "Frames per second of REFERENCE (default: what its file records, else 120)")
       ->check(frame_rate());
   cmd->add_option("--fps-motion", o->fps_motion,
                   "Frames per second of MOTION (default: what its file records, else 120)")
       ->check(frame_rate());
+}
+
+}  // namespace
+
+void add_align_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "align",
+      "Find the time warp between two performances (dynamic time warping): for each frame of "
+      "REFERENCE, the frame of MOTION that matches it, as CSV for --map-file. The path DTW "
+      "finds is a staircase (frames held, frames skipped); it is made a smooth curve: "
+      "least-squares parabolas fitted every --smoothing seconds, joined by a monotone cubic "
+      "(Fritsch-Carlson), whose slope stays within 1/--max-speed to --max-speed. Monotone, "
+      "because a plain cubic spline overshoots at a held pose and would play frames "
+      "backwards; smooth, so that warp's slerp gives a motion without stutter");
+  cmd->add_option("INPUTS", o->inputs,
+                  "REFERENCE then MOTION, each a BVH file, joint positions (.npy or positions "
+                  "CSV, with --chain), or an ASF skeleton and its AMC; an AMC alone after the "
+                  "reference's pair shares its ASF. The two may have different skeletons with "
+                  "the same joint names")
+      ->required()
+      ->expected(2, 4);
+  cmd->add_option("-o,--output", o->output_path,
+                  "The warp as CSV: reference_frame,motion_frame in each motion's own frame "
+                  "numbers (AMC's, from 0 for BVH), one row per reference frame, after '#' "
+                  "lines with the cost and the settings; '-' writes it to standard output")
+      ->required();
+  add_curve_options(cmd, o);
+  add_rate_options(cmd, o);
   cmd->add_flag("-q,--quiet", o->quiet, "No summary line");
   add_lenient_flag(*cmd);
   add_reading_options(*cmd);
@@ -166,15 +188,7 @@ void add_align_command(CLI::App& app) {
       rethrow_naming_option(e);
     }
     print_warnings(result.warnings);
-    if (o->quiet) return;
-    const AlignSummary& s = result.summary;
-    char where[64];
-    std::snprintf(where, sizeof where, "%.2f s", s.largest_at_seconds);
-    std::fprintf(stderr,
-                 "kinema align: %d reference frames; the motion is %s from the reference on "
-                 "average, %s at most (reference frame %d, %s)\n",
-                 s.frames, seconds(s.mean_offset_seconds).c_str(),
-                 seconds(s.largest_offset_seconds).c_str(), s.largest_at_frame, where);
+    if (!o->quiet) print_summary(result.summary);
   });
 }
 

@@ -182,30 +182,22 @@ std::string output_key(const render::RenderJob& job) {
   return fs::path(name).lexically_normal().string();
 }
 
-// Every job of the manifest, each checked as far as it can be without reading its clip
-// (but for the first bytes of a line's one file, clip_paths, and a line whose one output
-// name must be one frame: check_single_file_output).
-// `defaults` and `warp` are the options of batch's command line. InputError
-// "manifest:line: what is wrong" at the first bad line.
-std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions& defaults,
-                                    const WarpRequest& warp) {
-  const std::vector<CsvRecord> records = parse_csv(read_file(path), path);
-  if (records.empty())
-    fail_at(path, 0,
-            "no header row (skeleton,motion,output, or skeleton,output for BVH files, and "
-            "options, e.g. size,camera)");
-
-  const std::vector<std::string> options = option_columns();
-  // An option's dashes may be written as underscores (bvh_translation, png_level).
-  CsvRecord header = records.front();
-  for (std::string& column : header.cells) std::replace(column.begin(), column.end(), '_', '-');
+// The cells reach system calls as C strings: "victim\0.png" would name "victim".
+void refuse_nul_cells(const std::string& path, const std::vector<CsvRecord>& records) {
   for (const CsvRecord& record : records) {
-    // The cells reach system calls as C strings: "victim\0.png" would name "victim".
     for (const std::string& cell : record.cells) {
       if (cell.find('\0') != std::string::npos)
         fail_at(path, record.line, "a cell holds a NUL byte (" + quote(cell, 40) + ")");
     }
   }
+}
+
+// The header row, an option's underscores made dashes (bvh_translation, png_level): every
+// column known and named once, the output and a clip column among them.
+CsvRecord manifest_header(const std::string& path, const CsvRecord& first,
+                          const std::vector<std::string>& options) {
+  CsvRecord header = first;
+  for (std::string& column : header.cells) std::replace(column.begin(), column.end(), '_', '-');
   std::set<std::string> seen;
   for (const std::string& column : header.cells) {
     if (column.empty()) fail_at(path, header.line, "a column without a name in the header");
@@ -227,11 +219,122 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     fail_at(path, header.line,
             "the header has neither a 'skeleton' nor a 'motion' column (a line names an ASF "
             "skeleton and its AMC motion, or one BVH file in either)");
+  return header;
+}
 
+// A line's cells: its clip's files (paths from the manifest's directory) and its options as
+// command-line arguments.
+struct LineCells {
+  std::string skeleton, motion;
+  std::vector<std::string> motions;    // the 'motions' cell's files
+  std::vector<std::string> arguments;  // --name=value, in the columns' order
+};
+
+LineCells line_cells(const std::string& path, const CsvRecord& header, const CsvRecord& record) {
   const fs::path directory = fs::path(path).parent_path();
   const auto from_manifest = [&](const std::string& cell) {
     return fs::path(cell).is_absolute() || directory.empty() ? cell : (directory / cell).string();
   };
+  LineCells line;
+  for (std::size_t c = 0; c < header.cells.size(); ++c) {
+    const std::string& column = header.cells[c];
+    const std::string& cell = record.cells[c];
+    if (column == output_column && cell.empty())
+      fail_at(path, record.line, "the 'output' cell is empty (it is required)");
+    if (column == skeleton_column) {
+      if (!cell.empty()) line.skeleton = from_manifest(cell);
+    } else if (column == motion_column) {
+      if (!cell.empty()) line.motion = from_manifest(cell);
+    } else if (column == motions_column) {
+      std::string file;
+      for (const char c : cell + ";") {
+        if (c != ';') {
+          file += c;
+        } else if (!file.empty()) {
+          line.motions.push_back(from_manifest(file));
+          file.clear();
+        }
+      }
+    } else if (!cell.empty()) {
+      // The --name=value form: a value may start with '-' or hold spaces.
+      line.arguments.push_back("--" + column + "=" +
+                               (column == output_column ? from_manifest(cell) : cell));
+    }
+  }
+  return line;
+}
+
+// The line's warp, when it names one, replaces the command line's `warp`.
+WarpRequest line_warp(const WarpRequest& warp, const WarpOptions& line_options) {
+  WarpRequest choice = warp;
+  const WarpRequest own = warp_choice(line_options);
+  if (own.requested()) {
+    choice.kind = own.kind;
+    choice.map = own.map;
+    choice.map_file = own.map_file;
+    choice.speed = own.speed;
+    choice.fps = own.fps;
+  }
+  if (own.fps_in) choice.fps_in = own.fps_in;
+  return choice;
+}
+
+// The job of one line, its options parsed over `job` (the command line's) and checked as far
+// as they can be without reading its clip. InputError without the line; `output_lines` (an
+// output_key's line) tells two lines writing the same files.
+BatchJob line_job(int line, LineCells cells, RenderOptions job, const WarpRequest& warp,
+                  const SceneChoice& scene, std::map<std::string, int>& output_lines) {
+  if (!cells.motions.empty() && (!cells.skeleton.empty() || !cells.motion.empty()))
+    throw InputError(
+        "a line names its motions in the 'motions' cell or its clip in the skeleton and "
+        "motion cells, not both");
+  // One motion in the 'motions' cell is a line as any other.
+  const std::vector<render::SceneInput> named = pair_motion_files(cells.motions);
+  if (named.size() == 1) {
+    std::tie(cells.skeleton, cells.motion) =
+        std::pair(named[0].skeleton_path, named[0].motion_path);
+    cells.motions.clear();
+  }
+  if (cells.motions.empty())
+    std::tie(job.skeleton_path, job.motion_path) =
+        clip_paths(cells.skeleton, cells.motion, job.chain);
+  BatchJob batch_job{line, make_render_job(job, warp), std::nullopt};
+  if (!cells.motions.empty()) batch_job.scene = make_scene_job(cells.motions, scene, batch_job.job);
+  // The format and alpha checks on the first frame's name, before any job runs, and a
+  // name without a %d field for one frame only (otherwise the %d field is checked when
+  // the motion says how many frames there are). A video's options were checked by
+  // make_render_job.
+  if (!batch_job.job.video()) {
+    render::check_output_pattern(batch_job.job.output_pattern, 1, 1,
+                                 batch_job.job.clip.transparent);
+    // A scene's frames are counted once its motions are read (SceneJob::run checks).
+    if (!has_frame_field(batch_job.job.output_pattern) && !batch_job.scene)
+      check_single_file_output(batch_job.job);
+  }
+  // Two lines writing the same files would overwrite each other's, unannounced.
+  const auto [earlier, first] = output_lines.emplace(output_key(batch_job.job), line);
+  if (!first) {
+    throw InputError("output " + quote(batch_job.job.output_pattern) + " is also line " +
+                     std::to_string(earlier->second) +
+                     "'s: the two jobs would write the same files");
+  }
+  return batch_job;
+}
+
+// Every job of the manifest, each checked as far as it can be without reading its clip
+// (but for the first bytes of a line's one file, clip_paths, and a line whose one output
+// name must be one frame: check_single_file_output).
+// `defaults` and `warp` are the options of batch's command line. InputError
+// "manifest:line: what is wrong" at the first bad line.
+std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions& defaults,
+                                    const WarpRequest& warp) {
+  const std::vector<CsvRecord> records = parse_csv(read_file(path), path);
+  if (records.empty())
+    fail_at(path, 0,
+            "no header row (skeleton,motion,output, or skeleton,output for BVH files, and "
+            "options, e.g. size,camera)");
+  refuse_nul_cells(path, records);
+  const CsvRecord header = manifest_header(path, records.front(), option_columns());
   std::vector<BatchJob> jobs;
   std::map<std::string, int> output_lines;  // output_key -> the line that writes it
   for (std::size_t r = 1; r < records.size(); ++r) {
@@ -248,90 +351,147 @@ std::vector<BatchJob> read_manifest(const std::string& path, const RenderOptions
     add_render_options(app, job, job_warp, /*with_output=*/true);
     SceneChoice scene;
     add_scene_options(app, scene, /*with_more=*/false);
-    std::vector<std::string> arguments, motions;
-    std::string skeleton, motion;
-    for (std::size_t c = 0; c < header.cells.size(); ++c) {
-      const std::string& column = header.cells[c];
-      const std::string& cell = record.cells[c];
-      if (column == output_column && cell.empty())
-        fail_at(path, record.line, "the 'output' cell is empty (it is required)");
-      if (column == skeleton_column) {
-        if (!cell.empty()) skeleton = from_manifest(cell);
-      } else if (column == motion_column) {
-        if (!cell.empty()) motion = from_manifest(cell);
-      } else if (column == motions_column) {
-        std::string file;
-        for (const char c : cell + ";") {
-          if (c != ';') {
-            file += c;
-          } else if (!file.empty()) {
-            motions.push_back(from_manifest(file));
-            file.clear();
-          }
-        }
-      } else if (!cell.empty()) {
-        // The --name=value form: a value may start with '-' or hold spaces.
-        arguments.push_back("--" + column + "=" +
-                            (column == output_column ? from_manifest(cell) : cell));
-      }
-    }
+    LineCells cells = line_cells(path, header, record);
     try {
-      std::reverse(arguments.begin(), arguments.end());  // CLI11 takes them last first
-      app.parse(arguments);
+      std::reverse(cells.arguments.begin(), cells.arguments.end());  // CLI11 takes them last first
+      app.parse(cells.arguments);
     } catch (const CLI::ParseError& e) {
       fail_at(path, record.line, usage_message(app, e));
     }
-    // The line's warp, when it names one, replaces the command line's.
-    WarpRequest choice = warp;
-    const WarpRequest own = warp_choice(job_warp);
-    if (own.requested()) {
-      choice.kind = own.kind;
-      choice.map = own.map;
-      choice.map_file = own.map_file;
-      choice.speed = own.speed;
-      choice.fps = own.fps;
-    }
-    if (own.fps_in) choice.fps_in = own.fps_in;
     try {
-      if (!motions.empty() && (!skeleton.empty() || !motion.empty()))
-        throw InputError(
-            "a line names its motions in the 'motions' cell or its clip in the skeleton and "
-            "motion cells, not both");
-      // One motion in the 'motions' cell is a line as any other.
-      const std::vector<render::SceneInput> named = pair_motion_files(motions);
-      if (named.size() == 1) {
-        std::tie(skeleton, motion) = std::pair(named[0].skeleton_path, named[0].motion_path);
-        motions.clear();
-      }
-      if (motions.empty())
-        std::tie(job.skeleton_path, job.motion_path) = clip_paths(skeleton, motion, job.chain);
-      BatchJob batch_job{int(record.line), make_render_job(job, choice), std::nullopt};
-      if (!motions.empty()) batch_job.scene = make_scene_job(motions, scene, batch_job.job);
-      // The format and alpha checks on the first frame's name, before any job runs, and a
-      // name without a %d field for one frame only (otherwise the %d field is checked when
-      // the motion says how many frames there are). A video's options were checked by
-      // make_render_job.
-      if (!batch_job.job.video()) {
-        render::check_output_pattern(batch_job.job.output_pattern, 1, 1,
-                                     batch_job.job.clip.transparent);
-        // A scene's frames are counted once its motions are read (SceneJob::run checks).
-        if (!has_frame_field(batch_job.job.output_pattern) && !batch_job.scene)
-          check_single_file_output(batch_job.job);
-      }
-      // Two lines writing the same files would overwrite each other's, unannounced.
-      const auto [earlier, first] = output_lines.emplace(output_key(batch_job.job), record.line);
-      if (!first) {
-        throw InputError("output " + quote(batch_job.job.output_pattern) + " is also line " +
-                         std::to_string(earlier->second) +
-                         "'s: the two jobs would write the same files");
-      }
-      jobs.push_back(std::move(batch_job));
+      jobs.push_back(line_job(record.line, std::move(cells), job, line_warp(warp, job_warp), scene,
+                              output_lines));
     } catch (const InputError& e) {
       fail_at(path, record.line, e.what());
     }
   }
   return jobs;
 }
+
+// Jobs in turn rather than in blocks (frames go in blocks, shard.h): neighbouring lines of
+// a manifest tend to be alike (one subject's clips, one long take split up), so taking
+// every N-th spreads the long ones over the shards; and a line appended to the manifest
+// leaves every other job in its shard, so re-submitting resumes. The other shards' clips
+// are let go.
+std::vector<BatchJob*> jobs_of_shard(std::vector<BatchJob>& all, const Shard& shard) {
+  std::vector<BatchJob*> mine;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (int(k % std::size_t(shard.count)) == shard.index)
+      mine.push_back(&all[k]);
+    else
+      all[k].job.source.reset();
+  }
+  return mine;
+}
+
+// Runs a shard's jobs one after another and says how each went: a progress line on a
+// terminal, a line per job, the totals at the end. One renderer, so one OpenGL context, for
+// every job: its framebuffers are made again only when the size changes. A context per
+// job, or a process per job, costs more (bench/RESULTS.md, "kinema batch: one renderer").
+class BatchRunner {
+ public:
+  BatchRunner(const std::string& manifest_path, const RunOptions& options, int job_count)
+      : manifest_(escape_for_terminal(manifest_path)),
+        options_(options),
+        job_count_(job_count),
+        progress_(!options.quiet && ::isatty(STDERR_FILENO)) {}
+
+  // Job `j` (from 0); a failure is printed and counted, and the next job starts afresh.
+  void run(BatchJob& job, int j) {
+    const render::JobRun run = job_run(j);
+    try {
+      const render::JobSummary summary =
+          job.scene ? job.scene->run(renderer_, run) : job.job.run(renderer_, run);
+      frames_before_ += summary.frames_written;
+      bytes_ += summary.bytes_written;
+      skipped_ += summary.skipped;
+      if (!options_.quiet) print_done(job, summary);
+    } catch (const std::exception& e) {
+      // Anything one job's input or output can do to it.
+      clear_progress();
+      const auto* input_error = dynamic_cast<const InputError*>(&e);
+      const std::string message = input_error ? message_naming_option(*input_error) : e.what();
+      std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest_.c_str(), job.line,
+                   escape_for_terminal(with_option_hint(message)).c_str());
+      ++failed_;
+    }
+  }
+
+  // The totals, unless quiet; `shard` named when the run was sharded.
+  void finish(const Shard& shard) {
+    clear_progress();
+    if (options_.quiet) return;
+    const double elapsed = seconds_since(started_);
+    std::string part;
+    if (failed_) part += ", " + std::to_string(failed_) + " failed";
+    if (!options_.shard.empty())
+      part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+    if (skipped_) part += ", skipped " + counted(skipped_, "frame") + " that existed";
+    std::fprintf(stderr,
+                 "kinema: batch: %d of %s done, %s in %.1f s, %.1f frames/s, "
+                 "%.1f KB/frame%s\n",
+                 job_count_ - failed_, counted(job_count_, "job").c_str(),
+                 counted(frames_before_, "frame").c_str(), elapsed,
+                 frames_before_ / std::max(elapsed, 1e-9),
+                 double(bytes_) / 1000.0 / std::max(frames_before_, 1LL), part.c_str());
+  }
+
+  int failed() const { return failed_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  static double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+
+  void clear_progress() const {
+    if (progress_) std::fprintf(stderr, "\r%*s\r", 72, "");
+  }
+
+  render::JobRun job_run(int j) {
+    render::JobRun run;
+    run.warn = [](const std::string& warning) { print_warnings({warning}); };
+    run.gl = to_gl_backend(options_.gl);
+    run.threads = options_.threads;
+    run.started = [this](int frames_to_render) { job_frames_ = frames_to_render; };
+    if (progress_)
+      run.progress = [this, j](const render::SequenceProgress& now) { report(j, now); };
+    return run;
+  }
+
+  // The progress line, at most four times a second.
+  void report(int j, const render::SequenceProgress& now) {
+    if (seconds_since(last_report_) <= 0.25) return;
+    last_report_ = Clock::now();
+    const long long frames = frames_before_ + now.frames_written;
+    std::fprintf(stderr, "\rkinema: job %d/%d  frame %d/%d  %s  %.1f frames/s   ", j + 1,
+                 job_count_, now.frames_written, job_frames_, counted(frames, "frame").c_str(),
+                 frames / std::max(seconds_since(started_), 1e-9));
+    std::fflush(stderr);
+  }
+
+  void print_done(const BatchJob& job, const render::JobSummary& summary) const {
+    clear_progress();
+    const std::string part = job.job.skip_existing
+                                 ? ", skipped " + std::to_string(summary.skipped) + " that existed"
+                                 : "";
+    std::fprintf(stderr, "kinema: %s:%d: wrote %s (%dx%d) to %s in %.1f s%s\n", manifest_.c_str(),
+                 job.line, counted(summary.frames_written, "frame").c_str(), job.job.clip.width,
+                 job.job.clip.height, escape_for_terminal(job.job.output_pattern).c_str(),
+                 summary.seconds, part.c_str());
+  }
+
+  const std::string manifest_;
+  const RunOptions& options_;
+  const int job_count_;
+  const bool progress_;
+  const Clock::time_point started_ = Clock::now();
+  Clock::time_point last_report_ = started_;
+  long long frames_before_ = 0, bytes_ = 0, skipped_ = 0;  // of the jobs finished
+  int failed_ = 0, job_frames_ = 0;
+  std::unique_ptr<render::Renderer> renderer_;
+};
 
 }  // namespace
 
@@ -367,100 +527,16 @@ void add_batch_command(CLI::App& app) {
     const int jobs = resolve_jobs(o->run);
     std::vector<BatchJob> all = read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
     if (!worker && jobs > 1) return run_as_workers(o->run, WorkerSplit::in_turn, jobs);
-    // Jobs in turn rather than in blocks (frames go in blocks, shard.h): neighbouring lines
-    // of a manifest tend to be alike (one subject's clips, one long take split up), so
-    // taking every N-th spreads the long ones over the shards; and a line appended to the
-    // manifest leaves every other job in its shard, so re-submitting resumes.
-    std::vector<BatchJob*> mine;
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      if (int(k % std::size_t(shard.count)) == shard.index)
-        mine.push_back(&all[k]);
-      else
-        all[k].job.source.reset();
-    }
+    const std::vector<BatchJob*> mine = jobs_of_shard(all, shard);
     const int job_count = int(mine.size());
     jobs_total = job_count;
-
-    const std::string manifest = escape_for_terminal(o->manifest_path);
-    const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
-    const auto started = std::chrono::steady_clock::now();
-    auto last_report = started;
-    const auto seconds_since = [](auto t) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    };
-    const auto clear_progress = [&] {
-      if (progress) std::fprintf(stderr, "\r%*s\r", 72, "");
-    };
-    long long frames_before = 0, bytes = 0, skipped = 0;  // of the jobs finished
-    int failed = 0, job_frames = 0;
-    // One renderer, so one OpenGL context, for every job: its framebuffers are made again
-    // only when the size changes. A context per job, or a process per job, costs more
-    // (bench/RESULTS.md, "kinema batch: one renderer").
-    std::unique_ptr<render::Renderer> renderer;
+    BatchRunner runner(o->manifest_path, o->run, job_count);
     for (int j = 0; j < job_count; ++j) {
-      BatchJob& job = *mine[std::size_t(j)];
-      render::JobRun run;
-      run.warn = [](const std::string& warning) { print_warnings({warning}); };
-      run.gl = to_gl_backend(o->run.gl);
-      run.threads = o->run.threads;
-      run.started = [&](int frames_to_render) { job_frames = frames_to_render; };
-      if (progress) {
-        run.progress = [&](const render::SequenceProgress& now) {
-          if (seconds_since(last_report) <= 0.25) return;
-          last_report = std::chrono::steady_clock::now();
-          const long long frames = frames_before + now.frames_written;
-          std::fprintf(stderr, "\rkinema: job %d/%d  frame %d/%d  %s  %.1f frames/s   ", j + 1,
-                       job_count, now.frames_written, job_frames, counted(frames, "frame").c_str(),
-                       frames / std::max(seconds_since(started), 1e-9));
-          std::fflush(stderr);
-        };
-      }
-      try {
-        const render::JobSummary summary =
-            job.scene ? job.scene->run(renderer, run) : job.job.run(renderer, run);
-        frames_before += summary.frames_written;
-        bytes += summary.bytes_written;
-        skipped += summary.skipped;
-        if (!o->run.quiet) {
-          clear_progress();
-          const std::string part =
-              job.job.skip_existing
-                  ? ", skipped " + std::to_string(summary.skipped) + " that existed"
-                  : "";
-          std::fprintf(stderr, "kinema: %s:%d: wrote %s (%dx%d) to %s in %.1f s%s\n",
-                       manifest.c_str(), job.line, counted(summary.frames_written, "frame").c_str(),
-                       job.job.clip.width, job.job.clip.height,
-                       escape_for_terminal(job.job.output_pattern).c_str(), summary.seconds,
-                       part.c_str());
-        }
-      } catch (const std::exception& e) {
-        // Anything one job's input or output can do to it; the next job starts afresh.
-        clear_progress();
-        const auto* input_error = dynamic_cast<const InputError*>(&e);
-        const std::string message = input_error ? message_naming_option(*input_error) : e.what();
-        std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest.c_str(), job.line,
-                     escape_for_terminal(with_option_hint(message)).c_str());
-        ++failed;
-      }
+      runner.run(*mine[std::size_t(j)], j);
       ++jobs_finished;
     }
-    clear_progress();
-    if (!o->run.quiet) {
-      const double elapsed = seconds_since(started);
-      std::string part;
-      if (failed) part += ", " + std::to_string(failed) + " failed";
-      if (!o->run.shard.empty())
-        part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
-      if (skipped) part += ", skipped " + counted(skipped, "frame") + " that existed";
-      std::fprintf(stderr,
-                   "kinema: batch: %d of %s done, %s in %.1f s, %.1f frames/s, "
-                   "%.1f KB/frame%s\n",
-                   job_count - failed, counted(job_count, "job").c_str(),
-                   counted(frames_before, "frame").c_str(), elapsed,
-                   frames_before / std::max(elapsed, 1e-9),
-                   double(bytes) / 1000.0 / std::max(frames_before, 1LL), part.c_str());
-    }
-    if (failed) exit_status = 1;
+    runner.finish(shard);
+    if (runner.failed()) exit_status = 1;
   });
 }
 

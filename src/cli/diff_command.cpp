@@ -16,20 +16,13 @@
 #include "validators.h"
 
 namespace kinema::cli {
+namespace {
 
-void add_diff_command(CLI::App& app) {
-  auto o = std::make_shared<DiffJob>();
-  CLI::App* cmd = app.add_subcommand(
-      "diff",
-      "Compare two images, or two directories of images by relative path, with idiff's "
-      "thresholds. An RGB image against an RGBA one compares the colour channels. Exit status: "
-      "0 pass (a warning too), 1 fail, 2 bad input. idiff differs: 0 pass, 1 warning, 2 fail, "
-      "3 and more bad input (3: sizes differ, 4: a file cannot be read)");
+// The thresholds, idiff's: when a channel value fails or warns, and when an image does.
+void add_threshold_options(CLI::App* cmd, const std::shared_ptr<DiffJob>& o) {
   // Channel values compare as 0..1, so a threshold outside that is a typing error (--fail 2
   // for 2 levels of 255 would pass everything).
   const CLI::Validator threshold = number_in(0.0, 1.0);
-  cmd->add_option("A", o->a_path, "Expected image, or directory of expected images")->required();
-  cmd->add_option("B", o->b_path, "Actual image, or directory of actual images")->required();
   cmd->add_option("--fail", o->thresholds.fail,
                   "A channel value fails when it differs by more than this (0..1)")
       ->check(threshold)
@@ -55,6 +48,10 @@ void add_diff_command(CLI::App& app) {
                   "WARN when a warning value differs by more than this (0..1), even within "
                   "--warnpercent (default: no limit)")
       ->check(threshold);
+}
+
+// The outputs and what a comparison of directories does besides comparing.
+void add_report_options(CLI::App* cmd, const std::shared_ptr<DiffJob>& o) {
   cmd->add_option("-o,--output", o->output_path,
                   "Two images: write a difference image: B as a grey ghost, differences "
                   "amplified 4x, values over --fail in magenta");
@@ -75,6 +72,22 @@ void add_diff_command(CLI::App& app) {
                   "Directories: pairs compared at once (default: the CPUs this process may use)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+}
+
+}  // namespace
+
+void add_diff_command(CLI::App& app) {
+  auto o = std::make_shared<DiffJob>();
+  CLI::App* cmd = app.add_subcommand(
+      "diff",
+      "Compare two images, or two directories of images by relative path, with idiff's "
+      "thresholds. An RGB image against an RGBA one compares the colour channels. Exit status: "
+      "0 pass (a warning too), 1 fail, 2 bad input. idiff differs: 0 pass, 1 warning, 2 fail, "
+      "3 and more bad input (3: sizes differ, 4: a file cannot be read)");
+  cmd->add_option("A", o->a_path, "Expected image, or directory of expected images")->required();
+  cmd->add_option("B", o->b_path, "Actual image, or directory of actual images")->required();
+  add_threshold_options(cmd, o);
+  add_report_options(cmd, o);
   cmd->callback([o] {
     try {
       o->resolve();  // before anything is compared or written, and before OpenImageIO is loaded

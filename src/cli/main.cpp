@@ -36,13 +36,9 @@ int main(int argc, char** argv) { return with_stdout_checked(run(argc, argv)); }
 
 namespace {
 
-int run(int argc, char** argv) {
-  kinema::cli::handle_interruptions();
-  kinema::cli::program_arguments.assign(argv, argv + argc);
-  // Named here: CLI11 would take argv[0], the build path, for the usage lines.
-  CLI::App app{"kinema: Acclaim ASF/AMC and BVH motion capture to images, without a display",
-               "kinema"};
-  app.require_subcommand(1);
+// What the program takes before or after any command: --version, --max-input-size (its
+// text into `max_input_size`, which must outlive the parse).
+void add_program_options(CLI::App& app, std::string& max_input_size) {
   app.set_version_flag("--version", [] {
     std::string backends;
     for (kinema::render::GlBackend b : kinema::render::built_gl_backends())
@@ -52,7 +48,6 @@ int run(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   // Accepted before or after the command's name.
   app.fallthrough();
-  std::string max_input_size;
   app.add_option("--max-input-size", max_input_size,
                  "Refuse input files larger than this: bytes, or with K, M, G (default 2G)")
       ->each([](const std::string& text) {
@@ -62,6 +57,10 @@ int run(int argc, char** argv) {
                                      " is not a size such as 4096, 500M or 4G");
         kinema::set_max_input_bytes(bytes);
       });
+}
+
+// Every command, in the order --help lists them.
+void add_commands(CLI::App& app) {
   kinema::cli::add_help_command(app);
   kinema::cli::add_info_command(app);
   kinema::cli::add_positions_command(app);
@@ -73,6 +72,18 @@ int run(int argc, char** argv) {
   kinema::cli::add_convert_command(app);
   kinema::cli::add_still_command(app);
   kinema::cli::add_align_command(app);
+}
+
+int run(int argc, char** argv) {
+  kinema::cli::handle_interruptions();
+  kinema::cli::program_arguments.assign(argv, argv + argc);
+  // Named here: CLI11 would take argv[0], the build path, for the usage lines.
+  CLI::App app{"kinema: Acclaim ASF/AMC and BVH motion capture to images, without a display",
+               "kinema"};
+  app.require_subcommand(1);
+  std::string max_input_size;
+  add_program_options(app, max_input_size);
+  add_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -30,6 +30,42 @@ struct Options {
   SceneChoice scene;
 };
 
+// What a video run wrote (or that it skipped the video that was there).
+void print_video_summary(const render::VideoOptions& video, const render::RenderJob& job,
+                         const render::JobSummary& summary) {
+  const int done = summary.frames_written;
+  if (summary.skipped) {
+    std::fprintf(stderr, "kinema: %s exists; skipped it (--skip-existing)\n",
+                 escape_for_terminal(video.path).c_str());
+    return;
+  }
+  const double rate = video.frames_per_second;
+  std::fprintf(stderr,
+               "kinema: wrote %s (%s, %dx%d, %s at %g frames/s, %.3f s) in %.1f s, %.1f "
+               "frames/s, %.1f KB\n",
+               escape_for_terminal(video.path).c_str(), render::video_format_name(video.format),
+               job.clip.width, job.clip.height, counted(done, "frame").c_str(), rate, done / rate,
+               summary.seconds, done / std::max(summary.seconds, 1e-9),
+               double(summary.bytes_written) / 1000.0);
+}
+
+// What a run of frames wrote; `shard` named when the run was sharded.
+void print_frames_summary(const render::RenderJob& job, const render::JobSummary& summary,
+                          const std::optional<Shard>& shard) {
+  const int done = summary.frames_written;
+  const double elapsed = summary.seconds;
+  std::string part;
+  if (shard) part += ", shard " + std::to_string(shard->index) + "/" + std::to_string(shard->count);
+  if (job.skip_existing) part += ", skipped " + std::to_string(summary.skipped) + " that existed";
+  std::fprintf(stderr,
+               "kinema: wrote %s (%dx%d) to %s in %.1f s, %.1f frames/s, "
+               "%.1f KB/frame%s\n",
+               counted(done, "frame").c_str(), job.clip.width, job.clip.height,
+               escape_for_terminal(job.output_pattern).c_str(), elapsed,
+               done / std::max(elapsed, 1e-9),
+               double(summary.bytes_written) / 1000.0 / std::max(done, 1), part.c_str());
+}
+
 }  // namespace
 
 void add_render_command(CLI::App& app) {
@@ -88,39 +124,12 @@ void add_render_command(CLI::App& app) {
     } catch (const InputError& e) {
       rethrow_naming_option(e);
     }
-    const int done = summary.frames_written;
-    const long long bytes = summary.bytes_written;
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
     if (!o->run.quiet && video) {
-      if (summary.skipped) {
-        std::fprintf(stderr, "kinema: %s exists; skipped it (--skip-existing)\n",
-                     escape_for_terminal(video->path).c_str());
-        return;
-      }
-      const double rate = video->frames_per_second;
-      std::fprintf(stderr,
-                   "kinema: wrote %s (%s, %dx%d, %s at %g frames/s, %.3f s) in %.1f s, %.1f "
-                   "frames/s, %.1f KB\n",
-                   escape_for_terminal(video->path).c_str(),
-                   render::video_format_name(video->format), job.clip.width, job.clip.height,
-                   counted(done, "frame").c_str(), rate, done / rate, summary.seconds,
-                   done / std::max(summary.seconds, 1e-9), double(bytes) / 1000.0);
+      print_video_summary(*video, job, summary);
     } else if (!o->run.quiet) {
-      const double elapsed = summary.seconds;
-      std::string part;
-      if (!o->run.shard.empty()) {
-        part +=
-            ", shard " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count);
-      }
-      if (job.skip_existing)
-        part += ", skipped " + std::to_string(summary.skipped) + " that existed";
-      std::fprintf(stderr,
-                   "kinema: wrote %s (%dx%d) to %s in %.1f s, %.1f frames/s, "
-                   "%.1f KB/frame%s\n",
-                   counted(done, "frame").c_str(), job.clip.width, job.clip.height,
-                   escape_for_terminal(job.output_pattern).c_str(), elapsed,
-                   done / std::max(elapsed, 1e-9), double(bytes) / 1000.0 / std::max(done, 1),
-                   part.c_str());
+      print_frames_summary(job, summary,
+                           o->run.shard.empty() ? std::nullopt : std::optional(run.shard));
     }
   });
 }

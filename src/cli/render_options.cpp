@@ -15,8 +15,10 @@
 #include "validators.h"
 
 namespace kinema::cli {
+namespace {
 
-void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool with_output) {
+// The output, the image size and which frames go to which files.
+void add_output_options(CLI::App& cmd, RenderOptions& o, bool with_output) {
   if (with_output) {
     cmd.add_option("-o,--output", o.output_pattern,
                    "Output file pattern; %05d becomes the frame number (AMC's, or from 0 for "
@@ -42,6 +44,10 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   cmd.add_option("--start-number", o.start_number,
                  "With --number index: the number of the first file (default 0)")
       ->check(CLI::Range(0, 1000000000));
+}
+
+// Where the camera is and what it shows.
+void add_camera_options(CLI::App& cmd, RenderOptions& o) {
   cmd.add_option("--camera", o.camera,
                  "follow: tracks the root, smoothed; fixed: frames the whole motion once")
       ->check(CLI::IsMember({"follow", "fixed"}))
@@ -75,6 +81,10 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   cmd.add_flag("--ortho", o.ortho,
                "Orthographic projection: parallel rays, sizes independent of depth, the view "
                "fitted to the figure (--fov then only places the eye)");
+}
+
+// The scene around the figure, and the figure's size and up axis.
+void add_scene_options(CLI::App& cmd, RenderOptions& o) {
   cmd.add_option("--background", o.background, "Background colour: #rrggbb, #rgb or a name")
       ->check(colour())
       ->capture_default_str();
@@ -83,15 +93,20 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
       ->check(positive_number());
   cmd.add_option("--up", o.up, "Up axis of the data (default: detected; Y for CMU)")
       ->check(CLI::IsMember({"x", "y", "z"}));
-  add_bvh_translation_option(cmd, o.bvh_translation);
-  add_chain_options(cmd, o.chain);
-  add_warp_options(cmd, warp, /*required=*/false);
+}
+
+// What the picture holds besides the figure.
+void add_picture_flags(CLI::App& cmd, RenderOptions& o) {
   cmd.add_flag("--label", o.label, "Burn the frame number and time into a corner");
   cmd.add_flag("--transparent", o.transparent,
                "Transparent background (RGBA). Composited over the --background colour, a\n"
                "frame gives back the opaque render exactly (PNG, TIFF: straight alpha;\n"
                "EXR: premultiplied linear), so choose the colour you will put it over");
   cmd.add_flag("--no-ground", o.no_ground, "Leave out the ground grid and the shadow");
+}
+
+// How frames are written.
+void add_frame_file_options(CLI::App& cmd, RenderOptions& o) {
   cmd.add_option("--png-level", o.png_level,
                  "PNG compression: 0 stores (fastest, largest), " +
                      std::to_string(default_png_level) +
@@ -100,6 +115,10 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
   cmd.add_flag("--skip-existing", o.skip_existing,
                "Leave out frames whose file exists (files are renamed into place whole), so "
                "a re-run resumes (a video: leave it out if its file exists)");
+}
+
+// The options of a video output, in a group of their own.
+void add_video_options(CLI::App& cmd, RenderOptions& o) {
   const auto rate_text = [](render::VideoFormat format) {
     return std::to_string(int(render::default_frames_per_second(format)));
   };
@@ -132,6 +151,20 @@ void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool
                         render::default_h264_preset +
                         ": faster than writing PNG frames, files about 7% larger than "
                         "medium's)");
+}
+
+}  // namespace
+
+void add_render_options(CLI::App& cmd, RenderOptions& o, WarpOptions& warp, bool with_output) {
+  add_output_options(cmd, o, with_output);
+  add_camera_options(cmd, o);
+  add_scene_options(cmd, o);
+  add_bvh_translation_option(cmd, o.bvh_translation);
+  add_chain_options(cmd, o.chain);
+  add_warp_options(cmd, warp, /*required=*/false);
+  add_picture_flags(cmd, o);
+  add_frame_file_options(cmd, o);
+  add_video_options(cmd, o);
 }
 
 void add_look_at_option(CLI::App& cmd, std::string& joint) {

@@ -13,32 +13,29 @@
 #include "warp_options.h"
 
 namespace kinema::cli {
+namespace {
 
-void add_strip_command(CLI::App& app) {
-  struct Options {
-    std::string skeleton_path, motion_path, after_path, output_path;
-    WarpOptions warp;
-    std::string cell = std::to_string(render::StripOptions{}.cell_width) + "x" +
-                       std::to_string(render::StripOptions{}.cell_height);
-    std::string background = render::to_hex(render::ClipOptions{}.background);
-    std::optional<double> azimuth, elevation;
-    std::string look_at;
-    int columns = render::StripOptions{}.columns;
-    bool overlay = false;
-    std::string camera = "column";
-    std::optional<double> fps_out;
-    std::string gl = "auto";
-    std::optional<double> fps_after;
-    bool align = false;
-    std::optional<double> align_window;
-  };
-  auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "strip",
-      "Before/after comparison strip of a time warp: the original over the warped motion at "
-      "the same instants, and a plot of the warp curve");
-  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
-  add_reading_options(*cmd);
+// The command's values, as parsed.
+struct Options {
+  std::string skeleton_path, motion_path, after_path, output_path;
+  WarpOptions warp;
+  std::string cell = std::to_string(render::StripOptions{}.cell_width) + "x" +
+                     std::to_string(render::StripOptions{}.cell_height);
+  std::string background = render::to_hex(render::ClipOptions{}.background);
+  std::optional<double> azimuth, elevation;
+  std::string look_at;
+  int columns = render::StripOptions{}.columns;
+  bool overlay = false;
+  std::string camera = "column";
+  std::optional<double> fps_out;
+  std::string gl = "auto";
+  std::optional<double> fps_after;
+  bool align = false;
+  std::optional<double> align_window;
+};
+
+// What the strip compares: a warp of the clip, or another motion (aligned or not).
+void add_comparison_options(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
   warp->add_option(
       "--after", o->after_path,
@@ -58,6 +55,10 @@ void add_strip_command(CLI::App& app) {
                   "Frames per second of the --after motion (default: what its file records, "
                   "else 120, as for the first motion; --fps-in is the first motion's alone)")
       ->check(frame_rate());
+}
+
+// The output and the strip's layout.
+void add_layout_options(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_option("-o,--output", o->output_path,
                   "The strip image (.png, or any image format), or a video of the comparison "
                   "(.mp4, .mkv, .webm, .gif): both motions side by side (or the overlay) at the "
@@ -85,6 +86,10 @@ void add_strip_command(CLI::App& app) {
                       rate_text(render::VideoFormat::gif) +
                       " and at most 50); it lasts as long as the longer motion")
       ->check(number_in(1.0, 240.0));
+}
+
+// The view of the cameras.
+void add_view_options(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
                   "travel, so motion reads left to right)")
@@ -98,6 +103,21 @@ void add_strip_command(CLI::App& app) {
   cmd->add_option("--background", o->background, "Background colour: #rrggbb, #rgb or a name")
       ->check(colour())
       ->capture_default_str();
+}
+
+}  // namespace
+
+void add_strip_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "strip",
+      "Before/after comparison strip of a time warp: the original over the warped motion at "
+      "the same instants, and a plot of the warp curve");
+  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
+  add_reading_options(*cmd);
+  add_comparison_options(cmd, o);
+  add_layout_options(cmd, o);
+  add_view_options(cmd, o);
   add_gl_option(*cmd, o->gl);
 
   cmd->callback([o] {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "kinema/base/text.h"
 
@@ -153,10 +154,12 @@ const CLI::App* selected_command(const CLI::App& app) {
   return nullptr;
 }
 
-std::string usage_message(const CLI::App& app, const CLI::ParseError& error) {
-  const CLI::App* command = selected_command(app);
-  // What CLI11 could not place explains most errors, whichever it raised first ("A
-  // subcommand is required" when the command's name was mistyped).
+namespace {
+
+// What CLI11 could not place explains most errors, whichever it raised first ("A
+// subcommand is required" when the command's name was mistyped): an unknown option, an
+// unexpected argument or an unknown command. None when every token was placed.
+std::optional<std::string> unplaced_message(const CLI::App& app, const CLI::App* command) {
   const std::vector<std::string> extras = app.remaining(true);
   for (const std::string& token : extras) {
     if (!looks_like_option(token)) continue;
@@ -166,57 +169,73 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& error) {
       text += "; did you mean '" + *guess + "'?";
     return text;
   }
-  if (!extras.empty()) {
-    if (command) return "unexpected argument " + quote(extras.front());
-    std::string text = "unknown command " + quote(extras.front());
-    if (const auto guess = closest_name(extras.front(), command_names(app)))
-      return text + "; did you mean '" + *guess + "'?";
-    return text + " (the commands are " + spoken_list(command_names(app)) + ")";
-  }
+  if (extras.empty()) return std::nullopt;
+  if (command) return "unexpected argument " + quote(extras.front());
+  std::string text = "unknown command " + quote(extras.front());
+  if (const auto guess = closest_name(extras.front(), command_names(app)))
+    return text + "; did you mean '" + *guess + "'?";
+  return text + " (the commands are " + spoken_list(command_names(app)) + ")";
+}
 
+std::optional<std::string> required_message(const CLI::App& app, const CLI::App* command,
+                                            const std::string& what) {
+  if (!command && starts_with(what, "A subcommand"))
+    return "no command given (the commands are " + spoken_list(command_names(app)) + ")";
+  // Option groups: "Exactly 1 option from [--map,--speed,--fps] is required[ and 2 were
+  // given]", "Requires at most 1 options be given from [...]".
+  const std::string group = between(what, "[", "]");
+  if (!group.empty()) {
+    const std::vector<std::string> names = CLI::detail::split(group, ',');
+    if (what.find("were given") != std::string::npos || starts_with(what, "Requires at most"))
+      return "give only one of " + spoken_list(names, " or ");
+    return "give one of " + spoken_list(names, " or ");
+  }
+  const std::size_t is_required = what.rfind(" is required");
+  if (is_required != std::string::npos) return "missing " + what.substr(0, is_required);
+  return std::nullopt;
+}
+
+std::optional<std::string> conversion_message(const CLI::App* command, const std::string& what) {
+  if (starts_with(what, "Could not convert: ")) {
+    const std::string rest = what.substr(19);
+    const std::size_t equals = rest.find(" = ");
+    const std::string name = rest.substr(0, equals);
+    const std::string value = equals == std::string::npos ? "" : rest.substr(equals + 3);
+    return name + ": " + expected_value(find_option(command, name)) + ", got " + quote(value);
+  }
+  const std::size_t colon = what.find(": ");
+  if (colon != std::string::npos && (what.find("for a flag") != std::string::npos ||
+                                     what.find("true/false") != std::string::npos))
+    return what.substr(0, colon) + ": a flag takes no value (or true, false, 1, 0)";
+  return std::nullopt;
+}
+
+// "Expected exactly 1 arguments to --output, got 2", "--size: 1 required TEXT missing".
+std::string argument_count_message(const std::string& what) {
+  std::string name = between(what, " arguments to ", ", got");
+  if (name.empty()) return what.substr(0, what.find(':')) + ": needs a value";
+  const std::string got = what.substr(what.rfind(", got ") + 6);
+  if (got == "0") return name + ": needs a value";
+  return name + ": given " + got + " values; it takes one";
+}
+
+}  // namespace
+
+std::string usage_message(const CLI::App& app, const CLI::ParseError& error) {
+  const CLI::App* command = selected_command(app);
+  if (const auto unplaced = unplaced_message(app, command)) return *unplaced;
   const std::string what = error.what();
   const std::string type = error.get_name();
-  if (type == "RequiredError") {
-    if (!command && starts_with(what, "A subcommand"))
-      return "no command given (the commands are " + spoken_list(command_names(app)) + ")";
-    // Option groups: "Exactly 1 option from [--map,--speed,--fps] is required[ and 2 were
-    // given]", "Requires at most 1 options be given from [...]".
-    const std::string group = between(what, "[", "]");
-    if (!group.empty()) {
-      const std::vector<std::string> names = CLI::detail::split(group, ',');
-      if (what.find("were given") != std::string::npos || starts_with(what, "Requires at most"))
-        return "give only one of " + spoken_list(names, " or ");
-      return "give one of " + spoken_list(names, " or ");
-    }
-    const std::size_t is_required = what.rfind(" is required");
-    if (is_required != std::string::npos) return "missing " + what.substr(0, is_required);
-  }
-  if (type == "ConversionError") {
-    if (starts_with(what, "Could not convert: ")) {
-      const std::string rest = what.substr(19);
-      const std::size_t equals = rest.find(" = ");
-      const std::string name = rest.substr(0, equals);
-      const std::string value = equals == std::string::npos ? "" : rest.substr(equals + 3);
-      return name + ": " + expected_value(find_option(command, name)) + ", got " + quote(value);
-    }
-    const std::size_t colon = what.find(": ");
-    if (colon != std::string::npos && (what.find("for a flag") != std::string::npos ||
-                                       what.find("true/false") != std::string::npos))
-      return what.substr(0, colon) + ": a flag takes no value (or true, false, 1, 0)";
-  }
+  if (type == "RequiredError")
+    if (const auto message = required_message(app, command, what)) return *message;
+  if (type == "ConversionError")
+    if (const auto message = conversion_message(command, what)) return *message;
   if (type == "ValidationError") {
     const std::size_t colon = what.find(": ");
     if (colon != std::string::npos)
       return validation_message(what.substr(0, colon), what.substr(colon + 2));
   }
-  if (type == "ArgumentMismatch") {
-    // "Expected exactly 1 arguments to --output, got 2", "--size: 1 required TEXT missing".
-    std::string name = between(what, " arguments to ", ", got");
-    if (name.empty()) return what.substr(0, what.find(':')) + ": needs a value";
-    const std::string got = what.substr(what.rfind(", got ") + 6);
-    if (got == "0") return name + ": needs a value";
-    return name + ": given " + got + " values; it takes one";
-  }
+  if (type == "ArgumentMismatch") return argument_count_message(what);
   if (type == "ExcludesError") {
     const std::size_t excludes = what.find(" excludes ");
     if (excludes != std::string::npos)
