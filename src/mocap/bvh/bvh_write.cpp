@@ -93,14 +93,16 @@ void name_end_sites(SkeletonDocument& document, std::span<const DocumentLink> en
   }
 }
 
-std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits digits) {
-  check_shape(skeleton, motion);
+namespace {
+
+// The HIERARCHY section: each bone's OFFSET less what `moved` puts into its channels.
+void append_hierarchy(std::string& out, const Skeleton& skeleton,
+                      const std::vector<Eigen::Vector3d>& moved) {
   const std::size_t n = skeleton.bones.size();
-  const std::vector<Eigen::Vector3d> moved = offsets_into_channels(skeleton, motion);
   std::vector<int> child_count(n, 0);
   for (const Bone& bone : skeleton.bones)
     if (bone.parent >= 0) ++child_count[std::size_t(bone.parent)];
-  std::string out = "HIERARCHY\n";
+  out += "HIERARCHY\n";
   // Parents come before children, depth first: a bone's braces close when the next bone is
   // not below it.
   std::vector<int> open;  // bone indices whose braces are open
@@ -134,13 +136,17 @@ std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits di
     open.push_back(int(i));
   }
   close_to(-1);
+}
 
+// The MOTION section: angles in degrees, translations with the `moved` OFFSETs added.
+void append_motion(std::string& out, const Skeleton& skeleton, const Motion& motion,
+                   const std::vector<Eigen::Vector3d>& moved, Digits digits) {
   out += "MOTION\nFrames: " + std::to_string(motion.frame_count()) + "\nFrame Time: ";
   append_number(out, 1.0 / motion.frames_per_second);
   out += '\n';
   std::vector<char> is_angle(std::size_t(skeleton.channel_count), 0);
   std::vector<double> added(std::size_t(skeleton.channel_count), 0.0);  // the moved OFFSETs
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
     const Bone& bone = skeleton.bones[i];
     for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
       is_angle[std::size_t(bone.channel_offset) + d] = is_rotation(bone.dofs[d]);
@@ -162,6 +168,16 @@ std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits di
     }
     out += '\n';
   }
+}
+
+}  // namespace
+
+std::string format_bvh(const Skeleton& skeleton, const Motion& motion, Digits digits) {
+  check_shape(skeleton, motion);
+  const std::vector<Eigen::Vector3d> moved = offsets_into_channels(skeleton, motion);
+  std::string out;
+  append_hierarchy(out, skeleton, moved);
+  append_motion(out, skeleton, motion, moved, digits);
   return out;
 }
 
