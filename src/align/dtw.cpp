@@ -53,6 +53,59 @@ DtwBand sakoe_chiba_band(int rows, int cols, int half_width, double slope) {
   return band;
 }
 
+namespace {
+
+// Where each row's steps start in one array of the band's cells; the last is their count.
+std::vector<long long> row_starts(const DtwBand& band) {
+  const int rows = band.rows();
+  std::vector<long long> row_start(std::size_t(rows) + 1, 0);
+  for (int i = 0; i < rows; ++i)
+    row_start[std::size_t(i) + 1] =
+        row_start[std::size_t(i)] +
+        std::max(0, band.hi[std::size_t(i)] - band.lo[std::size_t(i)] + 1);
+  return row_start;
+}
+
+// Row i's accumulated costs into `current` (its band already set), from `previous`, and the
+// step that reached each cell into `row_steps`.
+void fill_row(int i, const std::span<const float> a, const FrameFeatures& motion,
+              const CostRow& previous, CostRow& current, std::uint8_t* row_steps) {
+  current.cost.assign(std::size_t(std::max(0, current.hi - current.lo + 1)), infinity);
+  for (int j = current.lo; j <= current.hi; ++j) {
+    double before = 0.0;
+    Step step = diagonal;
+    if (i > 0 || j > 0) {
+      const double d = previous.at(j - 1), up = previous.at(j), left = current.at(j - 1);
+      before = d;
+      if (up < before) before = up, step = from_above;
+      if (left < before) before = left, step = from_left;
+    }
+    row_steps[j - current.lo] = step;
+    if (before == infinity) continue;
+    current.cost[std::size_t(j - current.lo)] = before + frame_distance(a, motion.frame(j));
+  }
+}
+
+// The path from (0, 0) to (`row`, `col`), followed back through the steps.
+std::vector<std::array<int, 2>> trace_back(const std::vector<std::uint8_t>& steps,
+                                           const std::vector<long long>& row_start,
+                                           const DtwBand& band, int row, int col) {
+  std::vector<std::array<int, 2>> cells;
+  int i = row, j = col;
+  while (true) {
+    cells.push_back({i, j});
+    if (i == 0 && j == 0) break;
+    const Step step =
+        Step(steps[std::size_t(row_start[std::size_t(i)] + (j - band.lo[std::size_t(i)]))]);
+    if (step != from_left) --i;
+    if (step != from_above) --j;
+  }
+  std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+}  // namespace
+
 DtwPath banded_dtw(const FrameFeatures& reference, const FrameFeatures& motion, const DtwBand& band,
                    bool open_end) {
   if (reference.size != motion.size || band.rows() != reference.frames)
@@ -63,12 +116,7 @@ DtwPath banded_dtw(const FrameFeatures& reference, const FrameFeatures& motion, 
   DtwPath result;
   const int rows = reference.frames, cols = motion.frames;
   if (rows == 0 || cols == 0 || band.lo[0] != 0) return result;
-  // Where each row's steps start in `steps`.
-  std::vector<long long> row_start(std::size_t(rows) + 1, 0);
-  for (int i = 0; i < rows; ++i)
-    row_start[std::size_t(i) + 1] =
-        row_start[std::size_t(i)] +
-        std::max(0, band.hi[std::size_t(i)] - band.lo[std::size_t(i)] + 1);
+  const std::vector<long long> row_start = row_starts(band);
   std::vector<std::uint8_t> steps(std::size_t(row_start.back()));
 
   CostRow previous, current;
@@ -77,22 +125,8 @@ DtwPath banded_dtw(const FrameFeatures& reference, const FrameFeatures& motion, 
   for (int i = 0; i < rows; ++i) {
     current.lo = band.lo[std::size_t(i)];
     current.hi = band.hi[std::size_t(i)];
-    current.cost.assign(std::size_t(std::max(0, current.hi - current.lo + 1)), infinity);
-    const std::span<const float> a = reference.frame(i);
-    std::uint8_t* row_steps = steps.data() + row_start[std::size_t(i)];
-    for (int j = current.lo; j <= current.hi; ++j) {
-      double before = 0.0;
-      Step step = diagonal;
-      if (i > 0 || j > 0) {
-        const double d = previous.at(j - 1), up = previous.at(j), left = current.at(j - 1);
-        before = d;
-        if (up < before) before = up, step = from_above;
-        if (left < before) before = left, step = from_left;
-      }
-      row_steps[j - current.lo] = step;
-      if (before == infinity) continue;
-      current.cost[std::size_t(j - current.lo)] = before + frame_distance(a, motion.frame(j));
-    }
+    fill_row(i, reference.frame(i), motion, previous, current,
+             steps.data() + row_start[std::size_t(i)]);
     if (open_end && current.hi == cols - 1) {
       const double cost = current.at(cols - 1);
       if (cost / (i + cols) < best_per_step)
@@ -106,16 +140,7 @@ DtwPath banded_dtw(const FrameFeatures& reference, const FrameFeatures& motion, 
 
   result.reached = true;
   result.cost = best_cost;
-  int i = best_row, j = cols - 1;
-  while (true) {
-    result.cells.push_back({i, j});
-    if (i == 0 && j == 0) break;
-    const Step step =
-        Step(steps[std::size_t(row_start[std::size_t(i)] + (j - band.lo[std::size_t(i)]))]);
-    if (step != from_left) --i;
-    if (step != from_above) --j;
-  }
-  std::reverse(result.cells.begin(), result.cells.end());
+  result.cells = trace_back(steps, row_start, band, best_row, cols - 1);
   return result;
 }
 
