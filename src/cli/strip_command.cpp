@@ -14,9 +14,9 @@
 #include "warp_options.h"
 
 namespace kinema::cli {
-
 namespace {
 
+// The command's values, as parsed.
 struct StripArguments {
   std::string skeleton_path, motion_path, output_path;
   std::vector<std::string> after_paths;
@@ -52,17 +52,8 @@ void set_motions(render::StripJob& job, const StripArguments& o) {
   job.after.assign(motions.begin() + 1, motions.end());
 }
 
-}  // namespace
-
-void add_strip_command(CLI::App& app) {
-  auto o = std::make_shared<StripArguments>();
-  CLI::App* cmd = app.add_subcommand(
-      "strip",
-      "Before/after comparison strip of a time warp: the original over the warped motion at "
-      "the same instants, and a plot of the warp curve; or of a motion against others (ground "
-      "truth over predictions), a row each");
-  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
-  add_reading_options(*cmd);
+// What the strip compares: a warp of the clip, or other motions (aligned or not).
+void add_comparison_options(CLI::App* cmd, const std::shared_ptr<StripArguments>& o) {
   CLI::Option_group* warp = add_warp_options(*cmd, o->warp, /*required=*/false);
   warp->add_option(
           "--after", o->after_paths,
@@ -95,6 +86,10 @@ void add_strip_command(CLI::App& app) {
                   "The rows' names in the left margin, separated by commas, the first motion's "
                   "first (default: the files' stems; for a warp, original and warped)")
       ->type_name("LIST");
+}
+
+// The output and the strip's layout.
+void add_layout_options(CLI::App* cmd, const std::shared_ptr<StripArguments>& o) {
   cmd->add_option("-o,--output", o->output_path,
                   "The strip image (.png, or any image format), or a video of the comparison "
                   "(.mp4, .mkv, .webm, .gif): the motions side by side, a cell each (or the "
@@ -124,6 +119,10 @@ void add_strip_command(CLI::App& app) {
                       rate_text(render::VideoFormat::gif) +
                       " and at most 50); it lasts as long as the longest motion")
       ->check(number_in(1.0, 240.0));
+}
+
+// The view of the cameras.
+void add_view_options(CLI::App* cmd, const std::shared_ptr<StripArguments>& o) {
   cmd->add_option("--azimuth", o->azimuth,
                   "Camera angle around the up axis in degrees (default: from the side of the "
                   "travel, so motion reads left to right)")
@@ -137,6 +136,22 @@ void add_strip_command(CLI::App& app) {
   cmd->add_option("--background", o->background, "Background colour: #rrggbb, #rgb or a name")
       ->check(colour())
       ->capture_default_str();
+}
+
+}  // namespace
+
+void add_strip_command(CLI::App& app) {
+  auto o = std::make_shared<StripArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "strip",
+      "Before/after comparison strip of a time warp: the original over the warped motion at "
+      "the same instants, and a plot of the warp curve; or of a motion against others (ground "
+      "truth over predictions), a row each");
+  add_clip_arguments(*cmd, o->skeleton_path, o->motion_path, "Acclaim motion (.amc): the original");
+  add_reading_options(*cmd);
+  add_comparison_options(cmd, o);
+  add_layout_options(cmd, o);
+  add_view_options(cmd, o);
   add_gl_option(*cmd, o->gl);
 
   cmd->callback([o] {

@@ -14,6 +14,7 @@
 #include "kinema/base/error.h"
 #include "kinema/base/file.h"
 #include "kinema/base/file_kind.h"
+#include "kinema/base/line_reader.h"
 #include "kinema/base/text.h"
 #include "kinema/mocap/acclaim/acclaim.h"
 #include "kinema/mocap/skeleton_builder.h"
@@ -142,17 +143,8 @@ class Line {
 // Calls f(line) for every line of `text`, numbered from 1.
 template <typename F>
 void for_each_line(std::string_view text, const std::string& path, F&& f) {
-  int number = 0;
   std::vector<std::string_view> tokens;
-  // A UTF-8 byte order mark, as some Windows editors write, is not part of the first line.
-  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    ++number;
-    f(Line(path, number, text.substr(start, end - start), tokens));
-    start = end + 1;
-  }
+  for (LineReader lines(text); lines.next();) f(Line(path, lines.number(), lines.line(), tokens));
 }
 
 bool parse_axis_order(std::string_view token, std::array<Axis, 3>& order) {
@@ -290,11 +282,7 @@ class AsfReader {
     }
   }
 
-  void documentation(const Line& line) {
-    std::string_view t = line.text();
-    if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
-    documentation_.emplace_back(t);
-  }
+  void documentation(const Line& line) { documentation_.emplace_back(line.text()); }
 
   void units(const Line& line) {
     const std::string_view key = line[0];
@@ -350,18 +338,7 @@ class AsfReader {
 
   void bone_data(const Line& line) {
     const std::string_view key = line[0];
-    if (!in_bone_) {
-      if (key != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(key));
-      line.expect_values(0);
-      in_bone_ = true;
-      if (int(document_.bones.size()) >= max_skeleton_bones)
-        line.fail("more than " + std::to_string(max_skeleton_bones) + " bones");
-      document_.bones.emplace_back();
-      document_.bones.back().line = line.number();
-      has_name_ = has_direction_ = has_length_ = false;
-      limits_pending_ = 0;
-      return;
-    }
+    if (!in_bone_) return begin_bone(line);
     DocumentBone& b = document_.bones.back();
     if (limits_pending_ > 0 && key != "end" &&
         (key[0] == '-' || key[0] == '+' || key[0] == '.' || std::isdigit(key[0]) ||
@@ -374,25 +351,46 @@ class AsfReader {
     }
     if (limits_pending_ > 0)
       line.fail("too few limits: " + std::to_string(limits_pending_) + " (min max) pairs missing");
-    if (key == "end") {
-      line.expect_values(0);
-      const std::string& path = document_.path;
-      if (!has_name_) fail_at(path, b.line, "bone without a 'name'");
-      if (!has_direction_)
-        fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
-      if (!has_length_) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
-      // Here rather than only in the builder: :hierarchy names bones, and must not find the
-      // wrong one of two.
-      if (b.bone.name == "root" || index_.count(b.bone.name))
-        fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
-      index_.emplace(b.bone.name, int(document_.bones.size() - 1));
-      in_bone_ = false;
-    } else if (key == "id") {
+    if (key == "end") return end_bone(line, b);
+    bone_keyword(line, b.bone);
+  }
+
+  void begin_bone(const Line& line) {
+    if (line[0] != "begin") line.fail("expected 'begin' in :bonedata, found " + quote(line[0]));
+    line.expect_values(0);
+    in_bone_ = true;
+    if (int(document_.bones.size()) >= max_skeleton_bones)
+      line.fail("more than " + std::to_string(max_skeleton_bones) + " bones");
+    document_.bones.emplace_back();
+    document_.bones.back().line = line.number();
+    has_name_ = has_direction_ = has_length_ = false;
+    limits_pending_ = 0;
+  }
+
+  void end_bone(const Line& line, const DocumentBone& b) {
+    line.expect_values(0);
+    const std::string& path = document_.path;
+    if (!has_name_) fail_at(path, b.line, "bone without a 'name'");
+    if (!has_direction_)
+      fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'direction'");
+    if (!has_length_) fail_at(path, b.line, "bone " + quote(b.bone.name) + " has no 'length'");
+    // Here rather than only in the builder: :hierarchy names bones, and must not find the
+    // wrong one of two.
+    if (b.bone.name == "root" || index_.count(b.bone.name))
+      fail_at(path, b.line, "duplicate bone name " + quote(b.bone.name));
+    index_.emplace(b.bone.name, int(document_.bones.size() - 1));
+    in_bone_ = false;
+  }
+
+  // A keyword line of the open bone, between `begin` and `end`.
+  void bone_keyword(const Line& line, Bone& bone) {
+    const std::string_view key = line[0];
+    if (key == "id") {
       line.expect_values(1);
-      b.bone.id = line.integer_at(1);
+      bone.id = line.integer_at(1);
     } else if (key == "name") {
       line.expect_values(1);
-      b.bone.name = line[1];
+      bone.name = line[1];
       has_name_ = true;
     } else if (key == "direction") {
       line.expect_values(3);
@@ -401,44 +399,48 @@ class AsfReader {
       // group others): its tip is its start, so it passes its parent's transform on.
       const Eigen::Vector3d d = line.vector_at(1);
       const double scale = d.cwiseAbs().maxCoeff();
-      b.bone.direction =
+      bone.direction =
           scale > 0 ? Eigen::Vector3d(d / scale).normalized() : Eigen::Vector3d::Zero();
       has_direction_ = true;
     } else if (key == "length") {
       line.expect_values(1);
-      b.bone.length = line.bounded_at(1);
-      if (b.bone.length < 0) line.fail("negative bone length");
+      bone.length = line.bounded_at(1);
+      if (bone.length < 0) line.fail("negative bone length");
       has_length_ = true;
     } else if (key == "axis") {
       line.expect_values(4);
-      b.bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians by the builder
-      if (!parse_axis_order(line[4], b.bone.axis_order))
+      bone.axis_angles_rad = line.bounded_vector_at(1);  // scaled to radians by the builder
+      if (!parse_axis_order(line[4], bone.axis_order))
         line.fail(quote(line[4]) + " is not an axis order like XYZ");
     } else if (key == "dof") {
-      if (line.size() < 2) line.fail("too few values for 'dof'");
-      if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
-      b.bone.dofs.clear();
-      for (int i = 1; i < line.size(); ++i) {
-        Dof dof;
-        if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
-        if (std::find(b.bone.dofs.begin(), b.bone.dofs.end(), dof) != b.bone.dofs.end())
-          line.fail("dof " + quote(line[i]) + " given twice");
-        b.bone.dofs.push_back(dof);
-      }
+      dofs(line, bone);
     } else if (key == "limits") {
-      if (b.bone.dofs.empty()) line.fail("'limits' before 'dof'");
-      if (!b.bone.limits.empty()) line.fail("second 'limits'");
+      if (bone.dofs.empty()) line.fail("'limits' before 'dof'");
+      if (!bone.limits.empty()) line.fail("second 'limits'");
       if (line.size() != 3) line.fail("a limits line holds one (min max) pair");
-      b.bone.limits.push_back(limit_pair(line, 1));
-      limits_pending_ = int(b.bone.dofs.size()) - 1;
+      bone.limits.push_back(limit_pair(line, 1));
+      limits_pending_ = int(bone.dofs.size()) - 1;
     } else if (key == "bodymass") {
       line.expect_values(1);
-      b.bone.body_mass = line.number_at(1);
+      bone.body_mass = line.number_at(1);
     } else if (key == "cofmass") {
       line.expect_values(1);
-      b.bone.center_of_mass = b.bone.direction * line.bounded_at(1);
+      bone.center_of_mass = bone.direction * line.bounded_at(1);
     } else {
       line.fail("unknown keyword " + quote(key) + " in bone data");
+    }
+  }
+
+  void dofs(const Line& line, Bone& bone) {
+    if (line.size() < 2) line.fail("too few values for 'dof'");
+    if (line.size() > 8) line.fail("too many values for 'dof': at most 7");
+    bone.dofs.clear();
+    for (int i = 1; i < line.size(); ++i) {
+      Dof dof;
+      if (!parse_dof(line[i], dof)) line.fail("unknown dof " + quote(line[i]));
+      if (std::find(bone.dofs.begin(), bone.dofs.end(), dof) != bone.dofs.end())
+        line.fail("dof " + quote(line[i]) + " given twice");
+      bone.dofs.push_back(dof);
     }
   }
 
@@ -568,13 +570,9 @@ std::string frame_ranges_text(const std::vector<std::pair<int, int>>& ranges, in
 bool amc_forces_all_joints_3dof(std::string_view text) {
   bool found = false;
   bool in_header = true;
-  std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-  while (in_header && start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
+  for (LineReader lines(text); in_header && lines.next();) {
     // Only the header's keyword lines: a frame line ends the search.
-    std::string_view line = text.substr(start, std::min<std::size_t>(end - start, 4096));
-    start = end + 1;
+    const std::string_view line = lines.line().substr(0, 4096);
     const std::size_t first = line.find_first_not_of(" \t\r,()");
     if (first == std::string_view::npos || line[first] == '#') continue;
     if (line[first] != ':') {
@@ -609,55 +607,151 @@ Skeleton force_all_joints_3dof(Skeleton skeleton) {
   return skeleton;
 }
 
-Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
-                 const MotionReadOptions& options, std::vector<std::string>* warnings) {
-  check_file_kind(text, path, FileKind::amc);
-  Motion motion;
-  motion.channel_count = skeleton.channel_count;
-  std::unordered_map<std::string_view, int> bone_index;
-  for (std::size_t i = 0; i < skeleton.bones.size(); ++i)
-    bone_index.emplace(skeleton.bones[i].name, int(i));
-  // Which channels hold angles, to scale them once per frame.
-  std::vector<char> is_angle(skeleton.channel_count, 0);
-  for (const Bone& bone : skeleton.bones)
-    for (std::size_t d = 0; d < bone.dofs.size(); ++d)
-      is_angle[bone.channel_offset + d] = is_rotation(bone.dofs[d]);
-  std::vector<BoneLayout> layouts = bone_layouts(skeleton, false);
+namespace {
 
-  double angle_scale = skeleton.angles_in_degrees ? deg_to_rad : 1.0;
-  int angle_keyword_line = 0;  // where :DEGREES or :RADIANS was, if anywhere
-  bool in_frames = false;
-  int frame_number = 0;
-  std::vector<int> frame_lines;                               // each frame number's line
-  std::vector<int> seen_in_frame(skeleton.bones.size(), -1);  // last frame index a bone appeared
-  // Per bone, the frames (index ranges) it is missing from, gathered as each frame closes.
-  std::vector<std::vector<std::pair<int, int>>> missing(skeleton.bones.size());
-  const auto close_frame = [&] {
-    const int index = int(frame_lines.size()) - 1;
-    for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
-      if (skeleton.bones[b].dofs.empty() || seen_in_frame[b] == index) continue;
-      auto& ranges = missing[b];
-      if (!ranges.empty() && ranges.back().second == index - 1)
-        ranges.back().second = index;
-      else
-        ranges.push_back({index, index});
-    }
-  };
-  motion.channels.reserve(std::min(text.size() / 8, max_motion_values));
-
-  // The last line with anything on it: with options.lenient, a file cut there loses the line.
+// The line number of the last line with anything on it (0 when there is none): with
+// MotionReadOptions::lenient, a file cut there loses that line.
+int last_content_line(std::string_view text) {
   const std::size_t content_end = text.find_last_not_of(" \t\r\n");
-  const int last_content_line =
-      content_end == std::string_view::npos
-          ? 0
-          : int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
+  if (content_end == std::string_view::npos) return 0;
+  return int(std::count(text.begin(), text.begin() + std::ptrdiff_t(content_end), '\n')) + 1;
+}
 
-  // A bone's line in frame `frame`.
-  const auto read_bone_line = [&](const Line& file_line, int frame, int bone_index_in_skeleton) {
-    Line line = file_line;  // a copy, to name the frame
-    line.set_frame(frame);
-    const Bone& bone = skeleton.bones[std::size_t(bone_index_in_skeleton)];
-    const BoneLayout& layout = layouts[std::size_t(bone_index_in_skeleton)];
+// Reads an AMC against its skeleton line by line: the header's keywords, the frame numbers
+// and the bones' lines each in a function of their own, then the bones missing from some
+// frames (an error, or held at their previous values when lenient).
+class AmcReader {
+ public:
+  AmcReader(std::string_view text, const std::string& path, const Skeleton& skeleton,
+            const MotionReadOptions& options, std::vector<std::string>* warnings)
+      : path_(path),
+        skeleton_(skeleton),
+        options_(options),
+        warnings_(warnings),
+        layouts_(bone_layouts(skeleton, false)),
+        angle_scale_(skeleton.angles_in_degrees ? deg_to_rad : 1.0),
+        seen_in_frame_(skeleton.bones.size(), -1),
+        missing_(skeleton.bones.size()),
+        last_content_line_(last_content_line(text)) {
+    motion_.channel_count = skeleton.channel_count;
+    for (std::size_t i = 0; i < skeleton.bones.size(); ++i)
+      bone_index_.emplace(skeleton.bones[i].name, int(i));
+    is_angle_.assign(std::size_t(skeleton.channel_count), 0);
+    for (const Bone& bone : skeleton.bones)
+      for (std::size_t d = 0; d < bone.dofs.size(); ++d)
+        is_angle_[std::size_t(bone.channel_offset) + d] = is_rotation(bone.dofs[d]);
+    motion_.channels.reserve(std::min(text.size() / 8, max_motion_values));
+  }
+
+  void line(const Line& line) {
+    if (!options_.lenient || line.number() != last_content_line_) return read_line(line);
+    try {
+      read_line(line);
+    } catch (const InputError& e) {
+      leave_out_last_line(line, e);
+    }
+  }
+
+  Motion finish() {
+    if (!in_frames_) fail_at(path_, 0, "no frames in motion");
+    close_frame();
+    const int worst_bone = check_missing_bones();
+    if (worst_bone >= 0 && !options_.lenient) fail_missing_bone(worst_bone);
+    return std::move(motion_);
+  }
+
+ private:
+  void read_line(const Line& line) {
+    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
+      if (const auto rate = read_frame_rate_comment(line.text(), path_, line.number()))
+        motion_.frames_per_second = *rate;
+      return;
+    }
+    const std::string_view key = line[0];
+    if (key[0] == ':') return keyword(line);
+    const bool numeric =
+        std::isdigit(static_cast<unsigned char>(key[0])) || (key[0] == '-' && key.size() > 1);
+    if (line.size() == 1 && numeric) return frame_number(line);
+    const auto it = bone_index_.find(key);
+    if (it == bone_index_.end()) {
+      if (numeric) line.fail("a frame number stands alone on its line");
+      line.fail("bone " + quote(key) + " is not in the skeleton " + skeleton_.path);
+    }
+    if (!in_frames_) line.fail("bone data before the first frame number");
+    Line in_frame = line;  // a copy, to name the frame
+    in_frame.set_frame(frame_number_);
+    bone_line(in_frame, it->second);
+  }
+
+  // The last line, cut short (lenient): left out, with a warning that says why.
+  void leave_out_last_line(const Line& line, const InputError& e) {
+    if (!warnings_) return;
+    std::string why = e.what();
+    const std::string prefix = path_ + ":" + std::to_string(line.number()) + ": ";
+    if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+    warnings_->push_back(prefix + "the last line, cut short, is left out (" + why + ")");
+  }
+
+  // A line starting with ':', before the first frame.
+  void keyword(const Line& line) {
+    const std::string_view key = line[0];
+    if (in_frames_) line.fail("keyword " + quote(key) + " after the first frame");
+    line.expect_values(0);
+    const bool degrees = equal_ignoring_case(key, ":DEGREES");
+    if (equal_ignoring_case(key, ":FULLY-SPECIFIED")) {
+    } else if (equal_ignoring_case(key, force_3dof_keyword)) {
+      layouts_ = bone_layouts(skeleton_, true);
+    } else if (degrees || equal_ignoring_case(key, ":RADIANS")) {
+      if (angle_keyword_line_)
+        line.fail("second angle unit (the first is on line " + std::to_string(angle_keyword_line_) +
+                  ")");
+      angle_keyword_line_ = line.number();
+      angle_scale_ = degrees ? deg_to_rad : 1.0;
+    } else {
+      line.fail("unknown keyword " + quote(key));
+    }
+  }
+
+  // A frame number alone on its line: the frame before it closes, this one starts at zeros.
+  void frame_number(const Line& line) {
+    const int number = line.integer_at(0);
+    if (number < -max_frame_number || number > max_frame_number)
+      line.fail("frame number " + std::string(line[0]) + " is out of range (at most " +
+                std::to_string(max_frame_number) + " either side of 0)");
+    if (in_frames_ && number != frame_number_ + 1)
+      line.fail("frame " + std::to_string(number) + " follows frame " +
+                std::to_string(frame_number_) + " (frame numbers must increase by one)");
+    const int channels = skeleton_.channel_count;
+    if (motion_.channels.size() + std::size_t(channels) > max_motion_values)
+      line.fail("the motion is too long: more than " +
+                std::to_string(max_motion_values / std::size_t(std::max(channels, 1))) +
+                " frames of " + std::to_string(channels) + " channels");
+    if (in_frames_) close_frame();
+    if (!in_frames_) motion_.first_frame = number;
+    in_frames_ = true;
+    frame_number_ = number;
+    frame_lines_.push_back(line.number());
+    motion_.channels.resize(motion_.channels.size() + std::size_t(channels), 0.0);
+  }
+
+  // A bone's line in the current frame. Read whole before anything is stored, so that a
+  // line given up (lenient) leaves no trace.
+  void bone_line(const Line& line, int bone_index) {
+    const Bone& bone = skeleton_.bones[std::size_t(bone_index)];
+    const BoneLayout& layout = layouts_[std::size_t(bone_index)];
+    check_value_count(line, bone, layout);
+    const int frame_index = frame_number_ - motion_.first_frame;
+    if (seen_in_frame_[std::size_t(bone_index)] == frame_index)
+      line.fail("bone " + quote(bone.name) + " appears twice in this frame");
+    const std::array<double, 8> values = channel_values(line, bone, layout);
+    check_unused_values(line, bone, layout);
+    seen_in_frame_[std::size_t(bone_index)] = frame_index;
+    double* out = motion_.channels.data() + motion_.channels.size() -
+                  std::size_t(skeleton_.channel_count) + bone.channel_offset;
+    std::copy(values.begin(), values.begin() + layout.channels, out);
+  }
+
+  void check_value_count(const Line& line, const Bone& bone, const BoneLayout& layout) const {
     const int values = line.size() - 1;
     // A value cut short ("thorax 5.77392 -") is a bad number before it is a short count.
     if (values != layout.values)
@@ -669,164 +763,148 @@ Motion parse_amc(std::string_view text, const std::string& path, const Skeleton&
       line.fail(std::string(values < layout.values ? "too few" : "too many") + " values for bone " +
                 quote(bone.name) + ": expected " + std::to_string(layout.values) + ", found " +
                 std::to_string(values));
-    const int frame_index = frame - motion.first_frame;
-    if (seen_in_frame[bone_index_in_skeleton] == frame_index)
-      line.fail("bone " + quote(bone.name) + " appears twice in this frame");
-    // Read whole before anything is stored, so that a line given up (lenient) leaves no trace.
+  }
+
+  // The values of the bone's channels, angles in radians.
+  std::array<double, 8> channel_values(const Line& line, const Bone& bone,
+                                       const BoneLayout& layout) const {
     std::array<double, 8> read{};
     for (int v = 0; v < layout.channels; ++v) {
-      if (!is_angle[bone.channel_offset + v]) {
+      if (!is_angle_[std::size_t(bone.channel_offset + v)]) {
         read[std::size_t(v)] = line.bounded_at(v + 1);
         continue;
       }
       // Bounded in degrees whatever the file's unit, so that the writer can give it back
       // in either unit.
-      read[std::size_t(v)] = line.number_at(v + 1) * angle_scale;
+      read[std::size_t(v)] = line.number_at(v + 1) * angle_scale_;
       if (std::abs(read[std::size_t(v)]) > max_magnitude * deg_to_rad)
         line.fail(quote(line[v + 1]) +
                   " is out of range: angles are at most 1e12 degrees either side of 0");
     }
-    for (int v = layout.channels; v < values; ++v) {
+    return read;
+  }
+
+  // The values past the bone's channels: zero, or an error naming what they would set.
+  void check_unused_values(const Line& line, const Bone& bone, const BoneLayout& layout) const {
+    for (int v = layout.channels; v < line.size() - 1; ++v) {
       if (std::abs(line.number_at(v + 1)) <= max_unused_value) continue;
       if (bone.dofs.empty())
-        line.fail("bone " + quote(bone.name) + " has no DOFs in " + skeleton.path +
+        line.fail("bone " + quote(bone.name) + " has no DOFs in " + skeleton_.path +
                   ", but is given " + quote(line[v + 1]) + " (only zeros are accepted)");
       line.fail("bone " + quote(bone.name) + " has no " +
-                std::string(missing_rotation_name(bone, v)) + " in " + skeleton.path + ", but " +
+                std::string(missing_rotation_name(bone, v)) + " in " + skeleton_.path + ", but " +
                 std::string(force_3dof_keyword) + " gives it " + quote(line[v + 1]) +
                 " (read the skeleton through force_all_joints_3dof to keep it)");
     }
-    seen_in_frame[bone_index_in_skeleton] = frame_index;
-    double* out = motion.channels.data() + motion.channels.size() - skeleton.channel_count +
-                  bone.channel_offset;
-    std::copy(read.begin(), read.begin() + layout.channels, out);
-  };
+  }
 
-  const auto read_line = [&](const Line& line) {
-    if (line.empty()) {  // blank, or a comment: kinema's records the frame rate
-      if (const auto rate = read_frame_rate_comment(line.text(), path, line.number()))
-        motion.frames_per_second = *rate;
-      return;
+  // Adds the current frame to the ranges of the bones with DOFs it did not give.
+  void close_frame() {
+    const int index = int(frame_lines_.size()) - 1;
+    for (std::size_t b = 0; b < skeleton_.bones.size(); ++b) {
+      if (skeleton_.bones[b].dofs.empty() || seen_in_frame_[b] == index) continue;
+      auto& ranges = missing_[b];
+      if (!ranges.empty() && ranges.back().second == index - 1)
+        ranges.back().second = index;
+      else
+        ranges.push_back({index, index});
     }
-    const std::string_view key = line[0];
-    if (key[0] == ':') {
-      if (in_frames) line.fail("keyword " + quote(key) + " after the first frame");
-      line.expect_values(0);
-      const bool degrees = equal_ignoring_case(key, ":DEGREES");
-      if (equal_ignoring_case(key, ":FULLY-SPECIFIED")) {
-      } else if (equal_ignoring_case(key, force_3dof_keyword)) {
-        layouts = bone_layouts(skeleton, true);
-      } else if (degrees || equal_ignoring_case(key, ":RADIANS")) {
-        if (angle_keyword_line)
-          line.fail("second angle unit (the first is on line " +
-                    std::to_string(angle_keyword_line) + ")");
-        angle_keyword_line = line.number();
-        angle_scale = degrees ? deg_to_rad : 1.0;
-      } else {
-        line.fail("unknown keyword " + quote(key));
-      }
-      return;
-    }
-    const bool numeric =
-        std::isdigit(static_cast<unsigned char>(key[0])) || (key[0] == '-' && key.size() > 1);
-    if (line.size() == 1 && numeric) {
-      const int number = line.integer_at(0);
-      if (number < -max_frame_number || number > max_frame_number)
-        line.fail("frame number " + std::string(key) + " is out of range (at most " +
-                  std::to_string(max_frame_number) + " either side of 0)");
-      if (in_frames && number != frame_number + 1)
-        line.fail("frame " + std::to_string(number) + " follows frame " +
-                  std::to_string(frame_number) + " (frame numbers must increase by one)");
-      if (motion.channels.size() + skeleton.channel_count > max_motion_values)
-        line.fail("the motion is too long: more than " +
-                  std::to_string(max_motion_values / std::max(skeleton.channel_count, 1)) +
-                  " frames of " + std::to_string(skeleton.channel_count) + " channels");
-      if (in_frames) close_frame();
-      if (!in_frames) motion.first_frame = number;
-      in_frames = true;
-      frame_number = number;
-      frame_lines.push_back(line.number());
-      motion.channels.resize(motion.channels.size() + skeleton.channel_count, 0.0);
-      return;
-    }
-    const auto it = bone_index.find(key);
-    if (it == bone_index.end()) {
-      if (numeric) line.fail("a frame number stands alone on its line");
-      line.fail("bone " + quote(key) + " is not in the skeleton " + skeleton.path);
-    }
-    if (!in_frames) line.fail("bone data before the first frame number");
-    read_bone_line(line, frame_number, it->second);
-  };
-  for_each_line(text, path, [&](const Line& line) {
-    if (!options.lenient || line.number() != last_content_line) return read_line(line);
-    try {
-      read_line(line);
-    } catch (const InputError& e) {
-      if (!warnings) return;
-      std::string why = e.what();
-      const std::string prefix = path + ":" + std::to_string(line.number()) + ": ";
-      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
-      warnings->push_back(prefix + "the last line, cut short, is left out (" + why + ")");
-    }
-  });
-  if (!in_frames) fail_at(path, 0, "no frames in motion");
-  close_frame();
+  }
 
   // A bone absent from every frame rests (some exporters never list the bones they do not
-  // animate); one missing from some frames only is damaged data.
-  const int frames = motion.frame_count();
-  int worst_bone = -1;                   // the bone missing from the earliest frame
-  std::vector<std::vector<int>> groups;  // damaged bones with the same missing frames
-  std::map<std::vector<std::pair<int, int>>, std::size_t> group_of;  // their index in groups
-  for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
-    auto& ranges = missing[b];
-    if (ranges.empty() || (ranges.size() == 1 && ranges[0] == std::pair{0, frames - 1})) continue;
-    if (worst_bone < 0 || ranges[0].first < missing[std::size_t(worst_bone)][0].first)
-      worst_bone = int(b);
-    if (!options.lenient) continue;
-    // Held at its previous values (its first, in the frames before it appears), not zero.
-    const Bone& bone = skeleton.bones[b];
+  // animate); one missing from some frames only is damaged data. Lenient, such a bone is
+  // held and warned about; returns the bone missing from the earliest frame (-1: none).
+  int check_missing_bones() {
+    const int frames = motion_.frame_count();
+    int worst_bone = -1;
+    std::vector<std::vector<int>> groups;  // damaged bones with the same missing frames
+    std::map<std::vector<std::pair<int, int>>, std::size_t> group_of;  // their index in groups
+    for (std::size_t b = 0; b < skeleton_.bones.size(); ++b) {
+      const auto& ranges = missing_[b];
+      if (ranges.empty() || (ranges.size() == 1 && ranges[0] == std::pair{0, frames - 1})) continue;
+      if (worst_bone < 0 || ranges[0].first < missing_[std::size_t(worst_bone)][0].first)
+        worst_bone = int(b);
+      if (!options_.lenient) continue;
+      hold_missing(skeleton_.bones[b], ranges);
+      const auto [group, added] = group_of.emplace(ranges, groups.size());
+      if (added) groups.emplace_back();
+      groups[group->second].push_back(int(b));
+    }
+    if (warnings_)
+      for (const std::vector<int>& group : groups) warn_missing(group);
+    return worst_bone;
+  }
+
+  // The bone's values in the frames it is missing from: its previous ones (its first, in
+  // the frames before it appears), not zero.
+  void hold_missing(const Bone& bone, const std::vector<std::pair<int, int>>& ranges) {
     const auto channels = std::size_t(bone.dofs.size());
     for (const auto& [first, last] : ranges) {
       const int from = first > 0 ? first - 1 : last + 1;
-      const double* source = motion.frame(from).data() + bone.channel_offset;
+      const double* source = motion_.frame(from).data() + bone.channel_offset;
       for (int f = first; f <= last; ++f)
-        std::copy(source, source + channels, motion.frame(f).data() + bone.channel_offset);
+        std::copy(source, source + channels, motion_.frame(f).data() + bone.channel_offset);
     }
-    const auto [group, added] = group_of.emplace(ranges, groups.size());
-    if (added) groups.emplace_back();
-    groups[group->second].push_back(int(b));
   }
-  // One warning for each set of frames (a file cut in its last frame leaves many bones out
-  // of that frame), naming at most three bones.
-  for (const std::vector<int>& group : warnings ? groups : std::vector<std::vector<int>>{}) {
-    const auto& ranges = missing[std::size_t(group[0])];
+
+  // One warning for a set of bones missing from the same frames (a file cut in its last
+  // frame leaves many bones out of that frame), naming at most three bones.
+  void warn_missing(const std::vector<int>& group) const {
+    const auto& ranges = missing_[std::size_t(group[0])];
     std::string names;
     for (std::size_t i = 0; i < group.size() && i < 3; ++i) {
       if (i) names += i + 1 == group.size() ? " and " : ", ";
-      names += quote(skeleton.bones[std::size_t(group[i])].name);
+      names += quote(skeleton_.bones[std::size_t(group[i])].name);
     }
     if (group.size() > 3) names += " and " + std::to_string(group.size() - 3) + " more";
     const bool one = group.size() == 1;
-    warnings->push_back(path + ": " + (one ? "bone " : "bones ") + names + (one ? " is" : " are") +
-                        " missing from frame" +
-                        (ranges.size() > 1 || ranges[0].second > ranges[0].first ? "s " : " ") +
-                        frame_ranges_text(ranges, motion.first_frame) + ": held at " +
-                        (one ? "its" : "their") + " previous values");
+    warnings_->push_back(path_ + ": " + (one ? "bone " : "bones ") + names +
+                         (one ? " is" : " are") + " missing from frame" +
+                         (ranges.size() > 1 || ranges[0].second > ranges[0].first ? "s " : " ") +
+                         frame_ranges_text(ranges, motion_.first_frame) + ": held at " +
+                         (one ? "its" : "their") + " previous values");
   }
-  if (worst_bone >= 0 && !options.lenient) {
-    const int index = missing[std::size_t(worst_bone)][0].first;
-    const std::string bone = quote(skeleton.bones[std::size_t(worst_bone)].name);
-    const int line = frame_lines[std::size_t(index)];
-    if (index == frames - 1)
-      fail_at(path, line,
-              "the last frame, " + std::to_string(motion.frame_number(index)) +
+
+  [[noreturn]] void fail_missing_bone(int bone_index) const {
+    const int index = missing_[std::size_t(bone_index)][0].first;
+    const std::string bone = quote(skeleton_.bones[std::size_t(bone_index)].name);
+    const int line = frame_lines_[std::size_t(index)];
+    if (index == motion_.frame_count() - 1)
+      fail_at(path_, line,
+              "the last frame, " + std::to_string(motion_.frame_number(index)) +
                   ", is cut short: bone " + bone + " is missing");
-    fail_at(path, line,
+    fail_at(path_, line,
             "bone " + bone + " is missing from frame " +
-                std::to_string(motion.frame_number(index)) + ", though other frames give it");
+                std::to_string(motion_.frame_number(index)) + ", though other frames give it");
   }
-  return motion;
+
+  const std::string& path_;
+  const Skeleton& skeleton_;
+  const MotionReadOptions& options_;
+  std::vector<std::string>* warnings_;
+  std::vector<BoneLayout> layouts_;
+  std::unordered_map<std::string_view, int> bone_index_;  // bone name → skeleton index
+  std::vector<char> is_angle_;  // which channels hold angles, to scale them as read
+  double angle_scale_;
+  int angle_keyword_line_ = 0;  // where :DEGREES or :RADIANS was, if anywhere
+  bool in_frames_ = false;
+  int frame_number_ = 0;
+  std::vector<int> frame_lines_;    // each frame number's line
+  std::vector<int> seen_in_frame_;  // per bone, the last frame index it appeared in
+  // Per bone, the frames (index ranges) it is missing from, gathered as each frame closes.
+  std::vector<std::vector<std::pair<int, int>>> missing_;
+  int last_content_line_;
+  Motion motion_;
+};
+
+}  // namespace
+
+Motion parse_amc(std::string_view text, const std::string& path, const Skeleton& skeleton,
+                 const MotionReadOptions& options, std::vector<std::string>* warnings) {
+  check_file_kind(text, path, FileKind::amc);
+  AmcReader reader(text, path, skeleton, options, warnings);
+  for_each_line(text, path, [&](const Line& line) { reader.line(line); });
+  return reader.finish();
 }
 
 Skeleton read_asf(const std::string& path) { return parse_asf(read_file(path), path); }
