@@ -187,159 +187,207 @@ int plot_height_for(int rows_height, int width, int font) {
   return std::max(font * 12, rows_height) + legend_room_below(width, font);
 }
 
+// What the parts of a warp curve plot share: its inks, text sizes, axes, plotting area and
+// ticks' spacing.
+struct Plot {
+  Color background, ink, faint, mid, path;
+  Color curve{0.80f, 0.16f, 0.30f};
+  Color pin{0.10f, 0.10f, 0.10f};
+  int width = 0, height = 0, font = 0, small = 0;
+  const StripAlignment* alignment = nullptr;
+  PlotAxes axes;
+  PlotFrame f{};
+  double x_step = 1, y_step = 1;
+
+  template <class Each>
+  void ticks(double step, const Each& each) const {
+    for (double v = std::ceil(f.lo / step) * step; v <= f.hi + 1e-9; v += step) each(v);
+  }
+  Eigen::Vector2f knot_at(const WarpKnot& k) const {
+    return f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
+  }
+};
+
+Plot make_plot(const Motion& before, const Motion& after, int width, int height, int font,
+               const Color& background, const Color& ink, const StripAlignment* alignment) {
+  Plot p;
+  p.background = background, p.ink = ink;
+  p.faint = mix(background, ink, 0.18f), p.mid = mix(background, ink, 0.45f);
+  p.path = mix(ink, p.curve, 0.35f);
+  p.width = width, p.height = height, p.font = font, p.small = std::max(10, font * 4 / 5);
+  p.alignment = alignment;
+  p.axes = plot_axes(before, after, alignment);
+  const double lo = std::min(p.axes.old_value(0), p.axes.new_value(0));
+  const int old_frames = alignment ? alignment->motion_frames : before.frame_count();
+  const double hi =
+      std::max({p.axes.old_value(old_frames - 1), p.axes.new_value(after.frame_count() - 1),
+                lo + (p.axes.seconds ? 0.1 : 1.0)});
+  const PlotMargins margins = plot_margins(width, font);
+  p.f = {font * margins.left,
+         font * 2,
+         width - font * (margins.left + margins.right),
+         height - font * 5 - legend_room_below(width, font),
+         lo,
+         hi};
+  // About one tick per five text heights along each axis (nice_step(2 L) lies in
+  // (0.8 L, 2 L]), and at least two ticks on an axis with room for two numbers.
+  const auto tick_step = [&](int pixels) {
+    const double range = p.f.hi - p.f.lo;
+    const int room = pixels / (font * 5);  // numbers that fit
+    return nice_step(room >= 2 ? std::min(2.0 * range / room, range / 2.0) : range);
+  };
+  p.x_step = tick_step(p.f.width), p.y_step = tick_step(p.f.height);
+  return p;
+}
+
+// The grid, the axes, the identity (dashed: where a frame would land without the warp) and,
+// for an alignment, the DTW's staircase, thin, under the curve made of it.
+void add_plot_grid(const Plot& p, Scene& scene) {
+  const PlotFrame& f = p.f;
+  p.ticks(p.x_step, [&](double v) {
+    scene.lines.push_back({{f.at(v, f.lo), f.at(v, f.hi)}, p.faint, 1.0f});
+  });
+  p.ticks(p.y_step, [&](double v) {
+    scene.lines.push_back({{f.at(f.lo, v), f.at(f.hi, v)}, p.faint, 1.0f});
+  });
+  scene.lines.push_back({{f.at(f.lo, f.hi), f.at(f.lo, f.lo), f.at(f.hi, f.lo)}, p.mid, 1.5f});
+  const Eigen::Vector2f a = f.at(f.lo, f.lo), b = f.at(f.hi, f.hi);
+  const float length = (b - a).norm(), dash = 8.0f;
+  for (float s = 0; s < length; s += 2 * dash)
+    scene.lines.push_back(
+        {{a + (b - a) * (s / length), a + (b - a) * (std::min(s + dash, length) / length)},
+         p.mid,
+         1.5f});
+  if (!p.alignment) return;
+  Polyline2D path{{}, p.path, 1.0f};
+  const double common = p.alignment->common_frames_per_second;
+  for (const auto& [i, j] : p.alignment->path)
+    path.points.push_back(f.at(p.axes.old_value(j * p.axes.old_rate / common),
+                               p.axes.new_value(i * p.axes.new_rate / common)));
+  scene.lines.push_back(path);
+}
+
+// The curve, where the columns sample it (the pose the bottom row shows at each instant),
+// its pins as diamonds, and the cursor at `cursor` seconds.
+void add_plot_curve(const Plot& p, const Motion& after, const WarpCurve& curve,
+                    const std::vector<double>& instants, std::optional<double> cursor,
+                    Scene& scene) {
+  Polyline2D warp{{}, p.curve, 2.5f};
+  for (const WarpKnot& k : curve.knots()) warp.points.push_back(p.knot_at(k));
+  scene.lines.push_back(warp);
+  const auto on_curve = [&](double n) {
+    return p.f.at(p.axes.old_value(curve.old_frame_at(n)), p.axes.new_value(n));
+  };
+  for (double t : instants) {
+    if (ended_at(after, t)) continue;
+    const Eigen::Vector2f at = on_curve(frame_index_at(after, t));
+    scene.lines.push_back(circle(at.x(), at.y(), 3.0f, p.curve, 2.0f));
+  }
+  for (const WarpKnot& k : curve.knots()) {
+    if (!k.pinned) continue;
+    const Eigen::Vector2f at = p.knot_at(k);
+    const float r = 6.0f;
+    scene.lines.push_back({{{at.x() - r, at.y()},
+                            {at.x(), at.y() - r},
+                            {at.x() + r, at.y()},
+                            {at.x(), at.y() + r},
+                            {at.x() - r, at.y()}},
+                           p.pin,
+                           2.0f});
+  }
+  if (!cursor) return;
+  const Eigen::Vector2f at =
+      on_curve(std::min(*cursor * after.frames_per_second, double(after.frame_count() - 1)));
+  scene.lines.push_back(
+      {{{at.x(), float(p.f.top)}, {at.x(), float(p.f.top + p.f.height)}}, p.ink, 1.5f});
+  scene.lines.push_back(circle(at.x(), at.y(), 5.0f, p.ink, 2.5f));
+}
+
+// The ticks' numbers, the axes' titles and each pin as it is written on the command line.
+void draw_plot_text(const Plot& p, const WarpCurve& curve, Image& plot) {
+  const PlotFrame& f = p.f;
+  const int font = p.font, small = p.small;
+  const auto tick_text = [](double v) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
+    return std::string(s);
+  };
+  p.ticks(p.x_step, [&](double v) {
+    const Eigen::Vector2f x = f.at(v, f.lo);
+    text(plot, int(x.x()), int(x.y()) + small + 4, tick_text(v), small, p.mid, AlignX::center);
+  });
+  p.ticks(p.y_step, [&](double v) {
+    const Eigen::Vector2f y = f.at(f.lo, v);
+    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, p.mid, AlignX::right);
+  });
+  const bool seconds = p.axes.seconds;
+  const std::string x_title = p.alignment ? (seconds ? "motion (s)" : "motion frame")
+                                          : (seconds ? "original (s)" : "old frame (original)");
+  const std::string y_title = p.alignment ? (seconds ? "reference (s)" : "reference frame")
+                                          : (seconds ? "warped (s)" : "new frame (warped)");
+  text(plot, f.left + f.width / 2, f.top + f.height + font * 3 - font / 3,
+       fit_text_middle(x_title, font, p.width), font, p.ink, AlignX::center);
+  text(plot, std::max(2, f.left - font * 4), f.top - font * 2 / 3,
+       fit_text_middle(y_title, font, p.width - 4), font, p.ink);
+  for (const WarpKnot& k : curve.knots()) {
+    if (!k.pinned) continue;
+    const Eigen::Vector2f at = p.knot_at(k);
+    char s[48];  // OLD:NEW
+    std::snprintf(s, sizeof s, "%g:%g", p.axes.old_first + k.old_frame, p.axes.first + k.new_frame);
+    text(plot, int(at.x()) + 9, int(at.y()) - 6, s, small, p.pin);
+  }
+}
+
+// The legend, right of the plot, or beneath it in legend_columns_below columns.
+void draw_plot_legend(const Plot& p, Image& plot) {
+  const int font = p.font, columns_below = legend_columns_below(p.width, font);
+  const bool right = columns_below == 0;
+  int entry = 0;
+  const auto legend = [&](const std::string& s, const Color& c) {
+    const int column = right ? 0 : entry % columns_below;
+    const int row = right ? entry : entry / columns_below;
+    const int lx = right ? p.f.left + p.f.width + font * 2 : font / 2 + column * (p.width / 2);
+    const int ly = right ? p.f.top + font + row * font * 3 / 2
+                         : p.f.top + p.f.height + font * 5 + row * font * 3 / 2;
+    text(plot, lx + font * 2, ly, s, p.small, p.ink, AlignX::left, AlignY::baseline);
+    fill(plot, {c.r, c.g, c.b},
+         {lx, ly - p.small / 2 - 1, lx + font * 3 / 2, ly - p.small / 2 + 2});
+    ++entry;
+  };
+  legend(columns_below == 1 ? "curve" : "warp curve", p.curve);
+  legend(right ? "identity (dashed)" : "identity", p.mid);
+  if (p.alignment)
+    legend(right ? "DTW path (light: alike)" : "DTW path", p.path);
+  else
+    legend(right ? "pins (diamonds)" : "pins", p.pin);
+  legend(right ? "columns (dots)" : "columns", p.curve);
+}
+
 // The warp curve plot, drawn by the renderer (lines) and draw_text (text). With a
 // `cursor` (seconds), a vertical line and a dot mark that instant on the curve.
 Image render_plot(Renderer& renderer, const Motion& before, const Motion& after,
                   const WarpCurve& curve, const std::vector<double>& instants, int width,
                   int height, int font, const Color& background, const Color& ink,
                   const StripAlignment* alignment, std::optional<double> cursor = std::nullopt) {
-  const Color faint = mix(background, ink, 0.18f);
-  const Color mid = mix(background, ink, 0.45f);
-  const Color curve_color{0.80f, 0.16f, 0.30f};
-  const Color pin_color{0.10f, 0.10f, 0.10f};
-  const PlotAxes axes = plot_axes(before, after, alignment);
-  const double lo = std::min(axes.old_value(0), axes.new_value(0));
-  const int old_frames = alignment ? alignment->motion_frames : before.frame_count();
-  const double hi =
-      std::max({axes.old_value(old_frames - 1), axes.new_value(after.frame_count() - 1),
-                lo + (axes.seconds ? 0.1 : 1.0)});
-  const int columns_below = legend_columns_below(width, font);
-  const bool right = columns_below == 0;
-  const PlotMargins margins = plot_margins(width, font);
-  PlotFrame f{font * margins.left,
-              font * 2,
-              width - font * (margins.left + margins.right),
-              height - font * 5 - legend_room_below(width, font),
-              lo,
-              hi};
-
+  const Plot p = make_plot(before, after, width, height, font, background, ink, alignment);
   Scene scene;
   scene.width = width;
   scene.height = height;
   scene.background = background;
   scene.transparent = alignment != nullptr;  // laid over the heat map
-  // About one tick per five text heights along each axis (nice_step(2 L) lies in
-  // (0.8 L, 2 L]), and at least two ticks on an axis with room for two numbers.
-  const auto tick_step = [&](int pixels) {
-    const double range = f.hi - f.lo;
-    const int room = pixels / (font * 5);  // numbers that fit
-    return nice_step(room >= 2 ? std::min(2.0 * range / room, range / 2.0) : range);
-  };
-  const double x_step = tick_step(f.width), y_step = tick_step(f.height);
-  const auto ticks = [&](double step, const auto& each) {
-    for (double v = std::ceil(f.lo / step) * step; v <= f.hi + 1e-9; v += step) each(v);
-  };
-  ticks(x_step, [&](double v) {
-    scene.lines.push_back({{f.at(v, f.lo), f.at(v, f.hi)}, faint, 1.0f});
-  });
-  ticks(y_step, [&](double v) {
-    scene.lines.push_back({{f.at(f.lo, v), f.at(f.hi, v)}, faint, 1.0f});
-  });
-  scene.lines.push_back({{f.at(f.lo, f.hi), f.at(f.lo, f.lo), f.at(f.hi, f.lo)}, mid, 1.5f});
-  // The identity, dashed: where a frame would land without the warp.
-  const Eigen::Vector2f a = f.at(f.lo, f.lo), b = f.at(f.hi, f.hi);
-  const float length = (b - a).norm(), dash = 8.0f;
-  for (float s = 0; s < length; s += 2 * dash)
-    scene.lines.push_back(
-        {{a + (b - a) * (s / length), a + (b - a) * (std::min(s + dash, length) / length)},
-         mid,
-         1.5f});
-  if (alignment) {
-    // The DTW's staircase, thin, under the curve made of it.
-    Polyline2D path{{}, mix(ink, curve_color, 0.35f), 1.0f};
-    const double common = alignment->common_frames_per_second;
-    for (const auto& [i, j] : alignment->path)
-      path.points.push_back(f.at(axes.old_value(j * axes.old_rate / common),
-                                 axes.new_value(i * axes.new_rate / common)));
-    scene.lines.push_back(path);
-  }
-  Polyline2D warp{{}, curve_color, 2.5f};
-  for (const WarpKnot& k : curve.knots())
-    warp.points.push_back(f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame)));
-  scene.lines.push_back(warp);
-  // Where the columns sample the curve: the pose the bottom row shows at each instant.
-  for (double t : instants) {
-    if (ended_at(after, t)) continue;
-    const int n = frame_index_at(after, t);
-    const Eigen::Vector2f p = f.at(axes.old_value(curve.old_frame_at(n)), axes.new_value(n));
-    scene.lines.push_back(circle(p.x(), p.y(), 3.0f, curve_color, 2.0f));
-  }
-  for (const WarpKnot& k : curve.knots()) {
-    if (!k.pinned) continue;
-    const Eigen::Vector2f p = f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
-    const float r = 6.0f;
-    scene.lines.push_back({{{p.x() - r, p.y()},
-                            {p.x(), p.y() - r},
-                            {p.x() + r, p.y()},
-                            {p.x(), p.y() + r},
-                            {p.x() - r, p.y()}},
-                           pin_color,
-                           2.0f});
-  }
-  if (cursor) {
-    const double n = std::min(*cursor * after.frames_per_second, double(after.frame_count() - 1));
-    const Eigen::Vector2f p = f.at(axes.old_value(curve.old_frame_at(n)), axes.new_value(n));
-    scene.lines.push_back({{{p.x(), float(f.top)}, {p.x(), float(f.top + f.height)}}, ink, 1.5f});
-    scene.lines.push_back(circle(p.x(), p.y(), 5.0f, ink, 2.5f));
-  }
+  add_plot_grid(p, scene);
+  add_plot_curve(p, after, curve, instants, cursor, scene);
   const Pixels& pixels = renderer.render(scene);
   Image plot = to_image(pixels, 3);
   if (alignment) {
     const Image lines = to_image(pixels, 4);
     fill(plot, {background.r, background.g, background.b});
-    paint_heat_map(plot, *alignment, axes, f.left, f.top, f.width, f.height, f.lo, f.hi);
+    const PlotFrame& f = p.f;
+    paint_heat_map(plot, *alignment, p.axes, f.left, f.top, f.width, f.height, f.lo, f.hi);
     composite(plot, lines);
   }
-
-  const int small = std::max(10, font * 4 / 5);
-  const auto tick_text = [](double v) {
-    char s[32];
-    std::snprintf(s, sizeof s, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
-    return std::string(s);
-  };
-  ticks(x_step, [&](double v) {
-    const Eigen::Vector2f x = f.at(v, f.lo);
-    text(plot, int(x.x()), int(x.y()) + small + 4, tick_text(v), small, mid, AlignX::center);
-  });
-  ticks(y_step, [&](double v) {
-    const Eigen::Vector2f y = f.at(f.lo, v);
-    text(plot, int(y.x()) - 6, int(y.y()) + small / 3, tick_text(v), small, mid, AlignX::right);
-  });
-  const std::string x_title = alignment ? (axes.seconds ? "motion (s)" : "motion frame")
-                                        : (axes.seconds ? "original (s)" : "old frame (original)");
-  const std::string y_title = alignment ? (axes.seconds ? "reference (s)" : "reference frame")
-                                        : (axes.seconds ? "warped (s)" : "new frame (warped)");
-  text(plot, f.left + f.width / 2, f.top + f.height + font * 3 - font / 3,
-       fit_text_middle(x_title, font, width), font, ink, AlignX::center);
-  text(plot, std::max(2, f.left - font * 4), f.top - font * 2 / 3,
-       fit_text_middle(y_title, font, width - 4), font, ink);
-  for (const WarpKnot& k : curve.knots()) {
-    if (!k.pinned) continue;
-    const Eigen::Vector2f p = f.at(axes.old_value(k.old_frame), axes.new_value(k.new_frame));
-    char s[48];  // as the pin is written on the command line, OLD:NEW
-    std::snprintf(s, sizeof s, "%g:%g", axes.old_first + k.old_frame, axes.first + k.new_frame);
-    text(plot, int(p.x()) + 9, int(p.y()) - 6, s, small, pin_color);
-  }
-  // Legend, right of the plot, or beneath it in columns_below columns.
-  int entry = 0;
-  const auto legend = [&](const std::string& s, const Color& c) {
-    const int column = right ? 0 : entry % columns_below;
-    const int row = right ? entry : entry / columns_below;
-    const int lx = right ? f.left + f.width + font * 2 : font / 2 + column * (width / 2);
-    const int ly = right ? f.top + font + row * font * 3 / 2
-                         : f.top + f.height + font * 5 + row * font * 3 / 2;
-    text(plot, lx + font * 2, ly, s, small, ink, AlignX::left, AlignY::baseline);
-    fill(plot, {c.r, c.g, c.b}, {lx, ly - small / 2 - 1, lx + font * 3 / 2, ly - small / 2 + 2});
-    ++entry;
-  };
-  legend(columns_below == 1 ? "curve" : "warp curve", curve_color);
-  legend(right ? "identity (dashed)" : "identity", mid);
-  if (alignment) {
-    legend(right ? "DTW path (light: alike)" : "DTW path", mix(ink, curve_color, 0.35f));
-  } else {
-    legend(right ? "pins (diamonds)" : "pins", pin_color);
-  }
-  legend(right ? "columns (dots)" : "columns", curve_color);
+  draw_plot_text(p, curve, plot);
+  draw_plot_legend(p, plot);
   return plot;
 }
 
