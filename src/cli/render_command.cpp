@@ -130,6 +130,38 @@ void print_frames_summary(const render::RenderJob& job, const render::JobSummary
                double(summary.bytes_written) / 1000.0 / std::max(done, 1), part.c_str());
 }
 
+// The progress line on a terminal (frames done, the rate, the time left), and the counts
+// the interrupt handler reports (interrupt.h).
+struct ProgressLine {
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_report = started;
+  int todo = 0;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void watch_progress(render::JobRun& run, ProgressLine& line, bool show, bool video) {
+  run.started = [&line](int frames_to_render) {
+    line.todo = frames_to_render;
+    frames_total = frames_to_render;
+    line.started = line.last_report = std::chrono::steady_clock::now();
+  };
+  if (video) video_frames_encoded = 0;
+  if (!show && !video) return;
+  run.progress = [&line, show, video](const render::SequenceProgress& now) {
+    if (video) video_frames_encoded = now.frames_written;
+    if (!show || seconds_since(line.last_report) <= 0.25) return;
+    line.last_report = std::chrono::steady_clock::now();
+    const int done = now.frames_written;
+    const double rate = done / std::max(seconds_since(line.started), 1e-9);
+    std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, line.todo, rate,
+                 rate > 0 ? clock_text((line.todo - done) / rate).c_str() : "?:??");
+    std::fflush(stderr);
+  };
+}
+
 }  // namespace
 
 void add_render_command(CLI::App& app) {
@@ -169,30 +201,8 @@ void add_render_command(CLI::App& app) {
     run.threads = o->run.threads;
 
     const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
-    const auto seconds_since = [](auto t) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    };
-    auto started = std::chrono::steady_clock::now();
-    auto last_report = started;
-    int todo = 0;
-    run.started = [&](int frames_to_render) {
-      todo = frames_to_render;
-      frames_total = todo;
-      started = last_report = std::chrono::steady_clock::now();
-    };
-    if (video) video_frames_encoded = 0;
-    if (progress || video) {
-      run.progress = [&](const render::SequenceProgress& now) {
-        if (video) video_frames_encoded = now.frames_written;
-        if (!progress || seconds_since(last_report) <= 0.25) return;
-        last_report = std::chrono::steady_clock::now();
-        const int done = now.frames_written;
-        const double rate = done / std::max(seconds_since(started), 1e-9);
-        std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, todo, rate,
-                     rate > 0 ? clock_text((todo - done) / rate).c_str() : "?:??");
-        std::fflush(stderr);
-      };
-    }
+    ProgressLine line;
+    watch_progress(run, line, progress, video.has_value());
     std::unique_ptr<render::Renderer> renderer;
     render::JobSummary summary;
     try {

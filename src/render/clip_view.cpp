@@ -191,92 +191,106 @@ ClipView ClipView::analyse(const Skeleton& skeleton, const Motion& motion,
   ClipView view(skeleton, motion, options);
   view.trail_joints_ = std::move(trail);
   view.trail_window_ = int(std::floor(options.trail_seconds * motion.frames_per_second + 1e-9));
-  const int n = view.frame_count();
   Pose scratch;
   const PoseAt pose_at = forward_kinematics_of(skeleton, motion, scratch);
-  const auto extend = [](Bounds& box, const Pose& pose) {
-    for (const auto& p : pose.tip) box.extend(p);
-    for (const auto& p : pose.start) box.extend(p);
-  };
-
-  const Eigen::Vector3d up = view.up_ =
-      Eigen::Vector3d::Unit(int(up_axis(skeleton, motion, options)));
+  view.up_ = Eigen::Vector3d::Unit(int(up_axis(skeleton, motion, options)));
   // Before the passes over the motion: a name that is not there fails at once.
   if (!options.camera.look_at.empty())
     view.camera_subject_.look_at = find_joint(skeleton, options.camera.look_at);
-
-  const MotionScale scale = motion_scale(skeleton, n, pose_at);
-  view.figure_height_ = height_of_figure(skeleton, up, scale);
-  view.bone_radius_ = options.figure.bone_radius > 0 ? options.figure.bone_radius
-                                                     : default_bone_radius(view.figure_height_);
-  view.bone_radii_ = render::bone_radii(skeleton, scale.lengths, view.bone_radius_);
-  check_visible(options, view.figure_height_, view.bone_radius_);
-
-  // The floor: under the lowest surface of any body, so that the feet touch it. Some
-  // captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so
-  // the follow camera, which sees a second or two at a time, keeps the floor under the
-  // nearby footfalls: the lowest point within 0.6 s either side (a foot is planted in
-  // every half gait cycle), smoothed. The fixed camera uses the lowest point of all.
-  std::vector<double> lowest(static_cast<std::size_t>(n), 1e300);
+  view.measure_figure(pose_at);
   Bounds all;
-  const Eigen::Vector3f up_f = up.cast<float>();
+  std::vector<double> lowest = view.scan_motion(pose_at, all);
+  view.check_in_range(all);
+  view.place_ground(std::move(lowest), all);
+  view.plan_camera(pose_at);
+  return view;
+}
+
+void ClipView::measure_figure(const PoseAt& pose_at) {
+  const MotionScale scale = motion_scale(*skeleton_, frame_count(), pose_at);
+  figure_height_ = height_of_figure(*skeleton_, up_, scale);
+  bone_radius_ = options_.figure.bone_radius > 0 ? options_.figure.bone_radius
+                                                 : default_bone_radius(figure_height_);
+  bone_radii_ = render::bone_radii(*skeleton_, scale.lengths, bone_radius_);
+  check_visible(options_, figure_height_, bone_radius_);
+}
+
+// One pass over the motion: the box around every pose into `all`, the trails' tips, and
+// each frame's lowest surface of any body (returned).
+std::vector<double> ClipView::scan_motion(const PoseAt& pose_at, Bounds& all) {
+  const int n = frame_count();
+  std::vector<double> lowest(static_cast<std::size_t>(n), 1e300);
+  const Eigen::Vector3f up_f = up_.cast<float>();
   for (int f = 0; f < n; ++f) {
     const Pose& pose = pose_at(f);
-    extend(all, pose);
-    for (const TrailJoint& joint : view.trail_joints_)
-      view.trail_tips_.push_back(pose.tip[std::size_t(joint.bone)].cast<float>());
+    for (const auto& p : pose.tip) all.extend(p);
+    for (const auto& p : pose.start) all.extend(p);
+    for (const TrailJoint& joint : trail_joints_)
+      trail_tips_.push_back(pose.tip[std::size_t(joint.bone)].cast<float>());
     double& low = lowest[std::size_t(f)];
-    for (const Capsule& c : view.figure(pose, options.figure).capsules) {
+    for (const Capsule& c : figure(pose, options_.figure).capsules) {
       low =
           std::min({low, double(up_f.dot(c.start)) - c.radius, double(up_f.dot(c.end)) - c.radius});
     }
   }
-  // The renderer draws in single precision: a figure far from the origin compared with its
-  // own size loses its shape, or vanishes (a figure 1e12 units out rendered blank frames
-  // with exit 0). At 10^4 heights out, float's step is 6e-4 of the height, under a pixel at
-  // 720 rows. Refused rather than drawn wrong.
+  return lowest;
+}
+
+// The renderer draws in single precision: a figure far from the origin compared with its
+// own size loses its shape, or vanishes (a figure 1e12 units out rendered blank frames
+// with exit 0). At 10^4 heights out, float's step is 6e-4 of the height, under a pixel at
+// 720 rows. Refused rather than drawn wrong.
+void ClipView::check_in_range(const Bounds& all) const {
   const double farthest = std::max(all.max.cwiseAbs().maxCoeff(), all.min.cwiseAbs().maxCoeff());
-  if (n > 0 && farthest > max_distance_in_heights * view.figure_height_) {
-    char message[200];
-    std::snprintf(message, sizeof message,
-                  "the figure (%.3g high) reaches %.3g length units from the origin, more than "
-                  "%.0f times its height: too far to draw in single precision",
-                  view.figure_height_, farthest, max_distance_in_heights);
-    throw InputError(message);
-  }
+  if (frame_count() == 0 || !(farthest > max_distance_in_heights * figure_height_)) return;
+  char message[200];
+  std::snprintf(message, sizeof message,
+                "the figure (%.3g high) reaches %.3g length units from the origin, more than "
+                "%.0f times its height: too far to draw in single precision",
+                figure_height_, farthest, max_distance_in_heights);
+  throw InputError(message);
+}
+
+// The floor: under the lowest surface of any body, so that the feet touch it. Some
+// captures drift (CMU 07_05's floor rises by 15% of the body height over the clip), so
+// the follow camera, which sees a second or two at a time, keeps the floor under the
+// nearby footfalls: the lowest point within 0.6 s either side (a foot is planted in
+// every half gait cycle), smoothed. The fixed camera uses the lowest point of all.
+void ClipView::place_ground(std::vector<double> lowest, const Bounds& all) {
+  const int n = frame_count();
   const double global_lowest = n ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
-  const double frames_per_second = motion.frames_per_second;
-  view.ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
-  if (options.camera.mode == CameraMode::follow && n > 0) {
+  const double frames_per_second = motion_->frames_per_second;
+  ground_heights_.assign(static_cast<std::size_t>(n), global_lowest);
+  if (options_.camera.mode == CameraMode::follow && n > 0) {
     // Clamped before conversion: a window wider than the clip is the whole clip.
     const double reach = std::clamp(std::round(0.6 * frames_per_second), 1.0, double(n));
     const std::vector<double> envelope = sliding_minimum(lowest, int(reach));
-    view.ground_heights_ = gaussian_smooth(std::span<const double>(envelope),
-                                           0.25 * frames_per_second, SmoothEnds::renormalise);
+    ground_heights_ = gaussian_smooth(std::span<const double>(envelope), 0.25 * frames_per_second,
+                                      SmoothEnds::renormalise);
   }
-  lowest = {};
-
   const Eigen::Vector3d centre = 0.5 * (all.min + all.max);
-  view.fixed_ground_centre_ = centre - up * up.dot(centre) + up * global_lowest;
+  fixed_ground_centre_ = centre - up_ * up_.dot(centre) + up_ * global_lowest;
   const Eigen::Vector3d half = 0.5 * (all.max - all.min);
-  const double half_diagonal = (half - up * up.dot(half)).norm();
-  view.fixed_fade_radius_ =
-      std::max(3.0 * view.figure_height_, half_diagonal + 1.5 * view.figure_height_);
+  const double half_diagonal = (half - up_ * up_.dot(half)).norm();
+  fixed_fade_radius_ = std::max(3.0 * figure_height_, half_diagonal + 1.5 * figure_height_);
+}
 
-  const SideJoints sides = facing_joints(skeleton, view.sides_);
-  view.camera_subject_.left = sides.left;
-  view.camera_subject_.right = sides.right;
-  for (std::size_t i = 0; i < skeleton.bones.size(); ++i) {
-    const Bone& bone = skeleton.bones[i];
+// What the camera follows (the sides' joints, the bones placed by translations of their
+// own) and its path over the motion.
+void ClipView::plan_camera(const PoseAt& pose_at) {
+  const SideJoints sides = facing_joints(*skeleton_, sides_);
+  camera_subject_.left = sides.left;
+  camera_subject_.right = sides.right;
+  for (std::size_t i = 0; i < skeleton_->bones.size(); ++i) {
+    const Bone& bone = skeleton_->bones[i];
     const auto& t = bone.channels.translation;
     if (bone.parent >= 0 && std::any_of(t.begin(), t.end(), [](int c) { return c >= 0; }))
-      view.camera_subject_.placed.push_back(int(i));
+      camera_subject_.placed.push_back(int(i));
   }
-  view.camera_path_ = camera_path(n, pose_at, up, view.ground_heights_, view.figure_height_,
-                                  frames_per_second, double(options.width) / options.height,
-                                  view.bone_radius_ * options.figure.joint_radius_scale,
-                                  options.camera, view.camera_subject_);
-  return view;
+  camera_path_ = camera_path(frame_count(), pose_at, up_, ground_heights_, figure_height_,
+                             motion_->frames_per_second, double(options_.width) / options_.height,
+                             bone_radius_ * options_.figure.joint_radius_scale, options_.camera,
+                             camera_subject_);
 }
 
 Pose ClipView::pose(int frame_index) const {

@@ -22,6 +22,7 @@ extern "C" {
 #include <cstring>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -632,6 +633,59 @@ FramePtr make_palette(const VideoFrames& frames, Renderer& renderer, AVRational 
   return maker.palette();
 }
 
+// The encoder's thread: the converted frames in order into the codec (through the palette
+// for a GIF), then the codec's last packets when nothing failed.
+void encode_in_order(Stages& stages, Encoder& encoder, PaletteMapper* mapper) {
+  try {
+    while (Slot* slot = stages.take_next()) {
+      if (mapper)
+        mapper->map(slot->frame.get(), encoder);
+      else
+        encoder.send(slot->frame.get());
+      stages.encoded(slot);
+    }
+    if (!stages.error()) {
+      if (mapper) mapper->map(nullptr, encoder);
+      encoder.finish();
+    }
+  } catch (...) {
+    stages.fail(std::current_exception());
+  }
+  stages.encoder_done();
+}
+
+// A worker: rendered frames, in any order, converted for the encoder.
+void convert_rendered(Stages& stages, const VideoFrames& frames, bool gif) {
+  try {
+    const ScalerPtr scaler =
+        gif ? nullptr
+            : make_scaler(frames.picture.width, frames.picture.height,
+                          frames.picture.label ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_RGBA);
+    while (Slot* slot = stages.take_rendered()) {
+      convert(frames, *slot, scaler.get());
+      stages.converted(slot);
+    }
+  } catch (...) {
+    stages.fail(std::current_exception());
+  }
+}
+
+// The calling thread, which holds the OpenGL context: every frame rendered in order, until
+// a later stage fails.
+void render_in_order(Stages& stages, const VideoFrames& frames, Renderer& renderer) {
+  try {
+    for (int index = 0; index < frames.frame_count; ++index) {
+      Slot* slot = stages.take_free();
+      if (!slot) break;
+      slot->frame_index = index;
+      frames.source.render(renderer, index, slot->pixels);
+      stages.rendered(slot);
+    }
+  } catch (...) {
+    stages.fail(std::current_exception());
+  }
+}
+
 }  // namespace
 
 SequenceSummary render_video(const VideoFrames& frames, Renderer& renderer,
@@ -652,58 +706,15 @@ SequenceSummary render_video(const VideoFrames& frames, Renderer& renderer,
     const FramePtr palette = make_palette(frames, renderer, time_base);
     mapper = std::make_unique<PaletteMapper>(width, height, time_base, palette.get());
   }
-
-  const int count = frames.frame_count;
-  Stages stages(count, 2 * options.threads + 2, options, output);
+  Stages stages(frames.frame_count, 2 * options.threads + 2, options, output);
   for (Slot& slot : stages.slots())
     slot.frame = make_frame(gif ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P, width, height);
 
-  std::thread encoding([&] {
-    try {
-      while (Slot* slot = stages.take_next()) {
-        if (mapper)
-          mapper->map(slot->frame.get(), encoder);
-        else
-          encoder.send(slot->frame.get());
-        stages.encoded(slot);
-      }
-      if (!stages.error()) {
-        if (mapper) mapper->map(nullptr, encoder);
-        encoder.finish();
-      }
-    } catch (...) {
-      stages.fail(std::current_exception());
-    }
-    stages.encoder_done();
-  });
+  std::thread encoding(encode_in_order, std::ref(stages), std::ref(encoder), mapper.get());
   std::vector<std::jthread> workers;
-  for (int i = 0; i < options.threads; ++i) {
-    workers.emplace_back([&] {
-      try {
-        const ScalerPtr scaler =
-            gif ? nullptr
-                : make_scaler(width, height,
-                              frames.picture.label ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_RGBA);
-        while (Slot* slot = stages.take_rendered()) {
-          convert(frames, *slot, scaler.get());
-          stages.converted(slot);
-        }
-      } catch (...) {
-        stages.fail(std::current_exception());
-      }
-    });
-  }
-  try {
-    for (int index = 0; index < count; ++index) {
-      Slot* slot = stages.take_free();
-      if (!slot) break;  // a later stage failed: render nothing more
-      slot->frame_index = index;
-      frames.source.render(renderer, index, slot->pixels);
-      stages.rendered(slot);
-    }
-  } catch (...) {
-    stages.fail(std::current_exception());
-  }
+  for (int i = 0; i < options.threads; ++i)
+    workers.emplace_back(convert_rendered, std::ref(stages), std::cref(frames), gif);
+  render_in_order(stages, frames, renderer);
   stages.close();
   stages.wait_for_encoder();
   encoding.join();

@@ -13,10 +13,10 @@
 namespace kinema {
 namespace {
 
-class AudioCli : public ::testing::Test {
+class AudioCli : public test::CliTest {
  protected:
   void SetUp() override {
-    dir = test::make_temp_dir();
+    CliTest::SetUp();
     test::Walker agent, interlocutor;
     agent.frames_per_second = 60, agent.seconds = 1.0;
     interlocutor.frames_per_second = 30, interlocutor.seconds = 1.0, interlocutor.swing_deg = 40;
@@ -26,15 +26,6 @@ class AudioCli : public ::testing::Test {
     test::write_wav(dir + "/interlocutor.wav", {{880, 0.5}}, 16000);
     test::write_text(dir + "/notes.txt", "not a sound\n");
   }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-  test::RunResult run(const std::string& arguments) { return test::run_kinema(arguments, dir); }
-  void expect_refused(const std::string& arguments, const std::string& text) {
-    const test::RunResult r = run(arguments);
-    EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
-  std::string dir;
 };
 
 // ffprobe reads both streams; the audio lasts as long as the video, to one frame.

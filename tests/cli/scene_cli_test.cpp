@@ -14,27 +14,12 @@
 namespace kinema {
 namespace {
 
-class SceneCli : public ::testing::Test {
+class SceneCli : public test::CliTest {
  protected:
   void SetUp() override {
-    dir = test::make_temp_dir();
-    test::Walker gt, slow, shorter;
-    gt.frames_per_second = 60, gt.seconds = 1.0;
-    slow.frames_per_second = 30, slow.seconds = 1.0, slow.swing_deg = 40;
-    shorter.frames_per_second = 24, shorter.seconds = 0.5;
-    test::write_text(dir + "/gt.bvh", test::walker_bvh(gt));
-    test::write_text(dir + "/pred1.bvh", test::walker_bvh(slow));
-    test::write_text(dir + "/pred2.bvh", test::walker_bvh(shorter));
+    CliTest::SetUp();
+    test::write_three_walkers(dir);
   }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-  test::RunResult run(const std::string& arguments) { return test::run_kinema(arguments, dir); }
-  void expect_refused(const std::string& arguments, const std::string& text) {
-    const test::RunResult r = run(arguments);
-    EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
-  std::string dir;
 };
 
 TEST_F(SceneCli, ThreeBvhFilesToFramesAtTheFirstMotionsRate) {

@@ -42,28 +42,9 @@ ClipOptions small(int width = 320, int height = 240) {
   return o;
 }
 
-// Which pixels of a panel show a figure: those off the plain background.
+// Which pixels of a panel show a figure.
 std::vector<bool> figure_mask(const Image& image, const PanelBox& box, const Color& background) {
-  std::vector<bool> mask;
-  const int bg[3] = {to_level(background.r), to_level(background.g), to_level(background.b)};
-  for (int y = box.y; y < box.y + box.height; ++y)
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      const std::uint8_t* p = image.pixel(x, y);
-      int off = 0;
-      for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(int(p[c]) - bg[c]));
-      mask.push_back(off > 60);
-    }
-  return mask;
-}
-
-// The share of the figure's pixels (in either mask) where the two masks disagree.
-double mismatch(const std::vector<bool>& a, const std::vector<bool>& b) {
-  int either = 0, differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    either += a[i] || b[i];
-    differ += a[i] != b[i];
-  }
-  return either ? double(differ) / either : 0.0;
+  return test::figure_mask(image, box.x, box.y, box.width, box.height, background);
 }
 
 // The same walk captured at 120 and at 30 frames/s, side by side: every scene frame shows
@@ -87,8 +68,8 @@ TEST(SceneView, MotionsAt120And30FramesPerSecondShowTheSameInstant) {
   const auto start = masks(0);
   for (int frame : {40, 42, 200}) {
     const auto [left, right] = masks(frame);
-    EXPECT_LT(mismatch(left, right), 0.03) << "frame " << frame;
-    EXPECT_GT(mismatch(left, start.first), 0.3) << "the figure moved by frame " << frame;
+    EXPECT_LT(test::mask_mismatch(left, right), 0.03) << "frame " << frame;
+    EXPECT_GT(test::mask_mismatch(left, start.first), 0.3) << "the figure moved by frame " << frame;
   }
 }
 

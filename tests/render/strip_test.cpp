@@ -277,30 +277,10 @@ Clip walker_at(double rate, double seconds = 2.0, const std::string& head = "Hea
   return parse_bvh(bvh, "walker.bvh");
 }
 
-// Which pixels of a cell show a figure: those off the plain background (no floor), above
-// the label's band.
+// Which pixels of a cell show a figure, above the label's band.
 std::vector<bool> figure_mask(const Image& image, int x0, int y0, int width, int height,
                               const Color& background) {
-  std::vector<bool> mask;
-  const int bg[3] = {to_level(background.r), to_level(background.g), to_level(background.b)};
-  for (int y = y0; y < y0 + height - 24; ++y)
-    for (int x = x0; x < x0 + width; ++x) {
-      const std::uint8_t* p = image.pixel(x, y);
-      int off = 0;
-      for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(int(p[c]) - bg[c]));
-      mask.push_back(off > 60);
-    }
-  return mask;
-}
-
-// The share of the figure's pixels (in either mask) where the two masks disagree.
-double mismatch(const std::vector<bool>& a, const std::vector<bool>& b) {
-  int either = 0, differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    either += a[i] || b[i];
-    differ += a[i] != b[i];
-  }
-  return either ? double(differ) / either : 1.0;
+  return test::figure_mask(image, x0, y0, width, height - 24, background);
 }
 
 // The same walk captured at 120, 30 and 60 frames/s, a row each: every column shows one
@@ -326,9 +306,9 @@ TEST_F(StripRender, MotionsAtDifferentRatesShowTheSameInstantInEachColumn) {
     };
     for (int c = 0; c < 4; ++c)
       for (int row : {1, 2})
-        EXPECT_LT(mismatch(mask(0, c), mask(row, c)), 0.03)
+        EXPECT_LT(test::mask_mismatch(mask(0, c), mask(row, c)), 0.03)
             << head << ": row " << row << ", column " << c;
-    EXPECT_GT(mismatch(mask(0, 0), mask(0, 1)), 0.2) << head << ": the walker moved";
+    EXPECT_GT(test::mask_mismatch(mask(0, 0), mask(0, 1)), 0.2) << head << ": the walker moved";
   }
 }
 
@@ -510,28 +490,17 @@ TEST(StripCli, BadUsageExitsTwoAndWritesNothing) {
 
 // Ground truth against two predictions from the command line (issue 25): BVH files of their
 // own rates, and an ASF/AMC pair, whose AMC takes the nearest ASF before it.
-class StripMotionsCli : public testing::Test {
+class StripMotionsCli : public test::CliTest {
  protected:
   void SetUp() override {
-    dir = test::make_temp_dir();
-    test::Walker gt, slow, shorter;
-    gt.frames_per_second = 60, gt.seconds = 1.0;
-    slow.frames_per_second = 30, slow.seconds = 1.0, slow.swing_deg = 40;
-    shorter.frames_per_second = 24, shorter.seconds = 0.5;
-    test::write_text(dir + "/gt.bvh", test::walker_bvh(gt));
-    test::write_text(dir + "/pred1.bvh", test::walker_bvh(slow));
-    test::write_text(dir + "/pred2.bvh", test::walker_bvh(shorter));
+    CliTest::SetUp();
+    test::write_three_walkers(dir);
   }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-  test::RunResult run(const std::string& arguments) { return test::run_kinema(arguments, dir); }
-  void expect_refused(const std::string& arguments, const std::string& text) {
-    const test::RunResult r = run(arguments);
-    EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // As CliTest's, and the strip is not written.
+  void expect_refused(const std::string& arguments, const std::string& text) const {
+    CliTest::expect_refused(arguments, text);
     EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
   }
-  std::string dir;
 };
 
 TEST_F(StripMotionsCli, ThreeMotionsAsAVideoOfThreeCells) {

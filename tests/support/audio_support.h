@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/test_support.h"
+
 namespace kinema::test {
 
 // Skips the test when the ffmpeg and ffprobe programs are missing, or fails it when CI is set.
@@ -56,17 +58,6 @@ inline void write_wav(const std::string& path, const std::vector<Tone>& tones, i
   u16(std::uint16_t(channels)), u32(std::uint32_t(rate)), u32(std::uint32_t(rate * channels * 2));
   u16(std::uint16_t(channels * 2)), u16(16), out.write("data", 4), u32(bytes);
   out.write(reinterpret_cast<const char*>(samples.data()), std::streamsize(bytes));
-}
-
-// Standard output (and error) of a shell command, and its exit status.
-inline std::pair<std::string, int> shell(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return {"", -1};
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int raw = ::pclose(pipe);
-  return {out, WIFEXITED(raw) ? WEXITSTATUS(raw) : -1};
 }
 
 // One stream as ffprobe reads it: its type, codec, channels, and how long it lasts in

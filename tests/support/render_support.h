@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
+#include "kinema/image/image.h"
 #include "kinema/oiio/image_oiio.h"
 #include "kinema/render/gl_backend.h"
 #include "kinema/render/renderer.h"
+#include "kinema/render/scene.h"
 
 namespace kinema::test {
 
@@ -71,6 +74,33 @@ inline Box figure_box(const Pixels& p) {
     }
   }
   return box;
+}
+
+// Which pixels of the box (x0, y0, width, height) of `image` show a figure: those off the
+// plain `background` by more than 60 levels (render without the ground to compare shapes).
+inline std::vector<bool> figure_mask(const Image& image, int x0, int y0, int width, int height,
+                                     const render::Color& background) {
+  std::vector<bool> mask;
+  const int bg[3] = {to_level(background.r), to_level(background.g), to_level(background.b)};
+  for (int y = y0; y < y0 + height; ++y)
+    for (int x = x0; x < x0 + width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      int off = 0;
+      for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(int(p[c]) - bg[c]));
+      mask.push_back(off > 60);
+    }
+  return mask;
+}
+
+// The share of the figure's pixels (in either mask) where the two masks disagree; 1 when
+// neither shows a figure (nothing drawn is no match).
+inline double mask_mismatch(const std::vector<bool>& a, const std::vector<bool>& b) {
+  int either = 0, differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    either += a[i] || b[i];
+    differ += a[i] != b[i];
+  }
+  return either ? double(differ) / either : 1.0;
 }
 
 }  // namespace kinema::test

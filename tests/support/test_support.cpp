@@ -131,4 +131,23 @@ std::set<std::string> names_of(const std::map<std::string, std::string>& files) 
   return names;
 }
 
+std::pair<std::string, int> shell(const std::string& command) {
+  std::string out;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return {"", -1};
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int raw = ::pclose(pipe);
+  return {out, WIFEXITED(raw) ? WEXITSTATUS(raw) : -1};
+}
+
+void CliTest::TearDown() { std::filesystem::remove_all(dir); }
+
+void CliTest::expect_refused(const std::string& arguments, const std::string& text) const {
+  const RunResult r = run(arguments);
+  EXPECT_EQ(r.status, 2) << arguments << "\n" << r.err;
+  EXPECT_NE(r.err.find(text), std::string::npos) << arguments << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 }  // namespace kinema::test

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kinema::test {
@@ -83,5 +84,19 @@ std::string read_text(const std::string& path);
 
 // Writes text to a file (for inline test inputs).
 void write_text(const std::string& path, const std::string& text);
+
+// Standard output and error of a shell command together, and its exit status.
+std::pair<std::string, int> shell(const std::string& command);
+
+// A test of the kinema program in a fresh directory of its own (`dir`, removed after).
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = make_temp_dir(); }
+  void TearDown() override;
+  RunResult run(const std::string& arguments) const { return run_kinema(arguments, dir); }
+  // Exit status 2, and one line on standard error holding `text`.
+  void expect_refused(const std::string& arguments, const std::string& text) const;
+  std::string dir;
+};
 
 }  // namespace kinema::test

@@ -9,6 +9,8 @@
 #include <numbers>
 #include <string>
 
+#include "support/test_support.h"
+
 namespace kinema::test {
 
 struct Walker {
@@ -63,6 +65,18 @@ inline std::string walker_bvh(const Walker& w) {
   bvh += header;
   for (int f = 0; f < frames; ++f) bvh += walker_frame(w, f / w.frames_per_second);
   return bvh;
+}
+
+// The three motions of the several-motions CLI tests, in `dir`: gt.bvh (60 frames/s, 1 s),
+// pred1.bvh (30 frames/s, 1 s, a wider swing) and pred2.bvh (24 frames/s, ending at 0.5 s).
+inline void write_three_walkers(const std::string& dir) {
+  Walker gt, slow, shorter;
+  gt.frames_per_second = 60, gt.seconds = 1.0;
+  slow.frames_per_second = 30, slow.seconds = 1.0, slow.swing_deg = 40;
+  shorter.frames_per_second = 24, shorter.seconds = 0.5;
+  write_text(dir + "/gt.bvh", walker_bvh(gt));
+  write_text(dir + "/pred1.bvh", walker_bvh(slow));
+  write_text(dir + "/pred2.bvh", walker_bvh(shorter));
 }
 
 }  // namespace kinema::test

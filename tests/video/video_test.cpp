@@ -42,24 +42,13 @@ using test::sample_asf;
 constexpr int sample_frames_at_30 = 99;
 constexpr int sample_frames_at_15 = 50;
 
-// Standard output of a shell command, and its exit status.
-std::pair<std::string, int> run(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return {"", -1};
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int raw = ::pclose(pipe);
-  return {out, WIFEXITED(raw) ? WEXITSTATUS(raw) : -1};
-}
-
 // ffprobe's key=value lines for the first video stream and the container.
 std::map<std::string, std::string> probe(const std::string& path) {
-  const auto [out, status] =
-      run("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-          "stream=codec_name,pix_fmt,width,height,r_frame_rate,avg_frame_rate,nb_read_frames,"
-          "color_space:format=duration -of default=noprint_wrappers=1 '" +
-          path + "'");
+  const auto [out, status] = test::shell(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,r_frame_rate,avg_frame_rate,nb_read_frames,"
+      "color_space:format=duration -of default=noprint_wrappers=1 '" +
+      path + "'");
   EXPECT_EQ(status, 0) << "ffprobe failed (Debian's ffmpeg; scripts/bootstrap.sh): " << out;
   std::map<std::string, std::string> values;
   std::istringstream lines(out);
@@ -157,7 +146,7 @@ TEST_F(Video, DecodedFramesMatchThePngsOfTheSameInstants) {
   fs::create_directory(dir_ + "/decoded");
   // BT.709 in limited range, as the stream is tagged; chroma interpolated, as a good player
   // does (swscale's default bicubic without full_chroma_int: about 0.8 dB less).
-  const auto [out, status] = run(
+  const auto [out, status] = test::shell(
       "ffmpeg -v error -i '" + video +
       "' -vf scale=in_color_matrix=bt709:in_range=tv:flags=lanczos+accurate_rnd+full_chroma_int,"
       "format=rgb24 '" +
@@ -220,7 +209,7 @@ TEST_F(Video, GifDecodesInOpenImageIoAndPillowWithItsFramesAndDelays) {
     input->close();
 
     // Pillow: the same count, loop 0 (forever), durations in milliseconds.
-    const auto [out, status] = run(
+    const auto [out, status] = test::shell(
         "/usr/bin/python3 -c \"import sys; from PIL import Image; im = Image.open(sys.argv[1]); "
         "d = []\nfor i in range(im.n_frames):\n im.seek(i); d.append(im.info['duration'])\n"
         "print(im.n_frames, im.info.get('loop'), sum(d), min(d), max(d))\" '" +
@@ -245,12 +234,12 @@ TEST_F(Video, GifFramesLookLikeThePngs) {
   const std::string path = dir_ + "/walk.gif";
   ASSERT_EQ(render(path, "--size 320x240").status, 0);  // 15 frames/s, a GIF's default
   ASSERT_EQ(render(dir_ + "/png/p_%05d.png", "--size 320x240 --fps 15").status, 0);
-  const auto [out, status] =
-      run("/usr/bin/python3 -c \"import sys; from PIL import Image; im = Image.open(sys.argv[1])\n"
-          "for i in range(im.n_frames):\n im.seek(i); "
-          "im.convert('RGBA').convert('RGB').save(sys.argv[2] % (i + "
-          "1))\" '" +
-          path + "' '" + dir_ + "/g_%05d.png'");
+  const auto [out, status] = test::shell(
+      "/usr/bin/python3 -c \"import sys; from PIL import Image; im = Image.open(sys.argv[1])\n"
+      "for i in range(im.n_frames):\n im.seek(i); "
+      "im.convert('RGBA').convert('RGB').save(sys.argv[2] % (i + "
+      "1))\" '" +
+      path + "' '" + dir_ + "/g_%05d.png'");
   ASSERT_EQ(status, 0) << out;
   const CompareThresholds loose{1.0, 100.0, 1.0};
   double worst_db = 1e9, best_shifted_db = 0;
@@ -384,8 +373,8 @@ TEST_F(Video, AProgressCallbackThatThrowsStopsTheVideoAndLeavesNothing) {
 TEST_F(Video, FileSizeLimitIsAnErrorAndLeavesNothing) {
   // ulimit -f counts 1024-byte blocks: 20 KB is less than the video needs.
   const std::string path = dir_ + "/walk.mp4";
-  const auto [out, status] = run("ulimit -f 20; '" KINEMA_BINARY "' render '" + sample_asf + "' '" +
-                                 sample_amc + "' -q -o '" + path + "'");
+  const auto [out, status] = test::shell("ulimit -f 20; '" KINEMA_BINARY "' render '" + sample_asf +
+                                         "' '" + sample_amc + "' -q -o '" + path + "'");
   EXPECT_EQ(status, 2);
   EXPECT_EQ(out, "kinema: " + path + ": cannot write: File too large\n");
   EXPECT_TRUE(entries(dir_).empty());
@@ -439,8 +428,8 @@ TEST_F(Video, StripVideoLastsAsLongAsTheLongerMotionAndItsCursorMoves) {
   EXPECT_EQ(entries(dir_), std::vector<std::string>{"compare.mp4"});
 
   fs::create_directory(dir_ + "/decoded");
-  const auto [out, status] =
-      run("ffmpeg -v error -i '" + path + "' -vf format=rgb24 '" + dir_ + "/decoded/d_%04d.png'");
+  const auto [out, status] = test::shell("ffmpeg -v error -i '" + path + "' -vf format=rgb24 '" +
+                                         dir_ + "/decoded/d_%04d.png'");
   ASSERT_EQ(status, 0) << out;
   const int plot_top = 24 + 120 + 4;
   const int early = cursor_column(dir_ + "/decoded/d_0010.png", plot_top);

@@ -109,6 +109,12 @@ class ClipView {
  private:
   ClipView(const Skeleton& skeleton, const Motion& motion, const ClipOptions& options);
   Figure figure(const Pose& pose, const FigureStyle& style) const;
+  // analyse()'s steps, in order (clip_view.cpp).
+  void measure_figure(const PoseAt& pose_at);
+  std::vector<double> scan_motion(const PoseAt& pose_at, Bounds& all);
+  void check_in_range(const Bounds& all) const;
+  void place_ground(std::vector<double> lowest, const Bounds& all);
+  void plan_camera(const PoseAt& pose_at);
 
   const Skeleton* skeleton_;
   const Motion* motion_;
