@@ -19,7 +19,7 @@ struct WarpOptions {
   std::string map;       // "OLD:NEW[,OLD:NEW...]", AMC frame numbers
   std::string map_file;  // a CSV of NEW,OLD frame pairs (kinema align's)
   double speed = 0.0;    // checked by speed_warp (> 0)
-  double fps = 0.0;      // checked by fps_warp (> 0)
+  double fps = 0.0;      // checked by the library (timewarp.h: > 0)
   double fps_in = 0.0;   // 0: keep the motion's own rate
   CLI::Option* map_option = nullptr;
   CLI::Option* map_file_option = nullptr;
