@@ -135,6 +135,8 @@ StripMotions read_motions(const StripJob& job) {
   m.options = job.strip;
   const std::vector<bool> chain = job.chain.given() ? chain_takers(job) : std::vector<bool>{};
   const auto takes_chain = [&](std::size_t k) { return !chain.empty() && chain[k]; };
+  // Every row's clip, so that `first` stays where it is as the others are added.
+  m.clips.reserve(1 + std::max<std::size_t>(1, job.after.size()));
   m.clips.push_back(read_first(job, takes_chain(0)));
   const Clip& first = m.clips[0];
   m.warnings = first.warnings;

@@ -80,7 +80,9 @@ TEST(ClipViewTrail, CapsulesJoinTheJointsPositionsOfTheLastSeconds) {
   const Figure hand = view.trails(f, view.options().figure, 0, 1);
   ASSERT_EQ(hand.capsules.size(), frames.size() - 1);
   const int bone = sample().skeleton.find_bone("lhand");
-  const auto tip = [&](int g) { return view.pose(g).tip[std::size_t(bone)].cast<float>(); };
+  const auto tip = [&](int g) -> Eigen::Vector3f {
+    return view.pose(g).tip[std::size_t(bone)].cast<float>();
+  };
   for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
     EXPECT_TRUE(hand.capsules[k].start.isApprox(tip(frames[k]), 1e-5f)) << k;
     EXPECT_TRUE(hand.capsules[k].end.isApprox(tip(frames[k + 1]), 1e-5f)) << k;
