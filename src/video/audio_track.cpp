@@ -65,17 +65,12 @@ T* checked_alloc(T* allocated) {
 
 // The file's audio stream opened for decoding: InputError "path: what is wrong" otherwise.
 FormatPtr open_input(const std::string& path) {
+  AVFormatContext* opened = nullptr;
   // Files only: a name such as "http://..." or "concat:a|b" is not a way out of the path.
-  // Set on the context rather than through an options dictionary, which FFmpeg 5.1 leaks
-  // when the file is not one it reads (LeakSanitizer). avformat_open_input frees the
-  // context when it fails.
-  AVFormatContext* opened = checked_alloc(avformat_alloc_context());
-  opened->protocol_whitelist = av_strdup("file");
-  if (!opened->protocol_whitelist) {
-    avformat_free_context(opened);
-    throw std::bad_alloc();
-  }
-  const int result = avformat_open_input(&opened, path.c_str(), nullptr, nullptr);
+  AVDictionary* settings = nullptr;
+  av_dict_set(&settings, "protocol_whitelist", "file", 0);
+  const int result = avformat_open_input(&opened, path.c_str(), nullptr, &settings);
+  av_dict_free(&settings);
   if (result == AVERROR_INVALIDDATA)
     fail_at(path, 0, "not a sound file FFmpeg reads (give WAV, FLAC, MP3, Ogg, ...)");
   if (result < 0) fail_at(path, 0, "cannot read the audio: " + av_error_text(result));

@@ -256,6 +256,13 @@ class Encoder {
   }
 
   void write_header(const VideoOptions& options, int frame_count) {
+    // The audio's stream comes second, so that a video without audio is the same bytes as
+    // one made before audio was added; its inputs are opened (and refused) here, before the
+    // first frame is rendered, and before the muxer's settings are made (which would be
+    // left behind by a refusal).
+    if (!options.audio.empty())
+      audio_ =
+          std::make_unique<AudioTrack>(options, output_.context(), codec_->time_base, frame_count);
     AVDictionary* settings = nullptr;
     // The index at the front: the file plays while it downloads.
     if (options.format == VideoFormat::mp4) av_dict_set(&settings, "movflags", "+faststart", 0);
@@ -269,12 +276,6 @@ class Encoder {
       av_dict_set(&settings, "final_delay",
                   std::to_string(hundredths(frame_count) - hundredths(frame_count - 1)).c_str(), 0);
     }
-    // The audio's stream comes second, so that a video without audio is the same bytes as
-    // one made before audio was added; its inputs are opened (and refused) here, before the
-    // first frame is rendered.
-    if (!options.audio.empty())
-      audio_ =
-          std::make_unique<AudioTrack>(options, output_.context(), codec_->time_base, frame_count);
     const int result = avformat_write_header(output_.context(), &settings);
     av_dict_free(&settings);
     output_.check(result, "header");
