@@ -65,19 +65,11 @@ JobSummary run_video(const RenderJob& job, VideoOptions video, std::unique_ptr<R
         "rate sets how many)",
         "frames");
   if (const std::optional<JobSummary> skipped = video_skipped(job, video, run)) return *skipped;
-  JobSummary summary;
   ClipOptions clip = job.clip;
   const Motion shown = resample_for_video(input, frames, video.frames_per_second, clip);
-  ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
   const ClipView view = ClipView::analyse(input.skeleton, shown, clip);
-  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
-  video.threads = run.threads;
-  video.progress = run.progress;
-  summary.frames_to_render = view.frame_count();
-  if (run.started) run.started(summary.frames_to_render);
-  const ClipFrames source(view);
-  return summary_of(summary, video_module().render_video(
-                                 {source, view.frame_count(), view.options()}, *renderer, video));
+  return render_frames_to_video({ClipFrames(view), view.frame_count(), view.options()},
+                                std::move(video), renderer, run);
 }
 
 }  // namespace
@@ -214,6 +206,18 @@ JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameS
   sequence.progress = run.progress;
   if (run.started) run.started(plan.summary.frames_to_render);
   return summary_of(plan.summary, render_sequence(source, *renderer, plan.frame_indices, sequence));
+}
+
+JobSummary render_frames_to_video(const VideoFrames& frames, VideoOptions video,
+                                  std::unique_ptr<Renderer>& renderer, const JobRun& run) {
+  ensure_writable_directory(std::filesystem::path(video.path).parent_path().string());
+  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
+  video.threads = run.threads;
+  video.progress = run.progress;
+  JobSummary summary;
+  summary.frames_to_render = frames.frame_count;
+  if (run.started) run.started(summary.frames_to_render);
+  return summary_of(summary, video_module().render_video(frames, *renderer, video));
 }
 
 void check_audio_count(const RenderJob& job, std::size_t motion_count) {

@@ -146,30 +146,17 @@ JobSummary SceneJob::run(std::unique_ptr<Renderer>& renderer, const JobRun& run)
       return *skipped;
   }
   const SceneClips clips = read_scene(*this, video, run);
-  if (!video) {
-    // Frames are numbered from 0 at the scene's rate; the plan checks before anything is
-    // written, and the view (all of each motion) is the same for every shard.
-    const std::unique_ptr<SceneView> view = SceneView::analyse(clips.members, output.clip, scene);
-    const std::vector<int> resolved =
-        resolve_frame_list(output.frames.list, 0, view->frame_count() - 1);
-    const FramePlan plan = plan_frames(output, resolved, 0, run);
-    return render_plan(output, plan, *view, renderer, run);
-  }
+  // The view (all of each motion) is the same for every shard.
   const std::unique_ptr<SceneView> view = SceneView::analyse(clips.members, output.clip, scene);
-  ensure_writable_directory(std::filesystem::path(video->path).parent_path().string());
-  if (!renderer) renderer = std::make_unique<Renderer>(run.gl);
-  VideoOptions options = *video;
-  options.threads = run.threads;
-  options.progress = run.progress;
-  JobSummary summary;
-  summary.frames_to_render = view->frame_count();
-  if (run.started) run.started(summary.frames_to_render);
-  const SequenceSummary done = video_module().render_video(
-      {*view, view->frame_count(), view->options()}, *renderer, options);
-  summary.frames_written = done.frames_written;
-  summary.bytes_written = done.bytes_written;
-  summary.seconds = done.seconds;
-  return summary;
+  if (video)
+    return render_frames_to_video({*view, view->frame_count(), view->options()}, *video, renderer,
+                                  run);
+  // Frames are numbered from 0 at the scene's rate; the plan checks before anything is
+  // written.
+  const std::vector<int> resolved =
+      resolve_frame_list(output.frames.list, 0, view->frame_count() - 1);
+  const FramePlan plan = plan_frames(output, resolved, 0, run);
+  return render_plan(output, plan, *view, renderer, run);
 }
 
 }  // namespace kinema::render

@@ -30,15 +30,7 @@ Renderer& renderer() {
   return instance;
 }
 
-struct Sample {
-  Skeleton skeleton = read_asf(test::sample_asf);
-  Motion motion = read_amc(test::sample_amc, skeleton);
-};
-
-const Sample& sample() {
-  static const Sample clip;
-  return clip;
-}
+const test::SampleClip& sample() { return test::sample_clip(); }
 
 ClipView view_of(const CameraOptions& camera, int width = 320, int height = 240) {
   ClipOptions options;

@@ -11,21 +11,14 @@
 #include "kinema/mocap/bvh/bvh.h"
 #include "kinema/render/clip_view.h"
 #include "kinema/render/scene_view.h"
+#include "support/render_support.h"
 #include "support/test_support.h"
 #include "support/walker_support.h"
 
 namespace kinema::render {
 namespace {
 
-struct Sample {
-  Skeleton skeleton = read_asf(test::sample_asf);
-  Motion motion = read_amc(test::sample_amc, skeleton);
-};
-
-const Sample& sample() {
-  static const Sample clip;
-  return clip;
-}
+const test::SampleClip& sample() { return test::sample_clip(); }
 
 ClipView trail_view(std::vector<std::string> trail, double seconds = 0.5) {
   ClipOptions options;

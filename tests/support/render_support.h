@@ -8,10 +8,12 @@
 #include <vector>
 
 #include "kinema/image/image.h"
+#include "kinema/mocap/acclaim/acclaim.h"
 #include "kinema/oiio/image_oiio.h"
 #include "kinema/render/gl_backend.h"
 #include "kinema/render/renderer.h"
 #include "kinema/render/scene.h"
+#include "support/test_support.h"
 
 namespace kinema::test {
 
@@ -101,6 +103,16 @@ inline double mask_mismatch(const std::vector<bool>& a, const std::vector<bool>&
     differ += a[i] != b[i];
   }
   return either ? double(differ) / either : 1.0;
+}
+
+// The sample walk of data/, read once for the tests that need a real clip.
+struct SampleClip {
+  Skeleton skeleton = read_asf(sample_asf);
+  Motion motion = read_amc(sample_amc, skeleton);
+};
+inline const SampleClip& sample_clip() {
+  static const SampleClip clip;
+  return clip;
 }
 
 }  // namespace kinema::test

@@ -118,6 +118,11 @@ FramePlan plan_frames(const RenderJob& job, const std::vector<int>& resolved, in
 // Renders the plan's frames of `source` to the job's files (the renderer made on first use).
 JobSummary render_plan(const RenderJob& job, const FramePlan& plan, const FrameSource& source,
                        std::unique_ptr<Renderer>& renderer, const JobRun& run);
+struct VideoFrames;  // kinema/video/video.h
+// Renders `frames` into the video `video` names (its directory made, the renderer made on
+// first use, run's threads and progress), as the video of one clip or of a scene.
+JobSummary render_frames_to_video(const VideoFrames& frames, VideoOptions video,
+                                  std::unique_ptr<Renderer>& renderer, const JobRun& run);
 // One audio input per motion at most: InputError (subject "audio") for more.
 void check_audio_count(const RenderJob& job, std::size_t motion_count);
 // A video is one file: InputError (subject "shard") for a run split into shards.
