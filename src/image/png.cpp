@@ -102,7 +102,9 @@ void sub_rows(Scratch& scratch, const std::uint8_t* pixels, int height, int chan
 std::size_t isal_rows(Scratch& scratch) {
   scratch.isal_level_buffer.resize(ISAL_DEF_LVL1_DEFAULT);
   scratch.compressed.resize(scratch.rows.size() + scratch.rows.size() / 16 + 1024);
-  isal_zstream stream;
+  // Zeroed whole: isal_deflate_stateless_init sets some fields of the stream and not its
+  // state, whose stack garbage must not reach the output (the bytes are compared).
+  isal_zstream stream{};
   isal_deflate_stateless_init(&stream);
   stream.level = 1;
   stream.level_buf = scratch.isal_level_buffer.data();

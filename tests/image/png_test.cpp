@@ -392,6 +392,31 @@ TEST(EncodePng, ThreadsEncodeIndependently) {
   EXPECT_EQ(mismatches, 0);
 }
 
+// Leaves `byte` in the stack below the caller, where the next call's locals will be.
+[[gnu::noinline]] void dirty_the_stack(std::uint8_t byte) {
+  volatile std::uint8_t junk[256 * 1024];
+  for (std::size_t i = 0; i < sizeof junk; ++i) junk[i] = byte;
+}
+
+// The bytes depend on the picture alone, not on what the thread encoded before it nor on
+// what its stack held: the --jobs outputs and the backends' goldens are compared as bytes.
+TEST(EncodePng, TheBytesDependOnThePictureAlone) {
+  const Image a = golden_frame(3), b = ramps(640, 480, 3), c = noise(320, 240, 3, 2);
+  const std::string first = encode(a, 1);
+  for (const Image* other : {&b, &c, &b}) {
+    encode(*other, 1);
+    EXPECT_EQ(encode(a, 1), first);
+  }
+  for (std::uint8_t byte : {0x00, 0xA5, 0xFF}) {
+    std::string in_thread;
+    std::thread([&] {
+      dirty_the_stack(byte);
+      in_thread = encode(a, 1);
+    }).join();
+    EXPECT_EQ(in_thread, first) << "stack byte " << int(byte);
+  }
+}
+
 TEST(EncodePng, RejectsWhatItCannotWrite) {
   const std::uint8_t pixels[64] = {};
   EXPECT_THROW(encode_png(pixels, 0, 1, 3, 3, 1), std::invalid_argument);

@@ -218,6 +218,7 @@ TEST(GlBackends, EglAndOsmesaDrawTheGoldenScenesToTheSameBytes) {
   }
   const std::string dir = test::make_temp_dir();
   int compared = 0;
+  bool differed = false;
   for (const CliScene& scene : golden_scenes()) {
     const std::string egl = dir + "/" + scene.name + ".egl.png";
     const std::string osmesa = dir + "/" + scene.name + ".osmesa.png";
@@ -229,13 +230,16 @@ TEST(GlBackends, EglAndOsmesaDrawTheGoldenScenesToTheSameBytes) {
       CompareThresholds exact;
       exact.fail = 0.0;
       const CompareResult r = compare_images(read_image(egl), read_image(osmesa), exact);
-      ADD_FAILURE() << scene.name << ": egl and osmesa differ:\n" << format_comparison(r, exact);
+      ADD_FAILURE() << scene.name << ": egl and osmesa differ (" << fs::file_size(egl) << " and "
+                    << fs::file_size(osmesa) << " bytes, kept in " << dir << "):\n"
+                    << format_comparison(r, exact);
+      differed = true;
     }
     ++compared;
   }
   EXPECT_GE(compared, 9);
   std::printf("%d golden scenes drawn to the same bytes by egl and osmesa\n", compared);
-  fs::remove_all(dir);
+  if (!differed) fs::remove_all(dir);
 }
 
 // How far llvmpipe's pixels move with its settings, against the same scene at the default
