@@ -78,8 +78,8 @@ void BM_RenderFrame(benchmark::State& state, const Clip* (*clip)(), int width, i
 }
 
 // What part of a frame costs what: everything, without the ground (grid and shadows),
-// without the figure, or nothing but the background.
-enum class Parts { all, no_ground, no_figure, background };
+// the ground without its shadows, without the figure, or nothing but the background.
+enum class Parts { all, no_ground, no_shadow, no_figure, background };
 
 void BM_Renderer(benchmark::State& state, const Clip* (*clip)(), int width, int height,
                  Parts parts = Parts::all) {
@@ -90,6 +90,7 @@ void BM_Renderer(benchmark::State& state, const Clip* (*clip)(), int width, int 
   for (int f = 0; f < view.frame_count(); ++f) {
     render::Scene scene = view.scene(f);
     if (parts == Parts::no_ground || parts == Parts::background) scene.ground.reset();
+    if (parts == Parts::no_shadow) scene.ground->shadow_strength = 0;
     if (parts == Parts::no_figure || parts == Parts::background) scene.figures.clear();
     scenes.push_back(std::move(scene));
   }
@@ -122,6 +123,7 @@ KINEMA_RENDER_BENCH(BM_Renderer, walk, 1280, 720);
       ->UseRealTime()                                                                \
       ->MeasureProcessCPUTime()
 KINEMA_RENDER_PARTS_BENCH(no_ground);
+KINEMA_RENDER_PARTS_BENCH(no_shadow);
 KINEMA_RENDER_PARTS_BENCH(no_figure);
 KINEMA_RENDER_PARTS_BENCH(background);
 

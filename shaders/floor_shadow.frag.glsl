@@ -4,7 +4,7 @@
 // overlap (a bone and its joint) the strongest counts, as if all were one shape.
 //
 // Shadows are computed no finer than they need (renderer.cpp sorts the casters): a caster
-// blurred over at least 12 texels of the shadow map (a 64x64 texture over the shadows'
+// blurred over at least 6 texels of the shadow map (a 32x32 texture over the shadows'
 // box) was computed into it (renderer.cpp's fill_shadow_map) and is sampled here; a
 // sharper one, near the floor, is computed here exactly, for the casters whose shadow
 // reaches this pixel's tile of the box.

@@ -21,7 +21,7 @@
 // capsule (shaders/figure.frag.glsl). A partly covered pixel must be blended over what lies
 // behind it, so what is behind is drawn first:
 //
-//   0. the blurred shadows into the shadow map (a 64x64 texture on the ground plane),
+//   0. the blurred shadows into the shadow map (a 32x32 texture on the ground plane),
 //      computed on the CPU;
 //   1. the background, by glClear (a full-screen pass would cost llvmpipe far more);
 //   2. the ground's grid, and its shadows over it, drawn only over the shadows' box (when
@@ -54,15 +54,17 @@ constexpr int floats_per_capsule = 11;
 // than 8: the exact casters (a walk's feet and shins) share fewer tiles, which is faster;
 // 32 gained nothing (bench/RESULTS.md, "Shadows: tiles and a shadow map on the CPU").
 constexpr int max_casters = 128, max_tiles_per_side = 16, max_tile_entries = 1024;
-constexpr int shadow_map_size = 64;
+constexpr int shadow_map_size = 32;
 // A caster goes into the shadow map when its shadow's edge (the smoothstep from r - blur/2
 // to r + blur) is at least this many texels wide everywhere: bilinear interpolation of a
-// smoothstep over 12 texels is off by under 0.6% of its strength, and where two shadows
-// cross, by under 6% of the fainter (these are at least 0.23 figure heights up, so at
-// most 0.24 dark: 1.5% of full scale). Every caster computed exactly, or drawn as one quad
-// at full resolution, cost far more (bench/RESULTS.md, "Shadows: tiles and a shadow map on
-// the CPU").
-constexpr double shadow_map_edge_texels = 12.0;
+// smoothstep over 6 texels is off by under 2.1% of its strength (these are at least 0.23
+// figure heights up, so at most 0.24 dark: 0.5% of full scale). The same casters went
+// into a 64x64 map over 12 texels: this one costs a quarter of its computing, 0.3 ms a
+// 640x480 frame, and the walk's frames differ from that map's by at most 2 levels, in
+// some 2,700 pixels of the shadows (bench/RESULTS.md, "Issue 27's targets"). Every caster
+// computed exactly, or drawn as one quad at full resolution, cost far more (bench/RESULTS.md,
+// "Shadows: tiles and a shadow map on the CPU").
+constexpr double shadow_map_edge_texels = 6.0;
 // A caster's shadow is left out of a tile where it is fainter than this (alpha): less than
 // a quarter of an 8-bit step of the final colour.
 constexpr double shadow_epsilon = 1.0 / 512;
