@@ -7,22 +7,26 @@
 // blurred over at least 6 texels of the shadow map (a 32x32 texture over the shadows'
 // box) was computed into it (renderer.cpp's fill_shadow_map) and is sampled here; a
 // sharper one, near the floor, is computed here exactly, for the casters whose shadow
-// reaches this pixel's tile of the box.
+// reaches this pixel's tile of the sharp casters' box. Outside that box, only the map is
+// sampled (floor_shadow_map.frag.glsl): llvmpipe's fetch of a pixel's tile list, an index
+// that varies from pixel to pixel, cost as much as the casters' loop.
 in vec2 v_plane;
 
 uniform float u_shadow_strength;
 uniform float u_shadow_falloff;  // height over which a shadow fades, world units
+uniform vec3 u_shadow_color;     // linear
 
 const int max_casters = 128;
 uniform vec4 u_caster_start[max_casters];  // plane u, plane v, height, radius
 uniform vec4 u_caster_end[max_casters];    // plane u, plane v, height, opacity
 const int max_tiles = 256;
-uniform int u_tiles;        // per side of the box: 1, 2, 4, 8 or 16
-uniform vec4 u_shadow_box;  // plane u, v of the box's corner; tiles per unit of u, v
+uniform int u_tiles;        // per side of the sharp casters' box: 1, 2, 4, 8 or 16
+uniform vec4 u_shadow_box;  // plane u, v of that box's corner; tiles per unit of u, v
 uniform ivec2 u_tile_lists[max_tiles];  // first entry and count in u_tile_casters
 const int max_entries = 1024;
 uniform ivec4 u_tile_casters[max_entries / 4];  // caster indices, four to an element
-uniform sampler2D u_shadow_map;  // over the box; the strongest blurred shadow
+uniform vec4 u_map_box;          // plane u, v of the shadow map's corner; 1 / its size
+uniform sampler2D u_shadow_map;  // the strongest blurred shadow
 
 out vec4 fragment;
 
@@ -30,7 +34,7 @@ void main() {
   // Inside the box by construction; the clamp keeps the rectangle's last row and column.
   vec2 tile = clamp((v_plane - u_shadow_box.xy) * u_shadow_box.zw, vec2(0.0),
                     vec2(float(u_tiles) - 1e-3));
-  float shadow = textureLod(u_shadow_map, tile / float(u_tiles), 0.0).r;
+  float shadow = textureLod(u_shadow_map, (v_plane - u_map_box.xy) * u_map_box.zw, 0.0).r;
   ivec2 list = u_tile_lists[int(tile.y) * u_tiles + int(tile.x)];
   for (int k = list.x; k < list.x + list.y; ++k) {
     int i = u_tile_casters[k >> 2][k & 3];
@@ -45,5 +49,5 @@ void main() {
     shadow = max(shadow, s * exp(-height / u_shadow_falloff) * u_caster_end[i].w);
   }
   float alpha = shadow * u_shadow_strength;
-  fragment = vec4(vec3(0.02, 0.02, 0.03) * alpha, alpha);  // premultiplied
+  fragment = vec4(u_shadow_color * alpha, alpha);  // premultiplied
 }

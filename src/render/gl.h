@@ -80,6 +80,7 @@ namespace kinema::render::gl {
   X(PFNGLUNIFORM2FPROC, Uniform2f)                             \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                             \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                             \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                           \
   X(PFNGLUNIFORM4FVPROC, Uniform4fv)                           \
   X(PFNGLUNIFORM2IVPROC, Uniform2iv)                           \
   X(PFNGLUNIFORM4IVPROC, Uniform4iv)                           \

@@ -68,6 +68,8 @@ constexpr double shadow_map_edge_texels = 6.0;
 // A caster's shadow is left out of a tile where it is fainter than this (alpha): less than
 // a quarter of an 8-bit step of the final colour.
 constexpr double shadow_epsilon = 1.0 / 512;
+// The shadows' colour, a cool near-black (linear).
+constexpr float shadow_color[3] = {0.02f, 0.02f, 0.03f};
 
 Eigen::Vector3f linear(const Color& c) {
   return {float(srgb_to_linear(c.r)), float(srgb_to_linear(c.g)), float(srgb_to_linear(c.b))};
@@ -228,6 +230,7 @@ struct Renderer::Impl {
   ShaderProgram figure_program{"figure.vert.glsl", "figure.frag.glsl"};
   ShaderProgram ground_program{"ground.vert.glsl", "ground.frag.glsl"};
   ShaderProgram floor_shadow_program{"floor_shadow.vert.glsl", "floor_shadow.frag.glsl"};
+  ShaderProgram floor_map_program{"floor_shadow.vert.glsl", "floor_shadow_map.frag.glsl"};
   ShaderProgram overlay_program{"overlay.vert.glsl", "overlay.frag.glsl"};
   Framebuffers framebuffers;
 
@@ -246,9 +249,13 @@ struct Renderer::Impl {
   } ground_uniforms;
   struct {
     PlaneUniforms plane;
-    GLint strength, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists, tile_casters,
-        shadow_map;
+    GLint strength, color, falloff, caster_start, caster_end, tiles, shadow_box, tile_lists,
+        tile_casters, map_box, shadow_map;
   } floor_shadow_uniforms;
+  struct {
+    PlaneUniforms plane;
+    GLint strength, color, map_box, shadow_map;
+  } floor_map_uniforms;
   struct {
     GLint size, color;
   } overlay_uniforms;
@@ -257,13 +264,13 @@ struct Renderer::Impl {
 
   GLuint quad_vao = 0, quad_vertices = 0;  // capsules: a rectangle per instance
   GLuint ground_vao = 0, ground_vertices = 0;
-  GLuint box_vao = 0;  // the floor shadows' rectangle: quad_vertices alone
+  GLuint box_vao = 0;  // the floor shadows' rectangles: shadow_rectangles
   GLuint overlay_vao = 0;
   GLuint shadow_map = 0;
-  StreamBuffer capsules, overlay;
+  StreamBuffer capsules, overlay, shadow_rectangles;
 
   // Reused between frames.
-  std::vector<float> capsule_data, line_data;
+  std::vector<float> capsule_data, line_data, rectangle_data;
   std::vector<float> caster_start, caster_end;  // 4 floats per caster, as the shader's
   std::vector<float> map_caster_data;           // start and end, for the shadow map
   // The shadow map, before it is 8-bit and as it is uploaded.
@@ -272,7 +279,9 @@ struct Renderer::Impl {
   std::vector<std::pair<float, std::size_t>> map_order;  // darkest, first of its floats
   std::vector<Eigen::AlignedBox2d> caster_reach;         // where each caster's shadow can show
   std::vector<int> tile_lists, tile_casters;             // as the shader's u_tile_*
-  int shadow_tiles = 0;                                  // this frame's u_tiles; 0: no shadow
+  // This frame's shadow rectangles in rectangle_data: first the sharp casters' box's
+  // vertices (floor_shadow_program), then those around it (floor_map_program).
+  GLsizei sharp_vertices = 0, map_vertices = 0;
   struct Range {
     GLsizei first, count;
   };
@@ -293,12 +302,13 @@ struct Renderer::Impl {
   explicit Impl(GlBackend backend) : context(GlContext::create(backend)) {
     gl::Enable(GL_FRAMEBUFFER_SRGB);
     find_uniforms();
-    GLuint buffers[4];
-    gl::GenBuffers(4, buffers);
+    GLuint buffers[5];
+    gl::GenBuffers(5, buffers);
     quad_vertices = buffers[0];
     ground_vertices = buffers[1];
     capsules.id = buffers[2];
     overlay.id = buffers[3];
+    shadow_rectangles.id = buffers[4];
     GLuint arrays[4];
     gl::GenVertexArrays(4, arrays);
     quad_vao = arrays[0];
@@ -313,7 +323,7 @@ struct Renderer::Impl {
     point_attributes(quad_vertices, {2}, 0, 0);
     point_capsules(0);
     gl::BindVertexArray(box_vao);
-    point_attributes(quad_vertices, {2}, 0, 0);
+    point_attributes(shadow_rectangles.id, {2}, 0, 0);
     make_shadow_map();
 
     // A polygon around the unit circle (a triangle fan), its sides tangent to the circle.
@@ -342,8 +352,9 @@ struct Renderer::Impl {
     } catch (const std::runtime_error&) {
       return;  // the context is gone or lost: so are its objects
     }
-    const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id};
-    gl::DeleteBuffers(4, buffers);
+    const GLuint buffers[] = {quad_vertices, ground_vertices, capsules.id, overlay.id,
+                              shadow_rectangles.id};
+    gl::DeleteBuffers(5, buffers);
     const GLuint arrays[] = {quad_vao, ground_vao, overlay_vao, box_vao};
     gl::DeleteVertexArrays(4, arrays);
     gl::DeleteTextures(1, &shadow_map);
@@ -358,10 +369,12 @@ struct Renderer::Impl {
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    // Texture unit 0, bound for good: fill_shadow_map's uploads and the floor shadows'
+    // shaders find it there.
     floor_shadow_program.use();
-    // Texture unit 0, bound for good: fill_shadow_map's uploads and the floor shadows' shader
-    // both find it there.
     gl::Uniform1i(floor_shadow_uniforms.shadow_map, 0);
+    floor_map_program.use();
+    gl::Uniform1i(floor_map_uniforms.shadow_map, 0);
   }
 
   void find_uniforms() {
@@ -388,11 +401,21 @@ struct Renderer::Impl {
     ground_uniforms = {plane(ground_program), g("u_centre"), g("u_fade_radius"),
                        g("u_grid_spacing"), g("u_line_color")};
     const auto s = [&](const char* name) { return floor_shadow_program.uniform(name); };
-    floor_shadow_uniforms = {plane(floor_shadow_program), s("u_shadow_strength"),
-                             s("u_shadow_falloff"),       s("u_caster_start"),
-                             s("u_caster_end"),           s("u_tiles"),
-                             s("u_shadow_box"),           s("u_tile_lists"),
-                             s("u_tile_casters"),         s("u_shadow_map")};
+    floor_shadow_uniforms = {plane(floor_shadow_program),
+                             s("u_shadow_strength"),
+                             s("u_shadow_color"),
+                             s("u_shadow_falloff"),
+                             s("u_caster_start"),
+                             s("u_caster_end"),
+                             s("u_tiles"),
+                             s("u_shadow_box"),
+                             s("u_tile_lists"),
+                             s("u_tile_casters"),
+                             s("u_map_box"),
+                             s("u_shadow_map")};
+    const auto m = [&](const char* name) { return floor_map_program.uniform(name); };
+    floor_map_uniforms = {plane(floor_map_program), m("u_shadow_strength"), m("u_shadow_color"),
+                          m("u_map_box"), m("u_shadow_map")};
     overlay_uniforms = {overlay_program.uniform("u_size"), overlay_program.uniform("u_color")};
   }
 
@@ -520,12 +543,22 @@ struct Renderer::Impl {
     uniform3(u.line_color, linear(ground.line_color));
     gl::BindVertexArray(ground_vao);
     gl::DrawArrays(GL_TRIANGLE_FAN, 0, ground_sides);
-    if (shadow_tiles == 0) return;
-    floor_shadow_program.use();
-    set_plane(floor_shadow_uniforms.plane, plane, view);
-    gl::Uniform1f(floor_shadow_uniforms.strength, ground.shadow_strength);
+    if (sharp_vertices + map_vertices == 0) return;
     gl::BindVertexArray(box_vao);
-    gl::DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    if (sharp_vertices > 0) {
+      floor_shadow_program.use();
+      set_plane(floor_shadow_uniforms.plane, plane, view);
+      gl::Uniform1f(floor_shadow_uniforms.strength, ground.shadow_strength);
+      gl::Uniform3fv(floor_shadow_uniforms.color, 1, shadow_color);
+      gl::DrawArrays(GL_TRIANGLES, 0, sharp_vertices);
+    }
+    if (map_vertices > 0) {
+      floor_map_program.use();
+      set_plane(floor_map_uniforms.plane, plane, view);
+      gl::Uniform1f(floor_map_uniforms.strength, ground.shadow_strength);
+      gl::Uniform3fv(floor_map_uniforms.color, 1, shadow_color);
+      gl::DrawArrays(GL_TRIANGLES, sharp_vertices, map_vertices);
+    }
   }
 
   // Shadow casters: every capsule of every figure that casts one, fainter for ghosts, leaving out
@@ -538,12 +571,50 @@ struct Renderer::Impl {
     const Eigen::AlignedBox2d box = list_casters(scene, plane, falloff);
     floor_shadow_program.use();
     gl::Uniform1f(floor_shadow_uniforms.falloff, float(falloff));
-    shadow_tiles = 0;
+    sharp_vertices = map_vertices = 0;
     if (caster_reach.empty()) return;
     keep_sharp_casters(box.sizes().maxCoeff() / shadow_map_size);
-    fill_shadow_map(box, float(falloff));
-    const int tiles = tile_sharp_casters(box);
-    upload_sharp_casters(box, tiles);
+    fill_shadow_map(box, float(falloff));  // zeros when none is blurred: the sharp ones sample it
+    const bool blurred = !map_caster_data.empty();
+    Eigen::AlignedBox2d sharp_box;
+    for (const Eigen::AlignedBox2d& reach : caster_reach) sharp_box.extend(reach);
+    if (!sharp_box.isEmpty()) upload_sharp_casters(sharp_box, tile_sharp_casters(sharp_box));
+    const Eigen::Vector4f map_box(float(box.min().x()), float(box.min().y()),
+                                  float(1.0 / box.sizes().x()), float(1.0 / box.sizes().y()));
+    gl::Uniform4fv(floor_shadow_uniforms.map_box, 1, map_box.data());
+    floor_map_program.use();
+    gl::Uniform4fv(floor_map_uniforms.map_box, 1, map_box.data());
+    make_shadow_rectangles(box, sharp_box, blurred);
+  }
+
+  // The rectangles the floor shadows are drawn over: the sharp casters' box, and the rest
+  // of the shadows' box around it (up to 8 rectangles, when there are blurred casters), cut
+  // along the lines through the sharp box's sides so that neighbours share their corners
+  // (no pixel drawn twice or missed along a seam).
+  void make_shadow_rectangles(const Eigen::AlignedBox2d& box, const Eigen::AlignedBox2d& sharp,
+                              bool blurred) {
+    rectangle_data.clear();
+    const auto add = [&](double u0, double v0, double u1, double v1) {
+      if (u1 <= u0 || v1 <= v0) return;
+      const float u[2] = {float(u0), float(u1)}, v[2] = {float(v0), float(v1)};
+      for (int k : {0, 1, 2, 2, 1, 3})
+        rectangle_data.insert(rectangle_data.end(), {u[k & 1], v[k >> 1]});
+    };
+    if (!sharp.isEmpty()) add(sharp.min().x(), sharp.min().y(), sharp.max().x(), sharp.max().y());
+    sharp_vertices = GLsizei(rectangle_data.size() / 2);
+    if (blurred && sharp.isEmpty()) {
+      add(box.min().x(), box.min().y(), box.max().x(), box.max().y());
+    } else if (blurred) {
+      const double us[4] = {box.min().x(), sharp.min().x(), sharp.max().x(), box.max().x()};
+      const double vs[4] = {box.min().y(), sharp.min().y(), sharp.max().y(), box.max().y()};
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) {
+          if (i != 1 || j != 1) add(us[i], vs[j], us[i + 1], vs[j + 1]);
+        }
+      }
+    }
+    map_vertices = GLsizei(rectangle_data.size() / 2) - sharp_vertices;
+    shadow_rectangles.upload(rectangle_data);
   }
 
   // How far the highest capsule end of the scene is above the plane.
@@ -660,7 +731,6 @@ struct Renderer::Impl {
       gl::Uniform4fv(u.caster_end, casters, caster_end.data());
     }
     gl::Uniform1i(u.tiles, tiles);
-    shadow_tiles = tiles;
     gl::Uniform4f(u.shadow_box, float(box.min().x()), float(box.min().y()), float(tiles / size.x()),
                   float(tiles / size.y()));
     gl::Uniform2iv(u.tile_lists, tiles * tiles, tile_lists.data());
