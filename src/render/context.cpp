@@ -54,15 +54,16 @@ std::unique_ptr<GlContext> make(GlBackend backend) {
 
 std::unique_ptr<GlContext> GlContext::create(GlBackend backend) {
   // llvmpipe rasterises on LP_NUM_THREADS threads, read when its screen is made (OSMesa's
-  // first context, EGL's eglInitialize). One per core, since no other count was faster at
-  // both sizes measured (bench/RESULTS.md, "llvmpipe rasteriser threads"). Its tiles are
-  // binned and shaded the same way whatever the count, so the pixels do not depend on it
-  // (docs/regression-testing.md measures it). A value the user set wins. The cores are the
-  // ones this process may use (its CPU affinity: Slurm, taskset, a cgroup cpuset), not the
-  // machine's. They are shared with render_sequence's encoder threads, one per core by
-  // default too: that split was the fastest measured (bench/RESULTS.md, "Encoder threads").
+  // first context, EGL's eglInitialize). One more than the cores: on 2 cores 3 threads drew
+  // the walk 1.05x faster than 2 at 640x480 and at 1280x720, and 4 no faster than 3; on 1
+  // core 0, 1 and 2 were the same (bench/RESULTS.md, "llvmpipe rasteriser threads"). Its tiles
+  // are binned and shaded the same way whatever the count, so the pixels do not depend on
+  // it (docs/regression-testing.md measures it). A value the user set wins. The cores are
+  // the ones this process may use (its CPU affinity: Slurm, taskset, a cgroup cpuset), not
+  // the machine's. They are shared with render_sequence's encoder threads, one per core by
+  // default (bench/RESULTS.md, "Encoder threads").
   const int cores = usable_cpu_count();
-  ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores, 16)).c_str(), 0);
+  ::setenv("LP_NUM_THREADS", std::to_string(std::min(cores + 1, 16)).c_str(), 0);
 
   const std::lock_guard<std::mutex> lock(contexts_mutex);
   if (live_contexts > 0) {
