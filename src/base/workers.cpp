@@ -1,18 +1,22 @@
 #include "kinema/base/workers.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "kinema/base/error.h"
 #include "kinema/base/text.h"
@@ -43,16 +47,19 @@ struct Worker {
   pid_t pid = -1;
   int status = 0;
   bool done = false, stopped = false;
+  WorkerProgress progress;  // its last report
 };
 
-CStrings worker_environment(const WorkerRun& run, const Shard& shard, const std::string& journal) {
+CStrings worker_environment(const WorkerRun& run, const Shard& shard, const std::string& journal,
+                            int progress_fd, int index) {
   const int share = std::max(1, run.cpus / run.workers);
   CStrings env;
   bool rasteriser_threads_given = false;
   for (char** e = environ; *e; ++e) {
     const std::string_view entry(*e);
     if (entry.starts_with(std::string(worker_variable) + "=") ||
-        entry.starts_with(std::string(temporary_journal_variable) + "="))
+        entry.starts_with(std::string(temporary_journal_variable) + "=") ||
+        entry.starts_with(std::string(progress_variable) + "="))
       continue;
     rasteriser_threads_given = rasteriser_threads_given || entry.starts_with("LP_NUM_THREADS=");
     env.strings.emplace_back(entry);
@@ -60,6 +67,8 @@ CStrings worker_environment(const WorkerRun& run, const Shard& shard, const std:
   env.strings.push_back(std::string(worker_variable) + "=" + std::to_string(shard.index) + "/" +
                         std::to_string(shard.count) + " " + std::to_string(share));
   env.strings.push_back(std::string(temporary_journal_variable) + "=" + journal);
+  env.strings.push_back(std::string(progress_variable) + "=" + std::to_string(progress_fd) + " " +
+                        std::to_string(index));
   // One CPU each: the worker's render thread rasterises itself (0 threads of llvmpipe's).
   if (!rasteriser_threads_given)
     env.strings.push_back("LP_NUM_THREADS=" + std::to_string(share > 1 ? share : 0));
@@ -97,31 +106,78 @@ std::string describe_end(int status) {
 
 bool succeeded(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
-// Waits for every worker; after the first failure, stops the others.
-void wait_for(std::vector<Worker>& workers) {
-  std::size_t running = workers.size();
-  while (running > 0) {
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;  // ECHILD: none left
+// Records what a worker reported ("I to_render written bytes skipped" lines), and returns
+// whether a report came.
+bool take_reports(std::vector<Worker>& workers, std::string& pending, const char* data,
+                  std::size_t size) {
+  pending.append(data, size);
+  bool any = false;
+  for (std::size_t end; (end = pending.find('\n')) != std::string::npos;) {
+    std::istringstream line(pending.substr(0, end));
+    pending.erase(0, end + 1);
+    std::size_t index = 0;
+    WorkerProgress p;
+    if (line >> index >> p.frames_to_render >> p.frames_written >> p.bytes_written >> p.skipped &&
+        index < workers.size()) {
+      workers[index].progress = p;
+      any = true;
     }
-    auto it = std::find_if(workers.begin(), workers.end(), [&](auto& w) { return w.pid == pid; });
-    if (it == workers.end()) continue;
-    it->status = status;
-    it->done = true;
-    --running;
-    // Status 1: the worker ran its share and some of its jobs failed (kinema batch), as
-    // one process goes on past a failed job.
-    if (succeeded(status) || it->stopped || (WIFEXITED(status) && WEXITSTATUS(status) == 1))
-      continue;
-    for (Worker& other : workers) {
-      if (!other.done && !other.stopped) {
-        other.stopped = true;
-        ::kill(other.pid, SIGTERM);
+  }
+  return any;
+}
+
+WorkerProgress sum(const std::vector<Worker>& workers) {
+  WorkerProgress total;
+  for (const Worker& w : workers) {
+    total.frames_to_render += w.progress.frames_to_render;
+    total.frames_written += w.progress.frames_written;
+    total.bytes_written += w.progress.bytes_written;
+    total.skipped += w.progress.skipped;
+  }
+  return total;
+}
+
+// Records the end of worker `pid`; after the first failure, stops the others. False when
+// `pid` is none of them.
+bool ended(std::vector<Worker>& workers, pid_t pid, int status) {
+  auto it = std::find_if(workers.begin(), workers.end(), [&](auto& w) { return w.pid == pid; });
+  if (it == workers.end()) return false;
+  it->status = status;
+  it->done = true;
+  // Status 1: the worker ran its share and some of its jobs failed (kinema batch), as
+  // one process goes on past a failed job.
+  if (succeeded(status) || it->stopped || (WIFEXITED(status) && WEXITSTATUS(status) == 1))
+    return true;
+  for (Worker& other : workers) {
+    if (!other.done && !other.stopped) {
+      other.stopped = true;
+      ::kill(other.pid, SIGTERM);
+    }
+  }
+  return true;
+}
+
+// Waits for every worker, passing their reports on `reports` (the pipe's reading end) to
+// `progress` as they come.
+void wait_for(std::vector<Worker>& workers, int reports,
+              const std::function<void(const WorkerProgress&)>& progress) {
+  std::size_t running = workers.size();
+  std::string pending;
+  char buffer[4096];
+  while (running > 0) {
+    if (reports >= 0) {
+      pollfd ready{reports, POLLIN, 0};
+      if (::poll(&ready, 1, 100) > 0) {
+        const ssize_t got = ::read(reports, buffer, sizeof buffer);
+        if (got > 0 && take_reports(workers, pending, buffer, std::size_t(got)) && progress)
+          progress(sum(workers));
+        if (got == 0) reports = -1;  // every worker has closed it: wait for them below
       }
     }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, reports >= 0 ? WNOHANG : 0);
+    if (pid < 0 && errno != EINTR) break;  // ECHILD: none left
+    if (pid > 0 && ended(workers, pid, status)) --running;
   }
 }
 
@@ -134,6 +190,7 @@ std::vector<std::string> lines_of(const std::string& path) {
 
 WorkersResult collect(const std::vector<Worker>& workers) {
   WorkersResult result;
+  result.done = sum(workers);
   std::set<std::string> seen;
   bool only_bad_input = true, jobs_failed = false;
   for (std::size_t i = 0; i < workers.size(); ++i) {
@@ -190,16 +247,38 @@ Shard worker_shard(const Shard& run, int workers, int index, WorkerSplit split) 
       count};
 }
 
+// A pipe whose writing end the workers inherit (their progress_variable names it).
+struct ReportPipe {
+  int read = -1, write = -1;
+  ReportPipe() {
+    int ends[2];
+    if (::pipe2(ends, O_CLOEXEC) != 0)
+      throw InputError(std::string("cannot start the workers: ") + std::strerror(errno));
+    read = ends[0];
+    write = ends[1];
+    ::fcntl(write, F_SETFD, 0);
+  }
+  ~ReportPipe() {
+    ::close(read);
+    close_writing();
+  }
+  void close_writing() {
+    if (write >= 0) ::close(write);
+    write = -1;
+  }
+};
+
 WorkersResult run_workers(const WorkerRun& run) {
   const std::string directory = make_work_directory();
   CStrings argv{run.arguments, {}};
+  ReportPipe pipe;
   std::vector<Worker> workers(std::size_t(run.workers));
   for (int i = 0; i < run.workers; ++i) {
     Worker& w = workers[std::size_t(i)];
     w.shard = worker_shard(run.shard, run.workers, i, run.split);
     w.journal = directory + "/journal-" + std::to_string(i);
     w.errors = directory + "/stderr-" + std::to_string(i);
-    w.environment = worker_environment(run, w.shard, w.journal);
+    w.environment = worker_environment(run, w.shard, w.journal, pipe.write, i);
   }
   const pid_t self = ::getpid();
   try {
@@ -213,16 +292,38 @@ WorkersResult run_workers(const WorkerRun& run) {
     }
     workers.erase(std::remove_if(workers.begin(), workers.end(), [](auto& w) { return w.pid < 0; }),
                   workers.end());
-    wait_for(workers);
+    wait_for(workers, -1, {});
     collect(workers);
     fs::remove_all(directory);
     throw;
   }
-  wait_for(workers);
+  pipe.close_writing();  // the workers hold it now: the end of their reports is theirs
+  wait_for(workers, pipe.read, run.progress);
   WorkersResult result = collect(workers);
   std::error_code ignored;
   fs::remove_all(directory, ignored);
   return result;
+}
+
+void report_worker_progress(const WorkerProgress& progress, bool last) {
+  static const auto target = []() -> std::optional<std::pair<int, int>> {
+    const char* value = std::getenv(progress_variable);
+    int fd = -1, index = -1;
+    if (!value || std::sscanf(value, "%d %d", &fd, &index) != 2 || fd < 0 || index < 0)
+      return std::nullopt;
+    return std::pair{fd, index};
+  }();
+  if (!target) return;
+  using Clock = std::chrono::steady_clock;
+  static Clock::time_point last_sent{};
+  if (!last && Clock::now() - last_sent < std::chrono::milliseconds(100)) return;
+  last_sent = Clock::now();
+  // One write of under PIPE_BUF bytes: never interleaved with another worker's.
+  char line[128];
+  const int size = std::snprintf(line, sizeof line, "%d %d %d %lld %d\n", target->second,
+                                 progress.frames_to_render, progress.frames_written,
+                                 progress.bytes_written, progress.skipped);
+  [[maybe_unused]] const ssize_t ignored = ::write(target->first, line, std::size_t(size));
 }
 
 int parse_jobs(const std::string& text, int cpus) {

@@ -543,7 +543,12 @@ void add_batch_command(CLI::App& app) {
     const Shard shard = resolve_shard(o->run.shard, o->run.shard_count);
     const int jobs = resolve_jobs(o->run);
     std::vector<BatchJob> all = read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
-    if (!worker && jobs > 1) return run_as_workers(o->run, WorkerSplit::in_turn, jobs);
+    if (!worker && jobs > 1) {
+      const WorkersRun run = run_as_workers(o->run, WorkerSplit::in_turn, jobs);
+      if (run.status == 0 && !o->run.quiet)
+        std::fprintf(stderr, "kinema: %d workers (--jobs) finished in %.1f s\n", jobs, run.seconds);
+      return;
+    }
     const std::vector<BatchJob*> mine = jobs_of_shard(all, shard);
     const int job_count = int(mine.size());
     jobs_total = job_count;

@@ -115,11 +115,12 @@ void print_video_summary(const render::VideoOptions& video, const render::Render
 
 // What a run of frames wrote; `shard` named when the run was sharded.
 void print_frames_summary(const render::RenderJob& job, const render::JobSummary& summary,
-                          const std::optional<Shard>& shard) {
+                          const std::optional<Shard>& shard, int workers = 1) {
   const int done = summary.frames_written;
   const double elapsed = summary.seconds;
   std::string part;
   if (shard) part += ", shard " + std::to_string(shard->index) + "/" + std::to_string(shard->count);
+  if (workers > 1) part += ", " + std::to_string(workers) + " workers (--jobs)";
   if (job.skip_existing) part += ", skipped " + std::to_string(summary.skipped) + " that existed";
   std::fprintf(stderr,
                "kinema: wrote %s (%dx%d) to %s in %.1f s, %.1f frames/s, "
@@ -142,24 +143,55 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-void watch_progress(render::JobRun& run, ProgressLine& line, bool show, bool video) {
-  run.started = [&line](int frames_to_render) {
+// The progress line, at most every 0.25 s.
+void show_progress(ProgressLine& line, int done) {
+  if (seconds_since(line.last_report) <= 0.25) return;
+  line.last_report = std::chrono::steady_clock::now();
+  const double rate = done / std::max(seconds_since(line.started), 1e-9);
+  std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, line.todo, rate,
+               rate > 0 ? clock_text((line.todo - done) / rate).c_str() : "?:??");
+  std::fflush(stderr);
+}
+
+// A worker of a --jobs run reports to the parent what one process shows.
+void watch_progress(render::JobRun& run, ProgressLine& line, bool show, bool video, bool worker) {
+  run.started = [&line, worker](int frames_to_render) {
     line.todo = frames_to_render;
     frames_total = frames_to_render;
     line.started = line.last_report = std::chrono::steady_clock::now();
+    if (worker) report_worker_progress({frames_to_render, 0, 0, 0});
   };
   if (video) video_frames_encoded = 0;
-  if (!show && !video) return;
-  run.progress = [&line, show, video](const render::SequenceProgress& now) {
+  if (!show && !video && !worker) return;
+  run.progress = [&line, show, video, worker](const render::SequenceProgress& now) {
     if (video) video_frames_encoded = now.frames_written;
-    if (!show || seconds_since(line.last_report) <= 0.25) return;
-    line.last_report = std::chrono::steady_clock::now();
-    const int done = now.frames_written;
-    const double rate = done / std::max(seconds_since(line.started), 1e-9);
-    std::fprintf(stderr, "\rkinema: frame %d/%d  %.1f frames/s  %s left   ", done, line.todo, rate,
-                 rate > 0 ? clock_text((line.todo - done) / rate).c_str() : "?:??");
-    std::fflush(stderr);
+    if (worker) report_worker_progress({line.todo, now.frames_written, now.bytes_written, 0});
+    if (show) show_progress(line, now.frames_written);
   };
+}
+
+// The parent of a --jobs run: the workers' progress on one line, and one process's summary
+// of the frames they wrote.
+void run_render_workers(const RunOptions& options, const render::RenderJob& job, int jobs) {
+  const bool show = !options.quiet && ::isatty(STDERR_FILENO);
+  ProgressLine line;
+  const WorkersRun run =
+      run_as_workers(options, WorkerSplit::blocks, jobs, [&](const WorkerProgress& now) {
+        line.todo = now.frames_to_render;
+        if (show) show_progress(line, now.frames_written);
+      });
+  if (show) std::fprintf(stderr, "\r%*s\r", 60, "");
+  if (run.status != 0 || options.quiet) return;
+  render::JobSummary summary;
+  summary.frames_written = run.done.frames_written;
+  summary.bytes_written = run.done.bytes_written;
+  summary.skipped = run.done.skipped;
+  summary.seconds = run.seconds;
+  print_frames_summary(job, summary,
+                       options.shard.empty()
+                           ? std::nullopt
+                           : std::optional(resolve_shard(options.shard, options.shard_count)),
+                       jobs);
 }
 
 }  // namespace
@@ -193,7 +225,7 @@ void add_render_command(CLI::App& app) {
         make_scene_job(o->job.skeleton_path, o->job.motion_path, o->scene, job);
     const std::optional<render::VideoOptions> video = job.video();
     const int jobs = resolve_jobs(o->run);
-    if (!worker && jobs > 1 && !video) return run_as_workers(o->run, WorkerSplit::blocks, jobs);
+    if (!worker && jobs > 1 && !video) return run_render_workers(o->run, job, jobs);
     render::JobRun run;
     run.warn = [](const std::string& warning) { print_warnings({warning}); };
     run.gl = to_gl_backend(o->run.gl);
@@ -202,7 +234,7 @@ void add_render_command(CLI::App& app) {
 
     const bool progress = !o->run.quiet && ::isatty(STDERR_FILENO);
     ProgressLine line;
-    watch_progress(run, line, progress, video.has_value());
+    watch_progress(run, line, progress, video.has_value(), worker);
     std::unique_ptr<render::Renderer> renderer;
     render::JobSummary summary;
     try {
@@ -211,6 +243,11 @@ void add_render_command(CLI::App& app) {
       rethrow_naming_option(e);
     }
     if (progress) std::fprintf(stderr, "\r%*s\r", 60, "");
+    if (worker) {
+      report_worker_progress({summary.frames_to_render, summary.frames_written,
+                              summary.bytes_written, summary.skipped},
+                             /*last=*/true);
+    }
     if (!o->run.quiet && video) {
       print_video_summary(*video, job, summary);
     } else if (!o->run.quiet) {

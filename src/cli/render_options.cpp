@@ -432,15 +432,19 @@ int resolve_jobs(const RunOptions& options) {
   }
 }
 
-void run_as_workers(const RunOptions& options, WorkerSplit split, int jobs) {
+WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs,
+                          const std::function<void(const WorkerProgress&)>& progress) {
   WorkerRun run;
   run.arguments = program_arguments;
   run.shard = resolve_shard(options.shard, options.shard_count);
   run.split = split;
   run.workers = jobs;
   run.cpus = usable_cpu_count();
+  run.progress = progress;
   const auto started = std::chrono::steady_clock::now();
   const WorkersResult result = run_workers(run);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   // The workers escaped their own lines; several say the same (a warning on the clip).
   for (const std::string& line : result.messages) std::fprintf(stderr, "%s\n", line.c_str());
   for (const std::string& failure : result.failures)
@@ -449,12 +453,9 @@ void run_as_workers(const RunOptions& options, WorkerSplit split, int jobs) {
     std::fprintf(stderr,
                  "kinema: stopped the other workers and removed their temporary files; the "
                  "files written are whole: the same command with --skip-existing resumes\n");
-  } else if (result.status == 0 && !options.quiet) {
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    std::fprintf(stderr, "kinema: %d workers (--jobs) finished in %.1f s\n", jobs, seconds);
   }
   exit_status = std::max(exit_status, result.status);
+  return {result.status, result.done, seconds};
 }
 
 }  // namespace kinema::cli

@@ -89,8 +89,16 @@ int resolve_jobs(const RunOptions& options);
 
 // Runs this command as `jobs` workers, each with its shard of the run (frames in blocks,
 // batch jobs in turn), and sets exit_status from theirs: 0, 1 when one died or its jobs
-// failed (with a message naming it), 2 when they failed on bad input.
-void run_as_workers(const RunOptions& options, WorkerSplit split, int jobs);
+// failed (with a message naming it), 2 when they failed on bad input. `progress` gets the
+// sum of the workers' reports as they come. Returns that sum at the end and the seconds
+// the workers took.
+struct WorkersRun {
+  int status = 0;
+  WorkerProgress done;
+  double seconds = 0.0;
+};
+WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs,
+                          const std::function<void(const WorkerProgress&)>& progress = {});
 
 // The job `options` and `warp` describe, with every option checked that can be checked
 // without reading a file. UsageError or InputError naming the option (e.g. "--size 'abc':

@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
+#include "kinema/base/cpu.h"
 #include "support/test_support.h"
 
 namespace kinema {
@@ -48,14 +50,25 @@ class JobsCli : public ::testing::Test {
   std::string dir_;
 };
 
+// The files, and the summary's counts: the parent adds up what its workers report.
 TEST_F(JobsCli, RenderWorkersWriteTheSingleRunsFilesByteForByte) {
-  ASSERT_EQ(render("--size 64x48 --frames 10:60 -q -o one/f_%05d.png").status, 0);
+  const auto single = render("--size 64x48 --frames 10:60 -o one/f_%05d.png");
+  ASSERT_EQ(single.status, 0) << single.err;
+  std::smatch per_frame;
+  ASSERT_TRUE(std::regex_search(single.err, per_frame, std::regex("[0-9.]+ KB/frame")))
+      << single.err;
   for (const char* jobs : {"3", "auto"}) {
     const std::string out = std::string("jobs") + jobs;
     const auto r = render("--size 64x48 --frames 10:60 --jobs " + std::string(jobs) + " -o " + out +
                           "/f_%05d.png");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.err.find("workers (--jobs) finished"), std::string::npos) << r.err;
+    const int workers = std::string(jobs) == "3" ? 3 : usable_cpu_count();
+    const std::string ending =
+        workers > 1 ? ", " + std::to_string(workers) + " workers (--jobs)\n" : "\n";
+    EXPECT_NE(r.err.find("kinema: wrote 51 frames (64x48) to " + out + "/f_%05d.png in "),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(per_frame.str() + ending), std::string::npos) << r.err;
     expect_same_files("one", out);
   }
 }

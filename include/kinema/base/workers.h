@@ -6,6 +6,7 @@
 // command line is parsed twice or rewritten.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,22 @@ inline constexpr const char* worker_variable = "KINEMA_WORKER";
 // Set in a worker's environment: the file where it lists each temporary file before
 // creating it (file.cpp), for the parent to remove after a worker killed outright.
 inline constexpr const char* temporary_journal_variable = "KINEMA_TEMPORARY_JOURNAL";
+
+// Set in a worker's environment: "FD I", the pipe to the parent where worker I (from 0)
+// reports its progress (report_worker_progress).
+inline constexpr const char* progress_variable = "KINEMA_WORKER_PROGRESS";
+
+// A worker's counts so far, or the sum of all the workers'.
+struct WorkerProgress {
+  int frames_to_render = 0;  // once known
+  int frames_written = 0;
+  long long bytes_written = 0;
+  int skipped = 0;  // --skip-existing
+};
+
+// In a worker, sends `progress` to the parent: at most every 0.1 s unless `last`. Does
+// nothing in a process that is not a worker.
+void report_worker_progress(const WorkerProgress& progress, bool last = false);
 
 // What this process is to do as a worker, from worker_variable; nullopt when it is none.
 struct WorkerAssignment {
@@ -41,6 +58,8 @@ struct WorkerRun {
   WorkerSplit split = WorkerSplit::blocks;
   int workers = 2;
   int cpus = 1;  // the CPUs the run may use, shared out among the workers
+  // Called with the sum of the workers' reports whenever one comes (on the calling thread).
+  std::function<void(const WorkerProgress&)> progress;
 };
 
 // What became of the workers.
@@ -53,6 +72,7 @@ struct WorkersResult {
   std::vector<std::string> failures;
   // The distinct lines the workers wrote on standard error, in the order first seen.
   std::vector<std::string> messages;
+  WorkerProgress done;  // the sum of the workers' last reports
 };
 
 // Runs `run.workers` copies of this program (/proc/self/exe) with `run.arguments`, each with
