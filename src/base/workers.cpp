@@ -106,8 +106,8 @@ std::string describe_end(int status) {
 
 bool succeeded(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
-// Records what a worker reported ("I to_render written bytes skipped" lines), and returns
-// whether a report came.
+// Records what a worker reported (lines of its index and report_worker_progress's numbers),
+// and returns whether a report came.
 bool take_reports(std::vector<Worker>& workers, std::string& pending, const char* data,
                   std::size_t size) {
   pending.append(data, size);
@@ -117,7 +117,8 @@ bool take_reports(std::vector<Worker>& workers, std::string& pending, const char
     pending.erase(0, end + 1);
     std::size_t index = 0;
     WorkerProgress p;
-    if (line >> index >> p.frames_to_render >> p.frames_written >> p.bytes_written >> p.skipped &&
+    if (line >> index >> p.frames_to_render >> p.frames_written >> p.bytes_written >> p.skipped >>
+            p.jobs >> p.jobs_done >> p.jobs_failed &&
         index < workers.size()) {
       workers[index].progress = p;
       any = true;
@@ -133,6 +134,9 @@ WorkerProgress sum(const std::vector<Worker>& workers) {
     total.frames_written += w.progress.frames_written;
     total.bytes_written += w.progress.bytes_written;
     total.skipped += w.progress.skipped;
+    total.jobs += w.progress.jobs;
+    total.jobs_done += w.progress.jobs_done;
+    total.jobs_failed += w.progress.jobs_failed;
   }
   return total;
 }
@@ -319,10 +323,11 @@ void report_worker_progress(const WorkerProgress& progress, bool last) {
   if (!last && Clock::now() - last_sent < std::chrono::milliseconds(100)) return;
   last_sent = Clock::now();
   // One write of under PIPE_BUF bytes: never interleaved with another worker's.
-  char line[128];
-  const int size = std::snprintf(line, sizeof line, "%d %d %d %lld %d\n", target->second,
-                                 progress.frames_to_render, progress.frames_written,
-                                 progress.bytes_written, progress.skipped);
+  char line[160];
+  const int size =
+      std::snprintf(line, sizeof line, "%d %d %lld %lld %lld %d %d %d\n", target->second,
+                    progress.frames_to_render, progress.frames_written, progress.bytes_written,
+                    progress.skipped, progress.jobs, progress.jobs_done, progress.jobs_failed);
   [[maybe_unused]] const ssize_t ignored = ::write(target->first, line, std::size_t(size));
 }
 

@@ -401,17 +401,42 @@ std::vector<BatchJob*> jobs_of_shard(std::vector<BatchJob>& all, const Shard& sh
   return mine;
 }
 
+// The batch's totals: "kinema: batch: 40 of 41 jobs done, 20315 frames in ...".
+void print_batch_summary(const WorkerProgress& done, double elapsed, const std::string& part) {
+  const long long frames = done.frames_written;
+  std::fprintf(stderr,
+               "kinema: batch: %d of %s done, %s in %.1f s, %.1f frames/s, %.1f KB/frame%s\n",
+               done.jobs - done.jobs_failed, counted(done.jobs, "job").c_str(),
+               counted(frames, "frame").c_str(), elapsed, frames / std::max(elapsed, 1e-9),
+               double(done.bytes_written) / 1000.0 / std::max(frames, 1LL), part.c_str());
+}
+
+// What follows the totals: the failures, the shard, the frames skipped, the workers.
+std::string summary_part(const WorkerProgress& done, const RunOptions& options, const Shard& shard,
+                         int workers) {
+  std::string part;
+  if (done.jobs_failed) part += ", " + std::to_string(done.jobs_failed) + " failed";
+  if (!options.shard.empty())
+    part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  if (done.skipped) part += ", skipped " + counted(done.skipped, "frame") + " that existed";
+  if (workers > 1) part += ", " + std::to_string(workers) + " workers (--jobs)";
+  return part;
+}
+
 // Runs a shard's jobs one after another and says how each went: a progress line on a
-// terminal, a line per job, the totals at the end. One renderer, so one OpenGL context, for
+// terminal, a line per job, the totals at the end; in a worker of a --jobs run, its counts
+// to the parent instead (workers.h). One renderer, so one OpenGL context, for
 // every job: its framebuffers are made again only when the size changes. A context per
 // job, or a process per job, costs more (bench/RESULTS.md, "kinema batch: one renderer").
 class BatchRunner {
  public:
-  BatchRunner(const std::string& manifest_path, const RunOptions& options, int job_count)
+  BatchRunner(const std::string& manifest_path, const RunOptions& options, int job_count,
+              bool worker)
       : manifest_(escape_for_terminal(manifest_path)),
         options_(options),
         job_count_(job_count),
-        progress_(!options.quiet && ::isatty(STDERR_FILENO)) {}
+        progress_(!options.quiet && ::isatty(STDERR_FILENO)),
+        worker_(worker) {}
 
   // Job `j` (from 0); a failure is printed and counted, and the next job starts afresh.
   void run(BatchJob& job, int j) {
@@ -422,6 +447,7 @@ class BatchRunner {
       frames_before_ += summary.frames_written;
       bytes_ += summary.bytes_written;
       skipped_ += summary.skipped;
+      ++done_;
       if (!options_.quiet) print_done(job, summary);
     } catch (const std::exception& e) {
       // Anything one job's input or output can do to it.
@@ -431,26 +457,17 @@ class BatchRunner {
       std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest_.c_str(), job.line,
                    escape_for_terminal(with_option_hint(message)).c_str());
       ++failed_;
+      ++done_;
     }
+    if (worker_) report_worker_progress(totals(0), /*last=*/true);
   }
 
   // The totals, unless quiet; `shard` named when the run was sharded.
   void finish(const Shard& shard) {
     clear_progress();
     if (options_.quiet) return;
-    const double elapsed = seconds_since(started_);
-    std::string part;
-    if (failed_) part += ", " + std::to_string(failed_) + " failed";
-    if (!options_.shard.empty())
-      part += ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
-    if (skipped_) part += ", skipped " + counted(skipped_, "frame") + " that existed";
-    std::fprintf(stderr,
-                 "kinema: batch: %d of %s done, %s in %.1f s, %.1f frames/s, "
-                 "%.1f KB/frame%s\n",
-                 job_count_ - failed_, counted(job_count_, "job").c_str(),
-                 counted(frames_before_, "frame").c_str(), elapsed,
-                 frames_before_ / std::max(elapsed, 1e-9),
-                 double(bytes_) / 1000.0 / std::max(frames_before_, 1LL), part.c_str());
+    const WorkerProgress done = totals(0);
+    print_batch_summary(done, seconds_since(started_), summary_part(done, options_, shard, 1));
   }
 
   int failed() const { return failed_; }
@@ -472,9 +489,25 @@ class BatchRunner {
     run.gl = to_gl_backend(options_.gl);
     run.threads = options_.threads;
     run.started = [this](int frames_to_render) { job_frames_ = frames_to_render; };
-    if (progress_)
-      run.progress = [this, j](const render::SequenceProgress& now) { report(j, now); };
+    if (progress_ || worker_) {
+      run.progress = [this, j](const render::SequenceProgress& now) {
+        if (worker_) report_worker_progress(totals(now.frames_written, now.bytes_written));
+        if (progress_) report(j, now);
+      };
+    }
     return run;
+  }
+
+  // The jobs finished, and their frames and bytes with those of the job under way.
+  WorkerProgress totals(long long frames_now, long long bytes_now = 0) const {
+    WorkerProgress p;
+    p.frames_written = frames_before_ + frames_now;
+    p.bytes_written = bytes_ + bytes_now;
+    p.skipped = skipped_;
+    p.jobs = job_count_;
+    p.jobs_done = done_;
+    p.jobs_failed = failed_;
+    return p;
   }
 
   // The progress line, at most four times a second.
@@ -503,12 +536,36 @@ class BatchRunner {
   const RunOptions& options_;
   const int job_count_;
   const bool progress_;
+  const bool worker_;
   const Clock::time_point started_ = Clock::now();
   Clock::time_point last_report_ = started_;
   long long frames_before_ = 0, bytes_ = 0, skipped_ = 0;  // of the jobs finished
-  int failed_ = 0, job_frames_ = 0;
+  int failed_ = 0, done_ = 0, job_frames_ = 0;
   std::unique_ptr<render::Renderer> renderer_;
 };
+
+// The parent of a --jobs run: the workers' progress on one line and the batch's totals.
+// Each job's own line and failure are the workers' (their messages, at the end).
+void run_batch_workers(const RunOptions& options, const Shard& shard, int jobs) {
+  const bool show = !options.quiet && ::isatty(STDERR_FILENO);
+  const auto started = std::chrono::steady_clock::now();
+  auto last_report = started;
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  const WorkersRun run =
+      run_as_workers(options, WorkerSplit::in_turn, jobs, [&](const WorkerProgress& now) {
+        if (!show || seconds_since(last_report) <= 0.25) return;
+        last_report = std::chrono::steady_clock::now();
+        std::fprintf(stderr, "\rkinema: %d of %s done  %s  %.1f frames/s   ", now.jobs_done,
+                     counted(now.jobs, "job").c_str(), counted(now.frames_written, "frame").c_str(),
+                     now.frames_written / std::max(seconds_since(started), 1e-9));
+        std::fflush(stderr);
+      });
+  if (show) std::fprintf(stderr, "\r%*s\r", 72, "");
+  if (options.quiet || run.stopped) return;
+  print_batch_summary(run.done, run.seconds, summary_part(run.done, options, shard, jobs));
+}
 
 }  // namespace
 
@@ -543,16 +600,11 @@ void add_batch_command(CLI::App& app) {
     const Shard shard = resolve_shard(o->run.shard, o->run.shard_count);
     const int jobs = resolve_jobs(o->run);
     std::vector<BatchJob> all = read_manifest(o->manifest_path, o->defaults, warp_choice(o->warp));
-    if (!worker && jobs > 1) {
-      const WorkersRun run = run_as_workers(o->run, WorkerSplit::in_turn, jobs);
-      if (run.status == 0 && !o->run.quiet)
-        std::fprintf(stderr, "kinema: %d workers (--jobs) finished in %.1f s\n", jobs, run.seconds);
-      return;
-    }
+    if (!worker && jobs > 1) return run_batch_workers(o->run, shard, jobs);
     const std::vector<BatchJob*> mine = jobs_of_shard(all, shard);
     const int job_count = int(mine.size());
     jobs_total = job_count;
-    BatchRunner runner(o->manifest_path, o->run, job_count);
+    BatchRunner runner(o->manifest_path, o->run, job_count, worker);
     for (int j = 0; j < job_count; ++j) {
       runner.run(*mine[std::size_t(j)], j);
       ++jobs_finished;

@@ -183,9 +183,9 @@ void run_render_workers(const RunOptions& options, const render::RenderJob& job,
   if (show) std::fprintf(stderr, "\r%*s\r", 60, "");
   if (run.status != 0 || options.quiet) return;
   render::JobSummary summary;
-  summary.frames_written = run.done.frames_written;
+  summary.frames_written = int(run.done.frames_written);
   summary.bytes_written = run.done.bytes_written;
-  summary.skipped = run.done.skipped;
+  summary.skipped = int(run.done.skipped);
   summary.seconds = run.seconds;
   print_frames_summary(job, summary,
                        options.shard.empty()

@@ -455,7 +455,7 @@ WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs
                  "files written are whole: the same command with --skip-existing resumes\n");
   }
   exit_status = std::max(exit_status, result.status);
-  return {result.status, result.done, seconds};
+  return {result.status, !result.failures.empty(), result.done, seconds};
 }
 
 }  // namespace kinema::cli

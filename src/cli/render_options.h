@@ -94,6 +94,7 @@ int resolve_jobs(const RunOptions& options);
 // the workers took.
 struct WorkersRun {
   int status = 0;
+  bool stopped = false;  // a worker failed and the others were stopped
   WorkerProgress done;
   double seconds = 0.0;
 };

@@ -113,9 +113,17 @@ TEST_F(JobsCli, BatchWorkersWriteTheSingleRunsFiles) {
     for (std::size_t at; (at = m.find("OUT")) != std::string::npos;) m.replace(at, 3, out);
     test::write_text(dir_ + "/" + out + ".csv", m);
   }
-  ASSERT_EQ(test::run_kinema("batch -q one.csv", dir_).status, 0);
-  const auto r = test::run_kinema("batch -q --jobs 2 two.csv", dir_);
+  const auto single = test::run_kinema("batch one.csv", dir_);
+  ASSERT_EQ(single.status, 0) << single.err;
+  const auto r = test::run_kinema("batch --jobs 2 two.csv", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
+  // The parent's totals are one process's, gathered from the workers.
+  const std::regex totals("kinema: batch: 6 of 6 jobs done, ([0-9]+) frames in ");
+  std::smatch one_total, two_total;
+  ASSERT_TRUE(std::regex_search(single.err, one_total, totals)) << single.err;
+  ASSERT_TRUE(std::regex_search(r.err, two_total, totals)) << r.err;
+  EXPECT_EQ(two_total[1], one_total[1]);
+  EXPECT_TRUE(r.err.ends_with(", 2 workers (--jobs)\n")) << r.err;
   const auto one = files_with_bytes(dir_ + "/one"), two = files_with_bytes(dir_ + "/two");
   ASSERT_EQ(names_of(one), names_of(two));
   for (const auto& [file, bytes] : one) {

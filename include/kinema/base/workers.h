@@ -28,10 +28,11 @@ inline constexpr const char* progress_variable = "KINEMA_WORKER_PROGRESS";
 
 // A worker's counts so far, or the sum of all the workers'.
 struct WorkerProgress {
-  int frames_to_render = 0;  // once known
-  int frames_written = 0;
+  int frames_to_render = 0;  // once known (kinema render)
+  long long frames_written = 0;
   long long bytes_written = 0;
-  int skipped = 0;  // --skip-existing
+  long long skipped = 0;                         // --skip-existing
+  int jobs = 0, jobs_done = 0, jobs_failed = 0;  // kinema batch
 };
 
 // In a worker, sends `progress` to the parent: at most every 0.1 s unless `last`. Does
