@@ -562,7 +562,6 @@ void run_batch_workers(const RunOptions& options, const Shard& shard, int jobs) 
                      now.frames_written / std::max(seconds_since(started), 1e-9));
         std::fflush(stderr);
       });
-  if (show) std::fprintf(stderr, "\r%*s\r", 72, "");
   if (options.quiet || run.stopped) return;
   print_batch_summary(run.done, run.seconds, summary_part(run.done, options, shard, jobs));
 }

@@ -180,7 +180,6 @@ void run_render_workers(const RunOptions& options, const render::RenderJob& job,
         line.todo = now.frames_to_render;
         if (show) show_progress(line, now.frames_written);
       });
-  if (show) std::fprintf(stderr, "\r%*s\r", 60, "");
   if (run.status != 0 || options.quiet) return;
   render::JobSummary summary;
   summary.frames_written = int(run.done.frames_written);

@@ -1,5 +1,7 @@
 #include "render_options.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -445,6 +447,9 @@ WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs
   const WorkersResult result = run_workers(run);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  // The progress line the callback may have drawn ends before the workers' messages.
+  if (progress && !options.quiet && ::isatty(STDERR_FILENO))
+    std::fprintf(stderr, "\r%*s\r", 72, "");
   // The workers escaped their own lines; several say the same (a warning on the clip).
   for (const std::string& line : result.messages) std::fprintf(stderr, "%s\n", line.c_str());
   for (const std::string& failure : result.failures)
