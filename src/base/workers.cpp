@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -106,20 +107,28 @@ std::string describe_end(int status) {
 
 bool succeeded(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
-// Records what a worker reported (lines of its index and report_worker_progress's numbers),
-// and returns whether a report came.
-bool take_reports(std::vector<Worker>& workers, std::string& pending, const char* data,
-                  std::size_t size) {
+// Takes what the workers sent: lines of a worker's index, then P and report_worker_progress's
+// numbers, or L or E (always) and a line of its output, which goes to `run.line` at once.
+// Returns whether a progress report came.
+bool take_reports(std::vector<Worker>& workers, const WorkerRun& run, std::string& pending,
+                  const char* data, std::size_t size) {
   pending.append(data, size);
   bool any = false;
   for (std::size_t end; (end = pending.find('\n')) != std::string::npos;) {
     std::istringstream line(pending.substr(0, end));
     pending.erase(0, end + 1);
     std::size_t index = 0;
+    char kind = 0;
+    if (!(line >> index >> kind) || index >= workers.size()) continue;
+    if (kind == 'L' || kind == 'E') {
+      std::string text;
+      std::getline(line >> std::ws, text);
+      if (run.line) run.line(text, kind == 'E');
+      continue;
+    }
     WorkerProgress p;
-    if (line >> index >> p.frames_to_render >> p.frames_written >> p.bytes_written >> p.skipped >>
-            p.jobs >> p.jobs_done >> p.jobs_failed &&
-        index < workers.size()) {
+    if (kind == 'P' && line >> p.frames_to_render >> p.frames_written >> p.bytes_written >>
+                           p.skipped >> p.jobs >> p.jobs_done >> p.jobs_failed) {
       workers[index].progress = p;
       any = true;
     }
@@ -161,10 +170,9 @@ bool ended(std::vector<Worker>& workers, pid_t pid, int status) {
   return true;
 }
 
-// Waits for every worker, passing their reports on `reports` (the pipe's reading end) to
-// `progress` as they come.
-void wait_for(std::vector<Worker>& workers, int reports,
-              const std::function<void(const WorkerProgress&)>& progress) {
+// Waits for every worker, passing what they send on `reports` (the pipe's reading end) to
+// `run.progress` and `run.line` as it comes.
+void wait_for(std::vector<Worker>& workers, int reports, const WorkerRun& run) {
   std::size_t running = workers.size();
   std::string pending;
   char buffer[4096];
@@ -173,8 +181,9 @@ void wait_for(std::vector<Worker>& workers, int reports,
       pollfd ready{reports, POLLIN, 0};
       if (::poll(&ready, 1, 100) > 0) {
         const ssize_t got = ::read(reports, buffer, sizeof buffer);
-        if (got > 0 && take_reports(workers, pending, buffer, std::size_t(got)) && progress)
-          progress(sum(workers));
+        if (got > 0 && take_reports(workers, run, pending, buffer, std::size_t(got)) &&
+            run.progress)
+          run.progress(sum(workers));
         if (got == 0) reports = -1;  // every worker has closed it: wait for them below
       }
     }
@@ -296,20 +305,24 @@ WorkersResult run_workers(const WorkerRun& run) {
     }
     workers.erase(std::remove_if(workers.begin(), workers.end(), [](auto& w) { return w.pid < 0; }),
                   workers.end());
-    wait_for(workers, -1, {});
+    wait_for(workers, -1, run);
     collect(workers);
     fs::remove_all(directory);
     throw;
   }
   pipe.close_writing();  // the workers hold it now: the end of their reports is theirs
-  wait_for(workers, pipe.read, run.progress);
+  wait_for(workers, pipe.read, run);
   WorkersResult result = collect(workers);
   std::error_code ignored;
   fs::remove_all(directory, ignored);
   return result;
 }
 
-void report_worker_progress(const WorkerProgress& progress, bool last) {
+namespace {
+
+// This worker's pipe to the parent and its index, from progress_variable; nullopt when
+// this process is no worker.
+const std::optional<std::pair<int, int>>& report_target() {
   static const auto target = []() -> std::optional<std::pair<int, int>> {
     const char* value = std::getenv(progress_variable);
     int fd = -1, index = -1;
@@ -317,18 +330,37 @@ void report_worker_progress(const WorkerProgress& progress, bool last) {
       return std::nullopt;
     return std::pair{fd, index};
   }();
+  return target;
+}
+
+// One write of at most PIPE_BUF bytes, which is never interleaved with another worker's.
+void send(int fd, std::string message) {
+  if (message.size() > PIPE_BUF) message.replace(PIPE_BUF - 4, std::string::npos, "...\n");
+  [[maybe_unused]] const ssize_t ignored = ::write(fd, message.data(), message.size());
+}
+
+}  // namespace
+
+void report_worker_progress(const WorkerProgress& progress, bool last) {
+  const auto& target = report_target();
   if (!target) return;
   using Clock = std::chrono::steady_clock;
   static Clock::time_point last_sent{};
   if (!last && Clock::now() - last_sent < std::chrono::milliseconds(100)) return;
   last_sent = Clock::now();
-  // One write of under PIPE_BUF bytes: never interleaved with another worker's.
   char line[160];
-  const int size =
-      std::snprintf(line, sizeof line, "%d %d %lld %lld %lld %d %d %d\n", target->second,
-                    progress.frames_to_render, progress.frames_written, progress.bytes_written,
-                    progress.skipped, progress.jobs, progress.jobs_done, progress.jobs_failed);
-  [[maybe_unused]] const ssize_t ignored = ::write(target->first, line, std::size_t(size));
+  std::snprintf(line, sizeof line, "%d P %d %lld %lld %lld %d %d %d\n", target->second,
+                progress.frames_to_render, progress.frames_written, progress.bytes_written,
+                progress.skipped, progress.jobs, progress.jobs_done, progress.jobs_failed);
+  send(target->first, line);
+}
+
+bool report_worker_line(std::string_view line, bool always) {
+  const auto& target = report_target();
+  if (!target) return false;
+  send(target->first,
+       std::to_string(target->second) + (always ? " E " : " L ") + std::string(line) + "\n");
+  return true;
 }
 
 int parse_jobs(const std::string& text, int cpus) {

@@ -448,14 +448,14 @@ class BatchRunner {
       bytes_ += summary.bytes_written;
       skipped_ += summary.skipped;
       ++done_;
-      if (!options_.quiet) print_done(job, summary);
+      if (!options_.quiet || worker_) print_done(job, summary);
     } catch (const std::exception& e) {
       // Anything one job's input or output can do to it.
-      clear_progress();
       const auto* input_error = dynamic_cast<const InputError*>(&e);
       const std::string message = input_error ? message_naming_option(*input_error) : e.what();
-      std::fprintf(stderr, "kinema: %s:%d: job failed: %s\n", manifest_.c_str(), job.line,
-                   escape_for_terminal(with_option_hint(message)).c_str());
+      say("kinema: " + manifest_ + ":" + std::to_string(job.line) +
+              ": job failed: " + escape_for_terminal(with_option_hint(message)),
+          /*always=*/true);
       ++failed_;
       ++done_;
     }
@@ -522,14 +522,23 @@ class BatchRunner {
   }
 
   void print_done(const BatchJob& job, const render::JobSummary& summary) const {
-    clear_progress();
     const std::string part = job.job.skip_existing
                                  ? ", skipped " + std::to_string(summary.skipped) + " that existed"
                                  : "";
-    std::fprintf(stderr, "kinema: %s:%d: wrote %s (%dx%d) to %s in %.1f s%s\n", manifest_.c_str(),
-                 job.line, counted(summary.frames_written, "frame").c_str(), job.job.clip.width,
-                 job.job.clip.height, escape_for_terminal(job.job.output_pattern).c_str(),
-                 summary.seconds, part.c_str());
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f", summary.seconds);
+    say("kinema: " + manifest_ + ":" + std::to_string(job.line) + ": wrote " +
+            counted(summary.frames_written, "frame") + " (" + std::to_string(job.job.clip.width) +
+            "x" + std::to_string(job.job.clip.height) + ") to " +
+            escape_for_terminal(job.job.output_pattern) + " in " + seconds + " s" + part,
+        /*always=*/false);
+  }
+
+  // A line of the run's output: a worker's to its parent, which prints it as it comes.
+  void say(const std::string& line, bool always) const {
+    if (worker_ && report_worker_line(line, always)) return;
+    clear_progress();
+    std::fprintf(stderr, "%s\n", line.c_str());
   }
 
   const std::string manifest_;

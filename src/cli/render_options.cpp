@@ -443,13 +443,19 @@ WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs
   run.workers = jobs;
   run.cpus = usable_cpu_count();
   run.progress = progress;
+  const bool terminal = ::isatty(STDERR_FILENO);
+  // A worker's line as it comes, over the progress line (which the next report draws again).
+  run.line = [&](const std::string& line, bool always) {
+    if (!always && options.quiet) return;
+    if (terminal) std::fprintf(stderr, "\r%*s\r", 72, "");
+    std::fprintf(stderr, "%s\n", line.c_str());
+  };
   const auto started = std::chrono::steady_clock::now();
   const WorkersResult result = run_workers(run);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   // The progress line the callback may have drawn ends before the workers' messages.
-  if (progress && !options.quiet && ::isatty(STDERR_FILENO))
-    std::fprintf(stderr, "\r%*s\r", 72, "");
+  if (progress && !options.quiet && terminal) std::fprintf(stderr, "\r%*s\r", 72, "");
   // The workers escaped their own lines; several say the same (a warning on the clip).
   for (const std::string& line : result.messages) std::fprintf(stderr, "%s\n", line.c_str());
   for (const std::string& failure : result.failures)

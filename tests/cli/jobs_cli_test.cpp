@@ -124,6 +124,14 @@ TEST_F(JobsCli, BatchWorkersWriteTheSingleRunsFiles) {
   ASSERT_TRUE(std::regex_search(r.err, two_total, totals)) << r.err;
   EXPECT_EQ(two_total[1], one_total[1]);
   EXPECT_TRUE(r.err.ends_with(", 2 workers (--jobs)\n")) << r.err;
+  // Each job's line, as one process prints it, from the worker that ran it.
+  for (int line = 2; line <= 7; ++line) {
+    const std::string one_line = "kinema: one.csv:" + std::to_string(line) + ": wrote ";
+    const std::string two_line = "kinema: two.csv:" + std::to_string(line) + ": wrote ";
+    EXPECT_NE(single.err.find(one_line), std::string::npos) << single.err;
+    EXPECT_NE(r.err.find(two_line), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(two_line), r.err.rfind(two_line)) << r.err;
+  }
   const auto one = files_with_bytes(dir_ + "/one"), two = files_with_bytes(dir_ + "/two");
   ASSERT_EQ(names_of(one), names_of(two));
   for (const auto& [file, bytes] : one) {

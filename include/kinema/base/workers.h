@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "kinema/base/shard.h"
@@ -23,7 +24,8 @@ inline constexpr const char* worker_variable = "KINEMA_WORKER";
 inline constexpr const char* temporary_journal_variable = "KINEMA_TEMPORARY_JOURNAL";
 
 // Set in a worker's environment: "FD I", the pipe to the parent where worker I (from 0)
-// reports its progress (report_worker_progress).
+// reports its progress and sends its lines of output (report_worker_progress,
+// report_worker_line).
 inline constexpr const char* progress_variable = "KINEMA_WORKER_PROGRESS";
 
 // A worker's counts so far, or the sum of all the workers'.
@@ -38,6 +40,11 @@ struct WorkerProgress {
 // In a worker, sends `progress` to the parent: at most every 0.1 s unless `last`. Does
 // nothing in a process that is not a worker.
 void report_worker_progress(const WorkerProgress& progress, bool last = false);
+
+// In a worker, sends a line of its output (one terminal line: escape_for_terminal) to the
+// parent, which prints it as it comes; `always` (a failure) even when the run is quiet.
+// False in a process that is not a worker, which prints its lines itself.
+bool report_worker_line(std::string_view line, bool always);
 
 // What this process is to do as a worker, from worker_variable; nullopt when it is none.
 struct WorkerAssignment {
@@ -59,8 +66,10 @@ struct WorkerRun {
   WorkerSplit split = WorkerSplit::blocks;
   int workers = 2;
   int cpus = 1;  // the CPUs the run may use, shared out among the workers
-  // Called with the sum of the workers' reports whenever one comes (on the calling thread).
+  // Called with the sum of the workers' reports whenever one comes, and with each line a
+  // worker sends (on the calling thread).
   std::function<void(const WorkerProgress&)> progress;
+  std::function<void(const std::string& line, bool always)> line;
 };
 
 // What became of the workers.
