@@ -296,10 +296,18 @@ explain_video() {
     diff "$tmp/a.framemd5" "$tmp/b.framemd5" | head -8 >&2 || true
   fi
 }
+# For a PNG that differs: whether its pixels do (kinema diff), or only its encoded bytes.
+explain_png() {
+  "$kinema" diff "$1" "$2" 2>&1 | grep -E "Max error|pixels" | sed "s|^|slurm-test: $(basename "$1"): |" >&2 || true
+}
 if ! diff -r "$tmp/batch/single" "$tmp/batch/sharded" >&2; then
   for video in "$tmp/batch/single"/*.mp4 "$tmp/batch/single"/*.webm "$tmp/batch/single"/*.gif; do
     other=$tmp/batch/sharded/$(basename "$video")
     [ -f "$video" ] && [ -f "$other" ] && ! cmp -s "$video" "$other" && explain_video "$video" "$other"
+  done
+  for png in "$tmp/batch/single"/*/*.png; do
+    other=$tmp/batch/sharded/${png#"$tmp/batch/single/"}
+    [ -f "$other" ] && ! cmp -s "$png" "$other" && explain_png "$png" "$other"
   done
   die "the batch shards together did not write exactly the files of one batch run"
 fi

@@ -102,8 +102,9 @@ void sub_rows(Scratch& scratch, const std::uint8_t* pixels, int height, int chan
 std::size_t isal_rows(Scratch& scratch) {
   scratch.isal_level_buffer.resize(ISAL_DEF_LVL1_DEFAULT);
   scratch.compressed.resize(scratch.rows.size() + scratch.rows.size() / 16 + 1024);
-  // Zeroed whole: isal_deflate_stateless_init sets some fields of the stream and not its
-  // state, whose stack garbage must not reach the output (the bytes are compared).
+  // Zeroed whole: isal_deflate_stateless_init leaves hist_bits as it finds it, and a value
+  // of 1 to 15 from the stack shrank the window and changed the bytes (the backends' byte
+  // test failed so once; EncodePng.TheBytesDependOnThePictureAlone).
   isal_zstream stream{};
   isal_deflate_stateless_init(&stream);
   stream.level = 1;

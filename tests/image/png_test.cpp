@@ -392,10 +392,11 @@ TEST(EncodePng, ThreadsEncodeIndependently) {
   EXPECT_EQ(mismatches, 0);
 }
 
-// Leaves `byte` in the stack below the caller, where the next call's locals will be.
-[[gnu::noinline]] void dirty_the_stack(std::uint8_t byte) {
-  volatile std::uint8_t junk[256 * 1024];
-  for (std::size_t i = 0; i < sizeof junk; ++i) junk[i] = byte;
+// Leaves `value` in every 16-bit word of the stack below the caller, where the next call's
+// locals will be.
+[[gnu::noinline]] void dirty_the_stack(std::uint16_t value) {
+  volatile std::uint16_t junk[128 * 1024];
+  for (std::size_t i = 0; i < sizeof junk / sizeof junk[0]; ++i) junk[i] = value;
 }
 
 // The bytes depend on the picture alone, not on what the thread encoded before it nor on
@@ -405,15 +406,17 @@ TEST(EncodePng, TheBytesDependOnThePictureAlone) {
   const std::string first = encode(a, 1);
   for (const Image* other : {&b, &c, &b}) {
     encode(*other, 1);
-    EXPECT_EQ(encode(a, 1), first);
+    EXPECT_TRUE(encode(a, 1) == first);
   }
-  for (std::uint8_t byte : {0x00, 0xA5, 0xFF}) {
+  // 9: a window of 2^9 bytes, were igzip's hist_bits (which its stateless init leaves as
+  // it finds it) taken from the stack.
+  for (std::uint16_t value : {0x0000, 0x0009, 0xA5A5}) {
     std::string in_thread;
     std::thread([&] {
-      dirty_the_stack(byte);
+      dirty_the_stack(value);
       in_thread = encode(a, 1);
     }).join();
-    EXPECT_EQ(in_thread, first) << "stack byte " << int(byte);
+    EXPECT_TRUE(in_thread == first) << "stack words " << value;
   }
 }
 
