@@ -475,10 +475,6 @@ class BatchRunner {
  private:
   using Clock = std::chrono::steady_clock;
 
-  static double seconds_since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  }
-
   void clear_progress() const {
     if (progress_) std::fprintf(stderr, "\r%*s\r", 72, "");
   }
@@ -559,9 +555,6 @@ void run_batch_workers(const RunOptions& options, const Shard& shard, int jobs) 
   const bool show = !options.quiet && ::isatty(STDERR_FILENO);
   const auto started = std::chrono::steady_clock::now();
   auto last_report = started;
-  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
   const WorkersRun run =
       run_as_workers(options, WorkerSplit::in_turn, jobs, [&](const WorkerProgress& now) {
         if (!show || seconds_since(last_report) <= 0.25) return;

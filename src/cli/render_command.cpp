@@ -139,10 +139,6 @@ struct ProgressLine {
   int todo = 0;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 // The progress line, at most every 0.25 s.
 void show_progress(ProgressLine& line, int done) {
   if (seconds_since(line.last_report) <= 0.25) return;

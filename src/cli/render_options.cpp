@@ -452,8 +452,7 @@ WorkersRun run_as_workers(const RunOptions& options, WorkerSplit split, int jobs
   };
   const auto started = std::chrono::steady_clock::now();
   const WorkersResult result = run_workers(run);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = seconds_since(started);
   // The progress line the callback may have drawn ends before the workers' messages.
   if (progress && !options.quiet && terminal) std::fprintf(stderr, "\r%*s\r", 72, "");
   // The workers escaped their own lines; several say the same (a warning on the clip).

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <optional>
 #include <string>
 
@@ -92,6 +93,11 @@ int resolve_jobs(const RunOptions& options);
 // failed (with a message naming it), 2 when they failed on bad input. `progress` gets the
 // sum of the workers' reports as they come. Returns that sum at the end and the seconds
 // the workers took.
+// Seconds from `t` to now, for summaries and progress lines.
+inline double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 struct WorkersRun {
   int status = 0;
   bool stopped = false;  // a worker failed and the others were stopped
